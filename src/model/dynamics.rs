@@ -1,0 +1,400 @@
+//! Athermal quasi-static driving: jump to the next instability, then relax the avalanche at fixed
+//! strain, in either direction, with both slip directions active (spec §6).
+//!
+//! Granularity, finest first: [`Lattice::relax_step`] (one slip, or one synchronous sweep),
+//! [`Lattice::advance`] (move the strain up to the next instability and trigger it),
+//! [`Lattice::avalanche`] (advance and relax), [`Lattice::drive_to`] (all avalanches up to a
+//! target strain). Each reports its slips to an [`Observer`]; with [`NoObserver`] the reporting
+//! compiles away.
+
+use super::error::ModelError;
+use super::lattice::{Lattice, zobrist};
+use super::params::AvalancheRule;
+
+/// One plastic slip of one cell.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlipEvent {
+    /// Linear index of the cell (y·N + x).
+    pub cell: usize,
+    /// +1 forward (ℓ → ℓ+1), −1 backward.
+    pub dir: i8,
+    /// Branch before the slip.
+    pub ell_before: i32,
+    /// Branch after.
+    pub ell_after: i32,
+    /// Applied strain at the slip.
+    pub strain: f64,
+    /// Signed plastic-strain increment of the cell.
+    pub plastic_strain: f64,
+    /// Drop of the cell's own stress, |G(0)|·Δε (positive).
+    pub stress_drop: f64,
+    /// Drop of the macroscopic stress, 2μΔε/N² (signed along the slip).
+    pub macro_stress_drop: f64,
+}
+
+/// A finished avalanche.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Avalanche {
+    /// Applied strain at which it happened.
+    pub strain: f64,
+    /// The cell that became unstable first.
+    pub trigger: usize,
+    /// Direction of the driving (+1 forward, −1 backward).
+    pub drive_dir: i8,
+    /// Number of slips, trigger included.
+    pub slips: u64,
+    /// Slips forward.
+    pub forward: u64,
+    /// Slips backward.
+    pub backward: u64,
+    /// Macroscopic stress before the trigger.
+    pub stress_before: f64,
+    /// Macroscopic stress after relaxation.
+    pub stress_after: f64,
+}
+
+/// Receives the events of the dynamics. Every method has an empty default.
+pub trait Observer {
+    /// Whether events should be built at all; `false` lets the compiler drop the reporting.
+    const ACTIVE: bool = true;
+    /// One slip.
+    fn slip(&mut self, _e: &SlipEvent) {}
+    /// An avalanche has settled.
+    fn avalanche(&mut self, _a: &Avalanche) {}
+}
+
+/// The observer that observes nothing.
+pub struct NoObserver;
+
+impl Observer for NoObserver {
+    const ACTIVE: bool = false;
+}
+
+/// Collects every slip (for tests and the explorer's history).
+#[derive(Debug, Default, Clone)]
+pub struct Recorder {
+    /// Slips in order.
+    pub slips: Vec<SlipEvent>,
+    /// Avalanches in order.
+    pub avalanches: Vec<Avalanche>,
+}
+
+impl Observer for Recorder {
+    fn slip(&mut self, e: &SlipEvent) {
+        self.slips.push(*e);
+    }
+    fn avalanche(&mut self, a: &Avalanche) {
+        self.avalanches.push(*a);
+    }
+}
+
+/// What [`Lattice::advance`] did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Advance {
+    /// The target strain was reached without an instability.
+    Reached,
+    /// A cell reached its threshold before the target and slipped; the state is now possibly
+    /// mid-avalanche.
+    Triggered(usize),
+}
+
+/// Totals of a drive.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DriveStats {
+    /// Avalanches triggered.
+    pub avalanches: u64,
+    /// Slips in all.
+    pub slips: u64,
+    /// The largest avalanche.
+    pub largest: u64,
+}
+
+impl DriveStats {
+    /// Adds an avalanche.
+    pub fn add(&mut self, a: &Avalanche) {
+        self.avalanches += 1;
+        self.slips += a.slips;
+        self.largest = self.largest.max(a.slips);
+    }
+}
+
+impl Lattice {
+    /// Slips cell `j` by one branch in direction `dir` (±1) at the current strain, whatever its
+    /// stability, and updates every stress.
+    #[inline]
+    pub fn slip<O: Observer>(&mut self, j: usize, dir: i8, obs: &mut O) -> Result<(), ModelError> {
+        let l = self.ell[j];
+        let (old, new, d) = if dir > 0 {
+            self.land.ensure(j, l + 1)?;
+            let old = *self.land.branch(j, l);
+            (old, *self.land.branch(j, l + 1), old.de)
+        } else {
+            self.land.ensure(j, l - 1)?;
+            let below = *self.land.branch(j, l - 1);
+            (*self.land.branch(j, l), below, -below.de)
+        };
+        let nl = l + dir as i32;
+        self.a[j] = self.a[j].wrapping_add(new.sp.wrapping_sub(old.sp));
+        self.b[j] = self.b[j].wrapping_add(new.sm.wrapping_sub(old.sm));
+        self.ell[j] = nl;
+        self.hash ^= zobrist(j, l) ^ zobrist(j, nl);
+        let layout = self.phys.layout();
+        let isa = self.phys.isa();
+        if d == d as i32 as i64 {
+            self.min = layout.apply(isa, &mut self.a, &mut self.b, j, d as i32);
+        } else {
+            // Increments beyond ±2³¹ units (over 512 λ) go in exact pieces.
+            let mut rest = d;
+            while rest != 0 {
+                let piece = rest.clamp(-(i32::MAX as i64), i32::MAX as i64);
+                self.min = layout.apply(isa, &mut self.a, &mut self.b, j, piece as i32);
+                rest -= piece;
+            }
+        }
+        self.sum_s += d as i128 * self.phys.kernel().fixed_sum() as i128;
+        self.slips += 1;
+        self.forward_slips += (dir > 0) as u64;
+        if O::ACTIVE {
+            let sc = self.scale();
+            let de = sc.inc_of(d);
+            obs.slip(&SlipEvent {
+                cell: j,
+                dir,
+                ell_before: l,
+                ell_after: nl,
+                strain: sc.strain_of(self.e),
+                plastic_strain: de,
+                stress_drop: -self.phys.kernel().self_term() * de.abs(),
+                macro_stress_drop: 2.0 * de / self.cells() as f64,
+            });
+        }
+        Ok(())
+    }
+
+    /// The most unstable cell and its slip direction, or None when stable. The most negative
+    /// plastic strength wins; ties go to the lowest index.
+    #[inline]
+    pub fn most_unstable(&self) -> Option<(usize, i8)> {
+        let xp = self.min.a.wrapping_sub(self.e);
+        let xm = self.min.b.wrapping_add(self.e);
+        if xp >= 0 && xm >= 0 {
+            return None;
+        }
+        if xp < xm || (xp == xm && self.min.a_idx <= self.min.b_idx) {
+            Some((self.min.a_idx, 1))
+        } else {
+            Some((self.min.b_idx, -1))
+        }
+    }
+
+    /// Every unstable cell with its direction, in index order.
+    pub fn unstable_cells(&self) -> Vec<(usize, i8)> {
+        let mut v = Vec::new();
+        for i in 0..self.cells() {
+            if self.a[i].wrapping_sub(self.e) < 0 {
+                v.push((i, 1));
+            } else if self.b[i].wrapping_add(self.e) < 0 {
+                v.push((i, -1));
+            }
+        }
+        v
+    }
+
+    /// One step of relaxation under the model's rule: one slip of the most unstable cell
+    /// (sequential) or one sweep in which every unstable cell slips (synchronous). Returns the
+    /// number of slips (0 when the state was already stable).
+    pub fn relax_step<O: Observer>(&mut self, obs: &mut O) -> Result<u64, ModelError> {
+        match self.phys.params().rule {
+            AvalancheRule::Sequential => match self.most_unstable() {
+                None => Ok(0),
+                Some((j, d)) => {
+                    self.slip(j, d, obs)?;
+                    Ok(1)
+                }
+            },
+            AvalancheRule::Synchronous => {
+                let cells = self.unstable_cells();
+                for &(j, d) in &cells {
+                    self.slip(j, d, obs)?;
+                }
+                Ok(cells.len() as u64)
+            }
+        }
+    }
+
+    /// Relaxes at fixed strain until stable. Stops with [`ModelError::AvalancheLoop`] if the
+    /// configuration repeats (it would repeat forever) and [`ModelError::AvalancheCap`] past the
+    /// slip cap. Returns the number of slips.
+    pub fn relax<O: Observer>(&mut self, obs: &mut O) -> Result<u64, ModelError> {
+        let cap = self.phys.params().effective_avalanche_cap();
+        let mut slips = 0u64;
+        // Brent's cycle detection on the configuration hash: O(1) per step, no memory.
+        let mut saved = self.hash;
+        let mut power = 1u64;
+        let mut lam = 0u64;
+        loop {
+            let k = self.relax_step(obs)?;
+            if k == 0 {
+                return Ok(slips);
+            }
+            slips += k;
+            lam += 1;
+            if self.hash == saved {
+                self.confirm_loop(lam, obs)?;
+            }
+            if lam == power {
+                saved = self.hash;
+                power *= 2;
+                lam = 0;
+            }
+            if slips > cap {
+                return Err(self.cap_error(slips, obs));
+            }
+        }
+    }
+
+    /// A hash match after `period` steps: run one more period and compare configurations.
+    #[cold]
+    fn confirm_loop<O: Observer>(&mut self, period: u64, obs: &mut O) -> Result<(), ModelError> {
+        let start = self.ell.clone();
+        let mut cells = Vec::new();
+        let mut rec = Recorder::default();
+        let mut slips = 0;
+        for _ in 0..period {
+            slips += self.relax_step(&mut rec)?;
+        }
+        for s in &rec.slips {
+            if O::ACTIVE {
+                obs.slip(s);
+            }
+            cells.push(s.cell);
+        }
+        if self.ell == start {
+            cells.sort_unstable();
+            cells.dedup();
+            return Err(ModelError::AvalancheLoop {
+                strain: self.strain(),
+                period: slips,
+                cells,
+            });
+        }
+        Ok(())
+    }
+
+    #[cold]
+    fn cap_error<O: Observer>(&mut self, slips: u64, _obs: &mut O) -> ModelError {
+        // Name the cells that keep slipping: look at a window of further steps.
+        let mut rec = Recorder::default();
+        for _ in 0..1000 {
+            if matches!(self.relax_step(&mut rec), Ok(0) | Err(_)) {
+                break;
+            }
+        }
+        let mut counts: Vec<(usize, usize)> = Vec::new();
+        let mut by_cell = std::collections::BTreeMap::new();
+        for s in &rec.slips {
+            *by_cell.entry(s.cell).or_insert(0usize) += 1;
+        }
+        counts.extend(by_cell);
+        counts.sort_by(|x, y| y.1.cmp(&x.1).then(x.0.cmp(&y.0)));
+        ModelError::AvalancheCap {
+            strain: self.strain(),
+            slips,
+            cells: counts.into_iter().take(16).map(|c| c.0).collect(),
+        }
+    }
+
+    /// Moves the strain toward `target` up to the next instability. If a cell reaches its
+    /// threshold strictly before the target, the strain stops there and that cell slips
+    /// (lowest index among ties). Needs a stable configuration.
+    pub fn advance<O: Observer>(
+        &mut self,
+        target_fixed: i64,
+        obs: &mut O,
+    ) -> Result<Advance, ModelError> {
+        if !self.is_stable() {
+            return Err(ModelError::Unstable);
+        }
+        if target_fixed >= self.e {
+            // Forward: the next instability is at e = min a.
+            if self.min.a >= target_fixed {
+                self.e = target_fixed;
+                return Ok(Advance::Reached);
+            }
+            self.e = self.min.a;
+            let j = self.min.a_idx;
+            self.slip(j, 1, obs)?;
+            Ok(Advance::Triggered(j))
+        } else {
+            if -self.min.b <= target_fixed {
+                self.e = target_fixed;
+                return Ok(Advance::Reached);
+            }
+            self.e = -self.min.b;
+            let j = self.min.b_idx;
+            self.slip(j, -1, obs)?;
+            Ok(Advance::Triggered(j))
+        }
+    }
+
+    /// Converts a strain to engine units, checking its range.
+    pub fn strain_target(&self, eps: f64) -> Result<i64, ModelError> {
+        self.params().check_strain("target strain", eps)?;
+        Ok(self.scale().strain_to_fixed(eps))
+    }
+
+    /// The next avalanche on the way to `target` (engine units): None if the target is reached
+    /// first.
+    pub fn avalanche<O: Observer>(
+        &mut self,
+        target_fixed: i64,
+        obs: &mut O,
+    ) -> Result<Option<Avalanche>, ModelError> {
+        let before = if O::ACTIVE { self.macro_stress() } else { 0.0 };
+        let dir = if target_fixed >= self.e { 1 } else { -1 };
+        let f0 = self.forward_slips;
+        match self.advance(target_fixed, obs)? {
+            Advance::Reached => Ok(None),
+            Advance::Triggered(j) => {
+                let extra = self.relax(obs)?;
+                let total = 1 + extra;
+                let av = Avalanche {
+                    strain: self.strain(),
+                    trigger: j,
+                    drive_dir: dir,
+                    slips: total,
+                    forward: self.forward_slips - f0,
+                    backward: total - (self.forward_slips - f0),
+                    stress_before: before,
+                    stress_after: if O::ACTIVE { self.macro_stress() } else { 0.0 },
+                };
+                if O::ACTIVE {
+                    obs.avalanche(&av);
+                }
+                Ok(Some(av))
+            }
+        }
+    }
+
+    /// Drives the strain monotonically to `target` (engine units), relaxing every avalanche.
+    pub fn drive_to_fixed<O: Observer>(
+        &mut self,
+        target_fixed: i64,
+        obs: &mut O,
+    ) -> Result<DriveStats, ModelError> {
+        if !self.is_stable() {
+            self.relax(obs)?;
+        }
+        let mut st = DriveStats::default();
+        while let Some(av) = self.avalanche(target_fixed, obs)? {
+            st.add(&av);
+        }
+        Ok(st)
+    }
+
+    /// Drives the strain monotonically to `eps`, relaxing every avalanche.
+    pub fn drive_to<O: Observer>(&mut self, eps: f64, obs: &mut O) -> Result<DriveStats, ModelError> {
+        let t = self.strain_target(eps)?;
+        self.drive_to_fixed(t, obs)
+    }
+}

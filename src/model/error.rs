@@ -1,0 +1,115 @@
+//! Errors of the physics core: typed, so callers can react, and worded for the person reading them.
+
+use std::fmt;
+
+/// What can stop the engine.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ModelError {
+    /// A parameter outside its allowed range.
+    InvalidParameter {
+        /// Field name as written in files and flags.
+        field: &'static str,
+        /// The offending value.
+        value: String,
+        /// What is allowed.
+        expected: &'static str,
+    },
+    /// A strain too large for the fixed-point range at this λ.
+    StrainOutOfRange {
+        /// What the strain was (amplitude, target…).
+        what: &'static str,
+        /// The value given.
+        value: f64,
+        /// The largest accepted |ε|.
+        max: f64,
+    },
+    /// An avalanche at fixed strain came back to a configuration it had already visited: with a
+    /// deterministic rule it would cycle forever.
+    AvalancheLoop {
+        /// Applied strain.
+        strain: f64,
+        /// Slips per repetition.
+        period: u64,
+        /// Cells that slip within one repetition, ascending.
+        cells: Vec<usize>,
+    },
+    /// An avalanche passed the slip cap without settling.
+    AvalancheCap {
+        /// Applied strain.
+        strain: f64,
+        /// Slips taken.
+        slips: u64,
+        /// The cells that slipped most often, most active first (at most 16).
+        cells: Vec<usize>,
+    },
+    /// The landscape would hold more branches than the cap allows.
+    LandscapeFull {
+        /// Branches held.
+        branches: u64,
+        /// The cap.
+        cap: u64,
+        /// The cell whose stack was growing.
+        cell: usize,
+    },
+    /// A stress left the fixed-point range (a runaway excursion).
+    StressOutOfRange {
+        /// The cell.
+        cell: usize,
+    },
+    /// An operation that needs a stable configuration was called mid-avalanche.
+    Unstable,
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::InvalidParameter {
+                field,
+                value,
+                expected,
+            } => write!(f, "invalid {field} = {value}: expected {expected}"),
+            ModelError::StrainOutOfRange { what, value, max } => write!(
+                f,
+                "{what} {value} is outside the representable range |ε| < {max:.4} \
+                 (the engine's fixed-point range is a few thousand λ); lower it or raise λ"
+            ),
+            ModelError::AvalancheLoop {
+                strain,
+                period,
+                cells,
+            } => write!(
+                f,
+                "avalanche at strain {strain:.6} loops forever: the configuration repeats every \
+                 {period} slips, cells {cells:?}; use the sequential rule or a weaker kernel/η"
+            ),
+            ModelError::AvalancheCap {
+                strain,
+                slips,
+                cells,
+            } => write!(
+                f,
+                "avalanche at strain {strain:.6} passed the cap of {slips} slips without \
+                 settling; most active cells {cells:?}; raise avalanche_cap or weaken η"
+            ),
+            ModelError::LandscapeFull {
+                branches,
+                cap,
+                cell,
+            } => write!(
+                f,
+                "landscape holds {branches} branches, over the cap of {cap} (cell {cell} keeps \
+                 slipping); lower the amplitude or raise branch_cap"
+            ),
+            ModelError::StressOutOfRange { cell } => write!(
+                f,
+                "stress of cell {cell} left the fixed-point range (runaway excursion)"
+            ),
+            ModelError::Unstable => write!(
+                f,
+                "the configuration is mid-avalanche; relax it before driving the strain"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}

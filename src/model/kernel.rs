@@ -1,0 +1,316 @@
+//! The lattice Eshelby propagator G(r), computed once per lattice and kept as a real-space table.
+//!
+//! In Fourier space (spec §3.1), Ĝ(q ≠ 0) = −8 a μ* q_x² q_y² / q⁴ with μ* = μK/(K+μ), and
+//! Ĝ(0) = −2μ (strain control: one slip of δe lowers the mean stress by 2μ δe/N²). `a` is the
+//! kernel-strength factor of spec §3.3. The table is inverted with rustfft's scalar planner,
+//! whose output does not depend on which SIMD unit the machine has.
+
+use rustfft::FftPlannerScalar;
+use rustfft::num_complex::Complex64;
+use serde::{Deserialize, Serialize};
+
+use super::fixed::kernel_to_fixed;
+
+/// How the continuum wave vector is put on the lattice (spec §3.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Discretization {
+    /// The continuum formula at the FFT wave vectors q = 2πk/N (default).
+    #[default]
+    Cont,
+    /// The finite-difference symbol q → 2 sin(q/2).
+    Sin,
+}
+
+/// Elastic compressibility: the 2D bulk modulus K in units of μ.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Bulk {
+    /// K → ∞ (default): μ* = μ.
+    #[default]
+    Incompressible,
+    /// A finite K/μ > 0: μ* = μ K/(K+μ).
+    Ratio(f64),
+}
+
+/// The factor on the q ≠ 0 part of the kernel (spec §3.3).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Strength {
+    /// a = 1: the physical lattice kernel, self term ≈ −1.14 (default).
+    #[default]
+    Physical,
+    /// a chosen so that G(0,0) = −2μ exactly: a slipping cell releases its own plastic stress.
+    FullRelease,
+    /// Any factor a > 0.
+    Factor(f64),
+}
+
+/// Everything that determines the propagator of an N×N lattice.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct KernelParams {
+    /// Lattice discretization of the wave vector.
+    pub discretization: Discretization,
+    /// Compressibility.
+    pub bulk: Bulk,
+    /// Strength of the q ≠ 0 part.
+    pub strength: Strength,
+}
+
+/// The propagator of one lattice, in real space, as floats and as engine integers.
+#[derive(Debug, Clone)]
+pub struct Kernel {
+    n: usize,
+    factor: f64,
+    /// G(dx, dy) at index dy·N + dx, μ = 1, q = 0 term included.
+    real: Vec<f64>,
+    /// The same table in engine units (see `fixed`).
+    fixed: Vec<i32>,
+    fixed_sum: i64,
+}
+
+impl Kernel {
+    /// Computes the propagator of an N×N bi-periodic lattice (N ≥ 2).
+    pub fn new(n: usize, p: &KernelParams) -> Kernel {
+        let mu_star = match p.bulk {
+            Bulk::Incompressible => 1.0,
+            Bulk::Ratio(k) => k / (k + 1.0),
+        };
+        let shape = shape_table(n, p.discretization);
+        // Σ_{q≠0} of the unit-strength symbol, needed by the full-release normalization.
+        let s: f64 = shape.iter().sum::<f64>() * mu_star;
+        let factor = match p.strength {
+            Strength::Physical => 1.0,
+            Strength::Factor(a) => a,
+            Strength::FullRelease => (2.0 - 2.0 * (n * n) as f64) / s,
+        };
+        let mut spec: Vec<Complex64> = shape
+            .iter()
+            .map(|&v| Complex64::new(factor * mu_star * v, 0.0))
+            .collect();
+        spec[0] = Complex64::new(-2.0, 0.0);
+        inverse_fft_2d(&mut spec, n);
+        let norm = 1.0 / (n * n) as f64;
+        let real: Vec<f64> = spec.iter().map(|c| c.re * norm).collect();
+        let fixed: Vec<i32> = real.iter().map(|&g| kernel_to_fixed(g)).collect();
+        let fixed_sum = fixed.iter().map(|&g| g as i64).sum();
+        Kernel {
+            n,
+            factor,
+            real,
+            fixed,
+            fixed_sum,
+        }
+    }
+
+    /// Lattice side N.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// The strength factor a actually used (1 for the physical kernel).
+    pub fn factor(&self) -> f64 {
+        self.factor
+    }
+
+    /// G at separation (dx, dy), any integers (periodic).
+    pub fn at(&self, dx: i64, dy: i64) -> f64 {
+        let n = self.n as i64;
+        self.real[(dy.rem_euclid(n) * n + dx.rem_euclid(n)) as usize]
+    }
+
+    /// The self term G(0, 0): the stress change of a cell per unit of its own plastic strain.
+    pub fn self_term(&self) -> f64 {
+        self.real[0]
+    }
+
+    /// The real-space table, index dy·N + dx.
+    pub fn table(&self) -> &[f64] {
+        &self.real
+    }
+
+    /// The table in engine units.
+    pub fn fixed(&self) -> &[i32] {
+        &self.fixed
+    }
+
+    /// Σ_r of the integer table (≈ −2·2²⁸): the exact mean-stress drop per unit slip × N².
+    pub fn fixed_sum(&self) -> i64 {
+        self.fixed_sum
+    }
+}
+
+/// The unit-strength, incompressible symbol −8 q_x² q_y²/q⁴ at every q, with 0 at q = 0.
+fn shape_table(n: usize, disc: Discretization) -> Vec<f64> {
+    let wave = |k: usize| -> f64 {
+        // FFT index k stands for k or k − N; the symbol is even, so the sign does not matter.
+        let signed = if k <= n / 2 { k as f64 } else { k as f64 - n as f64 };
+        let q = 2.0 * std::f64::consts::PI * signed / n as f64;
+        match disc {
+            Discretization::Cont => q,
+            Discretization::Sin => 2.0 * (q / 2.0).sin(),
+        }
+    };
+    let mut out = vec![0.0; n * n];
+    for ky in 0..n {
+        let qy = wave(ky);
+        for kx in 0..n {
+            if kx == 0 && ky == 0 {
+                continue;
+            }
+            let qx = wave(kx);
+            let q2 = qx * qx + qy * qy;
+            out[ky * n + kx] = -8.0 * qx * qx * qy * qy / (q2 * q2);
+        }
+    }
+    out
+}
+
+/// In-place unnormalized inverse 2D DFT of a row-major N×N array.
+fn inverse_fft_2d(data: &mut [Complex64], n: usize) {
+    let mut planner = FftPlannerScalar::<f64>::new();
+    let fft = planner.plan_fft_inverse(n);
+    for row in data.chunks_exact_mut(n) {
+        fft.process(row);
+    }
+    let mut col = vec![Complex64::new(0.0, 0.0); n];
+    for x in 0..n {
+        for y in 0..n {
+            col[y] = data[y * n + x];
+        }
+        fft.process(&mut col);
+        for y in 0..n {
+            data[y * n + x] = col[y];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cont(n: usize) -> Kernel {
+        Kernel::new(n, &KernelParams::default())
+    }
+
+    #[test]
+    fn spec_table_values() {
+        // spec/model.md §3.2, computed independently.
+        let rows: [(usize, Discretization, f64, f64, f64); 6] = [
+            (16, Discretization::Cont, -1.13703, 0.15904, -0.20849),
+            (32, Discretization::Cont, -1.14045, 0.15829, -0.21018),
+            (64, Discretization::Cont, -1.14131, 0.15808, -0.21064),
+            (16, Discretization::Sin, -1.27078, 0.18264, -0.17803),
+            (32, Discretization::Sin, -1.27265, 0.18087, -0.17970),
+            (64, Discretization::Sin, -1.27309, 0.18043, -0.18014),
+        ];
+        for (n, d, g00, g10, g11) in rows {
+            let k = Kernel::new(
+                n,
+                &KernelParams {
+                    discretization: d,
+                    ..Default::default()
+                },
+            );
+            assert!((k.at(0, 0) - g00).abs() < 1e-5, "N={n} {d:?} G00={}", k.at(0, 0));
+            assert!((k.at(1, 0) - g10).abs() < 1e-5, "N={n} {d:?} G10={}", k.at(1, 0));
+            assert!((k.at(1, 1) - g11).abs() < 1e-5, "N={n} {d:?} G11={}", k.at(1, 1));
+        }
+    }
+
+    #[test]
+    fn sum_rule_is_strain_control() {
+        for n in [4, 5, 16, 17, 32, 64, 128] {
+            let k = cont(n);
+            let s: f64 = k.table().iter().sum();
+            assert!((s + 2.0).abs() < 1e-10, "N={n} ΣG={s}");
+            // The integer table keeps the rule up to rounding of each entry.
+            let fs = k.fixed_sum() as f64 / 2f64.powi(28);
+            assert!((fs + 2.0).abs() <= (n * n) as f64 * 2f64.powi(-29) + 1e-12);
+        }
+    }
+
+    #[test]
+    fn lattice_symmetries() {
+        for n in [8, 15, 16, 32] {
+            let k = cont(n);
+            let ni = n as i64;
+            for dy in 0..ni {
+                for dx in 0..ni {
+                    let g = k.at(dx, dy);
+                    let tol = 1e-12;
+                    assert!((g - k.at(-dx, dy)).abs() < tol, "mirror x");
+                    assert!((g - k.at(dx, -dy)).abs() < tol, "mirror y");
+                    assert!((g - k.at(dy, dx)).abs() < tol, "diagonal");
+                }
+            }
+            // Quadrupolar sign: facilitation along the axes, screening along the diagonals.
+            assert!(k.at(1, 0) > 0.0 && k.at(0, 1) > 0.0 && k.at(1, 1) < 0.0);
+        }
+    }
+
+    #[test]
+    fn q_zero_term_is_minus_two() {
+        // The mean of G over the lattice is Ĝ(0)/N² = −2/N².
+        let k = cont(16);
+        let mean = k.table().iter().sum::<f64>() / 256.0;
+        assert!((mean * 256.0 + 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn full_release_drops_own_stress_by_two_mu() {
+        for n in [4, 16, 33, 64] {
+            let k = Kernel::new(
+                n,
+                &KernelParams {
+                    strength: Strength::FullRelease,
+                    ..Default::default()
+                },
+            );
+            assert!((k.self_term() + 2.0).abs() < 1e-12, "N={n}");
+            let s: f64 = k.table().iter().sum();
+            assert!((s + 2.0).abs() < 1e-10);
+        }
+        let k = Kernel::new(
+            16,
+            &KernelParams {
+                strength: Strength::FullRelease,
+                ..Default::default()
+            },
+        );
+        assert!((k.factor() - 1.764).abs() < 0.01, "a = {}", k.factor());
+    }
+
+    #[test]
+    fn compressibility_scales_only_q_nonzero() {
+        let inc = cont(16);
+        let k1 = Kernel::new(
+            16,
+            &KernelParams {
+                bulk: Bulk::Ratio(1.0),
+                ..Default::default()
+            },
+        );
+        // q ≠ 0 part halves at K = μ; the q = 0 part (−2/N² everywhere) stays.
+        let q0 = -2.0 / 256.0;
+        for i in 0..256 {
+            let expect = q0 + 0.5 * (inc.table()[i] - q0);
+            assert!((k1.table()[i] - expect).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn factor_scales_linearly() {
+        let base = cont(16);
+        let k = Kernel::new(
+            16,
+            &KernelParams {
+                strength: Strength::Factor(1.5),
+                ..Default::default()
+            },
+        );
+        let q0 = -2.0 / 256.0;
+        assert!((k.self_term() - (q0 + 1.5 * (base.self_term() - q0))).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,38 @@
+//! The physics core: the QMEP lattice, its quenched landscape, the Eshelby interaction and
+//! quasi-static dynamics. No terminal, no files, no threads.
+
+pub mod dynamics;
+pub mod error;
+pub mod fixed;
+pub mod kernel;
+pub mod landscape;
+pub mod lattice;
+pub mod params;
+pub mod pass;
+pub mod prepare;
+pub mod rng;
+
+pub use dynamics::{Advance, Avalanche, DriveStats, NoObserver, Observer, Recorder, SlipEvent};
+pub use error::ModelError;
+pub use kernel::{Bulk, Discretization, Kernel, KernelParams, Strength};
+pub use lattice::{Lattice, Physics, config_hash};
+pub use params::{AvalancheRule, ModelParams};
+pub use prepare::{PrepReport, Preparation, prepare};
+
+/// The stroboscopic (Hamming) distance between two configurations: the fraction of cells on
+/// different branches (the paper's Eq. 1).
+pub fn distance(a: &[i32], b: &[i32]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let diff = a.iter().zip(b).filter(|(x, y)| x != y).count();
+    diff as f64 / a.len() as f64
+}
+
+/// Builds the physics for `params` and a prepared realization with landscape seed `seed`.
+pub fn build(
+    params: ModelParams,
+    seed: u64,
+    prep: Preparation,
+) -> Result<(Lattice, PrepReport), ModelError> {
+    let phys = Physics::new(params)?;
+    prepare(&phys, seed, prep)
+}

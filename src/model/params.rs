@@ -1,0 +1,199 @@
+//! Model parameters, their defaults (spec tags in the docs) and their validation.
+
+use serde::{Deserialize, Serialize};
+
+use super::error::ModelError;
+use super::fixed::Scale;
+use super::kernel::KernelParams;
+
+/// How an avalanche at fixed strain is relaxed (spec §6, a CHOICE).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum AvalancheRule {
+    /// One slip at a time, the most unstable cell (most negative plastic strength) first; ties go
+    /// to the lowest index. Default: the calibration lead of spec §8 uses it, and it terminated in
+    /// every exploration run.
+    #[default]
+    Sequential,
+    /// Every unstable cell slips at once, then the stresses are updated (TBGLPV's rule). Known to
+    /// oscillate forever with a strong kernel; the loop detector reports it.
+    Synchronous,
+}
+
+/// The physical and numerical parameters of one QMEP lattice.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ModelParams {
+    /// Lattice side N (N×N cells, bi-periodic), N ≥ 4.
+    pub size: usize,
+    /// Weibull shape κ of the thresholds (paper: 2).
+    pub kappa: f64,
+    /// Weibull scale λ of the thresholds (paper: 0.1, in units of μ).
+    pub lambda: f64,
+    /// Interaction strength η: Δε ~ U[0, η(σ⁺_ℓ + σ⁻_{ℓ+1})/2] (paper: 1).
+    pub eta: f64,
+    /// The Eshelby propagator.
+    pub kernel: KernelParams,
+    /// Avalanche update rule.
+    pub rule: AvalancheRule,
+    /// Largest number of slips one avalanche may take before it is stopped with an error
+    /// (0 means the default, 100·N² + 10⁵).
+    pub avalanche_cap: u64,
+    /// Largest number of landscape branches held in memory before the run stops (0: default 5·10⁷,
+    /// about 1.2 GB).
+    pub branch_cap: u64,
+}
+
+impl Default for ModelParams {
+    fn default() -> Self {
+        ModelParams {
+            size: 16,
+            kappa: 2.0,
+            lambda: 0.1,
+            eta: 1.0,
+            kernel: KernelParams::default(),
+            rule: AvalancheRule::default(),
+            avalanche_cap: 0,
+            branch_cap: 0,
+        }
+    }
+}
+
+/// Largest lattice side accepted: 1024² cells already need ~100 MB of state and ~4 MB of kernel.
+pub const MAX_SIZE: usize = 1024;
+
+impl ModelParams {
+    /// Parameters for an N×N lattice, everything else at its default.
+    pub fn with_size(size: usize) -> Self {
+        ModelParams {
+            size,
+            ..Default::default()
+        }
+    }
+
+    /// Checks every field; the error says which one and what is allowed.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let bad = |field: &'static str, value: String, expected: &'static str| {
+            Err(ModelError::InvalidParameter {
+                field,
+                value,
+                expected,
+            })
+        };
+        if self.size < 4 || self.size > MAX_SIZE {
+            return bad("size", self.size.to_string(), "an integer from 4 to 1024");
+        }
+        if !(self.kappa.is_finite() && (0.5..=50.0).contains(&self.kappa)) {
+            return bad("kappa", self.kappa.to_string(), "a number from 0.5 to 50");
+        }
+        if !(self.lambda.is_finite() && self.lambda > 0.0 && self.lambda < 1e6) {
+            return bad("lambda", self.lambda.to_string(), "a positive number");
+        }
+        if !(self.eta.is_finite() && (0.0..=100.0).contains(&self.eta)) {
+            return bad("eta", self.eta.to_string(), "a number from 0 to 100");
+        }
+        match self.kernel.bulk {
+            super::kernel::Bulk::Ratio(k) if !(k.is_finite() && k > 0.0) => {
+                return bad("kernel.bulk", k.to_string(), "a positive K/μ ratio");
+            }
+            _ => {}
+        }
+        if let super::kernel::Strength::Factor(a) = self.kernel.strength
+            && !(a.is_finite() && a > 0.0 && a <= 10.0)
+        {
+            return bad("kernel.strength", a.to_string(), "a factor in (0, 10]");
+        }
+        Ok(())
+    }
+
+    /// Number of cells N².
+    pub fn cells(&self) -> usize {
+        self.size * self.size
+    }
+
+    /// The fixed-point scale for this λ.
+    pub fn scale(&self) -> Scale {
+        Scale::new(self.lambda)
+    }
+
+    /// The avalanche cap in force.
+    pub fn effective_avalanche_cap(&self) -> u64 {
+        if self.avalanche_cap == 0 {
+            100 * self.cells() as u64 + 100_000
+        } else {
+            self.avalanche_cap
+        }
+    }
+
+    /// The branch cap in force.
+    pub fn effective_branch_cap(&self) -> u64 {
+        if self.branch_cap == 0 {
+            50_000_000
+        } else {
+            self.branch_cap
+        }
+    }
+
+    /// Checks that a strain can be represented; the error names the limit.
+    pub fn check_strain(&self, what: &'static str, eps: f64) -> Result<(), ModelError> {
+        let scale = self.scale();
+        if scale.strain_in_range(eps) {
+            Ok(())
+        } else {
+            Err(ModelError::StrainOutOfRange {
+                what,
+                value: eps,
+                max: scale.max_strain(),
+            })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_the_papers() {
+        let p = ModelParams::default();
+        assert_eq!((p.size, p.kappa, p.lambda, p.eta), (16, 2.0, 0.1, 1.0));
+        p.validate().unwrap();
+    }
+
+    #[test]
+    fn rejects_out_of_range() {
+        for p in [
+            ModelParams::with_size(3),
+            ModelParams {
+                lambda: 0.0,
+                ..Default::default()
+            },
+            ModelParams {
+                kappa: -1.0,
+                ..Default::default()
+            },
+            ModelParams {
+                eta: -0.1,
+                ..Default::default()
+            },
+            ModelParams {
+                lambda: f64::NAN,
+                ..Default::default()
+            },
+        ] {
+            let e = p.validate().unwrap_err();
+            assert!(matches!(e, ModelError::InvalidParameter { .. }), "{e}");
+        }
+    }
+
+    #[test]
+    fn strain_limit_is_reported() {
+        let p = ModelParams {
+            lambda: 1e-6,
+            ..Default::default()
+        };
+        let e = p.check_strain("amplitude", 1.0).unwrap_err();
+        assert!(e.to_string().contains("amplitude"), "{e}");
+        p.check_strain("amplitude", 1e-3).unwrap();
+    }
+}

@@ -1,0 +1,116 @@
+//! Portable random numbers: seeded ChaCha8 streams and our own samplers.
+//!
+//! `rand`'s distribution code is allowed to change values between releases, so every draw that
+//! ends up in a result goes through the samplers here, built on `next_u64` alone. The maths uses
+//! the pure-Rust `libm` crate so that a threshold has the same bits on every machine.
+
+use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::{Rng, SeedableRng};
+
+/// SplitMix64 finaliser: a cheap bijective mixer used to derive keys and hash configurations.
+#[inline]
+pub fn mix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Purposes that get independent ChaCha keys from one user seed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Domain {
+    /// The quenched branch stacks.
+    Landscape = 1,
+    /// The renewal draws of sample preparation.
+    Preparation = 2,
+}
+
+/// A ChaCha8 generator keyed by (seed, domain), positioned at the start of stream 0.
+pub fn keyed_rng(seed: u64, domain: Domain) -> ChaCha8Rng {
+    let mut key = [0u8; 32];
+    let mut z = seed ^ ((domain as u64) << 56);
+    for chunk in key.chunks_exact_mut(8) {
+        z = mix64(z);
+        chunk.copy_from_slice(&z.to_le_bytes());
+    }
+    ChaCha8Rng::from_seed(key)
+}
+
+/// Draws from a generator through samplers whose values are fixed by this crate.
+pub trait Draw {
+    /// The next raw 64-bit word.
+    fn word(&mut self) -> u64;
+    /// A uniform number in the open interval (0, 1), with 52 random bits.
+    fn open01(&mut self) -> f64 {
+        open01(self.word())
+    }
+}
+
+impl Draw for ChaCha8Rng {
+    #[inline]
+    fn word(&mut self) -> u64 {
+        self.next_u64()
+    }
+}
+
+/// Maps a raw word to (0, 1): the midpoint of one of 2^52 equal bins, never 0 or 1 (every
+/// midpoint is exactly representable, so none rounds up to 1).
+#[inline]
+pub fn open01(w: u64) -> f64 {
+    ((w >> 12) as f64 + 0.5) * (1.0 / (1u64 << 52) as f64)
+}
+
+/// A Weibull(κ, 1) variate from a uniform u in (0,1), by inversion: (−ln u)^{1/κ}.
+///
+/// κ = 2 (the paper's value) uses `sqrt`, which IEEE 754 rounds correctly; other shapes use
+/// `libm::pow`, which is portable because it is plain Rust.
+#[inline]
+pub fn weibull_unit(u: f64, kappa: f64) -> f64 {
+    let t = -libm::log(u);
+    if kappa == 2.0 {
+        t.sqrt()
+    } else if kappa == 1.0 {
+        t
+    } else {
+        libm::pow(t, 1.0 / kappa)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn golden_words_do_not_change() {
+        // If a dependency update changes the stream, every stored scenario would diverge: pin it.
+        let mut r = keyed_rng(42, Domain::Landscape);
+        let w: Vec<u64> = (0..3).map(|_| r.word()).collect();
+        let mut again = keyed_rng(42, Domain::Landscape);
+        assert_eq!(w, (0..3).map(|_| again.word()).collect::<Vec<_>>());
+        let other = keyed_rng(42, Domain::Preparation).word();
+        assert_ne!(w[0], other);
+        assert_eq!(w, GOLDEN);
+    }
+
+    const GOLDEN: [u64; 3] = [2708124816067944616, 1771791208911124472, 14895920340560311448];
+
+    #[test]
+    fn open01_is_open() {
+        assert!(open01(0) > 0.0);
+        assert!(open01(u64::MAX) < 1.0);
+    }
+
+    #[test]
+    fn weibull_moments_match_theory() {
+        // Mean of Weibull(2, 1) is Γ(3/2) = √π/2.
+        let mut r = keyed_rng(7, Domain::Landscape);
+        let n = 200_000;
+        let m: f64 = (0..n).map(|_| weibull_unit(r.open01(), 2.0)).sum::<f64>() / n as f64;
+        assert!((m - 0.886_226_925).abs() < 0.005, "mean {m}");
+        let m1: f64 = (0..n).map(|_| weibull_unit(r.open01(), 1.0)).sum::<f64>() / n as f64;
+        assert!((m1 - 1.0).abs() < 0.01, "mean {m1}");
+        // κ = 0.5 goes through pow: mean Γ(3) = 2.
+        let m5: f64 = (0..n).map(|_| weibull_unit(r.open01(), 0.5)).sum::<f64>() / n as f64;
+        assert!((m5 - 2.0).abs() < 0.1, "mean {m5}");
+    }
+}
