@@ -1,5 +1,7 @@
 //! qmep: memory formation under cyclic shear in the quenched mesoscopic elasto-plastic model.
 //!
-//! Layers, each using only those above it in this list: [`model`] (the physics core).
+//! Layers, arrows pointing one way: [`model`] is the physics core and uses nothing of ours;
+//! protocols and observables sit on it; [`cli`] (and the explorer) are thin layers over both.
 
+pub mod cli;
 pub mod model;

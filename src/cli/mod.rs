@@ -1,0 +1,96 @@
+//! The command line: one file per subcommand, each a thin layer over the library.
+
+use clap::{Parser, Subcommand};
+
+pub mod bench;
+pub mod graph;
+pub mod merge;
+pub mod replay;
+pub mod state;
+pub mod figure;
+pub mod train;
+pub mod tui;
+
+/// qmep: memory formation under cyclic shear in the quenched mesoscopic elasto-plastic model.
+///
+/// With no subcommand, opens the terminal explorer on the default scenario.
+#[derive(Debug, Parser)]
+#[command(name = "qmep", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do (default: the explorer).
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Open the terminal explorer, optionally on a saved scenario.
+    Tui(tui::TuiArgs),
+    /// Print the state of a prepared (and optionally trained) sample.
+    State(state::StateArgs),
+    /// Train a sample and report its limit cycle.
+    Train(train::TrainArgs),
+    /// Regenerate a figure of the paper (data, plots, summary).
+    Figure(figure::FigureArgs),
+    /// Combine ensemble shards.
+    Merge(merge::MergeArgs),
+    /// Re-run a scenario headless and check its checkpoint hashes.
+    Replay(replay::ReplayArgs),
+    /// Build and analyse the transition graph of mesostates.
+    Graph(graph::GraphArgs),
+    /// Measure speed (and accuracy).
+    Bench(bench::BenchArgs),
+}
+
+/// A failure that ends the program with a message and a non-zero exit code.
+#[derive(Debug)]
+pub struct CliError {
+    /// What to print.
+    pub message: String,
+    /// Exit code (2 for bad input, 1 for a failed run).
+    pub code: i32,
+}
+
+impl CliError {
+    /// Bad input from the user (exit code 2).
+    pub fn input(msg: impl Into<String>) -> Self {
+        CliError {
+            message: msg.into(),
+            code: 2,
+        }
+    }
+
+    /// A run that failed (exit code 1).
+    pub fn run(msg: impl Into<String>) -> Self {
+        CliError {
+            message: msg.into(),
+            code: 1,
+        }
+    }
+}
+
+impl From<crate::model::ModelError> for CliError {
+    fn from(e: crate::model::ModelError) -> Self {
+        match e {
+            crate::model::ModelError::InvalidParameter { .. }
+            | crate::model::ModelError::StrainOutOfRange { .. } => CliError::input(e.to_string()),
+            _ => CliError::run(e.to_string()),
+        }
+    }
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        None => tui::run(tui::TuiArgs::default()),
+        Some(Command::Tui(a)) => tui::run(a),
+        Some(Command::State(a)) => state::run(a),
+        Some(Command::Train(a)) => train::run(a),
+        Some(Command::Figure(a)) => figure::run(a),
+        Some(Command::Merge(a)) => merge::run(a),
+        Some(Command::Replay(a)) => replay::run(a),
+        Some(Command::Graph(a)) => graph::run(a),
+        Some(Command::Bench(a)) => bench::run(a),
+    }
+}
