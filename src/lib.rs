@@ -3,5 +3,6 @@
 //! Layers, arrows pointing one way: [`model`] is the physics core and uses nothing of ours;
 //! protocols and observables sit on it; [`cli`] (and the explorer) are thin layers over both.
 
+pub mod benchmark;
 pub mod cli;
 pub mod model;

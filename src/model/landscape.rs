@@ -20,7 +20,7 @@ use super::fixed::{KERNEL_BITS, STRESS_BITS};
 use super::rng::{Domain, Draw, keyed_rng, weibull_unit};
 
 /// How many branches are drawn at once when a stack grows.
-pub const CHUNK: i32 = 8;
+pub const CHUNK: i32 = 16;
 
 /// One elastic branch of one cell, in engine units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -121,8 +121,9 @@ impl Landscape {
         let scale = (STRESS_BITS as f64).exp2();
         let mut out = Vec::with_capacity(count as usize);
         for _ in 0..count {
-            let sp = (weibull_unit(self.rng.open01(), self.kappa) * scale).round() as i64;
-            let sm = (weibull_unit(self.rng.open01(), self.kappa) * scale).round() as i64;
+            // Positive values: adding ½ and truncating rounds to nearest without a libm call.
+            let sp = (weibull_unit(self.rng.open01(), self.kappa) * scale + 0.5) as i64;
+            let sm = (weibull_unit(self.rng.open01(), self.kappa) * scale + 0.5) as i64;
             let u = self.rng.open01();
             out.push(Branch { sp, sm, de: 0, u });
         }
@@ -146,7 +147,7 @@ impl Landscape {
     #[inline]
     fn increment(&self, u: f64, sp_here: i64, sm_above: i64) -> i64 {
         let half = 0.5 * self.eta * (sp_here as f64 + sm_above as f64);
-        (u * half * (-(KERNEL_BITS as f64)).exp2()).round() as i64
+        (u * half * (-(KERNEL_BITS as f64)).exp2() + 0.5) as i64
     }
 
     /// Makes sure branches ℓ−1..=ℓ+1 of `cell` are drawn (so both increments touching ℓ are known).
@@ -206,9 +207,7 @@ impl Landscape {
                 let start = (top - CHUNK + 1).max(0);
                 self.draw_run(cell, start, top - start + 1)
             } else {
-                let mut r = self.draw_run(cell, top, CHUNK);
-                r.truncate(CHUNK as usize);
-                r
+                self.draw_run(cell, top, CHUNK)
             };
             let new_lo = top - run.len() as i32 + 1;
             self.apply_ground(cell, new_lo, &mut run);

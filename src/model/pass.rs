@@ -8,9 +8,10 @@
 //!
 //! Speed (see guide/performance.md): the kernel row for cell j is one contiguous slice (tables
 //! pre-shifted by column), the minimum is taken lane-wise over blocks of 64 cells so LLVM can
-//! vectorize it, and the argmin is recovered by rescanning only the winning block. The body is
-//! compiled three times, for AVX-512, AVX2 and the portable baseline, and picked at run time;
-//! all three are integer code, so they agree bit for bit (tested).
+//! vectorize it, and the argmin is recovered by rescanning only the winning block. AVX2 and
+//! AVX-512 have explicit versions that keep lane-wise (value, index) minima instead; the
+//! variant is picked at run time. All are integer code, so they agree bit for bit (tested
+//! against the portable reference).
 
 /// The weakest cell in each direction after a pass: min over i of a_i and of b_i, with the
 /// lowest index among ties.
@@ -52,22 +53,29 @@ const BLOCK: usize = 64;
 const LANES: usize = 8;
 
 #[inline(always)]
-fn lane_min(x: &[i64]) -> i64 {
-    let mut m = [i64::MAX; LANES];
-    let mut chunks = x.chunks_exact(LANES);
-    for c in &mut chunks {
+fn update_block(a: &mut [i64; BLOCK], b: &mut [i64; BLOCK], g: &[i32; BLOCK], d: i32) -> (i64, i64) {
+    for k in 0..BLOCK {
+        let p = (g[k] as i64).wrapping_mul(d as i64);
+        a[k] = a[k].wrapping_sub(p);
+        b[k] = b[k].wrapping_add(p);
+    }
+    // Lane-wise running minima over the fixed-size block, re-read from L1: this form
+    // vectorizes (a fused update-and-reduce loop did not).
+    let mut ma = [i64::MAX; LANES];
+    let mut mb = [i64::MAX; LANES];
+    for c in 0..BLOCK / LANES {
         for k in 0..LANES {
-            m[k] = m[k].min(c[k]);
+            ma[k] = ma[k].min(a[c * LANES + k]);
+            mb[k] = mb[k].min(b[c * LANES + k]);
         }
     }
-    let mut r = i64::MAX;
-    for &v in chunks.remainder() {
-        r = r.min(v);
+    let mut ra = ma[0];
+    let mut rb = mb[0];
+    for k in 1..LANES {
+        ra = ra.min(ma[k]);
+        rb = rb.min(mb[k]);
     }
-    for v in m {
-        r = r.min(v);
-    }
-    r
+    (ra, rb)
 }
 
 #[inline(always)]
@@ -82,24 +90,38 @@ fn segment_body(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
     let g = &g[..len];
     let mut best_a = (i64::MAX, 0usize);
     let mut best_b = (i64::MAX, 0usize);
+    let full = len / BLOCK * BLOCK;
     let mut start = 0;
-    while start < len {
-        let end = (start + BLOCK).min(len);
-        let (ab, bb, gb) = (&mut a[start..end], &mut b[start..end], &g[start..end]);
-        for ((ai, bi), &gi) in ab.iter_mut().zip(bb.iter_mut()).zip(gb) {
-            let p = (gi as i64).wrapping_mul(d as i64);
-            *ai = ai.wrapping_sub(p);
-            *bi = bi.wrapping_add(p);
-        }
-        let ma = lane_min(ab);
-        let mb = lane_min(bb);
+    while start < full {
+        let ab: &mut [i64; BLOCK] = (&mut a[start..start + BLOCK]).try_into().unwrap();
+        let bb: &mut [i64; BLOCK] = (&mut b[start..start + BLOCK]).try_into().unwrap();
+        let gb: &[i32; BLOCK] = (&g[start..start + BLOCK]).try_into().unwrap();
+        let (ma, mb) = update_block(ab, bb, gb, d);
         if ma < best_a.0 {
             best_a = (ma, start);
         }
         if mb < best_b.0 {
             best_b = (mb, start);
         }
-        start = end;
+        start += BLOCK;
+    }
+    // The tail (N² not a multiple of 64): plain code, and its own "block".
+    if full < len {
+        let mut ma = i64::MAX;
+        let mut mb = i64::MAX;
+        for k in full..len {
+            let p = (g[k] as i64).wrapping_mul(d as i64);
+            a[k] = a[k].wrapping_sub(p);
+            b[k] = b[k].wrapping_add(p);
+            ma = ma.min(a[k]);
+            mb = mb.min(b[k]);
+        }
+        if ma < best_a.0 {
+            best_a = (ma, full);
+        }
+        if mb < best_b.0 {
+            best_b = (mb, full);
+        }
     }
     let ea = (best_a.1 + BLOCK).min(len);
     let eb = (best_b.1 + BLOCK).min(len);
@@ -115,16 +137,195 @@ fn segment_portable(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
     segment_body(a, b, g, d)
 }
 
+/// Picks the lane with the smallest value, lowest index among equal values.
+#[inline(always)]
+fn reduce_lanes(vals: &[i64], idxs: &[i64], best: &mut (i64, usize)) {
+    for (&v, &i) in vals.iter().zip(idxs) {
+        let i = i as usize;
+        if v < best.0 || (v == best.0 && i < best.1) {
+            *best = (v, i);
+        }
+    }
+}
+
+/// The scalar tail after the vector part: indices are above all vector ones, so strict `<`.
+#[inline(always)]
+fn scalar_tail(
+    a: &mut [i64],
+    b: &mut [i64],
+    g: &[i32],
+    d: i32,
+    from: usize,
+    ba: &mut (i64, usize),
+    bb: &mut (i64, usize),
+) {
+    for k in from..a.len() {
+        let p = (g[k] as i64).wrapping_mul(d as i64);
+        a[k] = a[k].wrapping_sub(p);
+        b[k] = b[k].wrapping_add(p);
+        if a[k] < ba.0 {
+            *ba = (a[k], k);
+        }
+        if b[k] < bb.0 {
+            *bb = (b[k], k);
+        }
+    }
+}
+
+/// AVX2: 4 cells a vector, two independent accumulator chains, lane-wise (value, index) minima.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn segment_avx2(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
-    segment_body(a, b, g, d)
+    use std::arch::x86_64::*;
+    let len = a.len();
+    assert!(b.len() == len && g.len() >= len);
+    let full = len / 8 * 8;
+    let dv = _mm256_set1_epi64x(d as i64);
+    let max = _mm256_set1_epi64x(i64::MAX);
+    let (mut ma0, mut ma1, mut mb0, mut mb1) = (max, max, max, max);
+    let zero = _mm256_setzero_si256();
+    let (mut ia0, mut ia1, mut ib0, mut ib1) = (zero, zero, zero, zero);
+    let mut idx0 = _mm256_setr_epi64x(0, 1, 2, 3);
+    let mut idx1 = _mm256_setr_epi64x(4, 5, 6, 7);
+    let eight = _mm256_set1_epi64x(8);
+    let (pa, pb, pg) = (a.as_mut_ptr(), b.as_mut_ptr(), g.as_ptr());
+    let mut i = 0;
+    while i < full {
+        // SAFETY: i + 8 <= full <= len, and every slice holds at least len elements.
+        unsafe {
+            let g0 = _mm256_cvtepi32_epi64(_mm_loadu_si128(pg.add(i) as *const __m128i));
+            let g1 = _mm256_cvtepi32_epi64(_mm_loadu_si128(pg.add(i + 4) as *const __m128i));
+            let p0 = _mm256_mul_epi32(g0, dv);
+            let p1 = _mm256_mul_epi32(g1, dv);
+            let a0 = _mm256_sub_epi64(_mm256_loadu_si256(pa.add(i) as *const __m256i), p0);
+            let a1 = _mm256_sub_epi64(_mm256_loadu_si256(pa.add(i + 4) as *const __m256i), p1);
+            let b0 = _mm256_add_epi64(_mm256_loadu_si256(pb.add(i) as *const __m256i), p0);
+            let b1 = _mm256_add_epi64(_mm256_loadu_si256(pb.add(i + 4) as *const __m256i), p1);
+            _mm256_storeu_si256(pa.add(i) as *mut __m256i, a0);
+            _mm256_storeu_si256(pa.add(i + 4) as *mut __m256i, a1);
+            _mm256_storeu_si256(pb.add(i) as *mut __m256i, b0);
+            _mm256_storeu_si256(pb.add(i + 4) as *mut __m256i, b1);
+            let ka0 = _mm256_cmpgt_epi64(ma0, a0);
+            let ka1 = _mm256_cmpgt_epi64(ma1, a1);
+            let kb0 = _mm256_cmpgt_epi64(mb0, b0);
+            let kb1 = _mm256_cmpgt_epi64(mb1, b1);
+            ma0 = _mm256_blendv_epi8(ma0, a0, ka0);
+            ma1 = _mm256_blendv_epi8(ma1, a1, ka1);
+            mb0 = _mm256_blendv_epi8(mb0, b0, kb0);
+            mb1 = _mm256_blendv_epi8(mb1, b1, kb1);
+            ia0 = _mm256_blendv_epi8(ia0, idx0, ka0);
+            ia1 = _mm256_blendv_epi8(ia1, idx1, ka1);
+            ib0 = _mm256_blendv_epi8(ib0, idx0, kb0);
+            ib1 = _mm256_blendv_epi8(ib1, idx1, kb1);
+            idx0 = _mm256_add_epi64(idx0, eight);
+            idx1 = _mm256_add_epi64(idx1, eight);
+        }
+        i += 8;
+    }
+    let mut ba = (i64::MAX, usize::MAX);
+    let mut bb = (i64::MAX, usize::MAX);
+    if full > 0 {
+        let mut v = [0i64; 16];
+        let mut x = [0i64; 16];
+        // SAFETY: the arrays hold 16 lanes; unaligned stores.
+        unsafe {
+            _mm256_storeu_si256(v.as_mut_ptr() as *mut __m256i, ma0);
+            _mm256_storeu_si256(v.as_mut_ptr().add(4) as *mut __m256i, ma1);
+            _mm256_storeu_si256(v.as_mut_ptr().add(8) as *mut __m256i, mb0);
+            _mm256_storeu_si256(v.as_mut_ptr().add(12) as *mut __m256i, mb1);
+            _mm256_storeu_si256(x.as_mut_ptr() as *mut __m256i, ia0);
+            _mm256_storeu_si256(x.as_mut_ptr().add(4) as *mut __m256i, ia1);
+            _mm256_storeu_si256(x.as_mut_ptr().add(8) as *mut __m256i, ib0);
+            _mm256_storeu_si256(x.as_mut_ptr().add(12) as *mut __m256i, ib1);
+        }
+        reduce_lanes(&v[..8], &x[..8], &mut ba);
+        reduce_lanes(&v[8..], &x[8..], &mut bb);
+    }
+    scalar_tail(a, b, g, d, full, &mut ba, &mut bb);
+    Minima {
+        a: ba.0,
+        a_idx: ba.1,
+        b: bb.0,
+        b_idx: bb.1,
+    }
 }
 
+/// AVX-512: 8 cells a vector, two independent accumulator chains, masked (value, index) minima.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512vl,avx512dq,avx512bw")]
+#[target_feature(enable = "avx512f")]
 fn segment_avx512(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
-    segment_body(a, b, g, d)
+    use std::arch::x86_64::*;
+    let len = a.len();
+    assert!(b.len() == len && g.len() >= len);
+    let full = len / 16 * 16;
+    let dv = _mm512_set1_epi64(d as i64);
+    let max = _mm512_set1_epi64(i64::MAX);
+    let (mut ma0, mut ma1, mut mb0, mut mb1) = (max, max, max, max);
+    let zero = _mm512_setzero_si512();
+    let (mut ia0, mut ia1, mut ib0, mut ib1) = (zero, zero, zero, zero);
+    let mut idx0 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
+    let mut idx1 = _mm512_setr_epi64(8, 9, 10, 11, 12, 13, 14, 15);
+    let sixteen = _mm512_set1_epi64(16);
+    let (pa, pb, pg) = (a.as_mut_ptr(), b.as_mut_ptr(), g.as_ptr());
+    let mut i = 0;
+    while i < full {
+        // SAFETY: i + 16 <= full <= len, and every slice holds at least len elements.
+        unsafe {
+            let g0 = _mm512_cvtepi32_epi64(_mm256_loadu_si256(pg.add(i) as *const __m256i));
+            let g1 = _mm512_cvtepi32_epi64(_mm256_loadu_si256(pg.add(i + 8) as *const __m256i));
+            let p0 = _mm512_mul_epi32(g0, dv);
+            let p1 = _mm512_mul_epi32(g1, dv);
+            let a0 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i) as *const _), p0);
+            let a1 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i + 8) as *const _), p1);
+            let b0 = _mm512_add_epi64(_mm512_loadu_si512(pb.add(i) as *const _), p0);
+            let b1 = _mm512_add_epi64(_mm512_loadu_si512(pb.add(i + 8) as *const _), p1);
+            _mm512_storeu_si512(pa.add(i) as *mut _, a0);
+            _mm512_storeu_si512(pa.add(i + 8) as *mut _, a1);
+            _mm512_storeu_si512(pb.add(i) as *mut _, b0);
+            _mm512_storeu_si512(pb.add(i + 8) as *mut _, b1);
+            let ka0 = _mm512_cmplt_epi64_mask(a0, ma0);
+            let ka1 = _mm512_cmplt_epi64_mask(a1, ma1);
+            let kb0 = _mm512_cmplt_epi64_mask(b0, mb0);
+            let kb1 = _mm512_cmplt_epi64_mask(b1, mb1);
+            ma0 = _mm512_min_epi64(ma0, a0);
+            ma1 = _mm512_min_epi64(ma1, a1);
+            mb0 = _mm512_min_epi64(mb0, b0);
+            mb1 = _mm512_min_epi64(mb1, b1);
+            ia0 = _mm512_mask_mov_epi64(ia0, ka0, idx0);
+            ia1 = _mm512_mask_mov_epi64(ia1, ka1, idx1);
+            ib0 = _mm512_mask_mov_epi64(ib0, kb0, idx0);
+            ib1 = _mm512_mask_mov_epi64(ib1, kb1, idx1);
+            idx0 = _mm512_add_epi64(idx0, sixteen);
+            idx1 = _mm512_add_epi64(idx1, sixteen);
+        }
+        i += 16;
+    }
+    let mut ba = (i64::MAX, usize::MAX);
+    let mut bb = (i64::MAX, usize::MAX);
+    if full > 0 {
+        let mut v = [0i64; 32];
+        let mut x = [0i64; 32];
+        // SAFETY: the arrays hold 32 lanes; unaligned stores.
+        unsafe {
+            _mm512_storeu_si512(v.as_mut_ptr() as *mut _, ma0);
+            _mm512_storeu_si512(v.as_mut_ptr().add(8) as *mut _, ma1);
+            _mm512_storeu_si512(v.as_mut_ptr().add(16) as *mut _, mb0);
+            _mm512_storeu_si512(v.as_mut_ptr().add(24) as *mut _, mb1);
+            _mm512_storeu_si512(x.as_mut_ptr() as *mut _, ia0);
+            _mm512_storeu_si512(x.as_mut_ptr().add(8) as *mut _, ia1);
+            _mm512_storeu_si512(x.as_mut_ptr().add(16) as *mut _, ib0);
+            _mm512_storeu_si512(x.as_mut_ptr().add(24) as *mut _, ib1);
+        }
+        reduce_lanes(&v[..16], &x[..16], &mut ba);
+        reduce_lanes(&v[16..], &x[16..], &mut bb);
+    }
+    scalar_tail(a, b, g, d, full, &mut ba, &mut bb);
+    Minima {
+        a: ba.0,
+        a_idx: ba.1,
+        b: bb.0,
+        b_idx: bb.1,
+    }
 }
 
 /// Which compiled variant of the pass runs.
@@ -134,7 +335,7 @@ pub enum Isa {
     Portable,
     /// AVX2.
     Avx2,
-    /// AVX-512 (F, VL, DQ, BW).
+    /// AVX-512 F.
     Avx512,
 }
 
@@ -143,11 +344,7 @@ impl Isa {
     pub fn detect() -> Isa {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::is_x86_feature_detected!("avx512f")
-                && std::is_x86_feature_detected!("avx512vl")
-                && std::is_x86_feature_detected!("avx512dq")
-                && std::is_x86_feature_detected!("avx512bw")
-            {
+            if std::is_x86_feature_detected!("avx512f") {
                 return Isa::Avx512;
             }
             if std::is_x86_feature_detected!("avx2") {
@@ -200,6 +397,9 @@ pub struct KernelLayout {
     n: usize,
     shifted: bool,
     data: Vec<i32>,
+    /// Start of the contiguous run for each source cell (shifted layout): saves two divisions
+    /// per slip.
+    base: Vec<u32>,
 }
 
 /// Largest N that uses the fully shifted layout.
@@ -220,10 +420,14 @@ impl KernelLayout {
                     }
                 }
             }
+            let base = (0..n * n)
+                .map(|j| (j % n * 2 * n * n + (n - j / n) * n) as u32)
+                .collect();
             KernelLayout {
                 n,
                 shifted: true,
                 data,
+                base,
             }
         } else {
             let mut data = Vec::with_capacity(2 * n * n);
@@ -236,6 +440,7 @@ impl KernelLayout {
                 n,
                 shifted: false,
                 data,
+                base: Vec::new(),
             }
         }
     }
@@ -245,12 +450,12 @@ impl KernelLayout {
     #[inline]
     pub fn apply(&self, isa: Isa, a: &mut [i64], b: &mut [i64], j: usize, d: i32) -> Minima {
         let n = self.n;
-        let (jx, jy) = (j % n, j / n);
         if self.shifted {
             // Row iy of the target needs kernel row (iy − jy) mod N = row iy + N − jy of copy jx.
-            let base = jx * 2 * n * n + (n - jy) * n;
+            let base = self.base[j] as usize;
             isa.segment(a, b, &self.data[base..base + n * n], d)
         } else {
+            let (jx, jy) = (j % n, j / n);
             let mut m = Minima::NONE;
             for iy in 0..n {
                 let r = (iy + n - jy) % n;

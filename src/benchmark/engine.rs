@@ -1,0 +1,144 @@
+//! Slips per second of the bare engine, under monotonic loading and under cycling.
+//!
+//! Each measurement runs whole units of work (a monotonic ramp of a fresh realization, or one
+//! shear cycle) until a time budget is spent, and counts slips. Preparation is excluded: it is
+//! not part of the slip loop. Single thread.
+
+use std::time::{Duration, Instant};
+
+use serde::Serialize;
+
+use crate::model::pass::Isa;
+use crate::model::{ModelError, ModelParams, NoObserver, Physics, Preparation, prepare};
+
+/// The loading protocol of one measurement.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Protocol {
+    /// Monotonic loading of a poorly aged glass from ε = 0 to ε = 2.
+    Monotonic,
+    /// Cycles 0 → 0.05 → −0.05 → 0 of a poorly aged glass.
+    Cycling,
+}
+
+impl Protocol {
+    /// Name as printed.
+    pub fn name(self) -> &'static str {
+        match self {
+            Protocol::Monotonic => "monotonic",
+            Protocol::Cycling => "cycling",
+        }
+    }
+}
+
+/// One row of the benchmark.
+#[derive(Debug, Clone, Serialize)]
+pub struct EngineRow {
+    /// Lattice side N.
+    pub size: usize,
+    /// Loading protocol.
+    pub protocol: Protocol,
+    /// Slips per second, one thread.
+    pub slips_per_sec: f64,
+    /// Slips counted.
+    pub slips: u64,
+    /// Wall time of the counted work, seconds.
+    pub seconds: f64,
+    /// Nanoseconds per slip.
+    pub ns_per_slip: f64,
+    /// Compiled variant of the slip pass.
+    pub isa: &'static str,
+}
+
+/// Strain reached by one monotonic ramp.
+pub const MONOTONIC_STRAIN: f64 = 2.0;
+/// Amplitude of the cycling protocol.
+pub const CYCLE_AMPLITUDE: f64 = 0.05;
+
+/// Measures one (size, protocol) point for at least `budget` of wall time.
+pub fn measure(
+    size: usize,
+    protocol: Protocol,
+    budget: Duration,
+    isa: Isa,
+) -> Result<EngineRow, ModelError> {
+    let params = ModelParams::with_size(size);
+    let phys = Physics::with_isa(params, isa)?;
+    let mut slips = 0u64;
+    let mut spent = Duration::ZERO;
+    let mut seed = 1u64;
+    match protocol {
+        Protocol::Monotonic => {
+            while spent < budget {
+                let (mut lat, _) = prepare(&phys, seed, Preparation::POORLY_AGED)?;
+                seed += 1;
+                let target = lat.strain_target(MONOTONIC_STRAIN)?;
+                let t = Instant::now();
+                lat.drive_to_fixed(target, &mut NoObserver)?;
+                spent += t.elapsed();
+                slips += lat.slips();
+            }
+        }
+        Protocol::Cycling => {
+            let (mut lat, _) = prepare(&phys, seed, Preparation::POORLY_AGED)?;
+            let amp = lat.strain_target(CYCLE_AMPLITUDE)?;
+            let t = Instant::now();
+            while spent < budget {
+                lat.drive_to_fixed(amp, &mut NoObserver)?;
+                lat.drive_to_fixed(-amp, &mut NoObserver)?;
+                lat.drive_to_fixed(0, &mut NoObserver)?;
+                spent = t.elapsed();
+            }
+            slips = lat.slips();
+        }
+    }
+    let secs = spent.as_secs_f64();
+    Ok(EngineRow {
+        size,
+        protocol,
+        slips_per_sec: slips as f64 / secs,
+        slips,
+        seconds: secs,
+        ns_per_slip: secs * 1e9 / slips.max(1) as f64,
+        isa: phys.isa().name(),
+    })
+}
+
+/// The processor model, from /proc/cpuinfo where available.
+pub fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|m| m.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown".into())
+}
+
+/// Nanoseconds per bare pass (stress update plus both minima) at size N: the best of several
+/// repeats of `reps` passes on synthetic data, so that noise from other processes is filtered.
+pub fn pass_ns(size: usize, isa: Isa, reps: usize) -> f64 {
+    use crate::model::kernel::{Kernel, KernelParams};
+    use crate::model::pass::KernelLayout;
+    let k = Kernel::new(size, &KernelParams::default());
+    let layout = KernelLayout::new(size, k.fixed());
+    let n2 = size * size;
+    let mut a: Vec<i64> = (0..n2).map(|i| (i as i64 * 7919) % 1000 + (1 << 40)).collect();
+    let mut b = a.clone();
+    let mut best = f64::INFINITY;
+    let mut sink = 0usize;
+    for _ in 0..7 {
+        let t = Instant::now();
+        for r in 0..reps {
+            // Each pass depends on the last through the chosen cell, as in the engine.
+            let j = (sink + r * 31) % n2;
+            let m = layout.apply(isa, &mut a, &mut b, j, if r % 2 == 0 { 1000 } else { -1000 });
+            sink = m.a_idx ^ m.b_idx;
+        }
+        best = best.min(t.elapsed().as_secs_f64() * 1e9 / reps as f64);
+    }
+    std::hint::black_box(sink);
+    best
+}

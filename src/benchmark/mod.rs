@@ -1,0 +1,3 @@
+//! Release-mode benchmarks: what `qmep bench` measures. Nothing here is used by the physics.
+
+pub mod engine;
