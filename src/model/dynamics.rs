@@ -47,7 +47,7 @@ pub struct Avalanche {
     pub forward: u64,
     /// Slips backward.
     pub backward: u64,
-    /// Macroscopic stress before the trigger.
+    /// Macroscopic stress at the trigger strain, before the first slip.
     pub stress_before: f64,
     /// Macroscopic stress after relaxation.
     pub stress_after: f64,
@@ -350,12 +350,21 @@ impl Lattice {
         target_fixed: i64,
         obs: &mut O,
     ) -> Result<Option<Avalanche>, ModelError> {
-        let before = if O::ACTIVE { self.macro_stress() } else { 0.0 };
+        let sum_before = self.sum_s;
         let dir = if target_fixed >= self.e { 1 } else { -1 };
         let f0 = self.forward_slips;
         match self.advance(target_fixed, obs)? {
             Advance::Reached => Ok(None),
             Advance::Triggered(j) => {
+                // Σ just before the trigger slipped: the old plastic strain at the new strain.
+                let n2 = self.cells() as i128;
+                let before = if O::ACTIVE {
+                    self.scale()
+                        .stress_of_wide(self.e as i128 * n2 + sum_before)
+                        / n2 as f64
+                } else {
+                    0.0
+                };
                 let extra = self.relax(obs)?;
                 let total = 1 + extra;
                 let av = Avalanche {
@@ -386,14 +395,64 @@ impl Lattice {
             self.relax(obs)?;
         }
         let mut st = DriveStats::default();
+        // Avalanches that follow each other at one strain (a cell left exactly at threshold)
+        // can return to a configuration already seen: the drive would then never advance.
+        // Brent's detector over the configurations between such avalanches catches it.
+        let mut at = self.e;
+        let mut saved = self.hash;
+        let (mut power, mut lam) = (1u64, 0u64);
         while let Some(av) = self.avalanche(target_fixed, obs)? {
             st.add(&av);
+            if self.e != at {
+                at = self.e;
+                saved = self.hash;
+                (power, lam) = (1, 0);
+                continue;
+            }
+            lam += 1;
+            if self.hash == saved {
+                self.confirm_drive_loop(lam, target_fixed)?;
+            }
+            if lam == power {
+                saved = self.hash;
+                power *= 2;
+                lam = 0;
+            }
         }
         Ok(st)
     }
 
+    /// `period` avalanches at one strain came back to a hashed configuration: run as many more
+    /// and compare whole configurations.
+    #[cold]
+    fn confirm_drive_loop(&mut self, period: u64, target_fixed: i64) -> Result<(), ModelError> {
+        let start = self.ell.clone();
+        let e0 = self.e;
+        let mut rec = Recorder::default();
+        for _ in 0..period {
+            if self.avalanche(target_fixed, &mut rec)?.is_none() || self.e != e0 {
+                return Ok(());
+            }
+        }
+        if self.ell == start {
+            let mut cells: Vec<usize> = rec.slips.iter().map(|s| s.cell).collect();
+            cells.sort_unstable();
+            cells.dedup();
+            return Err(ModelError::AvalancheLoop {
+                strain: self.strain(),
+                period: rec.slips.len() as u64,
+                cells,
+            });
+        }
+        Ok(())
+    }
+
     /// Drives the strain monotonically to `eps`, relaxing every avalanche.
-    pub fn drive_to<O: Observer>(&mut self, eps: f64, obs: &mut O) -> Result<DriveStats, ModelError> {
+    pub fn drive_to<O: Observer>(
+        &mut self,
+        eps: f64,
+        obs: &mut O,
+    ) -> Result<DriveStats, ModelError> {
         let t = self.strain_target(eps)?;
         self.drive_to_fixed(t, obs)
     }

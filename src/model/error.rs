@@ -80,7 +80,7 @@ impl fmt::Display for ModelError {
             } => write!(
                 f,
                 "avalanche at strain {strain:.6} loops forever: the configuration repeats every \
-                 {period} slips, cells {cells:?}; use the sequential rule or a weaker kernel/η"
+                 {period} slips, cells {cells:?}; weaken the kernel or η (synchronous sweeps loop sooner than the sequential rule)"
             ),
             ModelError::AvalancheCap {
                 strain,

@@ -131,10 +131,10 @@ impl Lattice {
         assert_eq!(ell.len(), n2, "configuration has the wrong number of cells");
         self.ell.copy_from_slice(ell);
         let s = self.stress_at_zero_from_scratch()?;
-        for i in 0..n2 {
+        for (i, &si) in s.iter().enumerate() {
             let br = *self.land.branch(i, self.ell[i]);
-            self.a[i] = br.sp.wrapping_sub(s[i]);
-            self.b[i] = br.sm.wrapping_add(s[i]);
+            self.a[i] = br.sp.wrapping_sub(si);
+            self.b[i] = br.sm.wrapping_add(si);
         }
         self.sum_s = s.iter().map(|&v| v as i128).sum();
         self.hash = config_hash(&self.ell);
@@ -182,7 +182,14 @@ impl Lattice {
         );
         let ell = self.ell.clone();
         self.set_configuration(&ell)?;
-        Ok(before == (self.a.clone(), self.b.clone(), self.sum_s, self.hash, self.min))
+        Ok(before
+            == (
+                self.a.clone(),
+                self.b.clone(),
+                self.sum_s,
+                self.hash,
+                self.min,
+            ))
     }
 
     /// The shared physics.

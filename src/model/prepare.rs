@@ -108,7 +108,11 @@ pub fn prepare(
     let s0 = match prep {
         Preparation::Fresh => vec![0i64; n2],
         Preparation::Aged { sweeps, zero_mean } => {
-            let (thr, mut s, slips) = age(phys, seed, sweeps)?;
+            let Aged {
+                thresholds: thr,
+                stress: mut s,
+                slips,
+            } = age(phys, seed, sweeps)?;
             report.aging_slips = slips;
             if zero_mean {
                 let mean = (s.iter().map(|&v| v as i128).sum::<i128>() / n2 as i128) as i64;
@@ -139,12 +143,15 @@ pub fn prepare(
     Ok((lat, report))
 }
 
-/// Renewal extremal aging. Returns the final thresholds, the stress field and the slip count.
-fn age(
-    phys: &Arc<Physics>,
-    seed: u64,
-    sweeps: f64,
-) -> Result<(Vec<(i64, i64)>, Vec<i64>, u64), ModelError> {
+/// What aging leaves behind: the final (σ⁺, σ⁻) per cell, the stress field, the slip count.
+struct Aged {
+    thresholds: Vec<(i64, i64)>,
+    stress: Vec<i64>,
+    slips: u64,
+}
+
+/// Renewal extremal aging.
+fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64) -> Result<Aged, ModelError> {
     let p = *phys.params();
     let n2 = p.cells();
     let mut rng = keyed_rng(seed, Domain::Preparation);
@@ -161,11 +168,11 @@ fn age(
     let layout = phys.layout();
     let isa = phys.isa();
     let renew_slip = |j: usize,
-                          dir: i8,
-                          rng: &mut ChaCha8Rng,
-                          a: &mut Vec<i64>,
-                          b: &mut Vec<i64>,
-                          thr: &mut Vec<(i64, i64)>| {
+                      dir: i8,
+                      rng: &mut ChaCha8Rng,
+                      a: &mut Vec<i64>,
+                      b: &mut Vec<i64>,
+                      thr: &mut Vec<(i64, i64)>| {
         let (sp, sm) = (draw(rng), draw(rng));
         let (old_sp, old_sm) = thr[j];
         // Δε ~ U[0, η(σ^d_old + σ^{−d}_new)/2].
@@ -216,6 +223,10 @@ fn age(
             }
         }
     }
-    let s: Vec<i64> = (0..n2).map(|i| thr[i].0 - a[i]).collect();
-    Ok((thr, s, slips))
+    let stress: Vec<i64> = (0..n2).map(|i| thr[i].0 - a[i]).collect();
+    Ok(Aged {
+        thresholds: thr,
+        stress,
+        slips,
+    })
 }
