@@ -1,0 +1,17 @@
+//! Protocols on top of the physics core: oscillatory driving, limit-cycle detection, training,
+//! the named states of the paper's cycle (T, Y, T′, X, X′, Y′, T″, T̃) and read-outs.
+//!
+//! Everything here drives a [`crate::model::Lattice`] through its public API; nothing knows about
+//! terminals or files.
+
+pub mod cycle;
+pub mod limit;
+pub mod readout;
+pub mod states;
+pub mod train;
+
+pub use cycle::{CycleStats, LegStats, Phase, full_cycle, half_cycle, quarter_cycle};
+pub use limit::{CycleClass, CycleDetector, LimitCycle, StateHistory};
+pub use readout::{ReadoutKind, ReadoutPoint, parallel_readout, sequential_readout};
+pub use states::{NamedStates, named_states};
+pub use train::{TrainOutcome, train, train_fixed};
