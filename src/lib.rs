@@ -5,4 +5,6 @@
 
 pub mod benchmark;
 pub mod cli;
+pub mod io;
 pub mod model;
+pub mod protocol;
