@@ -38,13 +38,15 @@ pub struct EngineRow {
     pub size: usize,
     /// Loading protocol.
     pub protocol: Protocol,
-    /// Slips per second, one thread.
+    /// Slips per second, one thread: the fastest trial.
     pub slips_per_sec: f64,
+    /// Slips per second over all trials (lower when the machine is busy).
+    pub mean_slips_per_sec: f64,
     /// Slips counted.
     pub slips: u64,
     /// Wall time of the counted work, seconds.
     pub seconds: f64,
-    /// Nanoseconds per slip.
+    /// Nanoseconds per slip in the fastest trial.
     pub ns_per_slip: f64,
     /// Compiled variant of the slip pass.
     pub isa: &'static str,
@@ -64,8 +66,11 @@ pub fn measure(
 ) -> Result<EngineRow, ModelError> {
     let params = ModelParams::with_size(size);
     let phys = Physics::with_isa(params, isa)?;
+    // Machines are shared: the work is cut into trials and the fastest trial is reported (the
+    // totals are kept too), as with the bare-pass benchmark.
     let mut slips = 0u64;
     let mut spent = Duration::ZERO;
+    let mut best = 0.0f64;
     let mut seed = 1u64;
     match protocol {
         Protocol::Monotonic => {
@@ -75,19 +80,28 @@ pub fn measure(
                 let target = lat.strain_target(MONOTONIC_STRAIN)?;
                 let t = Instant::now();
                 lat.drive_to_fixed(target, &mut NoObserver)?;
-                spent += t.elapsed();
+                let dt = t.elapsed();
+                spent += dt;
                 slips += lat.slips();
+                best = best.max(lat.slips() as f64 / dt.as_secs_f64());
             }
         }
         Protocol::Cycling => {
             let (mut lat, _) = prepare(&phys, seed, Preparation::POORLY_AGED)?;
             let amp = lat.strain_target(CYCLE_AMPLITUDE)?;
-            let t = Instant::now();
+            // Short trials, so that some run undisturbed on a busy machine.
+            let trial = Duration::from_millis(5);
             while spent < budget {
-                lat.drive_to_fixed(amp, &mut NoObserver)?;
-                lat.drive_to_fixed(-amp, &mut NoObserver)?;
-                lat.drive_to_fixed(0, &mut NoObserver)?;
-                spent = t.elapsed();
+                let t = Instant::now();
+                let s0 = lat.slips();
+                while t.elapsed() < trial {
+                    lat.drive_to_fixed(amp, &mut NoObserver)?;
+                    lat.drive_to_fixed(-amp, &mut NoObserver)?;
+                    lat.drive_to_fixed(0, &mut NoObserver)?;
+                }
+                let dt = t.elapsed();
+                spent += dt;
+                best = best.max((lat.slips() - s0) as f64 / dt.as_secs_f64());
             }
             slips = lat.slips();
         }
@@ -96,10 +110,11 @@ pub fn measure(
     Ok(EngineRow {
         size,
         protocol,
-        slips_per_sec: slips as f64 / secs,
+        slips_per_sec: best,
+        mean_slips_per_sec: slips as f64 / secs,
         slips,
         seconds: secs,
-        ns_per_slip: secs * 1e9 / slips.max(1) as f64,
+        ns_per_slip: 1e9 / best,
         isa: phys.isa().name(),
     })
 }
