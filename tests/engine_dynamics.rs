@@ -84,13 +84,17 @@ fn slips_of(r: &Recorder) -> Vec<(usize, i8)> {
 
 #[test]
 fn matches_reference_dynamics_on_small_lattices() {
-    for (n, seed, prep) in [
-        (4, 1, Preparation::Fresh),
-        (5, 2, Preparation::POORLY_AGED),
-        (6, 3, Preparation::POORLY_AGED),
-        (8, 4, Preparation::Fresh),
+    for (n, seed, prep, cutoff) in [
+        (4, 1, Preparation::Fresh, None),
+        (5, 2, Preparation::POORLY_AGED, None),
+        (6, 3, Preparation::POORLY_AGED, None),
+        (8, 4, Preparation::Fresh, None),
+        (8, 5, Preparation::POORLY_AGED, Some(2.0)),
+        (11, 6, Preparation::POORLY_AGED, Some(3.5)),
     ] {
-        let (mut lat, _) = build(ModelParams::with_size(n), seed, prep).unwrap();
+        let mut p = ModelParams::with_size(n);
+        p.kernel.cutoff = cutoff;
+        let (mut lat, _) = build(p, seed, prep).unwrap();
         let mut reference = Reference {
             lat: lat.clone(),
             e: 0,
@@ -229,4 +233,22 @@ fn preparation_reproduces_sigma_ini() {
     assert!(lat.is_stable());
     assert!(lat.macro_stress().abs() < 1e-12);
     assert!(rep.residual_std > 0.01);
+}
+
+#[test]
+fn the_cutoff_approximation_is_exact_in_its_own_terms() {
+    let mut p = ModelParams::with_size(32);
+    p.kernel.cutoff = Some(4.0);
+    let (mut lat, _) = build(p, 2, Preparation::POORLY_AGED).unwrap();
+    for _ in 0..200 {
+        lat.drive_to(0.06, &mut NoObserver).unwrap();
+        lat.drive_to(-0.06, &mut NoObserver).unwrap();
+        lat.drive_to(0.0, &mut NoObserver).unwrap();
+    }
+    assert!(lat.slips() > 10_000);
+    assert!(lat.recompute().unwrap());
+    // A cutoff beyond half the lattice is the exact kernel.
+    let mut q = ModelParams::with_size(16);
+    q.kernel.cutoff = Some(8.0);
+    assert!(Physics::new(q).unwrap().local().is_none());
 }

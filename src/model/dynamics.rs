@@ -140,7 +140,12 @@ impl Lattice {
         self.hash ^= zobrist(j, l) ^ zobrist(j, nl);
         let layout = self.phys.layout();
         let isa = self.phys.isa();
-        if d == d as i32 as i64 {
+        if let Some(local) = self.phys.local() {
+            self.min = local.apply(&mut self.a, &mut self.b, &mut self.row_min, j, d);
+            self.shift = self
+                .shift
+                .wrapping_add(d.wrapping_mul(local.uniform() as i64));
+        } else if d == d as i32 as i64 {
             self.min = layout.apply(isa, &mut self.a, &mut self.b, j, d as i32);
         } else {
             // Increments beyond ±2³¹ units (over 512 λ) go in exact pieces.
@@ -151,7 +156,7 @@ impl Lattice {
                 rest -= piece;
             }
         }
-        self.sum_s += d as i128 * self.phys.kernel().fixed_sum() as i128;
+        self.sum_s += d as i128 * self.phys.kernel_sum() as i128;
         self.slips += 1;
         self.forward_slips += (dir > 0) as u64;
         if O::ACTIVE {
@@ -175,8 +180,9 @@ impl Lattice {
     /// plastic strength wins; ties go to the lowest index.
     #[inline]
     pub fn most_unstable(&self) -> Option<(usize, i8)> {
-        let xp = self.min.a.wrapping_sub(self.e);
-        let xm = self.min.b.wrapping_add(self.e);
+        let u = self.uniform_stress();
+        let xp = self.min.a.wrapping_sub(u);
+        let xm = self.min.b.wrapping_add(u);
         if xp >= 0 && xm >= 0 {
             return None;
         }
@@ -190,10 +196,11 @@ impl Lattice {
     /// Every unstable cell with its direction, in index order.
     pub fn unstable_cells(&self) -> Vec<(usize, i8)> {
         let mut v = Vec::new();
+        let u = self.uniform_stress();
         for i in 0..self.cells() {
-            if self.a[i].wrapping_sub(self.e) < 0 {
+            if self.a[i].wrapping_sub(u) < 0 {
                 v.push((i, 1));
-            } else if self.b[i].wrapping_add(self.e) < 0 {
+            } else if self.b[i].wrapping_add(u) < 0 {
                 v.push((i, -1));
             }
         }
@@ -316,21 +323,23 @@ impl Lattice {
             return Err(ModelError::Unstable);
         }
         if target_fixed >= self.e {
-            // Forward: the next instability is at e = min a.
-            if self.min.a >= target_fixed {
+            // Forward: the next instability is at e = min a (less the uniform shift).
+            let reach = self.min.a - self.shift;
+            if reach >= target_fixed {
                 self.e = target_fixed;
                 return Ok(Advance::Reached);
             }
-            self.e = self.min.a;
+            self.e = reach;
             let j = self.min.a_idx;
             self.slip(j, 1, obs)?;
             Ok(Advance::Triggered(j))
         } else {
-            if -self.min.b <= target_fixed {
+            let reach = -self.min.b - self.shift;
+            if reach <= target_fixed {
                 self.e = target_fixed;
                 return Ok(Advance::Reached);
             }
-            self.e = -self.min.b;
+            self.e = reach;
             let j = self.min.b_idx;
             self.slip(j, -1, obs)?;
             Ok(Advance::Triggered(j))

@@ -56,6 +56,10 @@ pub struct KernelParams {
     pub bulk: Bulk,
     /// Strength of the q ≠ 0 part.
     pub strength: Strength,
+    /// An approximation: keep G(r) only for |r| ≤ cutoff (in cells, minimal periodic image) and
+    /// spread the rest as a uniform term, so the sum rule (the macroscopic stress drop) stays
+    /// exact. A slip then costs O(cutoff·N) instead of O(N²). None (default): the exact kernel.
+    pub cutoff: Option<f64>,
 }
 
 /// The propagator of one lattice, in real space, as floats and as engine integers.
@@ -90,7 +94,7 @@ impl Kernel {
             .map(|&v| Complex64::new(factor * mu_star * v, 0.0))
             .collect();
         spec[0] = Complex64::new(-2.0, 0.0);
-        inverse_fft_2d(&mut spec, n);
+        fft_2d(&mut spec, n, true);
         let norm = 1.0 / (n * n) as f64;
         let real: Vec<f64> = spec.iter().map(|c| c.re * norm).collect();
         let fixed: Vec<i32> = real.iter().map(|&g| kernel_to_fixed(g)).collect();
@@ -135,6 +139,44 @@ impl Kernel {
         &self.fixed
     }
 
+    /// Whether separation (dx, dy) lies within radius `rc` (minimal periodic image).
+    pub fn within(&self, dx: usize, dy: usize, rc: f64) -> bool {
+        let n = self.n as i64;
+        let m = |v: usize| {
+            let v = v as i64;
+            v.min(n - v)
+        };
+        let (x, y) = (m(dx), m(dy));
+        ((x * x + y * y) as f64) <= rc * rc
+    }
+
+    /// The truncated table of a cutoff `rc`: entries outside the radius set to 0, and the
+    /// uniform term (engine units, rounded) that restores the sum rule.
+    ///
+    /// A sharp cutoff gives the kernel positive Fourier modes (up to +0.2 at r_c = 4, largest
+    /// near the lines q_x = 0 and q_y = 0 where the exact Ĝ vanishes): plastic strain in such a
+    /// mode would raise the stress that drives it, and avalanches run away. The truncation is
+    /// therefore stabilized: the self term is lowered by the largest positive mode, so that no
+    /// q ≠ 0 mode amplifies itself, and the uniform term absorbs the change.
+    pub fn truncated(&self, rc: f64) -> (Vec<i32>, i32) {
+        let n = self.n;
+        let mut win = vec![0.0f64; n * n];
+        for dy in 0..n {
+            for dx in 0..n {
+                if self.within(dx, dy, rc) {
+                    win[dy * n + dx] = self.real[dy * n + dx];
+                }
+            }
+        }
+        let mut spec: Vec<Complex64> = win.iter().map(|&g| Complex64::new(g, 0.0)).collect();
+        fft_2d(&mut spec, n, false);
+        let worst = spec[1..].iter().map(|c| c.re).fold(0.0f64, f64::max);
+        win[0] -= worst;
+        let kept: f64 = win.iter().sum();
+        let uniform = kernel_to_fixed((-2.0 - kept) / (n * n) as f64);
+        (win.iter().map(|&g| kernel_to_fixed(g)).collect(), uniform)
+    }
+
     /// Σ_r of the integer table (≈ −2·2²⁸): the exact mean-stress drop per unit slip × N².
     pub fn fixed_sum(&self) -> i64 {
         self.fixed_sum
@@ -171,10 +213,14 @@ fn shape_table(n: usize, disc: Discretization) -> Vec<f64> {
     out
 }
 
-/// In-place unnormalized inverse 2D DFT of a row-major N×N array.
-fn inverse_fft_2d(data: &mut [Complex64], n: usize) {
+/// In-place unnormalized 2D DFT (inverse or forward) of a row-major N×N array.
+fn fft_2d(data: &mut [Complex64], n: usize, inverse: bool) {
     let mut planner = FftPlannerScalar::<f64>::new();
-    let fft = planner.plan_fft_inverse(n);
+    let fft = if inverse {
+        planner.plan_fft_inverse(n)
+    } else {
+        planner.plan_fft_forward(n)
+    };
     for row in data.chunks_exact_mut(n) {
         fft.process(row);
     }
@@ -314,6 +360,25 @@ mod tests {
             let expect = q0 + 0.5 * (inc.table()[i] - q0);
             assert!((k1.table()[i] - expect).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn truncation_is_stabilized() {
+        let k = cont(32);
+        let (win, uniform) = k.truncated(4.0);
+        // No q ≠ 0 mode of the truncated kernel (uniform term included) is positive.
+        let mut spec: Vec<Complex64> = win
+            .iter()
+            .map(|&g| Complex64::new(crate::model::fixed::kernel_of(g + uniform), 0.0))
+            .collect();
+        fft_2d(&mut spec, 32, false);
+        let worst = spec[1..].iter().map(|c| c.re).fold(f64::MIN, f64::max);
+        assert!(worst < 1e-6, "largest mode {worst}");
+        // The self term got stronger, the neighbours are the exact ones, the sum rule holds.
+        assert!(crate::model::fixed::kernel_of(win[0]) < k.self_term() - 0.1);
+        assert_eq!(win[1], k.fixed()[1]);
+        let total: i64 = win.iter().map(|&g| g as i64).sum::<i64>() + 1024 * uniform as i64;
+        assert!((total - k.fixed_sum()).abs() <= 1024);
     }
 
     #[test]

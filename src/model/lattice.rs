@@ -12,6 +12,7 @@ use super::error::ModelError;
 use super::fixed::Scale;
 use super::kernel::Kernel;
 use super::landscape::{Branch, Landscape};
+use super::local::LocalLayout;
 use super::params::ModelParams;
 use super::pass::{Isa, KernelLayout, Minima, scan};
 use super::rng::mix64;
@@ -22,6 +23,7 @@ pub struct Physics {
     params: ModelParams,
     kernel: Kernel,
     layout: KernelLayout,
+    local: Option<LocalLayout>,
     isa: Isa,
 }
 
@@ -37,10 +39,17 @@ impl Physics {
         let isa = if isa.supported() { isa } else { Isa::Portable };
         let kernel = Kernel::new(params.size, &params.kernel);
         let layout = KernelLayout::new(params.size, kernel.fixed());
+        // A cutoff that covers the whole lattice is no approximation.
+        let local = params
+            .kernel
+            .cutoff
+            .filter(|&rc| rc < params.size as f64 / 2.0)
+            .map(|rc| LocalLayout::new(&kernel, rc));
         Ok(Arc::new(Physics {
             params,
             kernel,
             layout,
+            local,
             isa,
         }))
     }
@@ -62,6 +71,27 @@ impl Physics {
 
     pub(crate) fn layout(&self) -> &KernelLayout {
         &self.layout
+    }
+
+    /// The truncated kernel, when the cutoff approximation is on.
+    pub fn local(&self) -> Option<&LocalLayout> {
+        self.local.as_ref()
+    }
+
+    /// Σ_r of the kernel the dynamics uses, in engine units.
+    pub fn kernel_sum(&self) -> i64 {
+        match &self.local {
+            Some(l) => l.sum(),
+            None => self.kernel.fixed_sum(),
+        }
+    }
+
+    /// The table the dynamics convolves with (the windowed one under the cutoff).
+    fn dynamics_table(&self) -> &[i32] {
+        match &self.local {
+            Some(l) => l.table(),
+            None => self.kernel.fixed(),
+        }
     }
 }
 
@@ -94,6 +124,11 @@ pub struct Lattice {
     pub(crate) hash: u64,
     pub(crate) slips: u64,
     pub(crate) forward_slips: u64,
+    /// Uniform stress shared by all cells (the far field under the cutoff approximation; 0 with
+    /// the exact kernel, whose uniform part is in the table). a and b exclude it.
+    pub(crate) shift: i64,
+    /// Per-row minima (cutoff approximation only).
+    pub(crate) row_min: Vec<Minima>,
 }
 
 impl Lattice {
@@ -119,6 +154,8 @@ impl Lattice {
             hash: 0,
             slips: 0,
             forward_slips: 0,
+            shift: 0,
+            row_min: Vec::new(),
         };
         lat.set_configuration(&vec![0; n2])?;
         Ok(lat)
@@ -130,20 +167,34 @@ impl Lattice {
         let n2 = self.cells();
         assert_eq!(ell.len(), n2, "configuration has the wrong number of cells");
         self.ell.copy_from_slice(ell);
-        let s = self.stress_at_zero_from_scratch()?;
+        let (s, shift) = self.stored_stress_from_scratch()?;
         for (i, &si) in s.iter().enumerate() {
             let br = *self.land.branch(i, self.ell[i]);
             self.a[i] = br.sp.wrapping_sub(si);
             self.b[i] = br.sm.wrapping_add(si);
         }
-        self.sum_s = s.iter().map(|&v| v as i128).sum();
+        self.shift = shift;
+        self.sum_s = s.iter().map(|&v| v as i128).sum::<i128>() + n2 as i128 * shift as i128;
         self.hash = config_hash(&self.ell);
-        self.min = scan(&self.a, &self.b);
+        self.min = match self.phys.local() {
+            Some(l) => l.rebuild(&self.a, &self.b, &mut self.row_min),
+            None => scan(&self.a, &self.b),
+        };
         Ok(())
     }
 
-    /// s_i = s⁰_i + Σ_j G(r_i − r_j) ε^p_j, evaluated directly from ℓ (O(N²) per non-zero ε^p).
+    /// s_i = s⁰_i + Σ_j G(r_i − r_j) ε^p_j, evaluated directly from ℓ (O(N²) per non-zero ε^p),
+    /// with the kernel the dynamics uses.
     pub fn stress_at_zero_from_scratch(&mut self) -> Result<Vec<i64>, ModelError> {
+        let (mut s, shift) = self.stored_stress_from_scratch()?;
+        for v in &mut s {
+            *v = v.wrapping_add(shift);
+        }
+        Ok(s)
+    }
+
+    /// The stored part of the stress at zero strain and the uniform shift, from scratch.
+    fn stored_stress_from_scratch(&mut self) -> Result<(Vec<i64>, i64), ModelError> {
         let n = self.size();
         let n2 = n * n;
         let mut eps = vec![0i64; n2];
@@ -151,7 +202,13 @@ impl Lattice {
             *e = self.land.plastic_strain(j, self.ell[j])?;
             self.land.ensure(j, self.ell[j])?;
         }
-        let g = self.phys.kernel.fixed();
+        let g = self.phys.dynamics_table();
+        let shift = match self.phys.local() {
+            Some(l) => eps.iter().fold(0i64, |acc, &e| {
+                acc.wrapping_add(e.wrapping_mul(l.uniform() as i64))
+            }),
+            None => 0,
+        };
         let mut s: Vec<i64> = self.s0.as_ref().clone();
         for (j, &ep) in eps.iter().enumerate() {
             if ep == 0 {
@@ -167,7 +224,7 @@ impl Lattice {
                 }
             }
         }
-        Ok(s)
+        Ok((s, shift))
     }
 
     /// Rebuilds (a, b, Σs, hash) from (ℓ, ε) and reports whether they equal the maintained ones
@@ -252,6 +309,13 @@ impl Lattice {
         self.e
     }
 
+    /// The uniform stress every cell sees beyond a and b: 2μ ε plus the far-field shift of the
+    /// cutoff approximation (just 2μ ε with the exact kernel).
+    #[inline]
+    pub(crate) fn uniform_stress(&self) -> i64 {
+        self.e.wrapping_add(self.shift)
+    }
+
     /// The macroscopic stress Σ = ⟨σ_i⟩.
     pub fn macro_stress(&self) -> f64 {
         let n2 = self.cells() as i128;
@@ -268,8 +332,10 @@ impl Lattice {
     /// Local stress σ_i at the current strain.
     pub fn stress(&self, i: usize) -> f64 {
         let sp = self.branch(i).sp;
-        self.scale()
-            .stress_of(sp.wrapping_sub(self.a[i]).wrapping_add(self.e))
+        self.scale().stress_of(
+            sp.wrapping_sub(self.a[i])
+                .wrapping_add(self.uniform_stress()),
+        )
     }
 
     /// The local stress field.
@@ -279,12 +345,14 @@ impl Lattice {
 
     /// Forward plastic strength x⁺_i = σ⁺_{i,ℓ_i} − σ_i.
     pub fn x_plus(&self, i: usize) -> f64 {
-        self.scale().stress_of(self.a[i].wrapping_sub(self.e))
+        self.scale()
+            .stress_of(self.a[i].wrapping_sub(self.uniform_stress()))
     }
 
     /// Backward plastic strength x⁻_i = σ⁻_{i,ℓ_i} + σ_i.
     pub fn x_minus(&self, i: usize) -> f64 {
-        self.scale().stress_of(self.b[i].wrapping_add(self.e))
+        self.scale()
+            .stress_of(self.b[i].wrapping_add(self.uniform_stress()))
     }
 
     /// Forward threshold of the current branch of cell i.
@@ -315,18 +383,23 @@ impl Lattice {
 
     /// Stability interval [ε⁻(ℓ), ε⁺(ℓ)] of the current configuration (spec §4), as strains.
     pub fn stability_interval(&self) -> (f64, f64) {
+        let ((lo, _), (hi, _)) = self.stability_interval_fixed();
         let sc = self.scale();
-        (sc.strain_of(-self.min.b), sc.strain_of(self.min.a))
+        (sc.strain_of(lo), sc.strain_of(hi))
     }
 
     /// The same interval in engine units, with the cells that bound it: ((ε⁻, cell), (ε⁺, cell)).
     pub fn stability_interval_fixed(&self) -> ((i64, usize), (i64, usize)) {
-        ((-self.min.b, self.min.b_idx), (self.min.a, self.min.a_idx))
+        (
+            (-self.min.b - self.shift, self.min.b_idx),
+            (self.min.a - self.shift, self.min.a_idx),
+        )
     }
 
     /// Whether every cell is within its thresholds at the current strain.
     pub fn is_stable(&self) -> bool {
-        self.min.a >= self.e && self.min.b >= -self.e
+        let u = self.uniform_stress();
+        self.min.a >= u && self.min.b >= -u
     }
 
     /// Hamming distance to another configuration, as a fraction of cells (the paper's d_st).

@@ -7,6 +7,7 @@ pub mod fixed;
 pub mod kernel;
 pub mod landscape;
 pub mod lattice;
+pub mod local;
 pub mod params;
 pub mod pass;
 pub mod prepare;

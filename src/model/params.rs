@@ -103,6 +103,15 @@ impl ModelParams {
         {
             return bad("kernel.strength", a.to_string(), "a factor in (0, 10]");
         }
+        if let Some(rc) = self.kernel.cutoff
+            && !(rc.is_finite() && rc >= 1.0)
+        {
+            return bad(
+                "kernel.cutoff",
+                rc.to_string(),
+                "a radius of at least 1 cell",
+            );
+        }
         Ok(())
     }
 

@@ -1,0 +1,176 @@
+//! The truncated propagator: the approximation that makes a slip cost O(r_c·N) instead of O(N²).
+//!
+//! Only the kernel entries within the cutoff radius are applied cell by cell; the rest of the
+//! kernel is replaced by one uniform term (so the sum rule, hence the macroscopic stress drop,
+//! stays exact), which the lattice keeps as a single shift of the stress origin. The weakest
+//! cell is found from per-row minima: a slip rescans only the 2r_c+1 rows it touched. The
+//! self term is stabilized (see `Kernel::truncated`), or a sharp cutoff would let avalanches
+//! run away.
+
+use super::kernel::Kernel;
+use super::pass::Minima;
+
+/// The truncated kernel of one lattice, ready to apply.
+#[derive(Debug, Clone)]
+pub struct LocalLayout {
+    n: usize,
+    /// Per row offset dy, the (dx, G) entries inside the cutoff.
+    rows: Vec<(usize, Vec<(usize, i32)>)>,
+    /// Uniform term per unit slip, engine kernel units.
+    uniform: i32,
+    /// The full windowed table (zeros outside), for from-scratch evaluation.
+    table: Vec<i32>,
+    /// Σ_r of the approximate kernel (window + N²·uniform), engine units.
+    sum: i64,
+}
+
+impl LocalLayout {
+    /// The truncation of `kernel` at radius `rc` cells.
+    pub fn new(kernel: &Kernel, rc: f64) -> LocalLayout {
+        let n = kernel.n();
+        let (table, uniform) = kernel.truncated(rc);
+        let mut rows = Vec::new();
+        for dy in 0..n {
+            let entries: Vec<(usize, i32)> = (0..n)
+                .filter(|&dx| kernel.within(dx, dy, rc))
+                .map(|dx| (dx, table[dy * n + dx]))
+                .collect();
+            if !entries.is_empty() {
+                rows.push((dy, entries));
+            }
+        }
+        let sum = table.iter().map(|&g| g as i64).sum::<i64>() + (n * n) as i64 * uniform as i64;
+        LocalLayout {
+            n,
+            rows,
+            uniform,
+            table,
+            sum,
+        }
+    }
+
+    /// The uniform term per unit slip.
+    pub fn uniform(&self) -> i32 {
+        self.uniform
+    }
+
+    /// The windowed table (index dy·N + dx), zeros outside the cutoff.
+    pub fn table(&self) -> &[i32] {
+        &self.table
+    }
+
+    /// Σ_r of the approximate kernel in engine units.
+    pub fn sum(&self) -> i64 {
+        self.sum
+    }
+
+    /// Entries applied per slip.
+    pub fn entries(&self) -> usize {
+        self.rows.iter().map(|r| r.1.len()).sum()
+    }
+
+    /// Applies the local part of a slip of amplitude `d` at cell `j` (the uniform part is the
+    /// caller's shift), refreshes the touched rows' minima and returns the global minima.
+    pub fn apply(
+        &self,
+        a: &mut [i64],
+        b: &mut [i64],
+        row_min: &mut [Minima],
+        j: usize,
+        d: i64,
+    ) -> Minima {
+        let n = self.n;
+        let (jx, jy) = (j % n, j / n);
+        for (dy, entries) in &self.rows {
+            let mut iy = jy + dy;
+            if iy >= n {
+                iy -= n;
+            }
+            let base = iy * n;
+            for &(dx, g) in entries {
+                let mut ix = jx + dx;
+                if ix >= n {
+                    ix -= n;
+                }
+                let p = (g as i64).wrapping_mul(d);
+                a[base + ix] = a[base + ix].wrapping_sub(p);
+                b[base + ix] = b[base + ix].wrapping_add(p);
+            }
+            row_min[iy] = row_minima(&a[base..base + n], &b[base..base + n], base);
+        }
+        global(row_min)
+    }
+
+    /// Rebuilds every row's minima from scratch and returns the global minima.
+    pub fn rebuild(&self, a: &[i64], b: &[i64], row_min: &mut Vec<Minima>) -> Minima {
+        let n = self.n;
+        row_min.clear();
+        for iy in 0..n {
+            let base = iy * n;
+            row_min.push(row_minima(&a[base..base + n], &b[base..base + n], base));
+        }
+        global(row_min)
+    }
+}
+
+fn row_minima(a: &[i64], b: &[i64], offset: usize) -> Minima {
+    let mut m = super::pass::scan(a, b);
+    m.a_idx += offset;
+    m.b_idx += offset;
+    m
+}
+
+fn global(rows: &[Minima]) -> Minima {
+    let mut m = rows[0];
+    for r in &rows[1..] {
+        if r.a < m.a {
+            m.a = r.a;
+            m.a_idx = r.a_idx;
+        }
+        if r.b < m.b {
+            m.b = r.b;
+            m.b_idx = r.b_idx;
+        }
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::kernel::KernelParams;
+
+    #[test]
+    fn keeps_the_sum_rule_and_the_near_field() {
+        let k = Kernel::new(32, &KernelParams::default());
+        let l = LocalLayout::new(&k, 4.0);
+        let exact: i64 = k.fixed_sum();
+        assert!(
+            (l.sum() - exact).abs() <= 32 * 32,
+            "sum {} vs {}",
+            l.sum(),
+            exact
+        );
+        // Entries inside the radius are the exact ones (the self term is stabilized).
+        assert!(l.table()[0] < k.fixed()[0]);
+        assert_eq!(l.table()[4], k.fixed()[4]);
+        assert_eq!(l.table()[5], 0);
+        // A disc of radius 4 holds 49 cells.
+        assert_eq!(l.entries(), 49);
+    }
+
+    #[test]
+    fn rows_minima_agree_with_a_full_scan() {
+        let k = Kernel::new(16, &KernelParams::default());
+        let l = LocalLayout::new(&k, 3.0);
+        let mut a: Vec<i64> = (0..256).map(|i| (i * 7919 % 613) as i64).collect();
+        let mut b: Vec<i64> = (0..256).map(|i| (i * 104729 % 419) as i64).collect();
+        let mut rows = Vec::new();
+        l.rebuild(&a, &b, &mut rows);
+        for step in 0..50 {
+            let j = step * 37 % 256;
+            let m = l.apply(&mut a, &mut b, &mut rows, j, 1000 - 40 * step as i64);
+            assert_eq!(m, crate::model::pass::scan(&a, &b));
+        }
+    }
+}
