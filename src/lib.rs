@@ -5,5 +5,9 @@
 
 pub mod benchmark;
 pub mod cli;
+pub mod ensemble;
 pub mod model;
+pub mod observe;
+pub mod preisach;
 pub mod protocol;
+pub mod report;

@@ -125,7 +125,9 @@ pub fn pass_ns(size: usize, isa: Isa, reps: usize) -> f64 {
     let k = Kernel::new(size, &KernelParams::default());
     let layout = KernelLayout::new(size, k.fixed());
     let n2 = size * size;
-    let mut a: Vec<i64> = (0..n2).map(|i| (i as i64 * 7919) % 1000 + (1 << 40)).collect();
+    let mut a: Vec<i64> = (0..n2)
+        .map(|i| (i as i64 * 7919) % 1000 + (1 << 40))
+        .collect();
     let mut b = a.clone();
     let mut best = f64::INFINITY;
     let mut sink = 0usize;
@@ -134,7 +136,13 @@ pub fn pass_ns(size: usize, isa: Isa, reps: usize) -> f64 {
         for r in 0..reps {
             // Each pass depends on the last through the chosen cell, as in the engine.
             let j = (sink + r * 31) % n2;
-            let m = layout.apply(isa, &mut a, &mut b, j, if r % 2 == 0 { 1000 } else { -1000 });
+            let m = layout.apply(
+                isa,
+                &mut a,
+                &mut b,
+                j,
+                if r % 2 == 0 { 1000 } else { -1000 },
+            );
             sink = m.a_idx ^ m.b_idx;
         }
         best = best.min(t.elapsed().as_secs_f64() * 1e9 / reps as f64);

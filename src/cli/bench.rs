@@ -92,7 +92,11 @@ fn engine(a: EngineArgs) -> Result<(), CliError> {
             serde_json::to_string_pretty(&rows).map_err(|e| CliError::run(e.to_string()))?
         );
     } else {
-        println!("# {} ({} threads available), one thread", cpu_model(), rayon::current_num_threads());
+        println!(
+            "# {} ({} threads available), one thread",
+            cpu_model(),
+            rayon::current_num_threads()
+        );
         println!("| N | protocol | slips/s | ns/slip | pass |");
         println!("|---|---|---|---|---|");
         for r in &rows {

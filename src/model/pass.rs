@@ -53,7 +53,12 @@ const BLOCK: usize = 64;
 const LANES: usize = 8;
 
 #[inline(always)]
-fn update_block(a: &mut [i64; BLOCK], b: &mut [i64; BLOCK], g: &[i32; BLOCK], d: i32) -> (i64, i64) {
+fn update_block(
+    a: &mut [i64; BLOCK],
+    b: &mut [i64; BLOCK],
+    g: &[i32; BLOCK],
+    d: i32,
+) -> (i64, i64) {
     for k in 0..BLOCK {
         let p = (g[k] as i64).wrapping_mul(d as i64);
         a[k] = a[k].wrapping_sub(p);

@@ -13,5 +13,5 @@ pub mod train;
 pub use cycle::{CycleStats, LegStats, Phase, full_cycle, half_cycle, quarter_cycle};
 pub use limit::{CycleClass, CycleDetector, LimitCycle, StateHistory};
 pub use readout::{ReadoutKind, ReadoutPoint, parallel_readout, sequential_readout};
-pub use states::{NamedStates, named_states};
+pub use states::{NamedStates, RpmDistances, named_states};
 pub use train::{TrainOutcome, train, train_fixed};

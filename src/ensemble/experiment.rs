@@ -1,0 +1,472 @@
+//! One ensemble experiment: prepare each realization, train it at every amplitude, and measure
+//! at the trained state only what the figures asked for ([`Needs`]). Per-realization records
+//! are kept in realization order; integer histograms are pooled per amplitude. Shards of an
+//! experiment merge into exactly the unsharded result.
+
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use super::{Shard, progress, realization_seed, run};
+use crate::model::{Lattice, ModelError, ModelParams, NoObserver, Physics, Preparation, prepare};
+use crate::observe::{AvalancheSizes, BranchMeans, LoopTrace, StateHistograms};
+use crate::protocol::{
+    CycleClass, Phase, ReadoutKind, ReadoutPoint, RpmDistances, full_cycle, half_cycle,
+    named_states, readout::readout, train_fixed,
+};
+
+/// Where a read-out starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Start {
+    /// The trained state T.
+    T,
+    /// T′: T after an in-phase half cycle.
+    TPrime,
+    /// T̃: T after an out-of-phase half cycle.
+    TTilde,
+}
+
+impl Start {
+    /// Short name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Start::T => "T",
+            Start::TPrime => "T'",
+            Start::TTilde => "T~",
+        }
+    }
+}
+
+/// One read-out protocol.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ReadoutSpec {
+    /// Starting state.
+    pub from: Start,
+    /// Sequential or parallel.
+    pub kind: ReadoutKind,
+    /// Phase of the read-out cycles.
+    pub phase: Phase,
+}
+
+/// What to measure at each trained state.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Needs {
+    /// Read-outs, in this order in the records.
+    pub readouts: Vec<ReadoutSpec>,
+    /// The named states and their RPM distances.
+    pub rpm: bool,
+    /// Cell averages at T and T′.
+    pub means: bool,
+    /// Pooled histograms of σ±, x± at T and T′.
+    pub histograms: bool,
+    /// Pooled avalanche sizes over one cycle at T.
+    pub avalanches: bool,
+    /// The stress–strain loop of realization 0 (one cycle from T).
+    pub loop_trace: bool,
+}
+
+impl Needs {
+    /// The union of two sets of needs (read-outs deduplicated, order kept).
+    pub fn union(&self, o: &Needs) -> Needs {
+        let mut r = self.readouts.clone();
+        for s in &o.readouts {
+            if !r.contains(s) {
+                r.push(*s);
+            }
+        }
+        Needs {
+            readouts: r,
+            rpm: self.rpm || o.rpm,
+            means: self.means || o.means,
+            histograms: self.histograms || o.histograms,
+            avalanches: self.avalanches || o.avalanches,
+            loop_trace: self.loop_trace || o.loop_trace,
+        }
+    }
+
+    /// Index of a read-out in the records.
+    pub fn readout_index(&self, s: &ReadoutSpec) -> Option<usize> {
+        self.readouts.iter().position(|x| x == s)
+    }
+}
+
+/// Everything that determines an experiment's result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Config {
+    /// Model parameters.
+    pub params: ModelParams,
+    /// Preparation.
+    pub prep: Preparation,
+    /// Master seed; realization k uses [`realization_seed`]`(seed, k)`.
+    pub seed: u64,
+    /// Realizations in the whole ensemble.
+    pub realizations: usize,
+    /// Training budget 𝒩_T.
+    pub cycles: usize,
+    /// Training amplitudes ε_T, increasing.
+    pub amps: Vec<f64>,
+    /// Read-out amplitudes ε_R, increasing.
+    pub readout_amps: Vec<f64>,
+    /// Measurements.
+    pub needs: Needs,
+}
+
+/// The result of one realization at one amplitude.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AmpRecord {
+    /// Limit-cycle class.
+    pub class: CycleClass,
+    /// Transient (cycles).
+    pub transient: usize,
+    /// Period (0 if none).
+    pub period: usize,
+    /// Slips per cycle on the limit cycle.
+    pub slips_per_cycle: f64,
+    /// Cycles run.
+    pub cycles_run: usize,
+    /// Read-out curves, in the order of `Needs::readouts`.
+    pub readouts: Vec<Vec<ReadoutPoint>>,
+    /// RPM distances.
+    pub rpm: Option<RpmDistances>,
+    /// Averages at T.
+    pub means_t: Option<BranchMeans>,
+    /// Averages at T′.
+    pub means_tp: Option<BranchMeans>,
+}
+
+/// One realization.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    /// Realization index.
+    pub index: usize,
+    /// Its landscape seed.
+    pub seed: u64,
+    /// σ_ini of the prepared glass.
+    pub sigma_ini: f64,
+    /// Per training amplitude.
+    pub amps: Vec<AmpRecord>,
+    /// Stress–strain loops (one per amplitude; realization 0 only, when asked).
+    pub loops: Option<Vec<LoopTrace>>,
+}
+
+/// Pooled integer counts per amplitude.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Pool {
+    /// Histograms at T.
+    pub hist_t: Option<StateHistograms>,
+    /// Histograms at T′.
+    pub hist_tp: Option<StateHistograms>,
+    /// Avalanche sizes over one cycle at T.
+    pub avalanches: Option<AvalancheSizes>,
+}
+
+impl Pool {
+    fn merge(&mut self, o: &Pool) {
+        fn m<T: Clone>(a: &mut Option<T>, b: &Option<T>, f: impl Fn(&mut T, &T)) {
+            match (a.as_mut(), b) {
+                (Some(x), Some(y)) => f(x, y),
+                (None, Some(y)) => *a = Some(y.clone()),
+                _ => {}
+            }
+        }
+        m(&mut self.hist_t, &o.hist_t, |x, y| x.merge(y));
+        m(&mut self.hist_tp, &o.hist_tp, |x, y| x.merge(y));
+        m(&mut self.avalanches, &o.avalanches, |x, y| x.merge(y));
+    }
+}
+
+/// The result of an experiment or of one shard of it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Outcome {
+    /// The experiment.
+    pub config: Config,
+    /// Records, in realization order.
+    pub records: Vec<Record>,
+    /// Pooled counts per amplitude.
+    pub pools: Vec<Pool>,
+    /// Wall time in seconds (summed over shards; not part of the comparison in tests).
+    pub seconds: f64,
+}
+
+impl Outcome {
+    /// Whether every realization is present.
+    pub fn is_complete(&self) -> bool {
+        self.records.len() == self.config.realizations
+            && self.records.iter().enumerate().all(|(k, r)| r.index == k)
+    }
+}
+
+/// Runs the realizations of `shard` of the experiment in parallel.
+pub fn run_experiment(
+    cfg: &Config,
+    shard: Shard,
+    show_progress: bool,
+) -> Result<Outcome, ModelError> {
+    let phys = Physics::new(cfg.params)?;
+    for &a in cfg.amps.iter().chain(&cfg.readout_amps) {
+        cfg.params.check_strain("amplitude", a)?;
+    }
+    let range = shard.range(cfg.realizations);
+    let bar = progress(range.len() as u64, "realizations", show_progress);
+    let t0 = std::time::Instant::now();
+    let out = run(range, |k| realization(cfg, &phys, k), &bar)?;
+    bar.finish_and_clear();
+    let mut pools = vec![Pool::default(); cfg.amps.len()];
+    let mut records = Vec::with_capacity(out.len());
+    for (rec, ps) in out {
+        for (p, q) in pools.iter_mut().zip(&ps) {
+            p.merge(q);
+        }
+        records.push(rec);
+    }
+    Ok(Outcome {
+        config: cfg.clone(),
+        records,
+        pools,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// Merges shard outcomes of the same experiment (in any order) into one.
+pub fn merge(mut parts: Vec<Outcome>) -> Result<Outcome, String> {
+    let first = parts.first().ok_or("no shards to merge")?.config.clone();
+    for p in &parts {
+        if p.config != first {
+            return Err("the shards come from different experiments (their configs differ)".into());
+        }
+    }
+    parts.sort_by_key(|p| p.records.first().map(|r| r.index).unwrap_or(usize::MAX));
+    let mut pools = vec![Pool::default(); first.amps.len()];
+    let mut records = Vec::new();
+    let mut seconds = 0.0;
+    for p in parts {
+        for (a, b) in pools.iter_mut().zip(&p.pools) {
+            a.merge(b);
+        }
+        records.extend(p.records);
+        seconds += p.seconds;
+    }
+    for w in records.windows(2) {
+        if w[1].index <= w[0].index {
+            return Err(format!("realization {} appears in two shards", w[1].index));
+        }
+    }
+    Ok(Outcome {
+        config: first,
+        records,
+        pools,
+        seconds,
+    })
+}
+
+fn realization(
+    cfg: &Config,
+    phys: &Arc<Physics>,
+    k: usize,
+) -> Result<(Record, Vec<Pool>), ModelError> {
+    let seed = realization_seed(cfg.seed, k);
+    let (glass, rep) = prepare(phys, seed, cfg.prep)?;
+    let sc = glass.scale();
+    let r_amps: Vec<i64> = cfg
+        .readout_amps
+        .iter()
+        .map(|&e| sc.strain_to_fixed(e))
+        .collect();
+    let mut amps = Vec::with_capacity(cfg.amps.len());
+    let mut pools = Vec::with_capacity(cfg.amps.len());
+    let mut loops = Vec::new();
+    for &eps in &cfg.amps {
+        let a = sc.strain_to_fixed(eps);
+        let mut lat = glass.clone();
+        let o = train_fixed(&mut lat, a, cfg.cycles, &mut NoObserver)?;
+        let (rec, pool) = measure(cfg, &lat, a, &r_amps, o, k == 0, &mut loops)?;
+        amps.push(rec);
+        pools.push(pool);
+    }
+    Ok((
+        Record {
+            index: k,
+            seed,
+            sigma_ini: rep.sigma_ini,
+            amps,
+            loops: (cfg.needs.loop_trace && k == 0).then_some(loops),
+        },
+        pools,
+    ))
+}
+
+fn measure(
+    cfg: &Config,
+    t: &Lattice,
+    a: i64,
+    r_amps: &[i64],
+    o: crate::protocol::TrainOutcome,
+    first: bool,
+    loops: &mut Vec<LoopTrace>,
+) -> Result<(AmpRecord, Pool), ModelError> {
+    let nd = &cfg.needs;
+    let obs = &mut NoObserver;
+    let need_tp = nd.means || nd.histograms || nd.readouts.iter().any(|r| r.from == Start::TPrime);
+    let need_tt = nd.readouts.iter().any(|r| r.from == Start::TTilde);
+    let tp = if need_tp {
+        let mut x = t.clone();
+        half_cycle(&mut x, a, Phase::In, obs)?;
+        Some(x)
+    } else {
+        None
+    };
+    let tt = if need_tt {
+        let mut x = t.clone();
+        half_cycle(&mut x, a, Phase::Out, obs)?;
+        Some(x)
+    } else {
+        None
+    };
+    let mut readouts = Vec::with_capacity(nd.readouts.len());
+    for spec in &nd.readouts {
+        let start = match spec.from {
+            Start::T => t,
+            Start::TPrime => tp.as_ref().expect("T′ computed"),
+            Start::TTilde => tt.as_ref().expect("T̃ computed"),
+        };
+        readouts.push(readout(start, r_amps, spec.phase, spec.kind)?);
+    }
+    let rpm = if nd.rpm {
+        Some(named_states(t, a)?.distances())
+    } else {
+        None
+    };
+    let mut pool = Pool::default();
+    if nd.histograms {
+        let mut h = StateHistograms::new();
+        h.add(t);
+        pool.hist_t = Some(h);
+        let mut h = StateHistograms::new();
+        h.add(tp.as_ref().expect("T′ computed"));
+        pool.hist_tp = Some(h);
+    }
+    if nd.avalanches {
+        let mut sizes = AvalancheSizes::default();
+        full_cycle(&mut t.clone(), a, Phase::In, &mut sizes)?;
+        pool.avalanches = Some(sizes);
+    }
+    if nd.loop_trace && first {
+        let mut tr = LoopTrace::default();
+        let mut x = t.clone();
+        tr.mark(&x);
+        for q in [Phase::In, Phase::Out] {
+            crate::protocol::quarter_cycle(&mut x, a, q, &mut tr)?;
+            tr.mark(&x);
+            x.drive_to_fixed(0, &mut tr)?;
+            tr.mark(&x);
+        }
+        loops.push(tr);
+    }
+    Ok((
+        AmpRecord {
+            class: o.limit.class,
+            transient: o.limit.transient,
+            period: o.limit.period,
+            slips_per_cycle: o.limit.slips_per_cycle,
+            cycles_run: o.cycles_run,
+            readouts,
+            rpm,
+            means_t: nd.means.then(|| BranchMeans::of(t)),
+            means_tp: if nd.means {
+                tp.as_ref().map(BranchMeans::of)
+            } else {
+                None
+            },
+        },
+        pool,
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    pub(crate) fn small(needs: Needs) -> Config {
+        Config {
+            params: ModelParams::with_size(8),
+            prep: Preparation::POORLY_AGED,
+            seed: 11,
+            realizations: 6,
+            cycles: 200,
+            amps: vec![0.02, 0.05],
+            readout_amps: vec![0.01, 0.02, 0.04],
+            needs,
+        }
+    }
+
+    fn all_needs() -> Needs {
+        Needs {
+            readouts: vec![
+                ReadoutSpec {
+                    from: Start::T,
+                    kind: ReadoutKind::Parallel,
+                    phase: Phase::In,
+                },
+                ReadoutSpec {
+                    from: Start::TPrime,
+                    kind: ReadoutKind::Sequential,
+                    phase: Phase::Out,
+                },
+                ReadoutSpec {
+                    from: Start::TTilde,
+                    kind: ReadoutKind::Parallel,
+                    phase: Phase::In,
+                },
+            ],
+            rpm: true,
+            means: true,
+            histograms: true,
+            avalanches: true,
+            loop_trace: true,
+        }
+    }
+
+    #[test]
+    fn shards_merge_into_the_unsharded_result() {
+        let cfg = small(all_needs());
+        let whole = run_experiment(&cfg, Shard::WHOLE, false).unwrap();
+        assert!(whole.is_complete());
+        let parts: Vec<Outcome> = (1..=3)
+            .rev()
+            .map(|k| run_experiment(&cfg, Shard { index: k, count: 3 }, false).unwrap())
+            .collect();
+        let mut merged = merge(parts).unwrap();
+        merged.seconds = whole.seconds;
+        assert_eq!(merged, whole);
+        // And through JSON, as the shard files carry it.
+        let txt = serde_json::to_string(&whole).unwrap();
+        let back: Outcome = serde_json::from_str(&txt).unwrap();
+        assert_eq!(back, whole);
+    }
+
+    #[test]
+    fn only_what_is_needed_is_measured() {
+        let cfg = small(Needs::default());
+        let o = run_experiment(&cfg, Shard { index: 1, count: 3 }, false).unwrap();
+        let a = &o.records[0].amps[0];
+        assert!(a.readouts.is_empty() && a.rpm.is_none() && a.means_t.is_none());
+        assert!(o.pools[0].hist_t.is_none());
+        assert!(o.records[0].loops.is_none());
+    }
+
+    #[test]
+    fn merging_different_experiments_fails() {
+        let a = run_experiment(
+            &small(Needs::default()),
+            Shard { index: 1, count: 3 },
+            false,
+        )
+        .unwrap();
+        let mut c = small(Needs::default());
+        c.seed = 12;
+        let b = run_experiment(&c, Shard { index: 2, count: 3 }, false).unwrap();
+        assert!(merge(vec![a.clone(), b]).is_err());
+        assert!(merge(vec![a.clone(), a]).is_err(), "a shard twice");
+    }
+}

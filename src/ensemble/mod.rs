@@ -1,0 +1,150 @@
+//! Ensembles of realizations on all cores, with per-realization seeds derived from a master
+//! seed: realization k always gets the same seed, whatever the thread count or the shard it runs
+//! in, and results are collected in realization order. So a run, a sharded run and a run on
+//! another machine give bit-identical results.
+
+pub mod experiment;
+pub mod stats;
+
+use std::ops::Range;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::model::ModelError;
+use crate::model::rng::mix64;
+
+/// The landscape seed of realization `index` of an ensemble with master seed `master`.
+pub fn realization_seed(master: u64, index: usize) -> u64 {
+    mix64(
+        mix64(master ^ 0x5171_6d65_7065_6e73) ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15),
+    )
+}
+
+/// Shard K of N (1-based): a contiguous block of the realizations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// Which shard, 1..=count.
+    pub index: usize,
+    /// How many shards.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole ensemble as one shard.
+    pub const WHOLE: Shard = Shard { index: 1, count: 1 };
+
+    /// Parses "K/N" with 1 ≤ K ≤ N.
+    pub fn parse(s: &str) -> Result<Shard, String> {
+        let bad = || format!("shard {s:?}: expected K/N with 1 ≤ K ≤ N, e.g. 3/8");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let k: usize = k.trim().parse().map_err(|_| bad())?;
+        let n: usize = n.trim().parse().map_err(|_| bad())?;
+        if n == 0 || k == 0 || k > n {
+            return Err(bad());
+        }
+        Ok(Shard { index: k, count: n })
+    }
+
+    /// The realizations of this shard out of `total`.
+    pub fn range(&self, total: usize) -> Range<usize> {
+        let lo = (self.index - 1) * total / self.count;
+        let hi = self.index * total / self.count;
+        lo..hi
+    }
+}
+
+/// A progress bar on stderr with a time estimate; hidden when stderr is not a terminal or
+/// `show` is false.
+pub fn progress(len: u64, label: &str, show: bool) -> ProgressBar {
+    let target = if show {
+        ProgressDrawTarget::stderr()
+    } else {
+        ProgressDrawTarget::hidden()
+    };
+    let pb = ProgressBar::with_draw_target(Some(len), target);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{msg} [{elapsed_precise}] {wide_bar} {pos}/{len} (ETA {eta_precise})",
+    ) {
+        pb.set_style(style);
+    }
+    pb.set_message(label.to_string());
+    pb
+}
+
+/// Runs `job(k)` for every realization k in `range`, in parallel, and returns the results in
+/// order. The first error (in realization order) is returned.
+pub fn run<T, F>(range: Range<usize>, job: F, bar: &ProgressBar) -> Result<Vec<T>, ModelError>
+where
+    T: Send,
+    F: Fn(usize) -> Result<T, ModelError> + Sync + Send,
+{
+    let out: Vec<Result<T, ModelError>> = range
+        .into_par_iter()
+        .map(|k| {
+            let r = job(k);
+            bar.inc(1);
+            r
+        })
+        .collect();
+    out.into_iter().collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seeds_differ_and_are_stable() {
+        let a: Vec<u64> = (0..100).map(|k| realization_seed(7, k)).collect();
+        let mut s = a.clone();
+        s.sort_unstable();
+        s.dedup();
+        assert_eq!(s.len(), 100);
+        assert_eq!(a[3], realization_seed(7, 3));
+        assert_ne!(realization_seed(7, 3), realization_seed(8, 3));
+    }
+
+    #[test]
+    fn shards_partition_the_ensemble() {
+        for total in [0, 1, 7, 100] {
+            for n in 1..6 {
+                let mut all = Vec::new();
+                for k in 1..=n {
+                    all.extend(Shard { index: k, count: n }.range(total));
+                }
+                assert_eq!(all, (0..total).collect::<Vec<_>>());
+            }
+        }
+        assert_eq!(Shard::parse("2/5"), Ok(Shard { index: 2, count: 5 }));
+        for bad in ["0/3", "4/3", "x", "1/0", "1-2"] {
+            assert!(Shard::parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn results_do_not_depend_on_the_thread_count() {
+        let job = |k: usize| -> Result<u64, ModelError> {
+            let (mut lat, _) = crate::model::build(
+                crate::model::ModelParams::with_size(8),
+                realization_seed(1, k),
+                crate::model::Preparation::POORLY_AGED,
+            )?;
+            let o = crate::protocol::train(&mut lat, 0.05, 300, &mut crate::model::NoObserver)?;
+            Ok(lat.hash() ^ o.total_slips)
+        };
+        let bar = ProgressBar::hidden();
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let three = rayon::ThreadPoolBuilder::new()
+            .num_threads(3)
+            .build()
+            .unwrap();
+        let a = one.install(|| run(0..12, job, &bar)).unwrap();
+        let b = three.install(|| run(0..12, job, &bar)).unwrap();
+        assert_eq!(a, b);
+    }
+}

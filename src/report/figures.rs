@@ -1,0 +1,1 @@
+//! Figure definitions (placeholder until the next commit).
