@@ -1,14 +1,321 @@
-//! `qmep figure`.
+//! `qmep figure NAME --out DIR`: regenerate a figure of the paper (CSV + PNG per panel +
+//! summary.json), optionally as one shard of the ensemble; `qmep figure calibration` sweeps
+//! model variants and tabulates ε_hys, ε_irr and σ_ini.
+
+use std::path::{Path, PathBuf};
 
 use clap::Args;
+use serde::{Deserialize, Serialize};
+use serde_json::json;
 
 use super::CliError;
+use super::train::ModelArgs;
+use crate::ensemble::Shard;
+use crate::ensemble::experiment::{Config, Needs, Outcome, run_experiment};
+use crate::report::figures::{self, NAMES};
+use crate::report::{ensure_dir, write_atomic, write_csv, write_json};
 
 /// Arguments of `qmep figure`.
-#[derive(Debug, Args, Default)]
-pub struct FigureArgs {}
+#[derive(Debug, Args, Clone)]
+pub struct FigureArgs {
+    /// fig2, fig3, fig4, fig5, fig6, s1, s2, s3, s4, all, or calibration.
+    pub name: String,
+    /// Output directory (created if needed).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// A preset that runs in a few minutes on 2 cores (fewer realizations, cycles and amplitudes).
+    #[arg(long)]
+    pub quick: bool,
+    /// The model.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Realizations (default 1000, quick 40).
+    #[arg(long)]
+    pub realizations: Option<usize>,
+    /// Training budget 𝒩_T (default 10000, quick 2000).
+    #[arg(long)]
+    pub cycles: Option<usize>,
+    /// Training amplitudes, comma separated (default: the figure's).
+    #[arg(long, value_delimiter = ',')]
+    pub amps: Option<Vec<f64>>,
+    /// Read-out amplitudes, comma separated.
+    #[arg(long, value_delimiter = ',')]
+    pub readout_amps: Option<Vec<f64>>,
+    /// Master seed of the ensemble.
+    #[arg(long, default_value_t = 2024)]
+    pub seed: u64,
+    /// Run only shard K of N and write DIR/shard-K-of-N.json (combine with `qmep merge`).
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Calibration variants, ';'-separated, each a ','-separated list of key=value with keys
+    /// strength, rule, prep, discretization, bulk, eta (e.g. "strength=1.3;strength=1.5,prep=aged:1.5").
+    #[arg(long)]
+    pub variants: Option<String>,
+    /// Hide the progress bar.
+    #[arg(long)]
+    pub no_progress: bool,
+}
+
+/// What a shard file holds.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct ShardFile {
+    /// The figure (or "all").
+    pub figure: String,
+    /// Which shard.
+    pub shard: Shard,
+    /// Its results.
+    pub outcome: Outcome,
+}
+
+fn check_amps(what: &str, v: &[f64]) -> Result<(), CliError> {
+    if v.is_empty() {
+        return Err(CliError::input(format!(
+            "--{what}: give at least one amplitude"
+        )));
+    }
+    for w in v.windows(2) {
+        if !(w[1] > w[0]) {
+            return Err(CliError::input(format!(
+                "--{what}: amplitudes must be increasing ({} then {})",
+                w[0], w[1]
+            )));
+        }
+    }
+    if let Some(a) = v.iter().find(|a| !(a.is_finite() && **a > 0.0)) {
+        return Err(CliError::input(format!(
+            "--{what}: {a} is not a positive strain"
+        )));
+    }
+    Ok(())
+}
+
+fn figure_list(name: &str) -> Result<Vec<&'static str>, CliError> {
+    if name == "all" {
+        return Ok(NAMES.to_vec());
+    }
+    NAMES
+        .iter()
+        .find(|n| **n == name)
+        .map(|n| vec![*n])
+        .ok_or_else(|| {
+            CliError::input(format!(
+                "unknown figure {name:?}: expected one of {}, all or calibration",
+                NAMES.join(", ")
+            ))
+        })
+}
+
+/// Builds the experiment for the figures in `names`.
+pub fn config_for(args: &FigureArgs, names: &[&str]) -> Result<Config, CliError> {
+    let params = args.model.params()?;
+    let prep = args.model.preparation()?;
+    let mut needs = Needs::default();
+    let mut amps: Vec<f64> = Vec::new();
+    for n in names {
+        needs = needs.union(&figures::needs(n).expect("known figure"));
+        amps.extend(figures::default_amps(n, args.quick));
+    }
+    amps.sort_by(f64::total_cmp);
+    amps.dedup();
+    let amps = args.amps.clone().unwrap_or(amps);
+    let readout_amps = args
+        .readout_amps
+        .clone()
+        .unwrap_or_else(|| figures::default_readout_amps(args.quick));
+    check_amps("amps", &amps)?;
+    check_amps("readout-amps", &readout_amps)?;
+    for &a in amps.iter().chain(&readout_amps) {
+        params.check_strain("amplitude", a)?;
+    }
+    let realizations = args
+        .realizations
+        .unwrap_or(if args.quick { 40 } else { 1000 });
+    let cycles = args
+        .cycles
+        .unwrap_or(if args.quick { 2000 } else { 10_000 });
+    if realizations == 0 {
+        return Err(CliError::input("--realizations must be at least 1"));
+    }
+    if cycles == 0 {
+        return Err(CliError::input("--cycles must be at least 1"));
+    }
+    Ok(Config {
+        params,
+        prep,
+        seed: args.seed,
+        realizations,
+        cycles,
+        amps,
+        readout_amps,
+        needs,
+    })
+}
+
+/// Writes the figures `names` from a complete outcome into `out` (a subdirectory per figure
+/// when there are several).
+pub fn write_figures(names: &[&str], o: &Outcome, out: &Path) -> Result<(), CliError> {
+    ensure_dir(out).map_err(|e| CliError::run(e.to_string()))?;
+    for n in names {
+        let dir = if names.len() > 1 {
+            out.join(n)
+        } else {
+            out.to_path_buf()
+        };
+        ensure_dir(&dir).map_err(|e| CliError::run(e.to_string()))?;
+        let s = figures::write_figure(n, o, &dir).map_err(|e| CliError::run(e.to_string()))?;
+        eprintln!(
+            "{n}: wrote {} (eps_hys {}, eps_irr {})",
+            dir.display(),
+            s["eps_hys"]["value"],
+            s["eps_irr"]["value"]
+        );
+    }
+    Ok(())
+}
 
 /// Runs `qmep figure`.
-pub fn run(_args: FigureArgs) -> Result<(), CliError> {
-    Err(CliError::run("qmep figure is not built yet"))
+pub fn run(args: FigureArgs) -> Result<(), CliError> {
+    if args.name == "calibration" {
+        return calibration(&args);
+    }
+    let names = figure_list(&args.name)?;
+    let cfg = config_for(&args, &names)?;
+    let shard = match &args.shard {
+        Some(s) => Shard::parse(s).map_err(CliError::input)?,
+        None => Shard::WHOLE,
+    };
+    ensure_dir(&args.out).map_err(|e| CliError::input(e.to_string()))?;
+    let o = run_experiment(&cfg, shard, !args.no_progress)?;
+    if args.shard.is_some() {
+        let path = args
+            .out
+            .join(format!("shard-{}-of-{}.json", shard.index, shard.count));
+        let f = ShardFile {
+            figure: args.name.clone(),
+            shard,
+            outcome: o,
+        };
+        write_json(&path, &f).map_err(|e| CliError::run(e.to_string()))?;
+        eprintln!("wrote {}", path.display());
+        return Ok(());
+    }
+    write_figures(&names, &o, &args.out)
+}
+
+/// One calibration variant: a label and the flags it overrides.
+fn parse_variant(base: &ModelArgs, spec: &str) -> Result<ModelArgs, CliError> {
+    let mut m = base.clone();
+    for kv in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let (k, v) = kv
+            .split_once('=')
+            .ok_or_else(|| CliError::input(format!("--variants: {kv:?} is not key=value")))?;
+        let v = v.to_string();
+        match k {
+            "strength" => m.strength = Some(v),
+            "rule" => m.rule = Some(v),
+            "prep" => m.prep = v,
+            "discretization" => m.discretization = Some(v),
+            "bulk" => m.bulk = Some(v),
+            "eta" => {
+                m.eta =
+                    Some(v.parse().map_err(|_| {
+                        CliError::input(format!("--variants: eta={v} is not a number"))
+                    })?)
+            }
+            _ => {
+                return Err(CliError::input(format!(
+                    "--variants: unknown key {k:?} (strength, rule, prep, discretization, bulk, eta)"
+                )));
+            }
+        }
+    }
+    m.params()?;
+    m.preparation()?;
+    Ok(m)
+}
+
+fn calibration(args: &FigureArgs) -> Result<(), CliError> {
+    let variants = args.variants.clone().unwrap_or_else(|| {
+        "strength=physical;strength=1.3;strength=1.5;strength=1.5,prep=aged:1.5".into()
+    });
+    let default_amps: Vec<f64> = vec![
+        0.0175, 0.02, 0.0225, 0.025, 0.0275, 0.03, 0.055, 0.06, 0.0625, 0.065, 0.0675, 0.07,
+        0.0725, 0.075, 0.08, 0.09, 0.1, 0.11,
+    ];
+    ensure_dir(&args.out).map_err(|e| CliError::input(e.to_string()))?;
+    let mut rows = Vec::new();
+    let mut table = Vec::new();
+    let mut md = String::from(
+        "| variant | σ_ini | ε_hys [95% CI] | ε_irr [95% CI] | wall s |\n|---|---|---|---|---|\n",
+    );
+    for spec in variants.split(';').map(str::trim).filter(|s| !s.is_empty()) {
+        let m = parse_variant(&args.model, spec)?;
+        let mut a = args.clone();
+        a.model = m;
+        a.amps = Some(args.amps.clone().unwrap_or_else(|| default_amps.clone()));
+        a.readout_amps = Some(vec![0.01]);
+        let mut cfg = config_for(&a, &[])?;
+        cfg.needs = Needs::default();
+        cfg.readout_amps = Vec::new();
+        eprintln!(
+            "calibration variant {spec}: {} realizations, {} cycles",
+            cfg.realizations, cfg.cycles
+        );
+        let o = run_experiment(&cfg, Shard::WHOLE, !args.no_progress)?;
+        let h = figures::headline(&o);
+        let f = |v: &serde_json::Value| -> String {
+            v.as_f64()
+                .map(|x| format!("{x:.4}"))
+                .unwrap_or_else(|| "—".into())
+        };
+        let ci = |k: &str| {
+            format!(
+                "{} [{}, {}]",
+                f(&h[k]["value"]),
+                f(&h[k]["ci95"][0]),
+                f(&h[k]["ci95"][1])
+            )
+        };
+        md.push_str(&format!(
+            "| {spec} | {:.4} ± {:.4} | {} | {} | {:.0} |\n",
+            h["sigma_ini"]["mean"].as_f64().unwrap_or(f64::NAN),
+            h["sigma_ini"]["sem"].as_f64().unwrap_or(f64::NAN),
+            ci("eps_hys"),
+            ci("eps_irr"),
+            o.seconds
+        ));
+        let fr = crate::report::figures::class_fractions(&o);
+        rows.push(vec![
+            spec.to_string(),
+            f(&h["sigma_ini"]["mean"]),
+            f(&h["eps_hys"]["value"]),
+            f(&h["eps_hys"]["ci95"][0]),
+            f(&h["eps_hys"]["ci95"][1]),
+            f(&h["eps_irr"]["value"]),
+            f(&h["eps_irr"]["ci95"][0]),
+            f(&h["eps_irr"]["ci95"][1]),
+        ]);
+        table.push(json!({"variant": spec, "headline": h, "fractions": fr}));
+    }
+    write_csv(
+        &args.out.join("calibration.csv"),
+        &[
+            "variant",
+            "sigma_ini",
+            "eps_hys",
+            "eps_hys_lo",
+            "eps_hys_hi",
+            "eps_irr",
+            "eps_irr_lo",
+            "eps_irr_hi",
+        ],
+        &rows,
+    )
+    .map_err(|e| CliError::run(e.to_string()))?;
+    write_json(&args.out.join("summary.json"), &json!({"paper": {"eps_hys": 0.025, "eps_irr": 0.0689, "sigma_ini": 0.112}, "variants": table}))
+        .map_err(|e| CliError::run(e.to_string()))?;
+    write_atomic(&args.out.join("calibration.md"), md.as_bytes())
+        .map_err(|e| CliError::run(e.to_string()))?;
+    print!("{md}");
+    Ok(())
 }

@@ -1,14 +1,74 @@
-//! `qmep merge`.
+//! `qmep merge SHARD... --out DIR`: combine the shard files of one `qmep figure --shard` run and
+//! write the figure(s), bit-identical to an unsharded run.
+
+use std::path::PathBuf;
 
 use clap::Args;
 
 use super::CliError;
+use super::figure::{ShardFile, write_figures};
+use crate::ensemble::experiment::merge;
+use crate::report::figures::NAMES;
 
 /// Arguments of `qmep merge`.
-#[derive(Debug, Args, Default)]
-pub struct MergeArgs {}
+#[derive(Debug, Args, Clone)]
+pub struct MergeArgs {
+    /// The shard files (shard-K-of-N.json).
+    #[arg(required = true)]
+    pub shards: Vec<PathBuf>,
+    /// Output directory for the figure(s).
+    #[arg(long)]
+    pub out: PathBuf,
+}
 
 /// Runs `qmep merge`.
-pub fn run(_args: MergeArgs) -> Result<(), CliError> {
-    Err(CliError::run("qmep merge is not built yet"))
+pub fn run(args: MergeArgs) -> Result<(), CliError> {
+    let mut parts = Vec::new();
+    let mut figure: Option<String> = None;
+    let mut count = None;
+    for p in &args.shards {
+        let txt = std::fs::read_to_string(p)
+            .map_err(|e| CliError::input(format!("cannot read shard {}: {e}", p.display())))?;
+        let f: ShardFile = serde_json::from_str(&txt).map_err(|e| {
+            CliError::input(format!("{} is not a qmep shard file: {e}", p.display()))
+        })?;
+        if figure.as_ref().is_some_and(|g| *g != f.figure) {
+            return Err(CliError::input(format!(
+                "{} is a shard of figure {}, the others of {}",
+                p.display(),
+                f.figure,
+                figure.unwrap_or_default()
+            )));
+        }
+        if count.is_some_and(|c| c != f.shard.count) {
+            return Err(CliError::input(format!(
+                "{} belongs to a split into {} shards, the others to {}",
+                p.display(),
+                f.shard.count,
+                count.unwrap_or(0)
+            )));
+        }
+        figure = Some(f.figure);
+        count = Some(f.shard.count);
+        parts.push(f.outcome);
+    }
+    let o = merge(parts).map_err(CliError::input)?;
+    if !o.is_complete() {
+        let have: Vec<usize> = o.records.iter().map(|r| r.index).collect();
+        let missing = (0..o.config.realizations)
+            .filter(|k| !have.contains(k))
+            .count();
+        return Err(CliError::input(format!(
+            "{missing} of {} realizations are missing: give every shard (K = 1..{})",
+            o.config.realizations,
+            count.unwrap_or(0)
+        )));
+    }
+    let name = figure.unwrap_or_default();
+    let names: Vec<&str> = if name == "all" {
+        NAMES.to_vec()
+    } else {
+        NAMES.iter().copied().filter(|n| *n == name).collect()
+    };
+    write_figures(&names, &o, &args.out)
 }
