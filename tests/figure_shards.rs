@@ -1,0 +1,163 @@
+//! `qmep figure --shard K/N` + `qmep merge` reproduce the unsharded figure bit for bit, and bad
+//! input is refused with a message and exit code 2.
+
+use std::path::Path;
+use std::process::Command;
+
+fn qmep() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_qmep"))
+}
+
+const SMALL: [&str; 10] = [
+    "--size",
+    "8",
+    "--realizations",
+    "5",
+    "--cycles",
+    "100",
+    "--amps",
+    "0.02,0.05",
+    "--readout-amps",
+    "0.01,0.02,0.04",
+];
+
+fn run_ok(args: &[&str]) {
+    let out = qmep().args(args).arg("--no-progress").output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+#[test]
+fn sharded_figure_equals_unsharded() {
+    let d = tempfile::tempdir().unwrap();
+    let whole = d.path().join("whole");
+    let shards = d.path().join("shards");
+    let merged = d.path().join("merged");
+    let w = whole.to_str().unwrap();
+    run_ok(&[&["figure", "fig2", "--out", w], &SMALL[..]].concat());
+    for k in ["1/3", "2/3", "3/3"] {
+        run_ok(
+            &[
+                &[
+                    "figure",
+                    "fig2",
+                    "--out",
+                    shards.to_str().unwrap(),
+                    "--shard",
+                    k,
+                ],
+                &SMALL[..],
+            ]
+            .concat(),
+        );
+    }
+    let files: Vec<String> = (1..=3)
+        .map(|k| {
+            shards
+                .join(format!("shard-{k}-of-3.json"))
+                .to_str()
+                .unwrap()
+                .to_string()
+        })
+        .collect();
+    let mut cmd = qmep();
+    cmd.arg("merge")
+        .args(&files)
+        .args(["--out", merged.to_str().unwrap()]);
+    let out = cmd.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in [
+        "fig2_regimes.csv",
+        "fig2A_sequential.csv",
+        "fig2B_parallel.csv",
+        "fig2C_dmin.csv",
+        "fig2D_eps_min.csv",
+    ] {
+        assert_eq!(read(&whole.join(f)), read(&merged.join(f)), "{f}");
+    }
+    let strip = |p: &Path| -> serde_json::Value {
+        let mut v: serde_json::Value = serde_json::from_str(&read(p)).unwrap();
+        v.as_object_mut().unwrap().remove("wall_seconds");
+        v
+    };
+    let s = strip(&whole.join("summary.json"));
+    assert_eq!(s, strip(&merged.join("summary.json")));
+    for k in ["eps_hys", "eps_irr", "sigma_ini"] {
+        assert!(s.get(k).is_some(), "summary lacks {k}");
+    }
+    // A missing shard is refused.
+    let out = qmep()
+        .arg("merge")
+        .args(&files[..2])
+        .args(["--out", merged.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("missing"));
+}
+
+#[test]
+fn bad_input_is_refused_clearly() {
+    let d = tempfile::tempdir().unwrap();
+    let o = d.path().to_str().unwrap();
+    for (args, needle) in [
+        (vec!["figure", "fig9", "--out", o], "unknown figure"),
+        (
+            vec!["figure", "fig2", "--out", o, "--amps", "0.05,0.02"],
+            "increasing",
+        ),
+        (vec!["figure", "fig2", "--out", o, "--shard", "4/3"], "K/N"),
+        (
+            vec!["figure", "fig2", "--out", o, "--strength", "strong"],
+            "--strength",
+        ),
+        (vec!["train", "--amp", "0.05", "--prep", "old"], "--prep"),
+        (vec!["train", "--amp", "0", "--size", "8"], "--amp"),
+        (vec!["train", "--amp", "0.05", "--size", "2"], "size"),
+    ] {
+        let out = qmep().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn train_json_reports_the_limit_cycle() {
+    let out = qmep()
+        .args([
+            "train", "--size", "8", "--seed", "3", "--amp", "0.03", "--cycles", "500", "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for k in [
+        "transient",
+        "period",
+        "slips_per_cycle",
+        "class",
+        "cycles_run",
+    ] {
+        assert!(v.get(k).is_some(), "{k} missing: {v}");
+    }
+    let class = v["class"].as_str().unwrap();
+    assert!(["elastic", "plastic1", "multi", "none"].contains(&class));
+    if class != "none" {
+        assert_eq!(
+            v["cycles_run"].as_u64().unwrap(),
+            v["transient"].as_u64().unwrap() + v["period"].as_u64().unwrap()
+        );
+    }
+}
