@@ -73,18 +73,18 @@ fn check_amps(what: &str, v: &[f64]) -> Result<(), CliError> {
             "--{what}: give at least one amplitude"
         )));
     }
+    if let Some(a) = v.iter().find(|a| !(a.is_finite() && **a > 0.0)) {
+        return Err(CliError::input(format!(
+            "--{what}: {a} is not a positive strain"
+        )));
+    }
     for w in v.windows(2) {
-        if !(w[1] > w[0]) {
+        if w[1] <= w[0] {
             return Err(CliError::input(format!(
                 "--{what}: amplitudes must be increasing ({} then {})",
                 w[0], w[1]
             )));
         }
-    }
-    if let Some(a) = v.iter().find(|a| !(a.is_finite() && **a > 0.0)) {
-        return Err(CliError::input(format!(
-            "--{what}: {a} is not a positive strain"
-        )));
     }
     Ok(())
 }
