@@ -5,6 +5,10 @@
 
 pub mod benchmark;
 pub mod cli;
+pub mod ensemble;
 pub mod io;
 pub mod model;
+pub mod observe;
+pub mod preisach;
 pub mod protocol;
+pub mod report;
