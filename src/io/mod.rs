@@ -3,6 +3,7 @@
 
 pub mod atomic;
 pub mod diag;
+pub mod state;
 
 pub use atomic::{WriteError, write_atomic, write_atomic_with};
 pub use diag::{Diagnostic, Format, did_you_mean};

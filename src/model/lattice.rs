@@ -327,3 +327,26 @@ impl Lattice {
         crate::model::distance(&self.ell, other)
     }
 }
+
+/// Exact access for saving and restoring a state (the fixed-point integers behind the floats).
+impl Lattice {
+    /// Local stress σ_i at the current strain, in engine stress units.
+    pub fn stress_fixed(&self, i: usize) -> i64 {
+        self.branch(i).sp.wrapping_sub(self.a[i]).wrapping_add(self.e)
+    }
+
+    /// The frozen residual stress s⁰ of the prepared glass, in engine stress units.
+    pub fn residual_stress_fixed(&self) -> &[i64] {
+        &self.s0
+    }
+
+    /// Sets the applied strain (engine units) without relaxing: the configuration keeps its
+    /// branches, so it may become unstable. The strain must be in range (see
+    /// [`ModelParams::check_strain`]).
+    pub fn set_strain_fixed(&mut self, e: i64) -> Result<(), ModelError> {
+        let sc = self.scale();
+        self.params().check_strain("strain", sc.strain_of(e))?;
+        self.e = e;
+        Ok(())
+    }
+}
