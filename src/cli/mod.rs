@@ -10,6 +10,7 @@ pub mod state;
 pub mod figure;
 pub mod train;
 pub mod tui;
+pub mod validate;
 
 /// qmep: memory formation under cyclic shear in the quenched mesoscopic elasto-plastic model.
 ///

@@ -1,14 +1,188 @@
-//! `qmep state`.
+//! `qmep state`: prints (or saves) the full state of a prepared and optionally trained sample,
+//! or loads a state file back, checks it and re-exports it.
+
+use std::io::Write;
+use std::path::PathBuf;
 
 use clap::Args;
 
 use super::CliError;
+use super::validate::{ModelArgs, amplitude, cycles};
+use crate::io::interrupt::EXIT_INTERRUPTED;
+use crate::io::state::{self, StateFile, Training, Visited};
+use crate::io::{Format, Interrupt, did_you_mean};
+use crate::model::{Physics, prepare};
 
 /// Arguments of `qmep state`.
 #[derive(Debug, Args, Default)]
-pub struct StateArgs {}
+pub struct StateArgs {
+    /// Model parameters, seed and preparation.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Train first: strain amplitude A of the cycles 0 → A → −A → 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub amp: Option<f64>,
+    /// Number of training cycles (needs --amp; default 1).
+    #[arg(long, allow_hyphen_values = true)]
+    pub cycles: Option<i64>,
+    /// Output format: json or ron (default: from the --out extension, else json).
+    #[arg(long)]
+    pub format: Option<String>,
+    /// Save to this file (atomically) instead of printing.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Load this state file instead of building one: it is validated, rebuilt and re-exported
+    /// (the model flags are then ignored).
+    #[arg(long, conflicts_with_all = ["amp", "cycles"])]
+    pub load: Option<PathBuf>,
+}
+
+/// Parses `--format`.
+fn parse_format(s: &str) -> Result<Format, CliError> {
+    match s.to_ascii_lowercase().as_str() {
+        "json" => Ok(Format::Json),
+        "ron" => Ok(Format::Ron),
+        _ => {
+            let hint = did_you_mean(s, &["json", "ron"])
+                .map(|m| format!("; did you mean `{m}`?"))
+                .unwrap_or_default();
+            Err(CliError::input(format!(
+                "unknown --format `{s}`: expected json or ron{hint}"
+            )))
+        }
+    }
+}
 
 /// Runs `qmep state`.
-pub fn run(_args: StateArgs) -> Result<(), CliError> {
-    Err(CliError::run("qmep state is not built yet"))
+pub fn run(args: StateArgs) -> Result<(), CliError> {
+    let format = match (&args.format, &args.out) {
+        (Some(f), _) => parse_format(f)?,
+        (None, Some(out)) => match Format::from_path(out) {
+            Some(Format::Toml) => {
+                return Err(CliError::input(format!(
+                    "--out {}: state files are JSON or RON, not TOML",
+                    out.display()
+                )));
+            }
+            Some(f) => f,
+            None => Format::Json,
+        },
+        (None, None) => Format::Json,
+    };
+    let st = match &args.load {
+        Some(path) => {
+            state::load(path)
+                .map_err(|d| CliError::input(d.to_string()))?
+                .state
+        }
+        None => build(&args)?,
+    };
+    emit(&st, format, args.out.as_ref())
+}
+
+/// Prepares, trains and captures a sample from the flags.
+fn build(args: &StateArgs) -> Result<StateFile, CliError> {
+    let params = args.model.params()?;
+    let prep = args.model.preparation()?;
+    let training = match (args.amp, args.cycles) {
+        (None, None) => Training::default(),
+        (None, Some(_)) => {
+            return Err(CliError::input(
+                "--cycles needs --amp (the training amplitude)",
+            ));
+        }
+        (Some(a), c) => Training {
+            amplitude: amplitude("--amp", a, &params)?,
+            cycles: cycles("--cycles", c.unwrap_or(1))?,
+        },
+    };
+    let interrupt = Interrupt::install()
+        .map_err(|e| CliError::run(format!("cannot install the Ctrl-C handler: {e}")))?;
+    let phys = Physics::new(params)?;
+    let seed = args.model.seed;
+    let (mut lat, report) = prepare(&phys, seed, prep).map_err(|e| {
+        with_context(
+            e,
+            format!("preparing the glass (--prep {})", args.model.prep),
+        )
+    })?;
+    let mut visited = Visited::new(&lat);
+    let a = training.amplitude;
+    for k in 1..=training.cycles {
+        for target in [a, -a, 0.0] {
+            if interrupt.is_set() {
+                return Err(CliError {
+                    message: format!(
+                        "interrupted during training cycle {k} of {}; nothing was written",
+                        training.cycles
+                    ),
+                    code: EXIT_INTERRUPTED,
+                });
+            }
+            lat.drive_to(target, &mut visited).map_err(|e| {
+                with_context(e, format!("training cycle {k}, driving to strain {target}"))
+            })?;
+        }
+    }
+    state::capture(&mut lat, seed, prep, training, report, &visited)
+        .map_err(|e| with_context(e, "reading the landscape".into()))
+}
+
+/// A model error with what was being done, keeping its exit code.
+fn with_context(e: crate::model::ModelError, what: String) -> CliError {
+    let base = CliError::from(e);
+    CliError {
+        message: format!("{what}: {}", base.message),
+        code: base.code,
+    }
+}
+
+/// Prints or saves the state.
+fn emit(st: &StateFile, format: Format, out: Option<&PathBuf>) -> Result<(), CliError> {
+    if let Some(path) = out {
+        return state::save(path, st, format).map_err(|e| CliError::run(e.to_string()));
+    }
+    let stdout = std::io::stdout();
+    let mut w = PipeAware {
+        inner: std::io::BufWriter::new(stdout.lock()),
+        closed: false,
+    };
+    let r = state::write(&mut w, st, format)
+        .and_then(|_| w.write_all(b"\n"))
+        .and_then(|_| w.flush());
+    match r {
+        Ok(()) => Ok(()),
+        // A closed pipe (`qmep state | head`) is not an error of ours.
+        Err(_) if w.closed => Ok(()),
+        Err(e) => Err(CliError::run(format!("cannot write the state: {e}"))),
+    }
+}
+
+/// A writer that remembers whether the reader went away (the serializers' errors do not always
+/// keep the io error kind).
+struct PipeAware<W> {
+    inner: W,
+    closed: bool,
+}
+
+impl<W: Write> PipeAware<W> {
+    fn note<T>(&mut self, r: std::io::Result<T>) -> std::io::Result<T> {
+        if let Err(e) = &r
+            && e.kind() == std::io::ErrorKind::BrokenPipe
+        {
+            self.closed = true;
+        }
+        r
+    }
+}
+
+impl<W: Write> Write for PipeAware<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let r = self.inner.write(buf);
+        self.note(r)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        let r = self.inner.flush();
+        self.note(r)
+    }
 }

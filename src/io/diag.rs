@@ -2,12 +2,8 @@
 //! file, line and column, what went wrong, what was expected, and, for a misspelled field or
 //! variant, the nearest valid name ("did you mean …").
 
-// A Diagnostic is a few strings (~150 bytes); it only travels on the cold error path of a file
-// load, so boxing it would buy nothing.
-#![allow(clippy::result_large_err)]
-
 use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::de::DeserializeOwned;
 
@@ -47,11 +43,11 @@ impl Format {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Diagnostic {
     /// The file, when the input came from one.
-    pub file: Option<PathBuf>,
+    pub file: Option<Box<Path>>,
     /// 1-based line, when known.
-    pub line: Option<usize>,
+    pub line: Option<u32>,
     /// 1-based column (in characters), when known.
-    pub column: Option<usize>,
+    pub column: Option<u32>,
     /// What went wrong.
     pub message: String,
     /// What would have been accepted, when known.
@@ -59,7 +55,7 @@ pub struct Diagnostic {
     /// The nearest valid name for a misspelled field or variant.
     pub suggestion: Option<String>,
     /// The offending source line, for context.
-    pub snippet: Option<String>,
+    pub snippet: Option<Box<str>>,
 }
 
 impl Diagnostic {
@@ -78,7 +74,7 @@ impl Diagnostic {
 
     /// Attaches the file name.
     pub fn in_file(mut self, file: Option<&Path>) -> Self {
-        self.file = file.map(Path::to_path_buf);
+        self.file = file.map(Box::from);
         self
     }
 
@@ -91,12 +87,12 @@ impl Diagnostic {
     /// Attaches a position (1-based line and column) and the source line it points at.
     pub fn at(mut self, src: &str, line: usize, column: usize) -> Self {
         if line > 0 {
-            self.line = Some(line);
-            self.column = (column > 0).then_some(column);
+            self.line = Some(u32::try_from(line).unwrap_or(u32::MAX));
+            self.column = (column > 0).then(|| u32::try_from(column).unwrap_or(u32::MAX));
             self.snippet = src
                 .lines()
                 .nth(line - 1)
-                .map(|l| l.chars().take(160).collect());
+                .map(|l| l.chars().take(160).collect::<String>().into_boxed_str());
         }
         self
     }
@@ -131,7 +127,7 @@ impl fmt::Display for Diagnostic {
             if let Some(c) = self.column {
                 let pad: String = snip
                     .chars()
-                    .take(c.saturating_sub(1))
+                    .take((c as usize).saturating_sub(1))
                     .map(|ch| if ch == '\t' { '\t' } else { ' ' })
                     .collect();
                 write!(f, "\n  | {pad}^")?;
@@ -426,6 +422,12 @@ mod tests {
     enum Rule {
         Sequential,
         Synchronous,
+    }
+
+    #[test]
+    fn diagnostic_stays_small() {
+        // Small enough to return by value (clippy's result_large_err bound).
+        assert!(std::mem::size_of::<Diagnostic>() < 128);
     }
 
     #[test]

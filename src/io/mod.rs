@@ -3,7 +3,9 @@
 
 pub mod atomic;
 pub mod diag;
+pub mod interrupt;
 pub mod state;
 
 pub use atomic::{WriteError, write_atomic, write_atomic_with};
 pub use diag::{Diagnostic, Format, did_you_mean};
+pub use interrupt::{Interrupt, Interrupted};
