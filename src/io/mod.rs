@@ -5,6 +5,7 @@ pub mod atomic;
 pub mod diag;
 pub mod interrupt;
 pub mod state;
+pub mod terminal;
 
 pub use atomic::{WriteError, write_atomic, write_atomic_with};
 pub use diag::{Diagnostic, Format, did_you_mean};
