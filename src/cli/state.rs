@@ -28,6 +28,9 @@ pub struct StateArgs {
     /// Output format: json or ron (default: from the --out extension, else json).
     #[arg(long)]
     pub format: Option<String>,
+    /// Indent the output, one value per line (for reading and editing by hand).
+    #[arg(long)]
+    pub pretty: bool,
     /// Save to this file (atomically) instead of printing.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -77,7 +80,7 @@ pub fn run(args: StateArgs) -> Result<(), CliError> {
         }
         None => build(&args)?,
     };
-    emit(&st, format, args.out.as_ref())
+    emit(&st, format, args.pretty, args.out.as_ref())
 }
 
 /// Prepares, trains and captures a sample from the flags.
@@ -138,16 +141,22 @@ fn with_context(e: crate::model::ModelError, what: String) -> CliError {
 }
 
 /// Prints or saves the state.
-fn emit(st: &StateFile, format: Format, out: Option<&PathBuf>) -> Result<(), CliError> {
+fn emit(
+    st: &StateFile,
+    format: Format,
+    pretty: bool,
+    out: Option<&PathBuf>,
+) -> Result<(), CliError> {
     if let Some(path) = out {
-        return state::save(path, st, format).map_err(|e| CliError::run(e.to_string()));
+        return state::save_with(path, st, format, pretty)
+            .map_err(|e| CliError::run(e.to_string()));
     }
     let stdout = std::io::stdout();
     let mut w = PipeAware {
         inner: std::io::BufWriter::new(stdout.lock()),
         closed: false,
     };
-    let r = state::write(&mut w, st, format)
+    let r = state::write_with(&mut w, st, format, pretty)
         .and_then(|_| w.write_all(b"\n"))
         .and_then(|_| w.flush());
     match r {

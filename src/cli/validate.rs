@@ -95,6 +95,13 @@ impl ModelArgs {
 
 /// Parses and validates a preparation name, suggesting the nearest valid one.
 pub fn parse_preparation(s: &str) -> Result<Preparation, CliError> {
+    if let Some(sweeps) = s.trim().strip_prefix("aged:")
+        && Preparation::parse(s.trim()).is_none()
+    {
+        return Err(CliError::input(format!(
+            "invalid --prep {s}: the number of sweeps `{sweeps}` must be a number from 0 to 1000"
+        )));
+    }
     let Some(p) = Preparation::parse(s.trim()) else {
         let hint = did_you_mean(s, &["fresh", "pa", "aged"])
             .map(|m| format!("; did you mean `{m}`?"))

@@ -13,7 +13,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::atomic::{WriteError, write_atomic_with};
-use super::diag::{Diagnostic, Format, parse, read_text};
+use super::diag::{Diagnostic, Format, line_col, num, parse, read_text};
 use crate::model::fixed::{KERNEL_BITS, STRAIN_INC_BITS, STRESS_BITS};
 use crate::model::{
     Lattice, ModelError, ModelParams, Observer, Physics, PrepReport, Preparation, SlipEvent,
@@ -215,14 +215,31 @@ pub fn capture(
     })
 }
 
-/// Writes `state` in `format` (JSON or RON) to a writer.
+/// Writes `state` in `format` (JSON or RON) to a writer, compact.
 pub fn write<W: std::io::Write>(w: W, state: &StateFile, format: Format) -> std::io::Result<()> {
-    match format {
-        Format::Json => serde_json::to_writer(w, state).map_err(std::io::Error::other),
-        Format::Ron => ron::Options::default()
+    write_with(w, state, format, false)
+}
+
+/// Writes `state` in `format`, indented one value per line when `pretty` (for reading and
+/// editing by hand; compact files are about three times smaller).
+pub fn write_with<W: std::io::Write>(
+    w: W,
+    state: &StateFile,
+    format: Format,
+    pretty: bool,
+) -> std::io::Result<()> {
+    match (format, pretty) {
+        (Format::Json, false) => serde_json::to_writer(w, state).map_err(std::io::Error::from),
+        (Format::Json, true) => {
+            serde_json::to_writer_pretty(w, state).map_err(std::io::Error::from)
+        }
+        (Format::Ron, false) => ron::Options::default()
             .to_io_writer(w, state)
             .map_err(std::io::Error::other),
-        Format::Toml => Err(std::io::Error::other(
+        (Format::Ron, true) => ron::Options::default()
+            .to_io_writer_pretty(w, state, ron::ser::PrettyConfig::default())
+            .map_err(std::io::Error::other),
+        (Format::Toml, _) => Err(std::io::Error::other(
             "state files are JSON or RON, not TOML",
         )),
     }
@@ -238,7 +255,17 @@ pub fn to_string(state: &StateFile, format: Format) -> std::io::Result<String> {
 /// Saves `state` to `path` atomically (temporary file + rename): an interrupted save leaves the
 /// previous file intact.
 pub fn save(path: &Path, state: &StateFile, format: Format) -> Result<(), WriteError> {
-    write_atomic_with(path, |w| write(w, state, format))
+    save_with(path, state, format, false)
+}
+
+/// As [`save`], optionally indented (see [`write_with`]).
+pub fn save_with(
+    path: &Path,
+    state: &StateFile,
+    format: Format,
+    pretty: bool,
+) -> Result<(), WriteError> {
+    write_atomic_with(path, |w| write_with(w, state, format, pretty))
 }
 
 /// Just the fields that say what a file is, read before the full schema so that a newer
@@ -260,6 +287,21 @@ pub fn parse_state(
         return Err(Diagnostic::new("state files are JSON or RON, not TOML")
             .in_file(file)
             .expecting("a .json or .ron file written by `qmep state`"));
+    }
+    let start = src.len() - src.trim_start().len();
+    if start == src.len() {
+        return Err(Diagnostic::new("the file is empty")
+            .in_file(file)
+            .expecting("a state file written by `qmep state`"));
+    }
+    if format == Format::Json && !src[start..].starts_with('{') {
+        let (l, c) = line_col(src, start);
+        return Err(
+            Diagnostic::new("this is not a qmep state file: it does not start with `{`")
+                .in_file(file)
+                .expecting("a JSON object written by `qmep state`")
+                .at(src, l, c),
+        );
     }
     // The header check tolerates any other content, so only a readable header is looked at here.
     if let Ok(h) = parse::<Header>(format, src, file) {
@@ -355,9 +397,14 @@ pub fn validate(st: &StateFile) -> Result<(), String> {
     len("residual_stress", st.residual_stress.len())?;
     len("residual_stress_fixed", st.residual_stress_fixed.len())?;
     len("landscape", st.landscape.len())?;
-    st.params
-        .check_strain("strain", st.strain)
-        .map_err(|e| e.to_string())?;
+    if st.params.check_strain("strain", st.strain).is_err() {
+        return Err(format!(
+            "`strain` = {} is outside the range the engine represents at λ = {}: |ε| < {}",
+            num(st.strain),
+            num(st.params.lambda),
+            num(sc.max_strain())
+        ));
+    }
     same(
         "strain",
         st.strain,
@@ -464,8 +511,10 @@ fn same(name: &str, float: f64, from_fixed: f64, fixed_name: &str) -> Result<(),
         Ok(())
     } else {
         Err(format!(
-            "`{name}` = {float} disagrees with its exact value in `{fixed_name}` ({from_fixed}): \
-             the file was edited or damaged"
+            "`{name}` = {} disagrees with its exact value in `{fixed_name}` ({}): the file was \
+             edited or damaged",
+            num(float),
+            num(from_fixed)
         ))
     }
 }
@@ -484,16 +533,19 @@ pub fn restore(st: &StateFile) -> Result<Lattice, String> {
             .find(|&i| lat.residual_stress_fixed()[i] != st.residual_stress_fixed[i])
             .unwrap_or(0);
         return Err(format!(
-            "the residual stress of cell {i} differs from the glass prepared from (params, seed, \
-             preparation): the file was edited or written by an incompatible engine"
+            "the residual stress of cell {i} differs from the glass prepared from (params, seed = \
+             {}, preparation): the seed or parameters were edited, or the file was written by \
+             an incompatible engine",
+            st.seed
         ));
     }
     if report != st.prep_report {
-        return Err(
-            "`prep_report` differs from what preparing the glass gives: the file was edited or \
-             written by an incompatible engine"
-                .into(),
-        );
+        return Err(format!(
+            "`prep_report` differs from the glass prepared from (params, seed = {}, \
+             preparation): the seed or parameters were edited, or the file was written by an \
+             incompatible engine",
+            st.seed
+        ));
     }
     for (i, cb) in st.landscape.iter().enumerate() {
         for j in 0..cb.sigma_plus.len() {
@@ -594,8 +646,15 @@ mod tests {
     fn round_trips_in_both_formats() {
         let st = small(Preparation::Fresh, 0.08, 2);
         assert!(st.slips > 0, "training should make cells slip");
-        for f in [Format::Json, Format::Ron] {
-            let text = to_string(&st, f).unwrap();
+        for (f, pretty) in [
+            (Format::Json, false),
+            (Format::Ron, false),
+            (Format::Json, true),
+            (Format::Ron, true),
+        ] {
+            let mut buf = Vec::new();
+            write_with(&mut buf, &st, f, pretty).unwrap();
+            let text = String::from_utf8(buf).unwrap();
             let back = load_str(&text, f, None).unwrap();
             assert_eq!(back.state, st);
             assert_eq!(back.lattice.hash(), st.hash);
