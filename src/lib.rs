@@ -4,4 +4,5 @@
 //! protocols and observables sit on it; [`cli`] (and the explorer) are thin layers over both.
 
 pub mod cli;
+pub mod graph;
 pub mod model;

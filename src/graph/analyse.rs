@@ -1,0 +1,321 @@
+//! Reading protocols off a transition graph: monotone drives, the training cycle at amplitude
+//! ε_T, its check against direct simulation, and return-point-memory tests (spec §7, §9).
+//!
+//! A drive to strain t from a node follows U edges while ε⁺ < t (or D edges while ε⁻ > t),
+//! exactly as [`Lattice::drive_to`] triggers an avalanche only strictly before its target.
+
+use std::collections::HashMap;
+
+use super::build::{Dir, Graph, GraphError, Target};
+use super::scc::Components;
+use crate::model::{Lattice, NoObserver, config_hash};
+
+/// Follows the graph from `node` as the strain is driven monotonically to `target` (a strain).
+pub fn drive(g: &Graph, node: u32, target: f64) -> Result<u32, GraphError> {
+    let t = g.scale().strain_to_fixed(target);
+    let mut n = node;
+    // A chain longer than the graph must be going round a cycle at one strain.
+    for _ in 0..=g.len() {
+        let nd = g.node(n);
+        let dir = if nd.eps_plus < t {
+            Dir::Up
+        } else if nd.eps_minus > t {
+            Dir::Down
+        } else {
+            return Ok(n);
+        };
+        let e = g.edge(n, dir);
+        match e.to {
+            Target::Node(m) => n = m,
+            _ => {
+                return Err(GraphError::Unexplored {
+                    node: n,
+                    dir,
+                    strain: g.strain_of(e.strain),
+                    why: g.missing_reason(e).unwrap_or_default(),
+                });
+            }
+        }
+    }
+    Err(GraphError::Runaway { node: n })
+}
+
+/// The states of one training cycle 0 → ε_T → 0 → −ε_T → 0 (the paper's Fig. 4A names).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CycleStates {
+    /// At ε = 0 at the start of the cycle.
+    pub t: u32,
+    /// At +ε_T.
+    pub y: u32,
+    /// At ε = 0 on the way down.
+    pub t_prime: u32,
+    /// At −ε_T.
+    pub x: u32,
+}
+
+/// One training cycle read off the graph, starting from `t`.
+pub fn cycle(g: &Graph, t: u32, amp: f64) -> Result<(CycleStates, u32), GraphError> {
+    let y = drive(g, t, amp)?;
+    let t_prime = drive(g, y, 0.0)?;
+    let x = drive(g, t_prime, -amp)?;
+    let end = drive(g, x, 0.0)?;
+    Ok((CycleStates { t, y, t_prime, x }, end))
+}
+
+/// Training at amplitude ε_T as a walk on the graph: the limit cycle of the stroboscopic map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraphCycle {
+    /// ε_T.
+    pub amplitude: f64,
+    /// Cycles before the limit cycle is entered.
+    pub transient: usize,
+    /// Cycles per period of the limit cycle.
+    pub period: usize,
+    /// The states of every cycle walked, transient first; the last `period` form the limit cycle.
+    pub cycles: Vec<CycleStates>,
+}
+
+impl GraphCycle {
+    /// The cycles of the limit cycle proper.
+    pub fn limit(&self) -> &[CycleStates] {
+        &self.cycles[self.transient..]
+    }
+
+    /// The distinct nodes visited on the limit cycle at its turning points and zero crossings.
+    pub fn limit_nodes(&self) -> Vec<u32> {
+        let mut v: Vec<u32> = self
+            .limit()
+            .iter()
+            .flat_map(|c| [c.t, c.y, c.t_prime, c.x])
+            .collect();
+        v.sort_unstable();
+        v.dedup();
+        v
+    }
+}
+
+/// Walks training cycles from `start` (a node at ε = 0 or whose interval holds 0) until the
+/// stroboscopic state repeats, for at most `max_cycles` cycles.
+pub fn training_cycle(
+    g: &Graph,
+    start: u32,
+    amp: f64,
+    max_cycles: usize,
+) -> Result<Option<GraphCycle>, GraphError> {
+    check_amplitude(g, amp)?;
+    let mut seen: HashMap<u32, usize> = HashMap::new();
+    let mut cycles = Vec::new();
+    let mut t = drive(g, start, 0.0)?;
+    for k in 0..=max_cycles {
+        if let Some(&m) = seen.get(&t) {
+            return Ok(Some(GraphCycle {
+                amplitude: amp,
+                transient: m,
+                period: k - m,
+                cycles,
+            }));
+        }
+        if k == max_cycles {
+            break;
+        }
+        seen.insert(t, k);
+        let (states, end) = cycle(g, t, amp)?;
+        cycles.push(states);
+        t = end;
+    }
+    Ok(None)
+}
+
+fn check_amplitude(g: &Graph, amp: f64) -> Result<(), GraphError> {
+    if !(amp.is_finite() && amp > 0.0 && g.scale().strain_in_range(amp)) {
+        return Err(GraphError::Invalid {
+            what: "amplitude",
+            value: amp.to_string(),
+            expected: "a positive, representable strain",
+        });
+    }
+    Ok(())
+}
+
+/// The same protocol simulated directly on a replica of the lattice.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimCycle {
+    /// Cycles before the limit cycle.
+    pub transient: usize,
+    /// Period in cycles.
+    pub period: usize,
+    /// Configuration at the start of every cycle walked, then the repeated one.
+    pub strobes: Vec<Vec<i32>>,
+    /// Configurations at +ε_T, 0 (down) and −ε_T of every cycle.
+    pub turning: Vec<[Vec<i32>; 3]>,
+}
+
+/// Trains a replica of `lat` (driven first to ε = 0) by direct simulation until the
+/// stroboscopic configuration repeats, for at most `max_cycles` cycles.
+pub fn simulate_training(
+    lat: &Lattice,
+    amp: f64,
+    max_cycles: usize,
+) -> Result<Option<SimCycle>, GraphError> {
+    let mut l = lat.clone();
+    let (up, zero, down) = (l.strain_target(amp)?, 0, l.strain_target(-amp)?);
+    l.drive_to_fixed(zero, &mut NoObserver)?;
+    let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::new();
+    let mut strobes: Vec<Vec<i32>> = Vec::new();
+    let mut turning = Vec::new();
+    for k in 0..=max_cycles {
+        let c = l.configuration().to_vec();
+        let h = config_hash(&c);
+        if let Some(ids) = by_hash.get(&h)
+            && let Some(&m) = ids.iter().find(|&&m| strobes[m] == c)
+        {
+            strobes.push(c);
+            return Ok(Some(SimCycle {
+                transient: m,
+                period: k - m,
+                strobes,
+                turning,
+            }));
+        }
+        if k == max_cycles {
+            break;
+        }
+        by_hash.entry(h).or_default().push(k);
+        strobes.push(c);
+        l.drive_to_fixed(up, &mut NoObserver)?;
+        let y = l.configuration().to_vec();
+        l.drive_to_fixed(zero, &mut NoObserver)?;
+        let tp = l.configuration().to_vec();
+        l.drive_to_fixed(down, &mut NoObserver)?;
+        let x = l.configuration().to_vec();
+        l.drive_to_fixed(zero, &mut NoObserver)?;
+        turning.push([y, tp, x]);
+    }
+    Ok(None)
+}
+
+/// Whether a cycle read off the graph is the one direct simulation follows: same transient and
+/// period, and the same configuration at every turning point and zero crossing.
+pub fn cycle_agrees(g: &Graph, gc: &GraphCycle, sim: &SimCycle) -> bool {
+    if gc.transient != sim.transient || gc.period != sim.period {
+        return false;
+    }
+    gc.cycles.iter().enumerate().all(|(k, c)| {
+        let a = g.arena();
+        a.equals(c.t as usize, &sim.strobes[k])
+            && a.equals(c.y as usize, &sim.turning[k][0])
+            && a.equals(c.t_prime as usize, &sim.turning[k][1])
+            && a.equals(c.x as usize, &sim.turning[k][2])
+    })
+}
+
+/// The paper's return-point-memory check on a limit cycle (Fig. 4D): X′ is reached from T by the
+/// quarter cycle 0 → −ε_T, Y′ from T′ by 0 → +ε_T. RPM implies X = X′ and Y = Y′.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RpmCheck {
+    /// The limit-cycle states used (the first cycle of the limit cycle).
+    pub states: CycleStates,
+    /// X′.
+    pub x_prime: u32,
+    /// Y′.
+    pub y_prime: u32,
+    /// d(X, X′).
+    pub d_xx: f64,
+    /// d(Y, Y′).
+    pub d_yy: f64,
+}
+
+/// Computes [`RpmCheck`] on the first cycle of a limit cycle.
+pub fn rpm_check(g: &Graph, gc: &GraphCycle) -> Result<RpmCheck, GraphError> {
+    let states = gc.limit()[0];
+    let x_prime = drive(g, states.t, -gc.amplitude)?;
+    let y_prime = drive(g, states.t_prime, gc.amplitude)?;
+    Ok(RpmCheck {
+        states,
+        x_prime,
+        y_prime,
+        d_xx: g.distance(states.x, x_prime),
+        d_yy: g.distance(states.y, y_prime),
+    })
+}
+
+/// One sub-loop test: from a switch-back state S at strain `s`, drive to `r` and back to `s`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SubLoop {
+    /// Where the loop turns.
+    pub turn: f64,
+    /// The switch-back state reached at the turn.
+    pub reached: u32,
+    /// The state on coming back to the start strain.
+    pub back: u32,
+    /// Whether it is the starting switch-back state again (RPM).
+    pub returned: bool,
+    /// d(start, back).
+    pub distance: f64,
+}
+
+/// Return-point memory inside a limit cycle: from the switch-back state X at −ε_T, loops up to
+/// r_k = k ε_T / K (k = 1..K) and back to −ε_T; and from Y at +ε_T, down to −r_k and back.
+/// Under RPM every loop returns to its switch-back state.
+pub fn subloops(g: &Graph, gc: &GraphCycle, k_max: usize) -> Result<Vec<SubLoop>, GraphError> {
+    let s = gc.limit()[0];
+    let amp = gc.amplitude;
+    let mut out = Vec::new();
+    for k in 1..=k_max {
+        let r = amp * k as f64 / k_max as f64;
+        for (from, at, turn) in [(s.x, -amp, r), (s.y, amp, -r)] {
+            let reached = drive(g, from, turn)?;
+            let back = drive(g, reached, at)?;
+            out.push(SubLoop {
+                turn,
+                reached,
+                back,
+                returned: back == from,
+                distance: g.distance(from, back),
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// The component holding a node: size and the strain range its states span, [min ε⁻, max ε⁺].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ComponentInfo {
+    /// Component number.
+    pub id: u32,
+    /// Nodes.
+    pub size: u32,
+    /// Smallest ε⁻ over its nodes.
+    pub eps_min: f64,
+    /// Largest ε⁺ over its nodes.
+    pub eps_max: f64,
+    /// Edges that leave it (to other components of the graph).
+    pub exits: usize,
+}
+
+/// Describes component `c`.
+pub fn component_info(g: &Graph, comps: &Components, c: u32) -> ComponentInfo {
+    let mut info = ComponentInfo {
+        id: c,
+        size: comps.sizes[c as usize],
+        eps_min: f64::INFINITY,
+        eps_max: f64::NEG_INFINITY,
+        exits: 0,
+    };
+    for n in 0..g.len() as u32 {
+        if comps.of[n as usize] != c {
+            continue;
+        }
+        let (lo, hi) = g.interval(n);
+        info.eps_min = info.eps_min.min(lo);
+        info.eps_max = info.eps_max.max(hi);
+        for d in [Dir::Up, Dir::Down] {
+            if let Some(m) = g.next(n, d)
+                && comps.of[m as usize] != c
+            {
+                info.exits += 1;
+            }
+        }
+    }
+    info
+}
