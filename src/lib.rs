@@ -3,6 +3,9 @@
 //! Layers, arrows pointing one way: [`model`] is the physics core and uses nothing of ours;
 //! protocols and observables sit on it; [`cli`] (and the explorer) are thin layers over both.
 
+pub mod benchmark;
 pub mod cli;
 pub mod graph;
+pub mod io;
 pub mod model;
+pub mod protocol;
