@@ -168,9 +168,9 @@ mod tests {
         ];
         let c = from_edges(8, &edges);
         let r = reach(8, &edges);
-        for i in 0..8 {
-            for j in 0..8 {
-                assert_eq!(c.of[i] == c.of[j], r[i][j] && r[j][i], "{i} {j}");
+        for (i, ri) in r.iter().enumerate() {
+            for (j, rj) in r.iter().enumerate() {
+                assert_eq!(c.of[i] == c.of[j], ri[j] && rj[i], "{i} {j}");
             }
         }
         assert_eq!(c.count(), 4);
