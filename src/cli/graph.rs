@@ -38,13 +38,13 @@ pub struct GraphArgs {
     pub seed: u64,
     /// Train at this amplitude ε_T first, then read the training cycle off the graph and check it
     /// against direct simulation.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub amp: Option<f64>,
     /// Training cycles (also the budget for finding the cycle on the graph).
     #[arg(long, default_value_t = 1000)]
     pub cycles: usize,
     /// Follow only transitions triggered strictly inside (−EPS, EPS) (default 1.25 ε_T, or 0.05).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub window: Option<f64>,
     /// Stop adding nodes at this many.
     #[arg(long, default_value_t = 100_000)]
