@@ -37,8 +37,8 @@ fn brute_force(start: &Lattice, w: f64) -> BTreeMap<Vec<i32>, Succ> {
                     }
                     first = false;
                 }
-                if !seen.contains_key(&c) {
-                    seen.insert(c, (None, None));
+                if let std::collections::btree_map::Entry::Vacant(v) = seen.entry(c) {
+                    v.insert((None, None));
                     queue.push_back(l.clone());
                 }
             }
