@@ -90,10 +90,36 @@ fn limit_cycle_of_a_trained_sample_is_found_in_its_graph() {
             "Y′ seed {seed}"
         );
         assert!((0.0..=1.0).contains(&r.d_xx) && (0.0..=1.0).contains(&r.d_yy));
+        // Sub-loops read off the graph are the ones direct simulation follows.
         let sl = subloops(&g, &gc, 4).unwrap();
         assert_eq!(sl.len(), 8);
-        // The largest sub-loop is the limit cycle itself, which returns by definition.
-        assert!(sl[6].returned && sl[7].returned, "seed {seed}: {sl:?}");
+        let mut x = lat.clone();
+        x.drive_to(amp, &mut NoObserver).unwrap();
+        let y = x.clone();
+        x.drive_to(-amp, &mut NoObserver).unwrap();
+        assert_eq!(g.configuration(gc.limit()[0].x), x.configuration());
+        assert_eq!(g.configuration(gc.limit()[0].y), y.configuration());
+        for s in &sl {
+            let (mut l, at) = if s.turn > 0.0 {
+                (x.clone(), -amp)
+            } else {
+                (y.clone(), amp)
+            };
+            l.drive_to(s.turn, &mut NoObserver).unwrap();
+            assert_eq!(
+                g.configuration(s.reached),
+                l.configuration(),
+                "seed {seed} {s:?}"
+            );
+            l.drive_to(at, &mut NoObserver).unwrap();
+            assert_eq!(
+                g.configuration(s.back),
+                l.configuration(),
+                "seed {seed} {s:?}"
+            );
+            let from = if s.turn > 0.0 { &x } else { &y };
+            assert_eq!(s.returned, l.configuration() == from.configuration());
+        }
     }
 }
 
@@ -110,4 +136,30 @@ fn a_window_too_narrow_for_the_amplitude_is_reported() {
     .unwrap();
     let e = training_cycle(&g, g.start(), 0.05, 100).unwrap_err();
     assert!(e.to_string().contains("window"), "{e}");
+}
+
+#[test]
+fn explorer_covers_the_protocol_within_a_small_budget() {
+    use qmep::graph::{Explorer, training_cycle_on};
+    let amp = 0.05;
+    let mut lat = sample(2);
+    train(&mut lat, amp, 1000, &mut NoObserver).unwrap();
+    let options = BuildOptions {
+        window: Some(1.25 * amp),
+        max_nodes: 200,
+    };
+    let mut ex = Explorer::new(&lat, options).unwrap();
+    let walked = training_cycle_on(&mut ex, 0, amp, 100).unwrap().unwrap();
+    let g = ex.finish().unwrap();
+    assert!(g.len() <= 200);
+    // The finished graph holds the walk, and it is what direct simulation does.
+    let gc = training_cycle(&g, g.start(), amp, 100).unwrap().unwrap();
+    assert_eq!(gc, walked);
+    let sim = simulate_training(&lat, amp, 100).unwrap().unwrap();
+    assert!(cycle_agrees(&g, &gc, &sim));
+    // Without the walk, plain breadth-first order numbers the same start node 0 and keeps to the
+    // same budget.
+    let bfs = Graph::build(&lat, options).unwrap();
+    assert_eq!(bfs.len(), 200);
+    assert_eq!(bfs.configuration(0), g.configuration(0));
 }

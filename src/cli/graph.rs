@@ -11,9 +11,13 @@ use serde_json::json;
 use super::CliError;
 use super::train::ModelArgs;
 use crate::graph::{
-    BuildOptions, Components, Graph, GraphError, component_info, components, cycle_agrees, export,
-    rpm_check, simulate_training, subloops, training_cycle,
+    BuildOptions, Components, Explorer, Graph, GraphError, component_info, components,
+    cycle_agrees, export, rpm_check, rpm_check_on, simulate_training, subloops, subloops_on,
+    training_cycle, training_cycle_on,
 };
+
+/// Turning strains per side in the sub-loop RPM survey.
+const SUBLOOPS: usize = 8;
 use crate::model::{NoObserver, Physics, prepare};
 use crate::protocol::train;
 
@@ -136,7 +140,16 @@ pub fn run(args: GraphArgs) -> Result<(), CliError> {
         window: Some(window),
         max_nodes: args.max_nodes,
     };
-    let g = Graph::build(&lat, options).map_err(graph_error)?;
+    // With an amplitude, walk the training protocol and its RPM read-outs first so the budget
+    // covers them, then fill breadth first.
+    let mut ex = Explorer::new(&lat, options).map_err(graph_error)?;
+    if let Some(a) = args.amp
+        && let Ok(Some(gc)) = training_cycle_on(&mut ex, 0, a, args.cycles)
+    {
+        let _ = rpm_check_on(&mut ex, &gc);
+        let _ = subloops_on(&mut ex, &gc, SUBLOOPS);
+    }
+    let g = ex.finish().map_err(graph_error)?;
     let secs = t0.elapsed().as_secs_f64();
     let st = g.stats();
     lines.push(format!(
@@ -263,13 +276,13 @@ fn analyse_cycle(
         }
         Err(e) => lines.push(format!("  RPM check not possible on this graph: {e}")),
     }
-    match subloops(g, &gc, 8) {
+    match subloops(g, &gc, SUBLOOPS) {
         Ok(v) => {
             let ok = v.iter().filter(|s| s.returned).count();
             let worst = v.iter().map(|s| s.distance).fold(0.0, f64::max);
             lines.push(format!(
-                "  sub-loops from X and Y (8 turning strains each): {ok}/{} return to their \
-                 switch-back state, largest d = {worst:.4}",
+                "  sub-loops from X and Y ({SUBLOOPS} turning strains each): {ok}/{} return to \
+                 their switch-back state, largest d = {worst:.4}",
                 v.len()
             ));
             out["subloops_returned"] = json!(ok);

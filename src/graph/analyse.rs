@@ -6,17 +6,68 @@
 
 use std::collections::HashMap;
 
-use super::build::{Dir, Graph, GraphError, Target};
+use super::build::{Dir, Explorer, Graph, GraphError, Target};
 use super::scc::Components;
 use crate::model::{Lattice, NoObserver, config_hash};
 
+/// Something a protocol can be walked on: a finished [`Graph`] (through [`Fixed`]) or an
+/// [`Explorer`], which computes the edges it is asked for.
+pub trait Walk {
+    /// The graph as far as it is known.
+    fn graph(&self) -> &Graph;
+    /// The node the `dir` edge of `n` leads to, or why there is none.
+    fn follow(&mut self, n: u32, dir: Dir) -> Result<u32, GraphError>;
+}
+
+/// A finished graph, walked as it is.
+#[derive(Debug, Clone, Copy)]
+pub struct Fixed<'a>(pub &'a Graph);
+
+fn follow_in(g: &Graph, n: u32, dir: Dir) -> Result<u32, GraphError> {
+    let e = g.edge(n, dir);
+    match e.to {
+        Target::Node(m) => Ok(m),
+        _ => Err(GraphError::Unexplored {
+            node: n,
+            dir,
+            strain: g.strain_of(e.strain),
+            why: g.missing_reason(e).unwrap_or_default(),
+        }),
+    }
+}
+
+impl Walk for Fixed<'_> {
+    fn graph(&self) -> &Graph {
+        self.0
+    }
+    fn follow(&mut self, n: u32, dir: Dir) -> Result<u32, GraphError> {
+        follow_in(self.0, n, dir)
+    }
+}
+
+impl Walk for Explorer {
+    fn graph(&self) -> &Graph {
+        Explorer::graph(self)
+    }
+    fn follow(&mut self, n: u32, dir: Dir) -> Result<u32, GraphError> {
+        self.expand(n)?;
+        follow_in(Explorer::graph(self), n, dir)
+    }
+}
+
 /// Follows the graph from `node` as the strain is driven monotonically to `target` (a strain).
 pub fn drive(g: &Graph, node: u32, target: f64) -> Result<u32, GraphError> {
-    let t = g.scale().strain_to_fixed(target);
+    drive_on(&mut Fixed(g), node, target)
+}
+
+/// [`drive`] on any [`Walk`].
+pub fn drive_on<W: Walk + ?Sized>(w: &mut W, node: u32, target: f64) -> Result<u32, GraphError> {
+    let t = w.graph().scale().strain_to_fixed(target);
     let mut n = node;
     // A chain longer than the graph must be going round a cycle at one strain.
-    for _ in 0..=g.len() {
-        let nd = g.node(n);
+    let mut steps = 0usize;
+    loop {
+        let nd = *w.graph().node(n);
         let dir = if nd.eps_plus < t {
             Dir::Up
         } else if nd.eps_minus > t {
@@ -24,20 +75,12 @@ pub fn drive(g: &Graph, node: u32, target: f64) -> Result<u32, GraphError> {
         } else {
             return Ok(n);
         };
-        let e = g.edge(n, dir);
-        match e.to {
-            Target::Node(m) => n = m,
-            _ => {
-                return Err(GraphError::Unexplored {
-                    node: n,
-                    dir,
-                    strain: g.strain_of(e.strain),
-                    why: g.missing_reason(e).unwrap_or_default(),
-                });
-            }
+        n = w.follow(n, dir)?;
+        steps += 1;
+        if steps > w.graph().len() {
+            return Err(GraphError::Runaway { node: n });
         }
     }
-    Err(GraphError::Runaway { node: n })
 }
 
 /// The states of one training cycle 0 → ε_T → 0 → −ε_T → 0 (the paper's Fig. 4A names).
@@ -53,12 +96,21 @@ pub struct CycleStates {
     pub x: u32,
 }
 
-/// One training cycle read off the graph, starting from `t`.
+/// One training cycle read off the graph, starting from `t`; returns its states and the next T.
 pub fn cycle(g: &Graph, t: u32, amp: f64) -> Result<(CycleStates, u32), GraphError> {
-    let y = drive(g, t, amp)?;
-    let t_prime = drive(g, y, 0.0)?;
-    let x = drive(g, t_prime, -amp)?;
-    let end = drive(g, x, 0.0)?;
+    cycle_on(&mut Fixed(g), t, amp)
+}
+
+/// [`cycle`] on any [`Walk`]: one training cycle from `t`; returns its states and the next T.
+pub fn cycle_on<W: Walk + ?Sized>(
+    w: &mut W,
+    t: u32,
+    amp: f64,
+) -> Result<(CycleStates, u32), GraphError> {
+    let y = drive_on(w, t, amp)?;
+    let t_prime = drive_on(w, y, 0.0)?;
+    let x = drive_on(w, t_prime, -amp)?;
+    let end = drive_on(w, x, 0.0)?;
     Ok((CycleStates { t, y, t_prime, x }, end))
 }
 
@@ -102,10 +154,20 @@ pub fn training_cycle(
     amp: f64,
     max_cycles: usize,
 ) -> Result<Option<GraphCycle>, GraphError> {
-    check_amplitude(g, amp)?;
+    training_cycle_on(&mut Fixed(g), start, amp, max_cycles)
+}
+
+/// [`training_cycle`] on any [`Walk`].
+pub fn training_cycle_on<W: Walk + ?Sized>(
+    w: &mut W,
+    start: u32,
+    amp: f64,
+    max_cycles: usize,
+) -> Result<Option<GraphCycle>, GraphError> {
+    check_amplitude(w.graph(), amp)?;
     let mut seen: HashMap<u32, usize> = HashMap::new();
     let mut cycles = Vec::new();
-    let mut t = drive(g, start, 0.0)?;
+    let mut t = drive_on(w, start, 0.0)?;
     for k in 0..=max_cycles {
         if let Some(&m) = seen.get(&t) {
             return Ok(Some(GraphCycle {
@@ -119,7 +181,7 @@ pub fn training_cycle(
             break;
         }
         seen.insert(t, k);
-        let (states, end) = cycle(g, t, amp)?;
+        let (states, end) = cycle_on(w, t, amp)?;
         cycles.push(states);
         t = end;
     }
@@ -227,9 +289,15 @@ pub struct RpmCheck {
 
 /// Computes [`RpmCheck`] on the first cycle of a limit cycle.
 pub fn rpm_check(g: &Graph, gc: &GraphCycle) -> Result<RpmCheck, GraphError> {
+    rpm_check_on(&mut Fixed(g), gc)
+}
+
+/// [`rpm_check`] on any [`Walk`].
+pub fn rpm_check_on<W: Walk + ?Sized>(w: &mut W, gc: &GraphCycle) -> Result<RpmCheck, GraphError> {
     let states = gc.limit()[0];
-    let x_prime = drive(g, states.t, -gc.amplitude)?;
-    let y_prime = drive(g, states.t_prime, gc.amplitude)?;
+    let x_prime = drive_on(w, states.t, -gc.amplitude)?;
+    let y_prime = drive_on(w, states.t_prime, gc.amplitude)?;
+    let g = w.graph();
     Ok(RpmCheck {
         states,
         x_prime,
@@ -255,23 +323,32 @@ pub struct SubLoop {
 }
 
 /// Return-point memory inside a limit cycle: from the switch-back state X at −ε_T, loops up to
-/// r_k = k ε_T / K (k = 1..K) and back to −ε_T; and from Y at +ε_T, down to −r_k and back.
+/// r_k = k ε_T / (K + 1) (k = 1..K) and back to −ε_T; and from Y at +ε_T, down to −r_k and back.
 /// Under RPM every loop returns to its switch-back state.
 pub fn subloops(g: &Graph, gc: &GraphCycle, k_max: usize) -> Result<Vec<SubLoop>, GraphError> {
+    subloops_on(&mut Fixed(g), gc, k_max)
+}
+
+/// [`subloops`] on any [`Walk`].
+pub fn subloops_on<W: Walk + ?Sized>(
+    w: &mut W,
+    gc: &GraphCycle,
+    k_max: usize,
+) -> Result<Vec<SubLoop>, GraphError> {
     let s = gc.limit()[0];
     let amp = gc.amplitude;
     let mut out = Vec::new();
     for k in 1..=k_max {
-        let r = amp * k as f64 / k_max as f64;
+        let r = amp * k as f64 / (k_max + 1) as f64;
         for (from, at, turn) in [(s.x, -amp, r), (s.y, amp, -r)] {
-            let reached = drive(g, from, turn)?;
-            let back = drive(g, reached, at)?;
+            let reached = drive_on(w, from, turn)?;
+            let back = drive_on(w, reached, at)?;
             out.push(SubLoop {
                 turn,
                 reached,
                 back,
                 returned: back == from,
-                distance: g.distance(from, back),
+                distance: w.graph().distance(from, back),
             });
         }
     }

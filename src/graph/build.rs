@@ -207,6 +207,7 @@ pub struct Graph {
 }
 
 /// Collects the cells that slip.
+#[derive(Debug, Clone)]
 struct CellLog(Vec<u32>);
 
 impl Observer for CellLog {
@@ -215,9 +216,25 @@ impl Observer for CellLog {
     }
 }
 
-impl Graph {
-    /// Builds the graph reachable from the stable state `start` (which is not modified).
-    pub fn build(start: &Lattice, options: BuildOptions) -> Result<Graph, GraphError> {
+/// A graph under construction: it owns the working lattice and computes the edges of a node
+/// when first asked ([`Explorer::expand`]), so a walk (a training protocol, a read-out) can be
+/// followed first and the rest filled in breadth first up to the budget.
+#[derive(Debug, Clone)]
+pub struct Explorer {
+    g: Graph,
+    lat: Lattice,
+    w_fixed: Option<i64>,
+    done: Vec<bool>,
+    next_fill: usize,
+    slips0: u64,
+    here: Vec<i32>,
+    diff: Vec<(usize, i32)>,
+    log: CellLog,
+}
+
+impl Explorer {
+    /// Starts a graph at the stable state `start` (which is not modified): one node, no edges.
+    pub fn new(start: &Lattice, options: BuildOptions) -> Result<Explorer, GraphError> {
         if !start.is_stable() {
             return Err(GraphError::StartUnstable);
         }
@@ -243,8 +260,8 @@ impl Graph {
                 Some(scale.strain_to_fixed(w))
             }
         };
-        let mut lat = start.clone();
-        let mut g = Graph {
+        let lat = start.clone();
+        let g = Graph {
             scale,
             size: start.size(),
             options,
@@ -257,52 +274,79 @@ impl Graph {
             failures: Vec::new(),
             slips: 0,
         };
-        let slips0 = lat.slips();
-        g.add_node(&lat);
-        let mut here = lat.configuration().to_vec();
-        let mut diff = Vec::new();
-        let mut log = CellLog(Vec::new());
-        let mut k = 0usize;
-        while k < g.nodes.len() {
-            g.arena.load(k, &mut here);
-            let node = g.nodes[k];
-            for dir in [Dir::Up, Dir::Down] {
-                move_to(&mut lat, &here, &mut diff)?;
-                let edge = g.explore(&mut lat, &node, dir, w_fixed, &mut log)?;
-                match dir {
-                    Dir::Up => g.up.push(edge),
-                    Dir::Down => g.down.push(edge),
-                }
-            }
-            k += 1;
+        let mut ex = Explorer {
+            g,
+            slips0: lat.slips(),
+            here: lat.configuration().to_vec(),
+            lat,
+            w_fixed,
+            done: Vec::new(),
+            next_fill: 0,
+            diff: Vec::new(),
+            log: CellLog(Vec::new()),
+        };
+        add_to(&mut ex.g, &mut ex.done, &ex.lat);
+        Ok(ex)
+    }
+
+    /// The graph so far (edges of unexpanded nodes are placeholders: check [`Explorer::is_expanded`]).
+    pub fn graph(&self) -> &Graph {
+        &self.g
+    }
+
+    /// Whether the edges of node `id` have been computed.
+    pub fn is_expanded(&self, id: u32) -> bool {
+        self.done[id as usize]
+    }
+
+    /// Computes both edges of node `id` (nothing if already done). New nodes are added while the
+    /// budget lasts.
+    pub fn expand(&mut self, id: u32) -> Result<(), GraphError> {
+        let k = id as usize;
+        if self.done[k] {
+            return Ok(());
         }
-        g.slips = lat.slips() - slips0;
-        Ok(g)
+        self.g.arena.load(k, &mut self.here);
+        let node = self.g.nodes[k];
+        for dir in [Dir::Up, Dir::Down] {
+            move_to(&mut self.lat, &self.here, &mut self.diff)?;
+            let edge = self.explore(&node, dir)?;
+            match dir {
+                Dir::Up => self.g.up[k] = edge,
+                Dir::Down => self.g.down[k] = edge,
+            }
+        }
+        self.done[k] = true;
+        Ok(())
     }
 
-    fn add_node(&mut self, lat: &Lattice) -> u32 {
-        let ((em, cm), (ep, cp)) = lat.stability_interval_fixed();
-        let id = self.arena.push(lat.configuration()) as u32;
-        self.index.insert(lat.hash(), id);
-        self.nodes.push(Node {
-            eps_minus: em,
-            eps_plus: ep,
-            cell_minus: cm as u32,
-            cell_plus: cp as u32,
-            hash: lat.hash(),
-        });
-        id
+    /// The edge of node `id` in direction `dir`, computing it first if needed.
+    pub fn edge(&mut self, id: u32, dir: Dir) -> Result<Edge, GraphError> {
+        self.expand(id)?;
+        Ok(*self.g.edge(id, dir))
     }
 
-    /// Computes one edge of `node`; `lat` is at the node's configuration.
-    fn explore(
-        &mut self,
-        lat: &mut Lattice,
-        node: &Node,
-        dir: Dir,
-        w_fixed: Option<i64>,
-        log: &mut CellLog,
-    ) -> Result<Edge, GraphError> {
+    /// Expands every node in numbering order until none is left (new nodes stop at the budget).
+    pub fn fill(&mut self) -> Result<(), GraphError> {
+        while self.next_fill < self.g.nodes.len() {
+            self.expand(self.next_fill as u32)?;
+            self.next_fill += 1;
+        }
+        Ok(())
+    }
+
+    /// Fills the graph and hands it over.
+    pub fn finish(mut self) -> Result<Graph, GraphError> {
+        self.fill()?;
+        self.g.slips = self.lat.slips() - self.slips0;
+        Ok(self.g)
+    }
+
+    /// Computes one edge of `node`; the working lattice is at the node's configuration.
+    fn explore(&mut self, node: &Node, dir: Dir) -> Result<Edge, GraphError> {
+        let g = &mut self.g;
+        let lat = &mut self.lat;
+        let log = &mut self.log;
         let (strain, trigger) = match dir {
             Dir::Up => (node.eps_plus, node.cell_plus),
             Dir::Down => (node.eps_minus, node.cell_minus),
@@ -312,20 +356,16 @@ impl Graph {
             strain,
             trigger,
             slips: 0,
-            cells_at: self.cells.len() as u32,
+            cells_at: g.cells.len() as u32,
             cells_len: 0,
         };
-        let inside = match (w_fixed, dir) {
+        let inside = match (self.w_fixed, dir) {
             (Some(w), Dir::Up) => strain < w,
             (Some(w), Dir::Down) => strain > -w,
             (None, _) => true,
         };
         // Leave room past the trigger for the target strain handed to `advance`.
-        if !inside
-            || !self
-                .scale
-                .strain_in_range(self.scale.strain_of(strain) * 1.001)
-        {
+        if !inside || !g.scale.strain_in_range(g.scale.strain_of(strain) * 1.001) {
             return Ok(edge);
         }
         set_strain_fixed(lat, strain);
@@ -342,28 +382,69 @@ impl Graph {
         edge.slips = log.0.len() as u64;
         log.0.sort_unstable();
         log.0.dedup();
-        self.cells.extend_from_slice(&log.0);
+        g.cells.extend_from_slice(&log.0);
         edge.cells_len = log.0.len() as u32;
         match settled {
             Ok(_) => {}
             Err(e @ (ModelError::AvalancheLoop { .. } | ModelError::AvalancheCap { .. })) => {
-                edge.to = Target::Failed(self.failures.len() as u32);
-                self.failures.push(e);
+                edge.to = Target::Failed(g.failures.len() as u32);
+                g.failures.push(e);
                 return Ok(edge);
             }
             Err(e) => return Err(e.into()),
         }
         let ell = lat.configuration();
-        let arena = &self.arena;
-        edge.to = match self
+        let arena = &g.arena;
+        edge.to = match g
             .index
             .find(lat.hash(), |id| arena.equals(id as usize, ell))
         {
             Some(id) => Target::Node(id),
-            None if self.nodes.len() < self.options.max_nodes => Target::Node(self.add_node(lat)),
+            None if g.nodes.len() < g.options.max_nodes => {
+                Target::Node(add_to(g, &mut self.done, lat))
+            }
             None => Target::Truncated,
         };
         Ok(edge)
+    }
+}
+
+/// Adds the node `lat` is at, with placeholder edges.
+fn add_to(g: &mut Graph, done: &mut Vec<bool>, lat: &Lattice) -> u32 {
+    let id = g.add_node(lat);
+    let placeholder = Edge {
+        to: Target::Outside,
+        strain: 0,
+        trigger: 0,
+        slips: 0,
+        cells_at: 0,
+        cells_len: 0,
+    };
+    g.up.push(placeholder);
+    g.down.push(placeholder);
+    done.push(false);
+    id
+}
+
+impl Graph {
+    /// Builds the graph reachable from the stable state `start` (which is not modified), breadth
+    /// first: nodes are numbered in discovery order.
+    pub fn build(start: &Lattice, options: BuildOptions) -> Result<Graph, GraphError> {
+        Explorer::new(start, options)?.finish()
+    }
+
+    fn add_node(&mut self, lat: &Lattice) -> u32 {
+        let ((em, cm), (ep, cp)) = lat.stability_interval_fixed();
+        let id = self.arena.push(lat.configuration()) as u32;
+        self.index.insert(lat.hash(), id);
+        self.nodes.push(Node {
+            eps_minus: em,
+            eps_plus: ep,
+            cell_minus: cm as u32,
+            cell_plus: cp as u32,
+            hash: lat.hash(),
+        });
+        id
     }
 
     /// Number of nodes.

@@ -1,7 +1,8 @@
 //! Transition graphs of mesostates (spec §9) and what-if previews for the explorer.
 //!
 //! Nodes are stable configurations ℓ with their stability interval; each has one U and one D
-//! transition. [`Graph::build`] explores them breadth first; [`scc`] finds the strongly connected
+//! transition. [`Graph::build`] explores them breadth first, [`Explorer`] on demand (a protocol
+//! walk first, then breadth first); [`scc`] finds the strongly connected
 //! components; [`analyse`] reads training cycles and return-point-memory tests off the graph and
 //! checks them against direct simulation; [`export`] writes DOT and JSON; [`preview`] shows what
 //! an avalanche would do without changing the state.
@@ -15,9 +16,10 @@ pub mod scc;
 pub mod store;
 
 pub use analyse::{
-    ComponentInfo, CycleStates, GraphCycle, RpmCheck, SimCycle, SubLoop, component_info,
-    cycle_agrees, drive, rpm_check, simulate_training, subloops, training_cycle,
+    ComponentInfo, CycleStates, Fixed, GraphCycle, RpmCheck, SimCycle, SubLoop, Walk,
+    component_info, cycle, cycle_agrees, cycle_on, drive, drive_on, rpm_check, rpm_check_on,
+    simulate_training, subloops, subloops_on, training_cycle, training_cycle_on,
 };
-pub use build::{BuildOptions, Dir, Edge, Graph, GraphError, GraphStats, Node, Target};
+pub use build::{BuildOptions, Dir, Edge, Explorer, Graph, GraphError, GraphStats, Node, Target};
 pub use preview::{Preview, What, preview};
 pub use scc::{Components, components};
