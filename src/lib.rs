@@ -6,6 +6,7 @@
 pub mod benchmark;
 pub mod cli;
 pub mod ensemble;
+pub mod graph;
 pub mod io;
 pub mod model;
 pub mod observe;
