@@ -13,12 +13,28 @@ fn main() {
         lat.drive_to_fixed(-amp, &mut NoObserver).unwrap();
         lat.drive_to_fixed(0, &mut NoObserver).unwrap();
         cyc = c;
-        if lat.hash() == h0 { break; }
+        if lat.hash() == h0 {
+            break;
+        }
     }
-    println!("cycles {cyc} slips {} in {:?} -> {:.1} M/s; stress {}", lat.slips(), t.elapsed(), lat.slips() as f64 / t.elapsed().as_secs_f64() / 1e6, lat.macro_stress());
+    println!(
+        "cycles {cyc} slips {} in {:?} -> {:.1} M/s; stress {}",
+        lat.slips(),
+        t.elapsed(),
+        lat.slips() as f64 / t.elapsed().as_secs_f64() / 1e6,
+        lat.macro_stress()
+    );
     println!("recompute equal: {}", lat.recompute().unwrap());
-    let mut l2 = build(ModelParams::default(), 1, Preparation::Fresh).unwrap().0;
+    let mut l2 = build(ModelParams::default(), 1, Preparation::Fresh)
+        .unwrap()
+        .0;
     let t = std::time::Instant::now();
     l2.drive_to(1.0, &mut NoObserver).unwrap();
-    println!("monotonic slips {} in {:?} -> {:.1} M/s; stress {}", l2.slips(), t.elapsed(), l2.slips() as f64 / t.elapsed().as_secs_f64() / 1e6, l2.macro_stress());
+    println!(
+        "monotonic slips {} in {:?} -> {:.1} M/s; stress {}",
+        l2.slips(),
+        t.elapsed(),
+        l2.slips() as f64 / t.elapsed().as_secs_f64() / 1e6,
+        l2.macro_stress()
+    );
 }

@@ -4,4 +4,7 @@
 //! protocols and observables sit on it; [`cli`] (and the explorer) are thin layers over both.
 
 pub mod cli;
+pub mod config;
 pub mod model;
+pub mod scenario;
+pub mod tui;

@@ -3,11 +3,11 @@
 use clap::{Parser, Subcommand};
 
 pub mod bench;
+pub mod figure;
 pub mod graph;
 pub mod merge;
 pub mod replay;
 pub mod state;
-pub mod figure;
 pub mod train;
 pub mod tui;
 

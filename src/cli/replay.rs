@@ -1,14 +1,61 @@
-//! `qmep replay`.
+//! `qmep replay FILE.ron`: re-run a scenario headless and check every checkpoint hash.
+
+use std::path::PathBuf;
 
 use clap::Args;
 
 use super::CliError;
+use crate::scenario::{Scenario, replay};
 
 /// Arguments of `qmep replay`.
 #[derive(Debug, Args, Default)]
-pub struct ReplayArgs {}
+pub struct ReplayArgs {
+    /// Scenario files (RON) to replay.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Also print the notes of every step.
+    #[arg(long, short)]
+    pub verbose: bool,
+}
 
-/// Runs `qmep replay`.
-pub fn run(_args: ReplayArgs) -> Result<(), CliError> {
-    Err(CliError::run("qmep replay is not built yet"))
+/// Runs `qmep replay`: exit 0 only when every hash of every file matches.
+pub fn run(args: ReplayArgs) -> Result<(), CliError> {
+    let mut failed = Vec::new();
+    for f in &args.files {
+        let sc = Scenario::load(f).map_err(CliError::input)?;
+        let rep = replay(&sc).map_err(|e| CliError::run(format!("{}: {e}", f.display())))?;
+        if args.verbose {
+            for n in &rep.notes {
+                println!("  {n}");
+            }
+        }
+        match &rep.divergence {
+            None => println!(
+                "{}: ok, {} steps, {} of {} checkpoints match; {} cycles, {}, state {}",
+                f.display(),
+                rep.steps,
+                rep.matched,
+                sc.checkpoints.len(),
+                rep.cycles,
+                rep.cycle_state,
+                rep.final_hash
+            ),
+            Some((step, want, got)) => {
+                println!(
+                    "{}: DIVERGED at step {step} ({}): expected state {want}, got {got}",
+                    f.display(),
+                    sc.actions[step - 1].step.label()
+                );
+                failed.push(f.display().to_string());
+            }
+        }
+    }
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(CliError::run(format!(
+            "replay diverged for {}",
+            failed.join(", ")
+        )))
+    }
 }

@@ -1,14 +1,95 @@
-//! `qmep tui`.
+//! `qmep tui [FILE.ron]`, also what `qmep` alone runs: the terminal explorer.
+
+use std::path::PathBuf;
 
 use clap::Args;
 
 use super::CliError;
+use crate::config::Config;
+use crate::scenario::{Scenario, Session};
+use crate::tui::App;
+use crate::tui::theme::Theme;
 
 /// Arguments of `qmep tui`.
 #[derive(Debug, Args, Default)]
-pub struct TuiArgs {}
+pub struct TuiArgs {
+    /// A scenario to open as a guided tour (e.g. scenarios/01-first-plastic-event.ron).
+    pub scenario: Option<PathBuf>,
+    /// Settings file (TOML; see qmep.sample.toml). Default: ~/.config/qmep/config.toml if it
+    /// exists.
+    #[arg(long, short)]
+    pub config: Option<PathBuf>,
+    /// Start with mouse capture off (text can be selected; `m` toggles).
+    #[arg(long)]
+    pub no_mouse: bool,
+    /// Colours: auto, truecolor, 256 or mono (overrides the config).
+    #[arg(long)]
+    pub colors: Option<String>,
+    /// Frames per second cap (1 to 60; default 30).
+    #[arg(long)]
+    pub fps: Option<u32>,
+}
+
+fn load_config(path: Option<&PathBuf>) -> Result<Config, CliError> {
+    match path {
+        Some(p) => Config::load(p).map_err(CliError::input),
+        None => {
+            let home = std::env::var_os("XDG_CONFIG_HOME")
+                .map(PathBuf::from)
+                .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".config")));
+            match home.map(|h| h.join("qmep").join("config.toml")) {
+                Some(p) if p.exists() => Config::load(&p).map_err(CliError::input),
+                _ => Ok(Config::default()),
+            }
+        }
+    }
+}
+
+/// Builds the explorer from the arguments (everything but the terminal).
+pub fn build_app(args: &TuiArgs) -> Result<(App, u32), CliError> {
+    let mut cfg = load_config(args.config.as_ref())?;
+    if let Some(c) = &args.colors {
+        cfg.theme.colors = Some(c.clone());
+    }
+    let keymap = cfg.keymap().map_err(CliError::input)?;
+    let theme = Theme {
+        palette: cfg.palette().map_err(CliError::input)?,
+        mode: cfg
+            .color_mode(true)
+            .map_err(|e| CliError::input(format!("--colors: {e}")))?,
+    };
+    let fps = args.fps.unwrap_or(cfg.ui.fps);
+    if !(1..=60).contains(&fps) {
+        return Err(CliError::input(format!("--fps {fps}: expected 1 to 60")));
+    }
+    let mut app = match &args.scenario {
+        Some(p) => {
+            let sc = Scenario::load(p).map_err(CliError::input)?;
+            let mut app = App::with_scenario(sc, keymap, theme).map_err(CliError::input)?;
+            app.source = Some(p.clone());
+            app
+        }
+        None => {
+            let setup = cfg.setup().map_err(CliError::input)?;
+            let session = Session::new(setup).map_err(CliError::input)?;
+            App::new(session, keymap, theme)
+        }
+    };
+    app.mouse = cfg.ui.mouse && !args.no_mouse;
+    app.out_dir = PathBuf::from(&cfg.ui.output_dir);
+    app.amplitude_step = cfg.ui.amplitude_step;
+    Ok((app, fps))
+}
 
 /// Runs `qmep tui`.
-pub fn run(_args: TuiArgs) -> Result<(), CliError> {
-    Err(CliError::run("qmep tui is not built yet"))
+pub fn run(args: TuiArgs) -> Result<(), CliError> {
+    // Check the terminal first: without one there is nothing to build the explorer for.
+    if !crate::tui::run::have_terminal() {
+        return Err(CliError::input(
+            "the explorer needs a terminal, and stdin/stdout are not one. Run qmep in a terminal, \
+             or use `qmep replay FILE.ron` to re-run a scenario headless (`qmep --help` lists all commands)",
+        ));
+    }
+    let (mut app, fps) = build_app(&args)?;
+    crate::tui::run(&mut app, fps).map_err(CliError::run)
 }

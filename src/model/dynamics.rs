@@ -393,7 +393,11 @@ impl Lattice {
     }
 
     /// Drives the strain monotonically to `eps`, relaxing every avalanche.
-    pub fn drive_to<O: Observer>(&mut self, eps: f64, obs: &mut O) -> Result<DriveStats, ModelError> {
+    pub fn drive_to<O: Observer>(
+        &mut self,
+        eps: f64,
+        obs: &mut O,
+    ) -> Result<DriveStats, ModelError> {
         let t = self.strain_target(eps)?;
         self.drive_to_fixed(t, obs)
     }

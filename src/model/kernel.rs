@@ -145,7 +145,11 @@ impl Kernel {
 fn shape_table(n: usize, disc: Discretization) -> Vec<f64> {
     let wave = |k: usize| -> f64 {
         // FFT index k stands for k or k − N; the symbol is even, so the sign does not matter.
-        let signed = if k <= n / 2 { k as f64 } else { k as f64 - n as f64 };
+        let signed = if k <= n / 2 {
+            k as f64
+        } else {
+            k as f64 - n as f64
+        };
         let q = 2.0 * std::f64::consts::PI * signed / n as f64;
         match disc {
             Discretization::Cont => q,
@@ -213,9 +217,21 @@ mod tests {
                     ..Default::default()
                 },
             );
-            assert!((k.at(0, 0) - g00).abs() < 1e-5, "N={n} {d:?} G00={}", k.at(0, 0));
-            assert!((k.at(1, 0) - g10).abs() < 1e-5, "N={n} {d:?} G10={}", k.at(1, 0));
-            assert!((k.at(1, 1) - g11).abs() < 1e-5, "N={n} {d:?} G11={}", k.at(1, 1));
+            assert!(
+                (k.at(0, 0) - g00).abs() < 1e-5,
+                "N={n} {d:?} G00={}",
+                k.at(0, 0)
+            );
+            assert!(
+                (k.at(1, 0) - g10).abs() < 1e-5,
+                "N={n} {d:?} G10={}",
+                k.at(1, 0)
+            );
+            assert!(
+                (k.at(1, 1) - g11).abs() < 1e-5,
+                "N={n} {d:?} G11={}",
+                k.at(1, 1)
+            );
         }
     }
 

@@ -182,7 +182,14 @@ impl Lattice {
         );
         let ell = self.ell.clone();
         self.set_configuration(&ell)?;
-        Ok(before == (self.a.clone(), self.b.clone(), self.sum_s, self.hash, self.min))
+        Ok(before
+            == (
+                self.a.clone(),
+                self.b.clone(),
+                self.sum_s,
+                self.hash,
+                self.min,
+            ))
     }
 
     /// The shared physics.

@@ -309,7 +309,9 @@ mod tests {
     }
 
     fn lcg(s: &mut u64) -> u64 {
-        *s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        *s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         *s >> 17
     }
 
@@ -317,7 +319,9 @@ mod tests {
     fn every_variant_and_layout_matches_the_reference() {
         for n in [4, 5, 16, 17, 64, 65, 80] {
             let mut s = 1u64;
-            let g: Vec<i32> = (0..n * n).map(|_| (lcg(&mut s) % 2001) as i32 - 1000).collect();
+            let g: Vec<i32> = (0..n * n)
+                .map(|_| (lcg(&mut s) % 2001) as i32 - 1000)
+                .collect();
             let layout = KernelLayout::new(n, &g);
             for isa in [Isa::Portable, Isa::Avx2, Isa::Avx512] {
                 if !isa.supported() {
@@ -329,7 +333,11 @@ mod tests {
                 let (mut ra, mut rb) = (a.clone(), b.clone());
                 for step in 0..40 {
                     let j = (lcg(&mut s) as usize) % (n * n);
-                    let d = if step % 3 == 0 { 0 } else { (lcg(&mut s) % 7) as i32 - 3 };
+                    let d = if step % 3 == 0 {
+                        0
+                    } else {
+                        (lcg(&mut s) % 7) as i32 - 3
+                    };
                     let m = layout.apply(isa, &mut a, &mut b, j, d);
                     let r = reference(n, &g, &mut ra, &mut rb, j, d);
                     assert_eq!(a, ra, "N={n} {isa:?}");

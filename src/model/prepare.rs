@@ -161,11 +161,11 @@ fn age(
     let layout = phys.layout();
     let isa = phys.isa();
     let renew_slip = |j: usize,
-                          dir: i8,
-                          rng: &mut ChaCha8Rng,
-                          a: &mut Vec<i64>,
-                          b: &mut Vec<i64>,
-                          thr: &mut Vec<(i64, i64)>| {
+                      dir: i8,
+                      rng: &mut ChaCha8Rng,
+                      a: &mut Vec<i64>,
+                      b: &mut Vec<i64>,
+                      thr: &mut Vec<(i64, i64)>| {
         let (sp, sm) = (draw(rng), draw(rng));
         let (old_sp, old_sm) = thr[j];
         // Δε ~ U[0, η(σ^d_old + σ^{−d}_new)/2].

@@ -1,0 +1,278 @@
+//! Settings from TOML: key bindings, theme and defaults for new sessions. Every field is
+//! optional; unknown keys are errors that name the key (and suggest the closest one).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::Deserialize;
+
+use crate::model::Preparation;
+use crate::scenario::{Protocol, Setup};
+use crate::tui::keymap::Keymap;
+use crate::tui::theme::{ColorMode, Palette};
+
+/// The whole config file.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    /// `[keys]`: binding name → key or list of keys.
+    pub keys: BTreeMap<String, Keys>,
+    /// `[theme]`.
+    pub theme: ThemeConfig,
+    /// `[defaults]`: the session `qmep` opens without a scenario.
+    pub defaults: Defaults,
+    /// `[ui]`.
+    pub ui: UiConfig,
+}
+
+/// One key or several.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum Keys {
+    /// `quit = "q"`.
+    One(String),
+    /// `quit = ["q", "ctrl+c"]`.
+    Many(Vec<String>),
+}
+
+/// `[theme]`.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct ThemeConfig {
+    /// "viridis" (default), "cividis", "magma", "grey".
+    pub palette: Option<String>,
+    /// "auto" (default), "truecolor", "256", "mono".
+    pub colors: Option<String>,
+}
+
+/// `[defaults]`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct Defaults {
+    /// Lattice side N.
+    pub size: usize,
+    /// Landscape seed.
+    pub seed: u64,
+    /// "pa" (poorly aged, default), "fresh" or "aged:SWEEPS".
+    pub preparation: String,
+    /// Training amplitude ε_T.
+    pub amplitude: f64,
+    /// Largest read-out amplitude.
+    pub readout_max: f64,
+    /// Number of read-out amplitudes.
+    pub readout_points: u32,
+    /// Training budget of "until limit cycle".
+    pub max_cycles: u32,
+}
+
+impl Default for Defaults {
+    fn default() -> Self {
+        let p = Protocol::default();
+        Defaults {
+            size: 32,
+            seed: 1,
+            preparation: "pa".into(),
+            amplitude: p.amplitude,
+            readout_max: p.readout_max,
+            readout_points: p.readout_points,
+            max_cycles: p.max_cycles,
+        }
+    }
+}
+
+/// `[ui]`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct UiConfig {
+    /// Frame cap (1 to 60; default 30).
+    pub fps: u32,
+    /// Capture the mouse (default true; `m` toggles).
+    pub mouse: bool,
+    /// Step of `[` and `]` on ε_T.
+    pub amplitude_step: f64,
+    /// Folder for exports and saves (default: the current directory).
+    pub output_dir: String,
+}
+
+impl Default for UiConfig {
+    fn default() -> Self {
+        UiConfig {
+            fps: 30,
+            mouse: true,
+            amplitude_step: 0.005,
+            output_dir: ".".into(),
+        }
+    }
+}
+
+/// The commented sample config, shipped as `qmep.sample.toml`.
+pub const SAMPLE: &str = include_str!("../qmep.sample.toml");
+
+/// " (did you mean \"x\"?)" for the closest candidate, or "".
+pub fn did_you_mean(word: &str, candidates: &[&str]) -> String {
+    let best = candidates
+        .iter()
+        .map(|c| (edit_distance(word, c), *c))
+        .min_by_key(|x| x.0);
+    match best {
+        Some((d, c)) if d <= 3.max(word.len() / 3) => format!(" (did you mean \"{c}\"?)"),
+        _ => format!(" (known: {})", candidates.join(", ")),
+    }
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.iter().enumerate() {
+        let mut cur = vec![i + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != cb);
+            cur.push(sub.min(prev[j + 1] + 1).min(cur[j] + 1));
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+impl Config {
+    /// Parses TOML text; `origin` names the file in messages.
+    pub fn parse(text: &str, origin: &str) -> Result<Config, String> {
+        let cfg: Config = toml::from_str(text).map_err(|e| {
+            let at = e
+                .span()
+                .map(|s| {
+                    let line = text[..s.start].matches('\n').count() + 1;
+                    let col = s.start - text[..s.start].rfind('\n').map(|p| p + 1).unwrap_or(0) + 1;
+                    format!(":{line}:{col}")
+                })
+                .unwrap_or_default();
+            format!("{origin}{at}: {}", e.message())
+        })?;
+        cfg.keymap().map_err(|e| format!("{origin}: {e}"))?;
+        cfg.palette().map_err(|e| format!("{origin}: {e}"))?;
+        cfg.color_mode(false)
+            .map_err(|e| format!("{origin}: {e}"))?;
+        cfg.setup().map_err(|e| format!("{origin}: {e}"))?;
+        if !(1..=60).contains(&cfg.ui.fps) {
+            return Err(format!(
+                "{origin}: ui.fps = {}: expected 1 to 60",
+                cfg.ui.fps
+            ));
+        }
+        if !(cfg.ui.amplitude_step.is_finite() && cfg.ui.amplitude_step > 0.0) {
+            return Err(format!(
+                "{origin}: ui.amplitude_step = {}: expected a positive strain",
+                cfg.ui.amplitude_step
+            ));
+        }
+        Ok(cfg)
+    }
+
+    /// Reads a config file.
+    pub fn load(path: &Path) -> Result<Config, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read config {}: {e}", path.display()))?;
+        Config::parse(&text, &path.display().to_string())
+    }
+
+    /// The keymap: defaults with the `[keys]` overrides; duplicates are errors.
+    pub fn keymap(&self) -> Result<Keymap, String> {
+        let mut km = Keymap::default();
+        for (name, keys) in &self.keys {
+            let list = match keys {
+                Keys::One(k) => vec![k.clone()],
+                Keys::Many(v) => v.clone(),
+            };
+            km.rebind(name, &list)?;
+        }
+        km.check_duplicates()?;
+        Ok(km)
+    }
+
+    /// The colour map.
+    pub fn palette(&self) -> Result<Palette, String> {
+        match self.theme.palette.as_deref() {
+            None => Ok(Palette::Viridis),
+            Some(p) => Palette::parse(p).ok_or_else(|| {
+                format!(
+                    "theme.palette = \"{p}\": unknown palette{}",
+                    did_you_mean(p, &Palette::NAMES)
+                )
+            }),
+        }
+    }
+
+    /// The colour mode; "auto" looks at NO_COLOR and COLORTERM (`detect`).
+    pub fn color_mode(&self, detect: bool) -> Result<ColorMode, String> {
+        match self.theme.colors.as_deref().unwrap_or("auto") {
+            "auto" => Ok(if detect {
+                ColorMode::detect()
+            } else {
+                ColorMode::TrueColor
+            }),
+            "truecolor" | "24bit" => Ok(ColorMode::TrueColor),
+            "256" => Ok(ColorMode::Indexed),
+            "mono" | "none" => Ok(ColorMode::Mono),
+            other => Err(format!(
+                "theme.colors = \"{other}\": expected auto, truecolor, 256 or mono"
+            )),
+        }
+    }
+
+    /// The default session setup.
+    pub fn setup(&self) -> Result<Setup, String> {
+        let d = &self.defaults;
+        let preparation = Preparation::parse(&d.preparation).ok_or_else(|| {
+            format!(
+                "defaults.preparation = \"{}\": expected \"pa\", \"fresh\" or \"aged:SWEEPS\"",
+                d.preparation
+            )
+        })?;
+        let params = crate::model::ModelParams::with_size(d.size);
+        params.validate().map_err(|e| format!("defaults.{e}"))?;
+        let protocol = Protocol {
+            amplitude: d.amplitude,
+            readout_max: d.readout_max,
+            readout_points: d.readout_points,
+            max_cycles: d.max_cycles,
+            ..Protocol::default()
+        };
+        protocol
+            .validate()
+            .map_err(|e| format!("defaults: {}", e.trim_start_matches("protocol.")))?;
+        Ok(Setup {
+            params,
+            seed: d.seed,
+            preparation,
+            protocol,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sample_parses_and_matches_defaults() {
+        let c = Config::parse(SAMPLE, "qmep.sample.toml").unwrap();
+        assert_eq!(c.keymap().unwrap(), Keymap::default());
+        assert_eq!(c.setup().unwrap(), Config::default().setup().unwrap());
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        let e = Config::parse("[theme]\npalete = \"cividis\"\n", "c.toml").unwrap_err();
+        assert!(e.starts_with("c.toml:2:1"), "{e}");
+        assert!(e.contains("palete"), "{e}");
+        let e = Config::parse("[theme]\npalette = \"viridi\"\n", "c.toml").unwrap_err();
+        assert!(e.contains("did you mean \"viridis\""), "{e}");
+        let e = Config::parse("[keys]\nsave = \"a\"\n", "c.toml").unwrap_err();
+        assert!(e.contains("bound to both"), "{e}");
+        let e = Config::parse("[defaults]\nsize = 2\n", "c.toml").unwrap_err();
+        assert!(e.contains("size"), "{e}");
+        let e = Config::parse("[ui]\nfps = \"fast\"\n", "c.toml").unwrap_err();
+        assert!(e.contains("c.toml:2:7"), "{e}");
+    }
+}

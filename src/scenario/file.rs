@@ -1,0 +1,258 @@
+//! The scenario file: RON with a format version, read with clear errors and written atomically.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::session::{Done, Session, Setup};
+use super::step::Protocol;
+use crate::model::{ModelParams, Preparation};
+
+/// The format version this build writes and reads.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// A caption of a guided tour, shown when the replay reaches a step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Caption {
+    /// Shown before the step with this index runs (the number of steps done); `actions.len()`
+    /// shows it at the end.
+    pub at: usize,
+    /// The text: what to watch, why it happens, which figure of the paper it is.
+    pub text: String,
+    /// Stop the tour here until the user continues.
+    #[serde(default)]
+    pub pause: bool,
+}
+
+/// A state hash after a step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Checkpoint {
+    /// Number of steps done (1: after the first).
+    pub after: usize,
+    /// The session's state hash, 16 hex digits.
+    pub hash: String,
+}
+
+/// A saved scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// File format version ([`FORMAT_VERSION`]).
+    pub format_version: u32,
+    /// Title.
+    #[serde(default)]
+    pub name: String,
+    /// What the scenario shows.
+    #[serde(default)]
+    pub description: String,
+    /// Model parameters (defaults: the paper's).
+    #[serde(default)]
+    pub params: ModelParams,
+    /// Landscape seed.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Preparation of the glass.
+    #[serde(default)]
+    pub preparation: Preparation,
+    /// Initial protocol settings.
+    #[serde(default)]
+    pub protocol: Protocol,
+    /// The recorded commands.
+    #[serde(default)]
+    pub actions: Vec<Done>,
+    /// State hashes after steps.
+    #[serde(default)]
+    pub checkpoints: Vec<Checkpoint>,
+    /// Tour captions.
+    #[serde(default)]
+    pub captions: Vec<Caption>,
+}
+
+fn default_seed() -> u64 {
+    1
+}
+
+impl Scenario {
+    /// A new empty scenario on a setup.
+    pub fn new(setup: Setup) -> Scenario {
+        Scenario {
+            format_version: FORMAT_VERSION,
+            name: String::new(),
+            description: String::new(),
+            params: setup.params,
+            seed: setup.seed,
+            preparation: setup.preparation,
+            protocol: setup.protocol,
+            actions: Vec::new(),
+            checkpoints: Vec::new(),
+            captions: Vec::new(),
+        }
+    }
+
+    /// The setup the session starts from.
+    pub fn setup(&self) -> Setup {
+        Setup {
+            params: self.params,
+            seed: self.seed,
+            preparation: self.preparation,
+            protocol: self.protocol,
+        }
+    }
+
+    /// Parses RON text; `origin` names the file in messages.
+    pub fn parse(text: &str, origin: &str) -> Result<Scenario, String> {
+        let sc: Scenario = ron::from_str(text).map_err(|e| {
+            format!(
+                "{origin}:{}:{}: {} (see scenarios/*.ron for the format)",
+                e.span.start.line, e.span.start.col, e.code
+            )
+        })?;
+        if sc.format_version != FORMAT_VERSION {
+            return Err(format!(
+                "{origin}: format_version {} is not supported; this qmep reads version {FORMAT_VERSION}",
+                sc.format_version
+            ));
+        }
+        sc.params
+            .validate()
+            .map_err(|e| format!("{origin}: params: {e}"))?;
+        sc.preparation
+            .validate()
+            .map_err(|e| format!("{origin}: preparation: {e}"))?;
+        sc.protocol
+            .validate()
+            .map_err(|e| format!("{origin}: {e}"))?;
+        for c in &sc.captions {
+            if c.at > sc.actions.len() {
+                return Err(format!(
+                    "{origin}: a caption is at step {}, but there are only {} actions",
+                    c.at,
+                    sc.actions.len()
+                ));
+            }
+        }
+        for c in &sc.checkpoints {
+            if c.after == 0 || c.after > sc.actions.len() {
+                return Err(format!(
+                    "{origin}: checkpoint after step {} is outside 1..={}",
+                    c.after,
+                    sc.actions.len()
+                ));
+            }
+            if u64::from_str_radix(&c.hash, 16).is_err() || c.hash.len() != 16 {
+                return Err(format!(
+                    "{origin}: checkpoint after step {}: hash {:?} is not 16 hex digits",
+                    c.after, c.hash
+                ));
+            }
+        }
+        Ok(sc)
+    }
+
+    /// Reads a scenario file.
+    pub fn load(path: &Path) -> Result<Scenario, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read scenario {}: {e}", path.display()))?;
+        Scenario::parse(&text, &path.display().to_string())
+    }
+
+    /// Pretty RON text.
+    pub fn to_ron(&self) -> String {
+        let cfg = ron::ser::PrettyConfig::default()
+            .depth_limit(3)
+            .struct_names(false);
+        ron::ser::to_string_pretty(self, cfg).expect("a scenario always serializes")
+    }
+
+    /// Writes the scenario to `path` atomically (temp file, then rename).
+    pub fn save(&self, path: &Path) -> Result<(), String> {
+        write_atomic(path, self.to_ron().as_bytes())
+    }
+
+    /// A scenario recording `session`'s history, with a checkpoint hash after every step.
+    pub fn record(
+        session: &Session,
+        name: &str,
+        description: &str,
+        captions: Vec<Caption>,
+    ) -> Scenario {
+        let mut sc = Scenario::new(*session.setup());
+        sc.name = name.into();
+        sc.description = description.into();
+        sc.actions = session.log().to_vec();
+        sc.checkpoints = session
+            .hashes()
+            .iter()
+            .enumerate()
+            .map(|(i, h)| Checkpoint {
+                after: i + 1,
+                hash: format!("{h:016x}"),
+            })
+            .collect();
+        sc.captions = captions
+            .into_iter()
+            .filter(|c| c.at <= sc.actions.len())
+            .collect();
+        sc
+    }
+}
+
+/// Writes bytes to a temp file beside `path`, then renames it over `path`.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    use std::io::Write;
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .ok_or_else(|| format!("{} is not a file name", path.display()))?;
+    let tmp = dir.join(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let res = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    res.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        format!("cannot write {}: {e}", path.display())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Step;
+
+    #[test]
+    fn round_trip_and_errors() {
+        let mut sc = Scenario::new(Setup {
+            params: ModelParams::with_size(8),
+            seed: 3,
+            preparation: Preparation::Fresh,
+            protocol: Protocol::default(),
+        });
+        sc.actions.push(Done {
+            step: Step::SetAmplitude(0.0312345678901),
+            units: None,
+        });
+        sc.actions.push(Done {
+            step: Step::Cycle,
+            units: Some(17),
+        });
+        let back = Scenario::parse(&sc.to_ron(), "x.ron").unwrap();
+        assert_eq!(back, sc);
+        let err = Scenario::parse("(format_version: 1, sed: 3)", "bad.ron").unwrap_err();
+        assert!(err.starts_with("bad.ron:1:"), "{err}");
+        assert!(err.contains("sed"), "{err}");
+        let err = Scenario::parse("(format_version: 9)", "v.ron").unwrap_err();
+        assert!(err.contains("format_version 9"), "{err}");
+    }
+}

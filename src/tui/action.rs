@@ -1,0 +1,74 @@
+//! Everything the explorer can be asked to do. Keys map to these (see [`super::keymap`]); only
+//! [`super::App::update`] acts on them. Simulation commands are wrapped [`Step`]s, which is what a
+//! scenario records.
+
+use crate::scenario::Step;
+
+/// An explorer command.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Action {
+    /// A simulation command (recorded in the scenario).
+    Sim(Step),
+    /// Go back to the end of the previous avalanche.
+    StepBack,
+    /// Go back to the prepared glass.
+    RewindStart,
+    /// Go to the end of cycle n (back by re-simulation, forward by running cycles).
+    JumpToCycle(u64),
+    /// Ask for a cycle number to jump to.
+    PromptJump,
+    /// Ask for an exact training amplitude.
+    PromptAmplitude,
+    /// Ask for the read-out range ("max points").
+    PromptReadout,
+    /// Start or stop continuous stepping (or the tour, when one is loaded).
+    TogglePlay,
+    /// Step faster while playing.
+    Faster,
+    /// Step slower while playing.
+    Slower,
+    /// Cancel the running command; close a popup.
+    Cancel,
+    /// Continue the guided tour by one step.
+    TourNext,
+    /// ε_T up by the amplitude increment.
+    AmplitudeUp,
+    /// ε_T down by the amplitude increment.
+    AmplitudeDown,
+    /// Flip the cycle phase (0 → −ε_T first).
+    FlipPhase,
+    /// Flip the read-out phase (in phase / out of phase).
+    FlipReadoutPhase,
+    /// Largest read-out amplitude up.
+    ReadoutUp,
+    /// Largest read-out amplitude down.
+    ReadoutDown,
+    /// Next field of the lattice map.
+    NextField,
+    /// Previous field of the lattice map.
+    PrevField,
+    /// Move the cell cursor.
+    Move(i32, i32),
+    /// Zoom the map in (more screen cells per lattice cell).
+    ZoomIn,
+    /// Zoom out.
+    ZoomOut,
+    /// Fit the lattice to the panel.
+    ZoomFit,
+    /// Switch the lower-right panel (histograms, distances, avalanche log, …).
+    NextView,
+    /// Next colour map.
+    NextPalette,
+    /// Export the visible panels' data and a text capture of the screen.
+    Export,
+    /// Save the session as a scenario.
+    Save,
+    /// Show or hide the key help.
+    ToggleHelp,
+    /// Turn mouse capture on or off.
+    ToggleMouse,
+    /// Quit.
+    Quit,
+    /// A mouse click at a terminal position.
+    Click(u16, u16),
+}

@@ -1,0 +1,656 @@
+//! The data-driven keymap: every binding has a name (for the TOML config), keys, a description
+//! (for the `?` help and the hint bar) and a group. Nothing else decides what a key does.
+
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+
+use super::action::Action;
+use crate::scenario::Step;
+
+/// Where a key is pressed: the main screen or the help popup.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Context {
+    /// The panels.
+    Main,
+    /// The help popup is open.
+    Help,
+}
+
+/// One binding.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Binding {
+    /// Config name, e.g. "avalanche".
+    pub name: &'static str,
+    /// What it does.
+    pub action: Action,
+    /// Keys, as parsed key events.
+    pub keys: Vec<KeyEvent>,
+    /// One line for the help.
+    pub desc: &'static str,
+    /// Help group.
+    pub group: &'static str,
+    /// Shown in the hint bar.
+    pub hint: bool,
+}
+
+/// The default table: (name, action, keys, description, group, hint).
+type Row = (
+    &'static str,
+    Action,
+    &'static [&'static str],
+    &'static str,
+    &'static str,
+    bool,
+);
+
+const DEFAULTS: &[Row] = &[
+    (
+        "slip",
+        Action::Sim(Step::Slip),
+        &["e", "."],
+        "one plastic event (slip)",
+        "step",
+        false,
+    ),
+    (
+        "avalanche",
+        Action::Sim(Step::Avalanche),
+        &["a", "enter"],
+        "one whole avalanche",
+        "step",
+        true,
+    ),
+    (
+        "quarter",
+        Action::Sim(Step::Quarter),
+        &["1"],
+        "quarter cycle (to ±ε_T or 0)",
+        "step",
+        false,
+    ),
+    (
+        "half",
+        Action::Sim(Step::Half),
+        &["2"],
+        "half cycle",
+        "step",
+        false,
+    ),
+    (
+        "cycle",
+        Action::Sim(Step::Cycle),
+        &["3"],
+        "full cycle",
+        "step",
+        true,
+    ),
+    (
+        "until-limit-cycle",
+        Action::Sim(Step::UntilLimitCycle),
+        &["t"],
+        "train until a limit cycle",
+        "step",
+        true,
+    ),
+    (
+        "readout",
+        Action::Sim(Step::Readout),
+        &["r"],
+        "parallel read-out sweep from here",
+        "step",
+        true,
+    ),
+    (
+        "play",
+        Action::TogglePlay,
+        &["space"],
+        "play / pause (the tour, if one is open)",
+        "step",
+        true,
+    ),
+    (
+        "tour-next",
+        Action::TourNext,
+        &["n"],
+        "next step of the guided tour",
+        "step",
+        false,
+    ),
+    (
+        "faster",
+        Action::Faster,
+        &[">"],
+        "play faster",
+        "step",
+        false,
+    ),
+    (
+        "slower",
+        Action::Slower,
+        &["<"],
+        "play slower",
+        "step",
+        false,
+    ),
+    (
+        "cancel",
+        Action::Cancel,
+        &["esc"],
+        "cancel a running step / close popup",
+        "step",
+        false,
+    ),
+    (
+        "step-back",
+        Action::StepBack,
+        &["backspace", "u"],
+        "step back one avalanche",
+        "time",
+        true,
+    ),
+    (
+        "rewind",
+        Action::RewindStart,
+        &["home"],
+        "rewind to the prepared glass",
+        "time",
+        false,
+    ),
+    (
+        "jump",
+        Action::PromptJump,
+        &["g"],
+        "jump to cycle number…",
+        "time",
+        false,
+    ),
+    (
+        "amplitude-up",
+        Action::AmplitudeUp,
+        &["]"],
+        "training amplitude ε_T up",
+        "protocol",
+        false,
+    ),
+    (
+        "amplitude-down",
+        Action::AmplitudeDown,
+        &["["],
+        "training amplitude ε_T down",
+        "protocol",
+        false,
+    ),
+    (
+        "amplitude",
+        Action::PromptAmplitude,
+        &["A"],
+        "set ε_T exactly…",
+        "protocol",
+        false,
+    ),
+    (
+        "phase",
+        Action::FlipPhase,
+        &["p"],
+        "flip cycle phase (+ε_T or −ε_T first)",
+        "protocol",
+        false,
+    ),
+    (
+        "readout-up",
+        Action::ReadoutUp,
+        &["}"],
+        "read-out range up",
+        "protocol",
+        false,
+    ),
+    (
+        "readout-down",
+        Action::ReadoutDown,
+        &["{"],
+        "read-out range down",
+        "protocol",
+        false,
+    ),
+    (
+        "readout-range",
+        Action::PromptReadout,
+        &["R"],
+        "set read-out range (max points)…",
+        "protocol",
+        false,
+    ),
+    (
+        "readout-phase",
+        Action::FlipReadoutPhase,
+        &["P"],
+        "flip read-out phase (in / out of phase)",
+        "protocol",
+        false,
+    ),
+    (
+        "pin",
+        Action::Sim(Step::PinReference),
+        &["b"],
+        "pin this state as the Δℓ reference",
+        "protocol",
+        false,
+    ),
+    (
+        "next-field",
+        Action::NextField,
+        &["f", "tab"],
+        "next lattice field",
+        "view",
+        true,
+    ),
+    (
+        "prev-field",
+        Action::PrevField,
+        &["F", "backtab"],
+        "previous lattice field",
+        "view",
+        false,
+    ),
+    (
+        "next-view",
+        Action::NextView,
+        &["v"],
+        "switch lower panel (histograms / distances / log)",
+        "view",
+        true,
+    ),
+    (
+        "left",
+        Action::Move(-1, 0),
+        &["left", "h"],
+        "cursor left",
+        "view",
+        false,
+    ),
+    (
+        "right",
+        Action::Move(1, 0),
+        &["right", "l"],
+        "cursor right",
+        "view",
+        false,
+    ),
+    (
+        "up",
+        Action::Move(0, -1),
+        &["up", "k"],
+        "cursor up",
+        "view",
+        false,
+    ),
+    (
+        "down",
+        Action::Move(0, 1),
+        &["down", "j"],
+        "cursor down",
+        "view",
+        false,
+    ),
+    (
+        "zoom-in",
+        Action::ZoomIn,
+        &["+", "="],
+        "zoom in",
+        "view",
+        false,
+    ),
+    (
+        "zoom-out",
+        Action::ZoomOut,
+        &["-"],
+        "zoom out",
+        "view",
+        false,
+    ),
+    (
+        "zoom-fit",
+        Action::ZoomFit,
+        &["0"],
+        "zoom to fit",
+        "view",
+        false,
+    ),
+    (
+        "palette",
+        Action::NextPalette,
+        &["c"],
+        "next colour map",
+        "view",
+        false,
+    ),
+    (
+        "mouse",
+        Action::ToggleMouse,
+        &["m"],
+        "mouse on/off (off: select text)",
+        "view",
+        false,
+    ),
+    (
+        "export",
+        Action::Export,
+        &["x"],
+        "export panels (CSV) + screen text",
+        "file",
+        true,
+    ),
+    (
+        "save",
+        Action::Save,
+        &["s"],
+        "save the session as a scenario",
+        "file",
+        true,
+    ),
+    (
+        "help",
+        Action::ToggleHelp,
+        &["?", "f1"],
+        "this help",
+        "app",
+        true,
+    ),
+    ("quit", Action::Quit, &["q", "ctrl+c"], "quit", "app", true),
+];
+
+/// The bindings in force.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Keymap {
+    bindings: Vec<Binding>,
+}
+
+impl Default for Keymap {
+    fn default() -> Self {
+        let bindings = DEFAULTS
+            .iter()
+            .map(|&(name, action, keys, desc, group, hint)| Binding {
+                name,
+                action,
+                keys: keys
+                    .iter()
+                    .map(|k| parse_key(k).expect("default keys parse"))
+                    .collect(),
+                desc,
+                group,
+                hint,
+            })
+            .collect();
+        Keymap { bindings }
+    }
+}
+
+impl Keymap {
+    /// All binding names (for config validation and suggestions).
+    pub fn names() -> Vec<&'static str> {
+        DEFAULTS.iter().map(|r| r.0).collect()
+    }
+
+    /// The bindings, in help order.
+    pub fn bindings(&self) -> &[Binding] {
+        &self.bindings
+    }
+
+    /// Replaces the keys of binding `name`. Errors name the binding or the key.
+    pub fn rebind(&mut self, name: &str, keys: &[String]) -> Result<(), String> {
+        let parsed = keys
+            .iter()
+            .map(|k| parse_key(k).map_err(|e| format!("keys.{name}: {e}")))
+            .collect::<Result<Vec<_>, _>>()?;
+        let b = self
+            .bindings
+            .iter_mut()
+            .find(|b| b.name == name)
+            .ok_or_else(|| {
+                let hint = crate::config::did_you_mean(name, &Keymap::names());
+                format!("keys.{name}: there is no such action{hint}")
+            })?;
+        b.keys = parsed;
+        Ok(())
+    }
+
+    /// Checks that no key is bound twice.
+    pub fn check_duplicates(&self) -> Result<(), String> {
+        for (i, a) in self.bindings.iter().enumerate() {
+            for b in &self.bindings[i + 1..] {
+                for k in &a.keys {
+                    if b.keys.iter().any(|x| same_key(x, k)) {
+                        return Err(format!(
+                            "keys: \"{}\" is bound to both {} and {}",
+                            key_name(k),
+                            a.name,
+                            b.name
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The action for a key in a context.
+    pub fn lookup(&self, ctx: Context, k: KeyEvent) -> Option<Action> {
+        let a = self
+            .bindings
+            .iter()
+            .find(|b| b.keys.iter().any(|x| same_key(x, &k)))?
+            .action;
+        match ctx {
+            Context::Main => Some(a),
+            // In the help only closing, quitting and scrolling mean something.
+            Context::Help => match a {
+                Action::ToggleHelp | Action::Cancel | Action::Quit => Some(a),
+                _ => Some(Action::ToggleHelp),
+            },
+        }
+    }
+
+    /// The first key of a binding, as text (for hints).
+    pub fn key_of(&self, name: &str) -> String {
+        self.bindings
+            .iter()
+            .find(|b| b.name == name)
+            .and_then(|b| b.keys.first())
+            .map(key_name)
+            .unwrap_or_else(|| "unbound".into())
+    }
+
+    /// The hint-bar entries: (keys, description) of the bindings marked as hints.
+    pub fn hints(&self) -> Vec<(String, &'static str)> {
+        self.bindings
+            .iter()
+            .filter(|b| b.hint && !b.keys.is_empty())
+            .map(|b| (key_name(&b.keys[0]), short(b.name)))
+            .collect()
+    }
+
+    /// The help lines, grouped: (group, keys, description).
+    pub fn help(&self) -> Vec<(&'static str, String, &'static str)> {
+        let mut out = Vec::new();
+        for g in ["step", "time", "protocol", "view", "file", "app"] {
+            for b in self.bindings.iter().filter(|b| b.group == g) {
+                let keys: Vec<String> = b.keys.iter().map(key_name).collect();
+                out.push((g, keys.join(" "), b.desc));
+            }
+        }
+        out
+    }
+}
+
+fn short(name: &'static str) -> &'static str {
+    match name {
+        "until-limit-cycle" => "train",
+        "next-field" => "field",
+        "next-view" => "panel",
+        "step-back" => "back",
+        other => other,
+    }
+}
+
+fn same_key(a: &KeyEvent, b: &KeyEvent) -> bool {
+    let strip = |k: &KeyEvent| {
+        let mut m = k.modifiers & (KeyModifiers::CONTROL | KeyModifiers::ALT | KeyModifiers::SHIFT);
+        // A typed character already carries its case; Shift is noise there.
+        if matches!(k.code, KeyCode::Char(_)) {
+            m.remove(KeyModifiers::SHIFT);
+        }
+        let code = k.code;
+        (code, m)
+    };
+    strip(a) == strip(b)
+}
+
+/// Parses "a", "A", "?", "enter", "space", "ctrl+c", "f1", "left", …
+pub fn parse_key(s: &str) -> Result<KeyEvent, String> {
+    let mut mods = KeyModifiers::NONE;
+    let mut rest = s;
+    loop {
+        let lower = rest.to_ascii_lowercase();
+        if rest.len() > 1 && (lower.starts_with("ctrl+") || lower.starts_with("ctrl-")) {
+            mods |= KeyModifiers::CONTROL;
+            rest = &rest[5..];
+        } else if rest.len() > 1 && (lower.starts_with("alt+") || lower.starts_with("alt-")) {
+            mods |= KeyModifiers::ALT;
+            rest = &rest[4..];
+        } else {
+            break;
+        }
+    }
+    let lower = rest.to_ascii_lowercase();
+    let code = match lower.as_str() {
+        "enter" | "return" => KeyCode::Enter,
+        "space" => KeyCode::Char(' '),
+        "esc" | "escape" => KeyCode::Esc,
+        "tab" => KeyCode::Tab,
+        "backtab" | "shift+tab" => KeyCode::BackTab,
+        "backspace" => KeyCode::Backspace,
+        "left" => KeyCode::Left,
+        "right" => KeyCode::Right,
+        "up" => KeyCode::Up,
+        "down" => KeyCode::Down,
+        "home" => KeyCode::Home,
+        "end" => KeyCode::End,
+        "pgup" | "pageup" => KeyCode::PageUp,
+        "pgdn" | "pagedown" => KeyCode::PageDown,
+        "delete" | "del" => KeyCode::Delete,
+        f if f.len() >= 2 && f.starts_with('f') && f[1..].parse::<u8>().is_ok() => {
+            let n: u8 = f[1..].parse().unwrap_or(0);
+            if !(1..=12).contains(&n) {
+                return Err(format!("\"{s}\": function keys go from f1 to f12"));
+            }
+            KeyCode::F(n)
+        }
+        _ => {
+            let mut ch = rest.chars();
+            match (ch.next(), ch.next()) {
+                (Some(c), None) => KeyCode::Char(c),
+                _ => {
+                    return Err(format!(
+                        "\"{s}\" is not a key: write a single character, a name (enter, space, esc, tab, backspace, left, f1…) or a chord like ctrl+x"
+                    ));
+                }
+            }
+        }
+    };
+    Ok(KeyEvent::new(code, mods))
+}
+
+/// The text form of a key, the inverse of [`parse_key`].
+pub fn key_name(k: &KeyEvent) -> String {
+    let base = match k.code {
+        KeyCode::Enter => "enter".to_string(),
+        KeyCode::Char(' ') => "space".into(),
+        KeyCode::Esc => "esc".into(),
+        KeyCode::Tab => "tab".into(),
+        KeyCode::BackTab => "backtab".into(),
+        KeyCode::Backspace => "backspace".into(),
+        KeyCode::Left => "←".into(),
+        KeyCode::Right => "→".into(),
+        KeyCode::Up => "↑".into(),
+        KeyCode::Down => "↓".into(),
+        KeyCode::Home => "home".into(),
+        KeyCode::End => "end".into(),
+        KeyCode::PageUp => "pgup".into(),
+        KeyCode::PageDown => "pgdn".into(),
+        KeyCode::Delete => "del".into(),
+        KeyCode::F(n) => format!("f{n}"),
+        KeyCode::Char(c) => c.to_string(),
+        _ => "?".into(),
+    };
+    let mut s = String::new();
+    if k.modifiers.contains(KeyModifiers::CONTROL) {
+        s.push_str("ctrl+");
+    }
+    if k.modifiers.contains(KeyModifiers::ALT) {
+        s.push_str("alt+");
+    }
+    s + &base
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_unique_and_parse() {
+        let km = Keymap::default();
+        km.check_duplicates().unwrap();
+        assert_eq!(
+            km.lookup(Context::Main, KeyEvent::from(KeyCode::Char('a'))),
+            Some(Action::Sim(Step::Avalanche))
+        );
+        let ctrl_c = KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL);
+        assert_eq!(km.lookup(Context::Main, ctrl_c), Some(Action::Quit));
+        // Shift on a typed capital is ignored.
+        let cap = KeyEvent::new(KeyCode::Char('A'), KeyModifiers::SHIFT);
+        assert_eq!(km.lookup(Context::Main, cap), Some(Action::PromptAmplitude));
+        assert_eq!(
+            km.lookup(Context::Main, KeyEvent::from(KeyCode::Char('Z'))),
+            None
+        );
+    }
+
+    #[test]
+    fn rebinding_and_errors() {
+        let mut km = Keymap::default();
+        km.rebind("avalanche", &["w".into()]).unwrap();
+        assert_eq!(
+            km.lookup(Context::Main, KeyEvent::from(KeyCode::Char('w'))),
+            Some(Action::Sim(Step::Avalanche))
+        );
+        let e = km.rebind("avalanch", &["w".into()]).unwrap_err();
+        assert!(e.contains("did you mean \"avalanche\""), "{e}");
+        let e = km.rebind("quit", &["ctrl+".into()]).unwrap_err();
+        assert!(e.contains("keys.quit"), "{e}");
+        km.rebind("save", &["w".into()]).unwrap();
+        let e = km.check_duplicates().unwrap_err();
+        assert!(e.contains("avalanche") && e.contains("save"), "{e}");
+    }
+
+    #[test]
+    fn key_names_round_trip() {
+        for s in [
+            "a",
+            "A",
+            "?",
+            "enter",
+            "space",
+            "ctrl+c",
+            "f1",
+            "backspace",
+            "home",
+            "tab",
+        ] {
+            let k = parse_key(s).unwrap();
+            assert_eq!(
+                parse_key(&key_name(&k)).map(|x| same_key(&x, &k)),
+                Ok(true),
+                "{s}"
+            );
+        }
+    }
+}

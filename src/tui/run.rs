@@ -1,0 +1,174 @@
+//! The terminal side: set-up and guaranteed restore (normal exit, error, panic, SIGTERM), and the
+//! synchronous event loop (≈30 fps cap, time-sliced work, blocking poll while idle).
+
+use std::io::{IsTerminal, Write};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use ratatui::DefaultTerminal;
+use ratatui::buffer::Buffer;
+use ratatui::crossterm::event::{
+    self, DisableMouseCapture, EnableMouseCapture, Event, KeyCode, KeyEventKind, KeyModifiers,
+    MouseButton, MouseEventKind,
+};
+use ratatui::crossterm::execute;
+
+use super::action::Action;
+use super::app::App;
+
+/// Whether both stdin and stdout are terminals.
+pub fn have_terminal() -> bool {
+    std::io::stdin().is_terminal() && std::io::stdout().is_terminal()
+}
+
+/// Restores the terminal when dropped (mouse capture off, then raw mode and alternate screen).
+struct Guard;
+
+impl Drop for Guard {
+    fn drop(&mut self) {
+        restore();
+    }
+}
+
+fn restore() {
+    let _ = execute!(std::io::stdout(), DisableMouseCapture);
+    ratatui::restore();
+    let _ = std::io::stdout().flush();
+}
+
+/// Text of a buffer, one line per row, trailing blanks trimmed.
+pub fn buffer_text(b: &Buffer) -> String {
+    let mut s = String::new();
+    for y in 0..b.area.height {
+        let mut line = String::new();
+        for x in 0..b.area.width {
+            line.push_str(b[(b.area.x + x, b.area.y + y)].symbol());
+        }
+        s.push_str(line.trim_end());
+        s.push('\n');
+    }
+    s
+}
+
+/// Runs the explorer until the user quits. The terminal is restored on every way out.
+pub fn run(app: &mut App, fps: u32) -> Result<(), String> {
+    if !have_terminal() {
+        return Err(
+            "the explorer needs a terminal (stdin and stdout are not a TTY); \
+                    use `qmep replay FILE` for headless runs"
+                .into(),
+        );
+    }
+    // ratatui::init installs a panic hook that restores raw mode and the screen; ours, chained
+    // after it, also turns mouse capture off.
+    let terminal = ratatui::try_init().map_err(|e| format!("cannot set up the terminal: {e}"))?;
+    let prev = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let _ = execute!(std::io::stdout(), DisableMouseCapture);
+        prev(info);
+    }));
+    let _guard = Guard;
+    let stop = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGTERM, signal_hook::consts::SIGHUP] {
+        let _ = signal_hook::flag::register(sig, stop.clone());
+    }
+    event_loop(terminal, app, fps, &stop)
+}
+
+fn event_loop(
+    mut terminal: DefaultTerminal,
+    app: &mut App,
+    fps: u32,
+    stop: &AtomicBool,
+) -> Result<(), String> {
+    let frame = Duration::from_millis(1000 / fps.clamp(1, 60) as u64);
+    let slice = frame.mul_f64(0.6);
+    let io = |e: std::io::Error| format!("terminal error: {e}");
+    let mut mouse_on = false;
+    let mut dirty = true;
+    let mut last_draw = Instant::now() - frame;
+    while !app.quit && !stop.load(Ordering::Relaxed) {
+        if app.mouse != mouse_on {
+            if app.mouse {
+                execute!(std::io::stdout(), EnableMouseCapture).map_err(io)?;
+            } else {
+                execute!(std::io::stdout(), DisableMouseCapture).map_err(io)?;
+            }
+            mouse_on = app.mouse;
+        }
+        if dirty && last_draw.elapsed() >= frame {
+            let done = terminal
+                .draw(|f| f.render_widget(&*app, f.area()))
+                .map_err(io)?;
+            app.last_screen = buffer_text(done.buffer);
+            last_draw = Instant::now();
+            dirty = false;
+        }
+        // Sleep until input, the next frame or the next played step; block while idle.
+        let now = Instant::now();
+        let timeout = match app.wait(now) {
+            Some(w) => {
+                let to_frame = frame.saturating_sub(last_draw.elapsed());
+                if dirty { w.max(to_frame) } else { w }.min(frame)
+            }
+            None if dirty => frame.saturating_sub(last_draw.elapsed()),
+            None => Duration::from_millis(500),
+        };
+        if event::poll(timeout).map_err(io)? {
+            // Drain what is queued so key repeat cannot pile up behind a long draw.
+            loop {
+                let ev = event::read().map_err(io)?;
+                dirty |= handle(app, ev);
+                if app.quit || !event::poll(Duration::ZERO).map_err(io)? {
+                    break;
+                }
+            }
+        }
+        if app.running() {
+            app.tick(slice, Instant::now());
+            dirty = true;
+        }
+    }
+    Ok(())
+}
+
+/// Feeds one terminal event to the app; returns whether the screen needs a redraw.
+pub fn handle(app: &mut App, ev: Event) -> bool {
+    match ev {
+        Event::Key(k) if k.kind == KeyEventKind::Press => {
+            if app.prompt.is_some() {
+                match k.code {
+                    KeyCode::Esc => app.update(Action::Cancel),
+                    KeyCode::Enter => {
+                        app.prompt_key(None, true, false);
+                    }
+                    KeyCode::Backspace => {
+                        app.prompt_key(None, false, true);
+                    }
+                    KeyCode::Char('c') if k.modifiers.contains(KeyModifiers::CONTROL) => {
+                        app.update(Action::Quit)
+                    }
+                    KeyCode::Char(c) => {
+                        app.prompt_key(Some(c), false, false);
+                    }
+                    _ => {}
+                }
+                return true;
+            }
+            if let Some(a) = app.keymap.lookup(app.context(), k) {
+                app.update(a);
+            }
+            true
+        }
+        Event::Mouse(m) => {
+            if let MouseEventKind::Down(MouseButton::Left) = m.kind {
+                app.update(Action::Click(m.column, m.row));
+                return true;
+            }
+            false
+        }
+        Event::Resize(..) => true,
+        _ => false,
+    }
+}
