@@ -108,47 +108,19 @@ impl Default for UiConfig {
 /// The commented sample config, shipped as `qmep.sample.toml`.
 pub const SAMPLE: &str = include_str!("../qmep.sample.toml");
 
-/// " (did you mean \"x\"?)" for the closest candidate, or "".
+/// " (did you mean \"x\"?)" for the closest candidate, or the list of known names.
 pub fn did_you_mean(word: &str, candidates: &[&str]) -> String {
-    let best = candidates
-        .iter()
-        .map(|c| (edit_distance(word, c), *c))
-        .min_by_key(|x| x.0);
-    match best {
-        Some((d, c)) if d <= 3.max(word.len() / 3) => format!(" (did you mean \"{c}\"?)"),
-        _ => format!(" (known: {})", candidates.join(", ")),
+    match crate::io::did_you_mean(word, candidates.iter().copied()) {
+        Some(c) => format!(" (did you mean \"{c}\"?)"),
+        None => format!(" (known: {})", candidates.join(", ")),
     }
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.iter().enumerate() {
-        let mut cur = vec![i + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != cb);
-            cur.push(sub.min(prev[j + 1] + 1).min(cur[j] + 1));
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 impl Config {
     /// Parses TOML text; `origin` names the file in messages.
     pub fn parse(text: &str, origin: &str) -> Result<Config, String> {
-        let cfg: Config = toml::from_str(text).map_err(|e| {
-            let at = e
-                .span()
-                .map(|s| {
-                    let line = text[..s.start].matches('\n').count() + 1;
-                    let col = s.start - text[..s.start].rfind('\n').map(|p| p + 1).unwrap_or(0) + 1;
-                    format!(":{line}:{col}")
-                })
-                .unwrap_or_default();
-            format!("{origin}{at}: {}", e.message())
-        })?;
+        let cfg: Config = crate::io::diag::parse_toml(text, Some(Path::new(origin)))
+            .map_err(|d| d.to_string())?;
         cfg.keymap().map_err(|e| format!("{origin}: {e}"))?;
         cfg.palette().map_err(|e| format!("{origin}: {e}"))?;
         cfg.color_mode(false)

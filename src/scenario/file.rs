@@ -103,12 +103,8 @@ impl Scenario {
 
     /// Parses RON text; `origin` names the file in messages.
     pub fn parse(text: &str, origin: &str) -> Result<Scenario, String> {
-        let sc: Scenario = ron::from_str(text).map_err(|e| {
-            format!(
-                "{origin}:{}:{}: {} (see scenarios/*.ron for the format)",
-                e.span.start.line, e.span.start.col, e.code
-            )
-        })?;
+        let sc: Scenario = crate::io::diag::parse_ron(text, Some(Path::new(origin)))
+            .map_err(|d| format!("{d}\n  (see scenarios/*.ron for the format)"))?;
         if sc.format_version != FORMAT_VERSION {
             return Err(format!(
                 "{origin}: format_version {} is not supported; this qmep reads version {FORMAT_VERSION}",
@@ -199,31 +195,9 @@ impl Scenario {
     }
 }
 
-/// Writes bytes to a temp file beside `path`, then renames it over `path`.
+/// Writes bytes to `path` atomically (temp file, then rename), with a readable error.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    use std::io::Write;
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .ok_or_else(|| format!("{} is not a file name", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let res = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    res.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        format!("cannot write {}: {e}", path.display())
-    })
+    crate::io::write_atomic(path, bytes).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]

@@ -17,6 +17,7 @@ use super::step::{Protocol, Step};
 use crate::model::{
     self, Lattice, ModelError, ModelParams, NoObserver, Observer, Physics, Preparation, SlipEvent,
 };
+use crate::protocol::{CycleClass, CycleDetector, Phase, parallel_readout};
 
 /// How much work a job may do before returning.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -93,6 +94,8 @@ pub enum CycleState {
         transient: u64,
         /// Period in driving cycles (1: monoperiodic).
         period: u64,
+        /// Elastic, plastic monoperiodic or multiperiodic.
+        class: CycleClass,
     },
     /// "Until limit cycle" ran out of budget.
     NoLimit(u64),
@@ -116,7 +119,6 @@ pub struct Readout {
 /// A stroboscopic sample: the state at the end of a cycle.
 #[derive(Debug, Clone)]
 struct Strobe {
-    hash: u64,
     conf: Arc<Vec<i32>>,
     tick: u64,
 }
@@ -133,9 +135,11 @@ struct Core {
     footprint: Vec<u32>,
     visited: Vec<(i32, i32)>,
     avalanche: Option<Open>,
-    epoch_start: usize,
     reference: Option<Arc<Vec<i32>>>,
     state: CycleState,
+    detector: CycleDetector,
+    epoch_cycles: u64,
+    cycle_slips0: u64,
 }
 
 /// An avalanche in progress.
@@ -246,9 +250,11 @@ impl Session {
             footprint: vec![0; n2],
             visited: vec![(0, 0); n2],
             avalanche: None,
-            epoch_start: 0,
             reference: None,
             state: CycleState::Training(0),
+            detector: CycleDetector::new(n2),
+            epoch_cycles: 0,
+            cycle_slips0: 0,
         };
         let mut s = Session {
             setup,
@@ -263,7 +269,6 @@ impl Session {
                 cycle: 0,
             }],
             strobo: vec![Strobe {
-                hash: model::config_hash(&initial),
                 conf: initial.clone(),
                 tick: 0,
             }],
@@ -273,6 +278,7 @@ impl Session {
             message: None,
             initial,
         };
+        s.new_epoch();
         s.checkpoint();
         Ok(s)
     }
@@ -562,9 +568,18 @@ impl Session {
         self.log_ticks.push((ticks_before, self.core.ticks));
     }
 
+    /// A new training epoch (new amplitude or phase): the limit-cycle search starts over, with
+    /// the current state as T_0 when it is at a cycle boundary.
     fn new_epoch(&mut self) {
-        self.core.epoch_start = self.strobo.len();
-        self.core.state = CycleState::Training(0);
+        let c = &mut self.core;
+        c.state = CycleState::Training(0);
+        c.epoch_cycles = 0;
+        c.detector = CycleDetector::new(c.lat.cells());
+        if c.quarter == 0 && c.avalanche.is_none() && c.lat.strain_fixed() == 0 {
+            let h = c.lat.hash();
+            c.detector.record(c.lat.configuration(), h);
+            c.cycle_slips0 = c.lat.slips();
+        }
     }
 
     /// Cancels the running command; what it did so far stays, and is recorded as a partial step.
@@ -716,8 +731,15 @@ impl Session {
         }
         if finished && job.step == Step::UntilLimitCycle {
             self.message = Some(match self.core.state {
-                CycleState::Limit { transient, period } => {
-                    format!("limit cycle of period {period} after {transient} transient cycles")
+                CycleState::Limit {
+                    transient,
+                    period,
+                    class,
+                } => {
+                    format!(
+                        "limit cycle ({}) of period {period} after {transient} transient cycles",
+                        class.name()
+                    )
                 }
                 CycleState::NoLimit(c) => format!("no limit cycle within {c} cycles"),
                 CycleState::Training(c) => format!("{c} cycles"),
@@ -835,23 +857,24 @@ impl Session {
         c.cycle += 1;
         let conf = Arc::new(c.lat.configuration().to_vec());
         let h = c.lat.hash();
-        let epoch = &self.strobo[c.epoch_start.min(self.strobo.len())..];
-        let n_epoch = epoch.len() as u64;
-        let hit = epoch
-            .iter()
-            .position(|s| s.hash == h && s.conf.as_slice() == conf.as_slice());
+        if c.detector.states() > 0 {
+            c.detector.cycle_done(c.lat.slips() - c.cycle_slips0);
+            c.epoch_cycles += 1;
+        }
+        c.cycle_slips0 = c.lat.slips();
+        let found = c.detector.record(&conf, h);
         if !matches!(c.state, CycleState::Limit { .. }) {
-            c.state = match hit {
-                Some(i) => CycleState::Limit {
-                    transient: i as u64,
-                    period: n_epoch - i as u64,
+            c.state = match found {
+                Some(lc) => CycleState::Limit {
+                    transient: lc.transient as u64,
+                    period: lc.period as u64,
+                    class: lc.class,
                 },
-                None => CycleState::Training(n_epoch),
+                None => CycleState::Training(c.epoch_cycles),
             };
         }
         let tick = c.ticks;
         self.strobo.push(Strobe {
-            hash: h,
             conf,
             tick,
         });
@@ -863,22 +886,12 @@ impl Session {
         if k >= amps.len() {
             return Ok(true);
         }
-        let er = amps[k] * self.core.proto.readout_phase as f64;
-        let t = self.core.lat.configuration().to_vec();
-        let mut rep = self.core.lat.clone();
-        let sc = rep.scale();
-        let run = |rep: &mut Lattice, e: f64| {
-            rep.drive_to_fixed(sc.strain_to_fixed(e), &mut NoObserver)
-                .map_err(|e| e.to_string())
-        };
-        run(&mut rep, er)?;
-        run(&mut rep, 0.0)?;
-        let dm = model::distance(&t, rep.configuration());
-        run(&mut rep, -er)?;
-        run(&mut rep, 0.0)?;
-        let dst = model::distance(&t, rep.configuration());
-        if let Some(r) = self.readouts.last_mut() {
-            r.points.push((amps[k], dst, dm));
+        let lat = &self.core.lat;
+        let amp = lat.scale().strain_to_fixed(amps[k]);
+        let phase = if self.core.proto.readout_phase < 0 { Phase::Out } else { Phase::In };
+        let pts = parallel_readout(lat, &[amp], phase).map_err(|e| e.to_string())?;
+        if let (Some(r), Some(p)) = (self.readouts.last_mut(), pts.first()) {
+            r.points.push((amps[k], p.d_st, p.d_m));
         }
         job.units += 1;
         let finished = job.units as usize >= amps.len();

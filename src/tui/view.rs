@@ -605,9 +605,14 @@ impl App {
         let p = s.protocol();
         let lc = match s.cycle_state() {
             CycleState::Training(c) => format!("training ({c})"),
-            CycleState::Limit { transient, period } => {
-                format!("LIMIT CYCLE period {period} (after {transient})")
-            }
+            CycleState::Limit {
+                transient,
+                period,
+                class,
+            } => format!(
+                "LIMIT CYCLE {} period {period} (after {transient})",
+                class.name()
+            ),
             CycleState::NoLimit(c) => format!("no limit cycle in {c}"),
         };
         let last = s.avalanches().last().map(|a| a.size).unwrap_or(0);
