@@ -5,6 +5,7 @@
 
 pub mod benchmark;
 pub mod cli;
+pub mod config;
 pub mod ensemble;
 pub mod graph;
 pub mod io;
@@ -13,3 +14,5 @@ pub mod observe;
 pub mod preisach;
 pub mod protocol;
 pub mod report;
+pub mod scenario;
+pub mod tui;
