@@ -1,3 +1,4 @@
 //! Release-mode benchmarks: what `qmep bench` measures. Nothing here is used by the physics.
 
+pub mod accuracy;
 pub mod engine;

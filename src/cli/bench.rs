@@ -23,6 +23,34 @@ pub enum BenchWhat {
     Engine(EngineArgs),
     /// Nanoseconds of the bare slip pass (update + minima), every compiled variant.
     Pass(PassArgs),
+    /// Time and error of every approximation against the exact method on the same work.
+    Accuracy(AccuracyArgs),
+}
+
+/// Arguments of `qmep bench accuracy`.
+#[derive(Debug, Args)]
+pub struct AccuracyArgs {
+    /// Lattice side.
+    #[arg(long, default_value_t = 16)]
+    pub size: usize,
+    /// Realizations of the reference ensemble.
+    #[arg(long, default_value_t = 64)]
+    pub realizations: usize,
+    /// Cycle cap 𝒩_T of the reference.
+    #[arg(long, default_value_t = 1000)]
+    pub cycles: usize,
+    /// Master seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Cutoff radii to try, comma separated.
+    #[arg(long, value_delimiter = ',', default_values_t = [2.0f64, 4.0, 6.0])]
+    pub cutoffs: Vec<f64>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Where to write the error-against-time plot (PNG).
+    #[arg(long, default_value = "accuracy.png")]
+    pub plot: std::path::PathBuf,
 }
 
 /// Arguments of `qmep bench pass`.
@@ -55,6 +83,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
     match args.what {
         BenchWhat::Engine(a) => engine(a),
         BenchWhat::Pass(a) => pass(a),
+        BenchWhat::Accuracy(a) => accuracy(a),
     }
 }
 
@@ -136,5 +165,126 @@ fn pass(a: PassArgs) -> Result<(), CliError> {
             cell(Isa::Avx512)
         );
     }
+    Ok(())
+}
+
+fn accuracy(a: AccuracyArgs) -> Result<(), CliError> {
+    use crate::benchmark::accuracy::{AccuracySpec, Variant, run};
+    use crate::report::plot::{Panel, Series, draw_png};
+    if !(4..=256).contains(&a.size) {
+        return Err(CliError::input("--size must be from 4 to 256"));
+    }
+    if a.realizations < 8 {
+        return Err(CliError::input(
+            "--realizations must be at least 8 (4 variants use a quarter of them)",
+        ));
+    }
+    if a.cycles < 4 {
+        return Err(CliError::input("--cycles must be at least 4"));
+    }
+    for &rc in &a.cutoffs {
+        if !(rc.is_finite() && rc >= 1.0) {
+            return Err(CliError::input(format!(
+                "cutoff {rc}: expected a radius ≥ 1"
+            )));
+        }
+    }
+    let amps: Vec<f64> = (0..12).map(|k| 0.015 + 0.0075 * k as f64).collect();
+    let readout_amps: Vec<f64> = (1..=12).map(|k| 0.01 * k as f64).collect();
+    let spec = AccuracySpec {
+        size: a.size,
+        realizations: a.realizations,
+        cycles: a.cycles,
+        amps,
+        readout_amps,
+        seed: a.seed,
+    };
+    let mut variants = vec![Variant::Exact];
+    variants.extend(a.cutoffs.iter().map(|&r| Variant::Cutoff(r)));
+    variants.push(Variant::Realizations(a.realizations / 4));
+    variants.push(Variant::Cycles(a.cycles / 10));
+    variants.push(Variant::Preisach);
+    let show = !a.json && std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let rep = run(&spec, &variants, show)?;
+    let series: Vec<Series> = rep
+        .rows
+        .iter()
+        .filter(|r| r.error.is_none())
+        .enumerate()
+        .map(|(k, r)| {
+            Series::line(r.label.clone(), vec![r.seconds], vec![r.dst_max_abs])
+                .points()
+                .colour(k)
+        })
+        .collect();
+    let panel = Panel {
+        name: "accuracy".into(),
+        title: format!(
+            "speed against error, {}x{} PA, {} realizations",
+            a.size, a.size, a.realizations
+        ),
+        xlabel: "wall time (s)".into(),
+        ylabel: "max |Δ mean d_st|".into(),
+        series,
+        log_y: false,
+    };
+    draw_png(&a.plot, &panel).map_err(|e| CliError::run(e.to_string()))?;
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&rep).map_err(|e| CliError::run(e.to_string()))?
+        );
+        return Ok(());
+    }
+    let c = |x: Option<f64>| x.map(|v| format!("{v:.4}")).unwrap_or_else(|| "—".into());
+    let inside = |x: Option<bool>| match x {
+        Some(true) => "in CI",
+        Some(false) => "outside",
+        None => "—",
+    };
+    println!(
+        "# {}x{} PA, {} realizations, N_T = {}, seed {}; reference ε_hys = {} [{}, {}], ε_irr = {} [{}, {}]; mean sem of d_st = {:.4}",
+        a.size,
+        a.size,
+        a.realizations,
+        a.cycles,
+        a.seed,
+        c(rep.reference_hys.value),
+        c(rep.reference_hys.lo),
+        c(rep.reference_hys.hi),
+        c(rep.reference_irr.value),
+        c(rep.reference_irr.lo),
+        c(rep.reference_irr.hi),
+        rep.reference_sem
+    );
+    println!(
+        "| approximation | time (s) | speed-up | max abs Δd_st | mean abs Δd_st | max Δ / sem | ε_hys (Δ) | ε_irr (Δ) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for r in &rep.rows {
+        if let Some(e) = &r.error {
+            println!(
+                "| {} | {:.2} | {:.2} | failed: {} | | | | |",
+                r.label, r.seconds, r.speedup, e
+            );
+            continue;
+        }
+        println!(
+            "| {} | {:.2} | {:.2}× | {:.4} | {:.4} | {:.1} | {} ({}, {}) | {} ({}, {}) |",
+            r.label,
+            r.seconds,
+            r.speedup,
+            r.dst_max_abs,
+            r.dst_mean_abs,
+            r.dst_max_in_sem,
+            c(r.eps_hys.value),
+            c(r.eps_hys.diff),
+            inside(r.eps_hys.inside_ci),
+            c(r.eps_irr.value),
+            c(r.eps_irr.diff),
+            inside(r.eps_irr.inside_ci),
+        );
+    }
+    println!("plot: {}", a.plot.display());
     Ok(())
 }

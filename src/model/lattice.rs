@@ -412,7 +412,10 @@ impl Lattice {
 impl Lattice {
     /// Local stress σ_i at the current strain, in engine stress units.
     pub fn stress_fixed(&self, i: usize) -> i64 {
-        self.branch(i).sp.wrapping_sub(self.a[i]).wrapping_add(self.e)
+        self.branch(i)
+            .sp
+            .wrapping_sub(self.a[i])
+            .wrapping_add(self.e)
     }
 
     /// The frozen residual stress s⁰ of the prepared glass, in engine stress units.

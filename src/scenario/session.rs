@@ -874,10 +874,7 @@ impl Session {
             };
         }
         let tick = c.ticks;
-        self.strobo.push(Strobe {
-            conf,
-            tick,
-        });
+        self.strobo.push(Strobe { conf, tick });
     }
 
     fn readout_point(&mut self, job: &mut Job) -> Result<bool, String> {
@@ -888,7 +885,11 @@ impl Session {
         }
         let lat = &self.core.lat;
         let amp = lat.scale().strain_to_fixed(amps[k]);
-        let phase = if self.core.proto.readout_phase < 0 { Phase::Out } else { Phase::In };
+        let phase = if self.core.proto.readout_phase < 0 {
+            Phase::Out
+        } else {
+            Phase::In
+        };
         let pts = parallel_readout(lat, &[amp], phase).map_err(|e| e.to_string())?;
         if let (Some(r), Some(p)) = (self.readouts.last_mut(), pts.first()) {
             r.points.push((amps[k], p.d_st, p.d_m));
