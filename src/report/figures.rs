@@ -76,10 +76,11 @@ pub fn default_amps(name: &str, quick: bool) -> Vec<f64> {
         ("fig5" | "s2" | "s3" | "s4", _) => vec![0.02, 0.03, 0.04, 0.05, 0.06],
         (_, false) => vec![
             0.015, 0.0175, 0.02, 0.0225, 0.025, 0.0275, 0.03, 0.035, 0.04, 0.045, 0.05, 0.055,
-            0.06, 0.0625, 0.065, 0.0675, 0.07, 0.0725, 0.075, 0.08, 0.085, 0.09, 0.1,
+            0.06, 0.0625, 0.065, 0.0675, 0.07, 0.0725, 0.075, 0.08, 0.085, 0.09, 0.1, 0.11, 0.12,
         ],
         (_, true) => vec![
-            0.015, 0.02, 0.025, 0.03, 0.04, 0.05, 0.06, 0.065, 0.07, 0.075, 0.08, 0.09,
+            0.015, 0.02, 0.025, 0.03, 0.04, 0.05, 0.06, 0.065, 0.07, 0.075, 0.08, 0.09, 0.1, 0.11,
+            0.12,
         ],
     }
 }
@@ -1026,4 +1027,59 @@ pub fn class_fractions(o: &Outcome) -> Value {
     json!({"eps_T": o.config.amps, "elastic": r.elastic, "period1": r.period1, "multi": r.multi,
            "limit_cycle": r.cycle, "none": r.none,
            "mean_transient": r.transient.iter().map(|m| m.mean).collect::<Vec<_>>()})
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ensemble::Shard;
+    use crate::ensemble::experiment::{Config, run_experiment};
+    use crate::model::{ModelParams, Preparation};
+
+    #[test]
+    fn every_figure_writes_its_panels_and_summary() {
+        let mut needs = Needs::default();
+        for n in NAMES {
+            needs = needs.union(&super::needs(n).unwrap());
+        }
+        let cfg = Config {
+            params: ModelParams::with_size(8),
+            prep: Preparation::POORLY_AGED,
+            seed: 5,
+            realizations: 4,
+            cycles: 100,
+            amps: vec![0.02, 0.04],
+            readout_amps: vec![0.01, 0.02, 0.03, 0.04, 0.05],
+            needs,
+        };
+        let o = run_experiment(&cfg, Shard::WHOLE, false).unwrap();
+        let d = tempfile::tempdir().unwrap();
+        for n in NAMES {
+            let dir = d.path().join(n);
+            std::fs::create_dir_all(&dir).unwrap();
+            let s = write_figure(n, &o, &dir).unwrap();
+            assert!(s["eps_hys"].get("value").is_some() && s["sigma_ini"]["mean"].is_number());
+            let files: Vec<String> = std::fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            let csv = files.iter().filter(|f| f.ends_with(".csv")).count();
+            let png = files.iter().filter(|f| f.ends_with(".png")).count();
+            assert!(csv >= 1 && csv == png, "{n}: {files:?}");
+            assert!(files.contains(&"summary.json".to_string()));
+            for f in files.iter().filter(|f| f.ends_with(".csv")) {
+                let txt = std::fs::read_to_string(dir.join(f)).unwrap();
+                assert!(txt.lines().count() > 1, "{n}/{f} has no data");
+            }
+        }
+        assert!(write_figure("fig9", &o, d.path()).is_err());
+    }
+
+    #[test]
+    fn readout_grid_and_needs() {
+        let g = default_readout_amps(true);
+        assert_eq!((g[0], *g.last().unwrap()), (0.005, 0.12));
+        assert!(needs("fig5").unwrap().rpm);
+        assert!(needs("nope").is_none());
+    }
 }
