@@ -296,9 +296,22 @@ fn calibration(args: &FigureArgs) -> Result<(), CliError> {
             f(&h["eps_irr"]["ci95"][1]),
         ]);
         table.push(json!({"variant": spec, "headline": h, "fractions": fr}));
+        // Written after every variant, so a long sweep leaves its finished rows behind.
+        write_calibration(&args.out, &rows, &table, &md)?;
     }
+    print!("{md}");
+    Ok(())
+}
+
+fn write_calibration(
+    out: &Path,
+    rows: &[Vec<String>],
+    table: &[serde_json::Value],
+    md: &str,
+) -> Result<(), CliError> {
+    let e = |e: crate::report::WriteError| CliError::run(e.to_string());
     write_csv(
-        &args.out.join("calibration.csv"),
+        &out.join("calibration.csv"),
         &[
             "variant",
             "sigma_ini",
@@ -309,13 +322,13 @@ fn calibration(args: &FigureArgs) -> Result<(), CliError> {
             "eps_irr_lo",
             "eps_irr_hi",
         ],
-        &rows,
+        rows,
     )
-    .map_err(|e| CliError::run(e.to_string()))?;
-    write_json(&args.out.join("summary.json"), &json!({"paper": {"eps_hys": 0.025, "eps_irr": 0.0689, "sigma_ini": 0.112}, "variants": table}))
-        .map_err(|e| CliError::run(e.to_string()))?;
-    write_atomic(&args.out.join("calibration.md"), md.as_bytes())
-        .map_err(|e| CliError::run(e.to_string()))?;
-    print!("{md}");
-    Ok(())
+    .map_err(e)?;
+    write_json(
+        &out.join("summary.json"),
+        &json!({"paper": {"eps_hys": 0.025, "eps_irr": 0.0689, "sigma_ini": 0.112}, "variants": table}),
+    )
+    .map_err(e)?;
+    write_atomic(&out.join("calibration.md"), md.as_bytes()).map_err(e)
 }
