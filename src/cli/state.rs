@@ -99,8 +99,6 @@ fn build(args: &StateArgs) -> Result<StateFile, CliError> {
             cycles: cycles("--cycles", c.unwrap_or(1))?,
         },
     };
-    let interrupt = Interrupt::install()
-        .map_err(|e| CliError::run(format!("cannot install the Ctrl-C handler: {e}")))?;
     let phys = Physics::new(params)?;
     let seed = args.model.seed;
     let (mut lat, report) = prepare(&phys, seed, prep).map_err(|e| {
@@ -110,6 +108,10 @@ fn build(args: &StateArgs) -> Result<StateFile, CliError> {
         )
     })?;
     let mut visited = Visited::new(&lat);
+    // From here on the first Ctrl-C stops the training between half-cycles (a second one ends
+    // the process at once); before, during preparation, Ctrl-C simply ends it.
+    let interrupt = Interrupt::install()
+        .map_err(|e| CliError::run(format!("cannot install the Ctrl-C handler: {e}")))?;
     let a = training.amplitude;
     for k in 1..=training.cycles {
         for target in [a, -a, 0.0] {

@@ -29,6 +29,12 @@ pub struct ModelArgs {
     /// Preparation: fresh, pa (poorly aged) or aged:SWEEPS.
     #[arg(long, default_value = "pa")]
     pub prep: String,
+    /// Stop an avalanche after this many slips (0: the default, 100·N² + 10⁵).
+    #[arg(long, default_value_t = 0)]
+    pub avalanche_cap: u64,
+    /// Stop when the landscape holds this many branches (0: the default, 5·10⁷ ≈ 1.2 GB).
+    #[arg(long, default_value_t = 0)]
+    pub branch_cap: u64,
 }
 
 impl Default for ModelArgs {
@@ -41,6 +47,8 @@ impl Default for ModelArgs {
             eta: p.eta,
             seed: 1,
             prep: "pa".into(),
+            avalanche_cap: 0,
+            branch_cap: 0,
         }
     }
 }
@@ -71,6 +79,8 @@ impl ModelArgs {
             kappa: self.kappa,
             lambda: self.lambda,
             eta: self.eta,
+            avalanche_cap: self.avalanche_cap,
+            branch_cap: self.branch_cap,
             ..ModelParams::default()
         };
         p.validate().map_err(|e| match e {
