@@ -182,6 +182,14 @@ impl Landscape {
             self.stacks[cell] = Stack { lo, br };
         }
         while self.stacks[cell].hi() <= ell {
+            // Checked per chunk, so a far jump stops at the cap instead of exhausting memory.
+            if self.held > self.cap {
+                return Err(ModelError::LandscapeFull {
+                    branches: self.held,
+                    cap: self.cap,
+                    cell,
+                });
+            }
             let start = self.stacks[cell].hi() + 1;
             let mut run = if start < 0 {
                 let end = (start + CHUNK - 1).min(-1);
@@ -202,6 +210,13 @@ impl Landscape {
             s.br.extend(run);
         }
         while self.stacks[cell].lo >= ell {
+            if self.held > self.cap {
+                return Err(ModelError::LandscapeFull {
+                    branches: self.held,
+                    cap: self.cap,
+                    cell,
+                });
+            }
             let top = self.stacks[cell].lo - 1;
             let mut run = if top >= 0 {
                 let start = (top - CHUNK + 1).max(0);
