@@ -5,5 +5,14 @@
 
 pub mod benchmark;
 pub mod cli;
+pub mod config;
+pub mod ensemble;
+pub mod graph;
 pub mod io;
 pub mod model;
+pub mod observe;
+pub mod preisach;
+pub mod protocol;
+pub mod report;
+pub mod scenario;
+pub mod tui;
