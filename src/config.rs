@@ -143,8 +143,9 @@ impl Config {
 
     /// Reads a config file.
     pub fn load(path: &Path) -> Result<Config, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read config {}: {e}", path.display()))?;
+        // Refuses binary junk and oversized files with a position, not a panic or a hang.
+        let text = crate::io::diag::read_text(path, 1 << 20)
+            .map_err(|d| format!("cannot read config: {d}"))?;
         Config::parse(&text, &path.display().to_string())
     }
 
@@ -202,7 +203,7 @@ impl Config {
             )
         })?;
         let params = crate::model::ModelParams::with_size(d.size);
-        params.validate().map_err(|e| format!("defaults.{e}"))?;
+        params.validate().map_err(|e| format!("defaults: {e}"))?;
         let protocol = Protocol {
             amplitude: d.amplitude,
             readout_max: d.readout_max,

@@ -1,8 +1,9 @@
 //! The fixture suite: every file in `tests/invalid/` is one failure mode and must be refused
 //! with exactly the message in its `.expected` file; every file in `tests/valid/` must load.
 //!
-//! File names choose the loader: `state-*` (state files, `io::state::load`), `cli-*.args` (a
-//! `qmep` command line, one argument per line; the `.expected` file starts with `exit CODE`).
+//! File names choose the loader: `state-*` (state files, `io::state::load`), `scenario-*`
+//! (`Scenario::load`), `config-*` (`Config::load`), `cli-*.args` (a `qmep` command line, one
+//! argument per line; the `.expected` file starts with `exit CODE`).
 //! Run with `QMEP_BLESS=1` to rewrite the `.expected` files after reviewing a wording change.
 
 use std::path::{Path, PathBuf};
@@ -35,6 +36,16 @@ fn refusal(p: &Path) -> String {
             Ok(_) => panic!("{n}: accepted, but it is in tests/invalid"),
             Err(d) => d.to_string(),
         }
+    } else if n.starts_with("scenario-") {
+        match qmep::scenario::Scenario::load(p) {
+            Ok(_) => panic!("{n}: accepted, but it is in tests/invalid"),
+            Err(e) => e,
+        }
+    } else if n.starts_with("config-") {
+        match qmep::config::Config::load(p) {
+            Ok(_) => panic!("{n}: accepted, but it is in tests/invalid"),
+            Err(e) => e,
+        }
     } else if n.starts_with("cli-") {
         let text = std::fs::read_to_string(p).unwrap();
         let args: Vec<&str> = text.lines().filter(|l| !l.is_empty()).collect();
@@ -46,7 +57,7 @@ fn refusal(p: &Path) -> String {
             String::from_utf8_lossy(&out.stderr).trim_end()
         )
     } else {
-        panic!("{n}: no loader for this prefix (state-, cli-)")
+        panic!("{n}: no loader for this prefix (state-, scenario-, config-, cli-)")
     }
 }
 
@@ -88,6 +99,12 @@ fn every_valid_file_loads() {
             let l = qmep::io::state::load(&p).unwrap_or_else(|d| panic!("{n}: {d}"));
             assert_eq!(l.lattice.hash(), l.state.hash, "{n}");
             assert_eq!(l.lattice.configuration(), l.state.ell.as_slice(), "{n}");
+        } else if n.starts_with("scenario-") {
+            let sc = qmep::scenario::Scenario::load(&p).unwrap_or_else(|e| panic!("{n}: {e}"));
+            let back = qmep::scenario::Scenario::parse(&sc.to_ron(), &n).unwrap();
+            assert_eq!(back, sc, "{n}: does not round-trip");
+        } else if n.starts_with("config-") {
+            qmep::config::Config::load(&p).unwrap_or_else(|e| panic!("{n}: {e}"));
         } else if n.starts_with("cli-") {
             let text = std::fs::read_to_string(&p).unwrap();
             let args: Vec<&str> = text.lines().filter(|l| !l.is_empty()).collect();
@@ -98,7 +115,7 @@ fn every_valid_file_loads() {
                 String::from_utf8_lossy(&out.stderr)
             );
         } else {
-            panic!("{n}: no loader for this prefix (state-, cli-)");
+            panic!("{n}: no loader for this prefix (state-, scenario-, config-, cli-)");
         }
     }
 }

@@ -304,7 +304,15 @@ pub fn parse_state(
         );
     }
     // The header check tolerates any other content, so only a readable header is looked at here.
-    if let Ok(h) = parse::<Header>(format, src, file) {
+    let header = match format {
+        // `version: 2` must read as Some(2) here, as it does in JSON.
+        Format::Ron => ron::Options::default()
+            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+            .from_str::<Header>(src)
+            .ok(),
+        _ => parse::<Header>(format, src, file).ok(),
+    };
+    if let Some(h) = header {
         check_header(h.format.as_deref(), h.version, file)?;
     }
     let st: StateFile = parse(format, src, file)?;
@@ -709,8 +717,12 @@ mod tests {
     fn newer_version_is_named() {
         let st = small(Preparation::Fresh, 0.0, 0);
         let mut text = to_string(&st, Format::Json).unwrap();
-        text = text.replacen("\"version\":1", "\"version\":7", 1);
+        text = text.replacen("\"version\":1", "\"version\":7,\"extra\":[1]", 1);
         let d = parse_state(&text, Format::Json, None).unwrap_err();
+        assert!(d.message.contains("newer"), "{d}");
+        let mut text = to_string(&st, Format::Ron).unwrap();
+        text = text.replacen("version:1", "version:7,extra:(a:fresh)", 1);
+        let d = parse_state(&text, Format::Ron, None).unwrap_err();
         assert!(d.message.contains("newer"), "{d}");
     }
 }

@@ -11,6 +11,16 @@ use crate::model::{ModelParams, Preparation};
 /// The format version this build writes and reads.
 pub const FORMAT_VERSION: u32 = 1;
 
+/// Largest scenario file read (bytes).
+pub const MAX_SCENARIO_BYTES: u64 = 64 << 20;
+
+/// Just the version, read before the full schema (other fields are ignored).
+#[derive(Deserialize)]
+struct VersionOnly {
+    #[serde(default)]
+    format_version: u32,
+}
+
 /// A caption of a guided tour, shown when the replay reaches a step.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -103,6 +113,16 @@ impl Scenario {
 
     /// Parses RON text; `origin` names the file in messages.
     pub fn parse(text: &str, origin: &str) -> Result<Scenario, String> {
+        // A newer file may have fields this build does not know: name the version, not a field.
+        if let Ok(h) = crate::io::diag::parse_ron::<VersionOnly>(text, None)
+            && h.format_version > FORMAT_VERSION
+        {
+            return Err(format!(
+                "{origin}: format_version {} is newer than this qmep reads (version \
+                 {FORMAT_VERSION}); upgrade qmep",
+                h.format_version
+            ));
+        }
         let sc: Scenario = crate::io::diag::parse_ron(text, Some(Path::new(origin)))
             .map_err(|d| format!("{d}\n  (see scenarios/*.ron for the format)"))?;
         if sc.format_version != FORMAT_VERSION {
@@ -149,8 +169,9 @@ impl Scenario {
 
     /// Reads a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read scenario {}: {e}", path.display()))?;
+        // Refuses binary junk and oversized files with a position, not a panic or a hang.
+        let text = crate::io::diag::read_text(path, MAX_SCENARIO_BYTES)
+            .map_err(|d| format!("cannot read scenario: {d}"))?;
         Scenario::parse(&text, &path.display().to_string())
     }
 
