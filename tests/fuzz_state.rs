@@ -8,10 +8,12 @@
 use std::path::Path;
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, FileFailurePersistence};
 use qmep::io::Format;
 use qmep::io::diag::text_from_bytes;
 use qmep::io::state::{StateFile, load_str, parse_state};
+
+mod fuzz_common;
+use fuzz_common::{apply, cases, edit};
 
 /// The seed corpus: every valid state file, with its format.
 fn corpus() -> Vec<(String, Format)> {
@@ -30,18 +32,6 @@ fn corpus() -> Vec<(String, Format)> {
     v
 }
 
-fn cases(default: u32) -> Config {
-    let n = std::env::var("QMEP_FUZZ_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default);
-    Config {
-        cases: n,
-        failure_persistence: Some(Box::new(FileFailurePersistence::Off)),
-        ..Config::default()
-    }
-}
-
 /// Loads bytes as the CLI would: text check, then the full loader. Never panics; when it
 /// accepts, the rebuilt lattice agrees with the file.
 fn check(bytes: Vec<u8>, format: Format) {
@@ -52,89 +42,6 @@ fn check(bytes: Vec<u8>, format: Format) {
         assert_eq!(l.lattice.hash(), l.state.hash);
         assert_eq!(l.lattice.configuration(), l.state.ell.as_slice());
     }
-}
-
-/// One edit of a file.
-#[derive(Debug, Clone)]
-enum Edit {
-    Flip(usize, u8),
-    Insert(usize, u8),
-    Delete(usize, usize),
-    Duplicate(usize, usize, usize),
-    Number(usize, String),
-    Truncate(usize),
-}
-
-fn edit() -> impl Strategy<Value = Edit> {
-    let pos = any::<prop::sample::Index>();
-    prop_oneof![
-        (pos.clone(), any::<u8>()).prop_map(|(i, b)| Edit::Flip(i.index(usize::MAX), b)),
-        (
-            pos.clone(),
-            prop::sample::select(b"{}[](),:\"-.0123456789eE\n aN".to_vec())
-        )
-            .prop_map(|(i, b)| Edit::Insert(i.index(usize::MAX), b)),
-        (pos.clone(), 1usize..64).prop_map(|(i, n)| Edit::Delete(i.index(usize::MAX), n)),
-        (pos.clone(), 1usize..200, pos.clone()).prop_map(|(i, n, j)| Edit::Duplicate(
-            i.index(usize::MAX),
-            n,
-            j.index(usize::MAX)
-        )),
-        (
-            pos.clone(),
-            prop_oneof![
-                Just("-1".to_string()),
-                Just("0".to_string()),
-                Just("1e308".to_string()),
-                Just("-9223372036854775808".to_string()),
-                Just("18446744073709551615".to_string()),
-                Just("4294967296".to_string()),
-                Just("NaN".to_string()),
-                Just("inf".to_string()),
-                any::<i64>().prop_map(|v| v.to_string()),
-                any::<f64>().prop_map(|v| v.to_string()),
-            ]
-        )
-            .prop_map(|(i, s)| Edit::Number(i.index(usize::MAX), s)),
-        pos.prop_map(|i| Edit::Truncate(i.index(usize::MAX))),
-    ]
-}
-
-/// Applies an edit; `Number` replaces the run of digits at or after the position.
-fn apply(src: &[u8], e: &Edit) -> Vec<u8> {
-    let n = src.len().max(1);
-    let mut v = src.to_vec();
-    match e {
-        Edit::Flip(i, b) => {
-            if !v.is_empty() {
-                v[i % n] ^= b | 1;
-            }
-        }
-        Edit::Insert(i, b) => v.insert(i % (v.len() + 1), *b),
-        Edit::Delete(i, k) => {
-            let a = i % n;
-            let b = (a + k).min(v.len());
-            v.drain(a.min(v.len())..b);
-        }
-        Edit::Duplicate(i, k, j) => {
-            let a = (i % n).min(v.len());
-            let b = (a + k).min(v.len());
-            let chunk = v[a..b].to_vec();
-            let at = j % (v.len() + 1);
-            v.splice(at..at, chunk);
-        }
-        Edit::Number(i, s) => {
-            let start = (i % n..v.len()).find(|&k| v[k].is_ascii_digit());
-            if let Some(a) = start {
-                let b = (a..v.len())
-                    .find(|&k| !(v[k].is_ascii_digit() || b".eE-+".contains(&v[k])))
-                    .unwrap_or(v.len());
-                v.splice(a..b, s.bytes());
-            }
-        }
-        Edit::Truncate(i) => v.truncate(i % n),
-    }
-    v
 }
 
 proptest! {

@@ -1,0 +1,67 @@
+//! Fuzzing the config loader: random bytes, truncations and mutations of `qmep.sample.toml`, the
+//! valid configs in `tests/valid/` and the invalid fixtures must end in `Ok` or a message, never
+//! a panic or a hang.
+//!
+//! Bounded for CI; `QMEP_FUZZ_CASES=100000 cargo test --release --test fuzz_config` for a long
+//! run.
+
+use proptest::prelude::*;
+use qmep::config::Config;
+
+mod fuzz_common;
+use fuzz_common::{apply, cases, corpus, edit};
+
+fn seeds() -> Vec<Vec<u8>> {
+    let mut v: Vec<Vec<u8>> = corpus("tests/valid", "config-")
+        .into_iter()
+        .chain(corpus("tests/invalid", "config-"))
+        .map(|(_, b)| b)
+        .collect();
+    v.push(std::fs::read("qmep.sample.toml").unwrap());
+    v
+}
+
+/// Parses as `Config::load` does after reading the file; never panics. An accepted config
+/// yields its keymap, palette and default setup without error.
+fn check(bytes: Vec<u8>) {
+    let Ok(text) = qmep::io::diag::text_from_bytes(bytes, None) else {
+        return;
+    };
+    if let Ok(c) = Config::parse(&text, "fuzz.toml") {
+        c.keymap().unwrap();
+        c.palette().unwrap();
+        c.setup().unwrap();
+    }
+}
+
+proptest! {
+    #![proptest_config(cases(256))]
+
+    #[test]
+    fn random_bytes(bytes in prop::collection::vec(any::<u8>(), 0..1024)) {
+        check(bytes);
+    }
+
+    #[test]
+    fn random_toml_like_text(text in "[\\[\\]=,\"a-z_0-9 .\\-+\n]{0,300}") {
+        check(text.into_bytes());
+    }
+
+    #[test]
+    fn mutated_seeds(which in any::<prop::sample::Index>(),
+                     edits in prop::collection::vec(edit(), 1..6)) {
+        let seeds = seeds();
+        let mut bytes = seeds[which.index(seeds.len())].clone();
+        for e in &edits {
+            bytes = apply(&bytes, e);
+        }
+        check(bytes);
+    }
+
+    #[test]
+    fn truncations(which in any::<prop::sample::Index>(), cut in any::<prop::sample::Index>()) {
+        let seeds = seeds();
+        let b = &seeds[which.index(seeds.len())];
+        check(b[..cut.index(b.len() + 1)].to_vec());
+    }
+}
