@@ -96,6 +96,11 @@ pub fn run(args: GraphArgs) -> Result<(), CliError> {
             )));
         }
         params.check_strain("--amp", a)?;
+        if args.cycles == 0 {
+            return Err(CliError::input(
+                "--cycles 0: expected at least 1 training cycle (default 1000)",
+            ));
+        }
     }
     let window = args.window.unwrap_or(args.amp.map_or(0.05, |a| 1.25 * a));
     if !(window.is_finite() && window > 0.0) {

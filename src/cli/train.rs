@@ -32,7 +32,7 @@ pub struct ModelArgs {
     #[arg(long)]
     pub bulk: Option<String>,
     /// Interaction strength η.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub eta: Option<f64>,
 }
 
@@ -130,7 +130,7 @@ pub struct TrainArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Training amplitude ε_T.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub amp: f64,
     /// Largest number of training cycles 𝒩_T.
     #[arg(long, default_value_t = 10_000)]
@@ -198,6 +198,11 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         )));
     }
     params.check_strain("--amp", args.amp)?;
+    if args.cycles == 0 {
+        return Err(CliError::input(
+            "--cycles 0: expected at least 1 training cycle (default 10000)",
+        ));
+    }
     let phys = Physics::new(params)?;
     let (mut lat, rep) = prepare(&phys, args.seed, prep)?;
     let t0 = std::time::Instant::now();
