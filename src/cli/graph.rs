@@ -153,9 +153,15 @@ pub fn run(args: GraphArgs) -> Result<(), CliError> {
     let secs = t0.elapsed().as_secs_f64();
     let st = g.stats();
     lines.push(format!(
-        "  window ±{window}, budget {} nodes: {} nodes, {} edges in the graph, {} leave the \
+        "  window ±{}, budget {} nodes: {} nodes, {} edges in the graph, {} leave the \
          window, {} past the budget, {} failed",
-        args.max_nodes, st.nodes, st.edges, st.outside, st.truncated, st.failed
+        short(window),
+        args.max_nodes,
+        st.nodes,
+        st.edges,
+        st.outside,
+        st.truncated,
+        st.failed
     ));
     lines.push(format!(
         "  built in {secs:.3}s ({:.0} nodes/s, {} slips), configurations {:.1} MB",
@@ -219,6 +225,12 @@ pub fn run(args: GraphArgs) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+/// A strain with at most 6 decimals and no trailing zeros (0.0625, not 0.06250000000000001).
+fn short(x: f64) -> String {
+    let s = format!("{x:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 /// Reads the training cycle off the graph, checks it by direct simulation, and runs the RPM tests.
