@@ -11,6 +11,7 @@ pub mod analyse;
 pub mod build;
 mod cursor;
 pub mod export;
+pub mod local;
 pub mod preview;
 pub mod scc;
 pub mod store;
@@ -21,5 +22,6 @@ pub use analyse::{
     simulate_training, subloops, subloops_on, training_cycle, training_cycle_on,
 };
 pub use build::{BuildOptions, Dir, Edge, Explorer, Graph, GraphError, GraphStats, Node, Target};
+pub use local::{LocalCycle, Neighbourhood, Step, neighbourhood};
 pub use preview::{Preview, What, preview};
 pub use scc::{Components, components};
