@@ -2,12 +2,8 @@
 //! file, line and column, what went wrong, what was expected, and, for a misspelled field or
 //! variant, the nearest valid name ("did you mean …").
 
-// A Diagnostic is a few strings (~150 bytes); it only travels on the cold error path of a file
-// load, so boxing it would buy nothing.
-#![allow(clippy::result_large_err)]
-
 use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::de::DeserializeOwned;
 
@@ -47,11 +43,11 @@ impl Format {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Diagnostic {
     /// The file, when the input came from one.
-    pub file: Option<PathBuf>,
+    pub file: Option<Box<Path>>,
     /// 1-based line, when known.
-    pub line: Option<usize>,
+    pub line: Option<u32>,
     /// 1-based column (in characters), when known.
-    pub column: Option<usize>,
+    pub column: Option<u32>,
     /// What went wrong.
     pub message: String,
     /// What would have been accepted, when known.
@@ -59,7 +55,7 @@ pub struct Diagnostic {
     /// The nearest valid name for a misspelled field or variant.
     pub suggestion: Option<String>,
     /// The offending source line, for context.
-    pub snippet: Option<String>,
+    pub snippet: Option<Box<str>>,
 }
 
 impl Diagnostic {
@@ -78,7 +74,7 @@ impl Diagnostic {
 
     /// Attaches the file name.
     pub fn in_file(mut self, file: Option<&Path>) -> Self {
-        self.file = file.map(Path::to_path_buf);
+        self.file = file.map(Box::from);
         self
     }
 
@@ -91,12 +87,12 @@ impl Diagnostic {
     /// Attaches a position (1-based line and column) and the source line it points at.
     pub fn at(mut self, src: &str, line: usize, column: usize) -> Self {
         if line > 0 {
-            self.line = Some(line);
-            self.column = (column > 0).then_some(column);
+            self.line = Some(u32::try_from(line).unwrap_or(u32::MAX));
+            self.column = (column > 0).then(|| u32::try_from(column).unwrap_or(u32::MAX));
             self.snippet = src
                 .lines()
                 .nth(line - 1)
-                .map(|l| l.chars().take(160).collect());
+                .map(|l| l.chars().take(160).collect::<String>().into_boxed_str());
         }
         self
     }
@@ -131,7 +127,7 @@ impl fmt::Display for Diagnostic {
             if let Some(c) = self.column {
                 let pad: String = snip
                     .chars()
-                    .take(c.saturating_sub(1))
+                    .take((c as usize).saturating_sub(1))
                     .map(|ch| if ch == '\t' { '\t' } else { ' ' })
                     .collect();
                 write!(f, "\n  | {pad}^")?;
@@ -143,20 +139,31 @@ impl fmt::Display for Diagnostic {
 
 impl std::error::Error for Diagnostic {}
 
-/// Levenshtein edit distance between two strings (in characters).
+/// Edit distance between two strings, in characters: insertions, deletions, substitutions and
+/// transpositions of neighbours each count 1 (optimal string alignment), so "sede" is one edit
+/// from "seed".
 pub fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    let mut cur = vec![0; b.len() + 1];
-    for (i, ca) in a.chars().enumerate() {
-        cur[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        std::mem::swap(&mut prev, &mut cur);
+    let w = b.len() + 1;
+    let mut d = vec![0usize; (a.len() + 1) * w];
+    for (j, v) in d.iter_mut().take(w).enumerate() {
+        *v = j;
     }
-    prev[b.len()]
+    for i in 1..=a.len() {
+        d[i * w] = i;
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut v = (d[(i - 1) * w + j - 1] + cost)
+                .min(d[(i - 1) * w + j] + 1)
+                .min(d[i * w + j - 1] + 1);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                v = v.min(d[(i - 2) * w + j - 2] + 1);
+            }
+            d[i * w + j] = v;
+        }
+    }
+    d[a.len() * w + b.len()]
 }
 
 /// The candidate nearest to `word` by edit distance (case-insensitive), if it is close enough to
@@ -232,6 +239,17 @@ fn quote_list<S: AsRef<str>>(items: &[S]) -> String {
         .map(|s| format!("`{}`", s.as_ref()))
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// A number for a message: plain when of ordinary size, in exponent form when huge or tiny
+/// (`1e300` rather than three hundred digits).
+pub fn num(x: f64) -> String {
+    let a = x.abs();
+    if x.is_finite() && a != 0.0 && !(1e-4..1e6).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
 }
 
 /// Converts a byte offset in `src` to a 1-based (line, column in characters).
@@ -429,11 +447,19 @@ mod tests {
     }
 
     #[test]
+    fn diagnostic_stays_small() {
+        // Small enough to return by value (clippy's result_large_err bound).
+        assert!(std::mem::size_of::<Diagnostic>() < 128);
+    }
+
+    #[test]
     fn edit_distance_basics() {
         assert_eq!(edit_distance("", "abc"), 3);
         assert_eq!(edit_distance("sise", "size"), 1);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
         assert_eq!(edit_distance("same", "same"), 0);
+        assert_eq!(edit_distance("sede", "seed"), 1);
+        assert_eq!(edit_distance("jsno", "json"), 1);
     }
 
     #[test]
