@@ -28,11 +28,13 @@ pub enum Field {
     Footprint,
     /// Slips per cell since preparation.
     Slips,
+    /// Slips per cell if the cursor cell were triggered now (a preview; the state is untouched).
+    WhatIf,
 }
 
 impl Field {
     /// In `f` order.
-    pub const ALL: [Field; 7] = [
+    pub const ALL: [Field; 8] = [
         Field::Branch,
         Field::Delta,
         Field::Stress,
@@ -40,6 +42,7 @@ impl Field {
         Field::XMinus,
         Field::Footprint,
         Field::Slips,
+        Field::WhatIf,
     ];
 
     /// Panel title.
@@ -52,6 +55,7 @@ impl Field {
             Field::XMinus => "x⁻ = σ⁻ + σ",
             Field::Footprint => "last avalanche",
             Field::Slips => "slips per cell",
+            Field::WhatIf => "what if the cursor cell slips",
         }
     }
 
@@ -76,11 +80,13 @@ pub enum View {
     Distances,
     /// The avalanche log.
     Log,
+    /// The transition graph around the current state and the what-if preview.
+    Graph,
 }
 
 impl View {
     /// In `v` order.
-    pub const ALL: [View; 3] = [View::Histograms, View::Distances, View::Log];
+    pub const ALL: [View; 4] = [View::Histograms, View::Distances, View::Log, View::Graph];
 }
 
 /// What a prompt asks for.
@@ -179,6 +185,8 @@ pub struct App {
     pub amplitude_step: f64,
     /// Where the lattice was drawn last (for mouse clicks): area and cells per lattice cell.
     pub map_area: Cell<(Rect, i32, usize, usize)>,
+    /// The graph panel's cache (see `graph_panel`).
+    pub graph_panel: super::graph_panel::PanelCell,
     next_play: Option<Instant>,
     pending_jump: Option<u64>,
 }
@@ -209,6 +217,7 @@ impl App {
             last_screen: String::new(),
             amplitude_step: 0.005,
             map_area: Cell::new((Rect::default(), 1, 0, 0)),
+            graph_panel: Default::default(),
             next_play: None,
             pending_jump: None,
         }

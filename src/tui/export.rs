@@ -20,7 +20,7 @@ pub fn export(app: &App) -> Result<PathBuf, String> {
     // The lattice: every field, so the map can be redrawn in any tool.
     let n = app.session.lattice().size();
     let fields: Vec<_> = Field::ALL.iter().map(|f| field_data(app, *f)).collect();
-    let mut s = String::from("x,y,branch,delta,stress,x_plus,x_minus,footprint,slips\n");
+    let mut s = String::from("x,y,branch,delta,stress,x_plus,x_minus,footprint,slips,what_if\n");
     for y in 0..n {
         for x in 0..n {
             let _ = write!(s, "{x},{y}");
@@ -94,6 +94,26 @@ pub fn export(app: &App) -> Result<PathBuf, String> {
                 );
             }
             put("avalanches.csv", &s)?;
+        }
+        View::Graph => {
+            // The what-if preview: the slips triggering the cursor cell would set off.
+            let mut s = String::from("order,x,y,dir,ell_before,ell_after,strain\n");
+            if let Ok(p) = super::graph_panel::what_if(app) {
+                for (k, e) in p.slips.iter().enumerate() {
+                    let _ = writeln!(
+                        s,
+                        "{},{},{},{},{},{},{}",
+                        k + 1,
+                        e.cell % n,
+                        e.cell / n,
+                        e.dir,
+                        e.ell_before,
+                        e.ell_after,
+                        e.strain
+                    );
+                }
+            }
+            put("what_if.csv", &s)?;
         }
     }
     put("screen.txt", &app.last_screen)?;

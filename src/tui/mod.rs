@@ -11,6 +11,7 @@ pub use action::Action;
 pub use keymap::{Context, Keymap};
 pub mod app;
 pub mod export;
+pub mod graph_panel;
 pub mod heatmap;
 pub mod run;
 pub mod view;

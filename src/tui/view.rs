@@ -44,6 +44,7 @@ pub fn field_data(app: &App, field: Field) -> FieldData {
         Field::XMinus => (0..n2).map(|i| lat.x_minus(i)).collect(),
         Field::Footprint => s.footprint().iter().map(|&c| c as f64).collect(),
         Field::Slips => s.slips_per_cell().iter().map(|&c| c as f64).collect(),
+        Field::WhatIf => super::graph_panel::what_if_field(app),
     };
     FieldData::new(n, v, field.signed())
 }
@@ -86,6 +87,7 @@ impl Widget for &App {
             View::Histograms => self.draw_histograms(lower, buf),
             View::Distances => self.draw_distances(lower, buf),
             View::Log => self.draw_log(lower, buf),
+            View::Graph => super::graph_panel::draw(self, lower, buf),
         }
         if let Some(c) = self.caption() {
             let title = match &self.tour {
