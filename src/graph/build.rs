@@ -342,6 +342,33 @@ impl Explorer {
         Ok(self.g)
     }
 
+    /// Expands nodes in numbering order only until the graph holds `nodes` nodes, then hands it
+    /// over. The edges of nodes left unexpanded are marked [`Target::Truncated`] (labelled with
+    /// their trigger strain and cell), so a walk that needs them reports the budget.
+    pub fn finish_within(mut self, nodes: usize) -> Result<Graph, GraphError> {
+        while self.next_fill < self.g.nodes.len() && self.g.nodes.len() < nodes {
+            self.expand(self.next_fill as u32)?;
+            self.next_fill += 1;
+        }
+        for k in 0..self.g.nodes.len() {
+            if !self.done[k] {
+                let n = self.g.nodes[k];
+                let cut = |strain, trigger| Edge {
+                    to: Target::Truncated,
+                    strain,
+                    trigger,
+                    slips: 0,
+                    cells_at: 0,
+                    cells_len: 0,
+                };
+                self.g.up[k] = cut(n.eps_plus, n.cell_plus);
+                self.g.down[k] = cut(n.eps_minus, n.cell_minus);
+            }
+        }
+        self.g.slips = self.lat.slips() - self.slips0;
+        Ok(self.g)
+    }
+
     /// Computes one edge of `node`; the working lattice is at the node's configuration.
     fn explore(&mut self, node: &Node, dir: Dir) -> Result<Edge, GraphError> {
         let g = &mut self.g;

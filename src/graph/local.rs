@@ -63,17 +63,20 @@ pub struct Neighbourhood {
     pub truncated: bool,
 }
 
-/// Explores at most `max_nodes` states around the stable state `lat`; with `amp`, the training
-/// cycle at that amplitude is walked first. The window is 1.25 × max(ε_T, |ε|), at least 0.01.
+/// Explores the states around the stable state `lat`: with `amp`, the training cycle at that
+/// amplitude and its RPM read-outs are walked first (at most `walk_nodes` states), then the graph
+/// is filled breadth first up to `max_nodes` states (or stops there if the walk took more). The
+/// window is 1.25 × max(ε_T, |ε|), at least 0.01.
 pub fn neighbourhood(
     lat: &Lattice,
     amp: Option<f64>,
     max_nodes: usize,
+    walk_nodes: usize,
 ) -> Result<Neighbourhood, GraphError> {
     let reach = amp.unwrap_or(0.0).max(lat.strain().abs());
     let options = BuildOptions {
         window: Some((1.25 * reach).max(0.01)),
-        max_nodes,
+        max_nodes: walk_nodes.max(max_nodes),
     };
     let mut ex = Explorer::new(lat, options)?;
     let mut cycle = None;
@@ -96,7 +99,7 @@ pub fn neighbourhood(
             Err(e) => cycle_note = Some(e.to_string()),
         }
     }
-    let g = ex.finish()?;
+    let g = ex.finish_within(max_nodes)?;
     let step = |dir: Dir| -> Option<Step> {
         let e = g.edge(0, dir);
         let Target::Node(t) = e.to else { return None };
@@ -140,7 +143,7 @@ mod tests {
         let (mut lat, _) = build(ModelParams::with_size(8), 2, Preparation::POORLY_AGED).unwrap();
         let o = train(&mut lat, 0.04, 500, &mut NoObserver).unwrap();
         assert!(o.limit.class.is_cycle());
-        let nb = neighbourhood(&lat, Some(0.04), 5000).unwrap();
+        let nb = neighbourhood(&lat, Some(0.04), 500, 5000).unwrap();
         assert_eq!(nb.interval, lat.stability_interval());
         let c = nb.cycle.as_ref().unwrap();
         assert_eq!((c.transient, c.period), (0, o.limit.period));
@@ -152,5 +155,13 @@ mod tests {
         assert_eq!(up.cells, cells);
         assert_eq!(up.slips as usize, p.slips.len());
         assert!(nb.component.0 >= 1 && nb.nodes <= 5000);
+        // The same with a walk budget too small for the cycle: reported, not wrong.
+        let small = neighbourhood(&lat, Some(0.04), 3, 3).unwrap();
+        assert!(small.nodes <= 3);
+        if small.cycle.is_none() {
+            assert!(small.cycle_note.unwrap().contains("budget"));
+        } else {
+            assert_eq!(small.cycle, nb.cycle);
+        }
     }
 }

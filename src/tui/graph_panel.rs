@@ -19,8 +19,10 @@ use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 use super::app::App;
 use crate::graph::{Neighbourhood, Preview, Step, What, neighbourhood, preview};
 
-/// States explored around the current one.
+/// States explored around the current one, breadth first.
 pub const NEIGHBOURHOOD_NODES: usize = 3000;
+/// States the walk of the training cycle may visit first.
+pub const WALK_NODES: usize = 30_000;
 
 /// What the panel has computed, and for which state.
 #[derive(Debug, Default)]
@@ -74,7 +76,8 @@ fn neighbourhood_cached(app: &App) -> (Option<Result<Neighbourhood, String>>, bo
         let r = if app.session.mid_avalanche() || !lat.is_stable() {
             Err("mid-avalanche: finish it to see the graph".to_string())
         } else {
-            neighbourhood(lat, Some(amp), NEIGHBOURHOOD_NODES).map_err(|e| e.to_string())
+            neighbourhood(lat, Some(amp), NEIGHBOURHOOD_NODES, WALK_NODES)
+                .map_err(|e| e.to_string())
         };
         c.nb = Some(r);
         c.nb_key = Some(key);
