@@ -134,6 +134,8 @@ fn bad_input_is_a_clear_error() {
         (vec!["graph", "--size", "2"], "size"),
         (vec!["graph", "--prep", "old"], "--prep"),
         (vec!["graph", "--format", "xml"], "xml"),
+        (vec!["graph", "--max-nodes", "1000000000"], "GB"),
+        (vec!["graph", "--window", "1e9"], "window"),
     ] {
         let o = qmep(&args);
         let err = String::from_utf8_lossy(&o.stderr);

@@ -108,6 +108,19 @@ pub fn run(args: GraphArgs) -> Result<(), CliError> {
             "--max-nodes 0: expected at least one node (default 100000)",
         ));
     }
+    // Configurations take 2 bytes per cell per node (more if branches drift far): refuse budgets
+    // that could not fit in memory rather than run out of it.
+    let worst = args.max_nodes as f64 * params.cells() as f64 * 2.0;
+    if worst > 16e9 {
+        return Err(CliError::input(format!(
+            "--max-nodes {} at N={} could need {:.0} GB for configurations; lower it (at most \
+             {} here)",
+            args.max_nodes,
+            params.size,
+            worst / 1e9,
+            (16e9 / (2.0 * params.cells() as f64)) as u64
+        )));
+    }
     let mut lines: Vec<String> = Vec::new();
     let phys = Physics::new(params)?;
     let (mut lat, _rep) = prepare(&phys, args.seed, prep)?;
