@@ -113,6 +113,19 @@ pub fn run(args: GraphArgs) -> Result<(), CliError> {
             "--max-nodes 0: expected at least one node (default 100000)",
         ));
     }
+    // Configurations take 2 bytes per cell per node (more if branches drift far): refuse budgets
+    // that could not fit in memory rather than run out of it.
+    let worst = args.max_nodes as f64 * params.cells() as f64 * 2.0;
+    if worst > 16e9 {
+        return Err(CliError::input(format!(
+            "--max-nodes {} at N={} could need {:.0} GB for configurations; lower it (at most \
+             {} here)",
+            args.max_nodes,
+            params.size,
+            worst / 1e9,
+            (16e9 / (2.0 * params.cells() as f64)) as u64
+        )));
+    }
     let mut lines: Vec<String> = Vec::new();
     let phys = Physics::new(params)?;
     let (mut lat, _rep) = prepare(&phys, args.seed, prep)?;
@@ -158,9 +171,15 @@ pub fn run(args: GraphArgs) -> Result<(), CliError> {
     let secs = t0.elapsed().as_secs_f64();
     let st = g.stats();
     lines.push(format!(
-        "  window ±{window}, budget {} nodes: {} nodes, {} edges in the graph, {} leave the \
+        "  window ±{}, budget {} nodes: {} nodes, {} edges in the graph, {} leave the \
          window, {} past the budget, {} failed",
-        args.max_nodes, st.nodes, st.edges, st.outside, st.truncated, st.failed
+        short(window),
+        args.max_nodes,
+        st.nodes,
+        st.edges,
+        st.outside,
+        st.truncated,
+        st.failed
     ));
     lines.push(format!(
         "  built in {secs:.3}s ({:.0} nodes/s, {} slips), configurations {:.1} MB",
@@ -224,6 +243,12 @@ pub fn run(args: GraphArgs) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+/// A strain with at most 6 decimals and no trailing zeros (0.0625, not 0.06250000000000001).
+fn short(x: f64) -> String {
+    let s = format!("{x:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 /// Reads the training cycle off the graph, checks it by direct simulation, and runs the RPM tests.
