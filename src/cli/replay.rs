@@ -16,13 +16,42 @@ pub struct ReplayArgs {
     /// Also print the notes of every step.
     #[arg(long, short)]
     pub verbose: bool,
+    /// For scenario authors: run the steps and write the resulting checkpoint hashes into the
+    /// file (one after every step), replacing the old ones.
+    #[arg(long)]
+    pub update: bool,
 }
 
 /// Runs `qmep replay`: exit 0 only when every hash of every file matches.
 pub fn run(args: ReplayArgs) -> Result<(), CliError> {
     let mut failed = Vec::new();
     for f in &args.files {
-        let sc = Scenario::load(f).map_err(CliError::input)?;
+        let mut sc = Scenario::load(f).map_err(CliError::input)?;
+        if args.update {
+            sc.checkpoints.clear();
+            let mut s = crate::scenario::Session::new(sc.setup()).map_err(CliError::input)?;
+            for (i, d) in sc.actions.iter().enumerate() {
+                s.apply(*d).map_err(|e| {
+                    CliError::run(format!(
+                        "{}: step {} ({}): {e}",
+                        f.display(),
+                        i + 1,
+                        d.step.label()
+                    ))
+                })?;
+                if let Some(m) = s.take_message() {
+                    println!("  step {}: {m}", i + 1);
+                }
+            }
+            let rec = Scenario::record(&s, &sc.name, &sc.description, sc.captions.clone());
+            sc.checkpoints = rec.checkpoints;
+            sc.save(f).map_err(CliError::run)?;
+            println!(
+                "{}: wrote {} checkpoint hashes",
+                f.display(),
+                sc.checkpoints.len()
+            );
+        }
         let rep = replay(&sc).map_err(|e| CliError::run(format!("{}: {e}", f.display())))?;
         if args.verbose {
             for n in &rep.notes {

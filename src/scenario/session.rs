@@ -857,13 +857,16 @@ impl Session {
         c.cycle += 1;
         let conf = Arc::new(c.lat.configuration().to_vec());
         let h = c.lat.hash();
-        if c.detector.states() > 0 {
-            c.detector.cycle_done(c.lat.slips() - c.cycle_slips0);
-            c.epoch_cycles += 1;
-        }
-        c.cycle_slips0 = c.lat.slips();
-        let found = c.detector.record(&conf, h);
+        c.epoch_cycles += 1;
+        // Once a cycle is found the detector has done its job (the state is periodic).
         if !matches!(c.state, CycleState::Limit { .. }) {
+            if c.detector.states() > 0 {
+                c.detector.cycle_done(c.lat.slips() - c.cycle_slips0);
+            } else {
+                c.epoch_cycles = 0;
+            }
+            c.cycle_slips0 = c.lat.slips();
+            let found = c.detector.record(&conf, h);
             c.state = match found {
                 Some(lc) => CycleState::Limit {
                     transient: lc.transient as u64,
@@ -874,10 +877,7 @@ impl Session {
             };
         }
         let tick = c.ticks;
-        self.strobo.push(Strobe {
-            conf,
-            tick,
-        });
+        self.strobo.push(Strobe { conf, tick });
     }
 
     fn readout_point(&mut self, job: &mut Job) -> Result<bool, String> {
@@ -888,7 +888,11 @@ impl Session {
         }
         let lat = &self.core.lat;
         let amp = lat.scale().strain_to_fixed(amps[k]);
-        let phase = if self.core.proto.readout_phase < 0 { Phase::Out } else { Phase::In };
+        let phase = if self.core.proto.readout_phase < 0 {
+            Phase::Out
+        } else {
+            Phase::In
+        };
         let pts = parallel_readout(lat, &[amp], phase).map_err(|e| e.to_string())?;
         if let (Some(r), Some(p)) = (self.readouts.last_mut(), pts.first()) {
             r.points.push((amps[k], p.d_st, p.d_m));
