@@ -59,9 +59,10 @@ impl Widget for &App {
             return;
         }
         let caption_h = if self.caption().is_some() { 4 } else { 0 };
-        let [main, cap, status, hints] = Layout::vertical([
+        let [main, cap, status, message, hints] = Layout::vertical([
             Constraint::Min(10),
             Constraint::Length(caption_h),
+            Constraint::Length(1),
             Constraint::Length(1),
             Constraint::Length(1),
         ])
@@ -69,10 +70,9 @@ impl Widget for &App {
         let n = self.session.lattice().size();
         let mono = self.theme.mode == ColorMode::Mono;
         let left_w = {
-            let (w, _) = extent(n, 1, mono);
-            ((w + 2).clamp(28, (main.width as usize * 45) / 100)) as u16
+            let (w, _) = extent(n, 2, mono);
+            (w + 2).min(main.width as usize * 45 / 100).max(30) as u16
         };
-        let left_w = left_w.max(28).min(main.width / 2);
         let [left, right] =
             Layout::horizontal([Constraint::Length(left_w), Constraint::Min(20)]).areas(main);
         let [map, inspector] =
@@ -108,6 +108,14 @@ impl Widget for &App {
                 .render(cap, buf);
         }
         self.draw_status(status, buf);
+        let mut msg = vec![Span::raw(format!(" {}", self.status))];
+        if let Some(k) = self.tour.as_ref().and_then(|t| t.diverged) {
+            msg.insert(
+                0,
+                Span::styled(format!(" tour diverged at step {k}! "), self.theme.warn()),
+            );
+        }
+        Line::from(msg).render(message, buf);
         self.draw_hints(hints, buf);
         if let Some(p) = &self.prompt {
             let what = match p.kind {
@@ -382,6 +390,7 @@ impl App {
                     .labels([lbl(y0), lbl(y1)]),
             )
             .legend_position(Some(ratatui::widgets::LegendPosition::TopLeft))
+            .hidden_legend_constraints((Constraint::Ratio(2, 3), Constraint::Ratio(2, 3)))
             .render(area, buf);
     }
 
@@ -491,6 +500,7 @@ impl App {
             )
             .y_axis(Axis::default().bounds([0.0, ymax * 1.05]))
             .legend_position(Some(ratatui::widgets::LegendPosition::TopRight))
+            .hidden_legend_constraints((Constraint::Ratio(2, 3), Constraint::Ratio(2, 3)))
             .render(area, buf);
     }
 
@@ -560,6 +570,7 @@ impl App {
                     .labels([lbl(0.0), lbl(ymax)]),
             )
             .legend_position(Some(ratatui::widgets::LegendPosition::TopLeft))
+            .hidden_legend_constraints((Constraint::Ratio(2, 3), Constraint::Ratio(2, 3)))
             .render(area, buf);
     }
 
@@ -646,16 +657,7 @@ impl App {
                 .fg(ratatui::style::Color::Black)
                 .bg(ratatui::style::Color::Gray),
         };
-        let mut spans = vec![Span::styled(left, style)];
-        let warn = self.tour.as_ref().and_then(|t| t.diverged);
-        if let Some(k) = warn {
-            spans.push(Span::styled(
-                format!(" tour diverged at step {k}! "),
-                self.theme.warn(),
-            ));
-        }
-        spans.push(Span::raw(format!(" {}", self.status)));
-        Line::from(spans).render(area, buf);
+        Line::from(Span::styled(left, style)).render(area, buf);
     }
 
     fn draw_hints(&self, area: Rect, buf: &mut Buffer) {

@@ -1,0 +1,145 @@
+//! Rendering with TestBackend: text snapshots of each panel, the help, the small-screen notice,
+//! and a resize sweep that must never panic.
+
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+
+use qmep::model::{ModelParams, Preparation};
+use qmep::scenario::{Protocol, Session, Setup, Step};
+use qmep::tui::theme::{ColorMode, Theme};
+use qmep::tui::{Action, App, Field, Keymap, View};
+
+fn app(n: usize) -> App {
+    let setup = Setup {
+        params: ModelParams::with_size(n),
+        seed: 7,
+        preparation: Preparation::POORLY_AGED,
+        protocol: Protocol {
+            amplitude: 0.03,
+            readout_points: 6,
+            max_cycles: 100,
+            ..Protocol::default()
+        },
+    };
+    App::new(
+        Session::new(setup).unwrap(),
+        Keymap::default(),
+        Theme::default(),
+    )
+}
+
+fn screen(app: &App, w: u16, h: u16) -> String {
+    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
+    t.draw(|f| f.render_widget(app, f.area())).unwrap();
+    qmep::tui::run::buffer_text(t.backend().buffer())
+}
+
+fn trained() -> App {
+    let mut a = app(16);
+    a.update(Action::Sim(Step::UntilLimitCycle));
+    a.settle();
+    a.update(Action::Sim(Step::Readout));
+    a.settle();
+    a
+}
+
+#[test]
+fn snapshot_start_screen() {
+    insta::assert_snapshot!(screen(&app(16), 110, 34));
+}
+
+#[test]
+fn snapshot_each_panel() {
+    let mut a = trained();
+    insta::assert_snapshot!("histograms", screen(&a, 110, 34));
+    a.update(Action::NextView);
+    insta::assert_snapshot!("distances", screen(&a, 110, 34));
+    a.update(Action::NextView);
+    insta::assert_snapshot!("log", screen(&a, 110, 34));
+    a.update(Action::NextField);
+    insta::assert_snapshot!("delta_map", screen(&a, 110, 34));
+}
+
+#[test]
+fn snapshot_help_and_too_small() {
+    let mut a = app(16);
+    a.update(Action::ToggleHelp);
+    insta::assert_snapshot!("help", screen(&a, 110, 34));
+    insta::assert_snapshot!("too_small", screen(&app(16), 60, 12));
+}
+
+#[test]
+fn heat_map_colours_follow_the_field() {
+    let mut a = app(8);
+    a.update(Action::Sim(Step::Avalanche));
+    a.settle();
+    a.field = Field::Footprint;
+    let mut t = Terminal::new(TestBackend::new(100, 30)).unwrap();
+    t.draw(|f| f.render_widget(&a, f.area())).unwrap();
+    let buf = t.backend().buffer();
+    // The map starts inside the left panel's border; its cells are half blocks in colour.
+    let (mut colours, mut blocks) = (std::collections::BTreeSet::new(), 0);
+    for y in 1..5 {
+        for x in 1..9 {
+            let c = &buf[(x, y)];
+            if c.symbol() == "▀" {
+                blocks += 1;
+                colours.insert(format!("{:?}", c.fg));
+            }
+        }
+    }
+    assert!(blocks >= 28, "{blocks}");
+    assert!(
+        colours.len() >= 2,
+        "the trigger cell stands out: {colours:?}"
+    );
+}
+
+#[test]
+fn mono_and_256_colour_modes_render() {
+    for mode in [ColorMode::Mono, ColorMode::Indexed] {
+        let mut a = app(8);
+        a.theme.mode = mode;
+        let s = screen(&a, 100, 30);
+        if mode == ColorMode::Mono {
+            // The map becomes a shade ramp, not blank half blocks.
+            assert!(!s.contains('▀'));
+        }
+        assert!(s.contains("branch ℓ"));
+    }
+}
+
+#[test]
+fn resize_sweep_never_panics() {
+    let mut a = trained();
+    a.view = View::Distances;
+    let mut t = Terminal::new(TestBackend::new(1, 1)).unwrap();
+    for w in 1..=200u16 {
+        for h in (1..=60u16).step_by(if w % 10 == 0 { 1 } else { 7 }) {
+            t.backend_mut().resize(w, h);
+            t.resize(ratatui::layout::Rect::new(0, 0, w, h)).unwrap();
+            t.draw(|f| f.render_widget(&a, f.area())).unwrap();
+        }
+    }
+    // The help popup and a prompt at every height of the widest terminal.
+    a.update(Action::ToggleHelp);
+    a.update(Action::PromptJump);
+    for h in 1..=60u16 {
+        t.backend_mut().resize(200, h);
+        t.resize(ratatui::layout::Rect::new(0, 0, 200, h)).unwrap();
+        t.draw(|f| f.render_widget(&a, f.area())).unwrap();
+    }
+}
+
+#[test]
+fn a_large_lattice_zooms_and_pans() {
+    let mut a = app(128);
+    let s = screen(&a, 100, 30);
+    assert!(s.contains("1/"), "a 128² lattice is shrunk to fit");
+    a.update(Action::ZoomIn);
+    a.update(Action::ZoomIn);
+    a.update(Action::ZoomIn);
+    a.update(Action::Move(60, 60));
+    let s = screen(&a, 100, 30);
+    assert!(s.contains("×1") || s.contains("×2"), "{s}");
+}
