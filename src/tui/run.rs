@@ -9,7 +9,8 @@ use std::time::{Duration, Instant};
 use ratatui::DefaultTerminal;
 use ratatui::buffer::Buffer;
 use ratatui::crossterm::event::{
-    self, DisableMouseCapture, EnableMouseCapture, Event, KeyCode, KeyEventKind, KeyModifiers,
+    self, DisableMouseCapture, EnableMouseCapture, Event, KeyCode, KeyEvent, KeyEventKind,
+    KeyModifiers,
     MouseButton, MouseEventKind,
 };
 use ratatui::crossterm::execute;
@@ -156,8 +157,17 @@ pub fn handle(app: &mut App, ev: Event) -> bool {
                 }
                 return true;
             }
-            if let Some(a) = app.keymap.lookup(app.context(), k) {
-                app.update(a);
+            match app.keymap.lookup(app.context(), k) {
+                Some(a) => app.update(a),
+                // A fast "Esc, key" arrives as Alt+key: treat it as the two keys it was.
+                None if k.modifiers.contains(KeyModifiers::ALT) => {
+                    app.update(Action::Cancel);
+                    let plain = KeyEvent::new(k.code, k.modifiers - KeyModifiers::ALT);
+                    if let Some(a) = app.keymap.lookup(app.context(), plain) {
+                        app.update(a);
+                    }
+                }
+                None => {}
             }
             true
         }

@@ -231,6 +231,7 @@ impl App {
 
     fn draw_colorbar(&self, d: &FieldData, zoom: i32, area: Rect, buf: &mut Buffer) {
         let fmt = |v: f64| {
+            let v = v + 0.0;
             if v.fract() == 0.0 && v.abs() < 1e6 {
                 format!("{v:.0}")
             } else {
@@ -639,7 +640,7 @@ impl App {
         };
         let q = ["↗", "↘", "↙", "↖"][s.quarter() as usize % 4];
         let left = format!(
-            " ε={:+.4} Σ={:+.4} cycle {} {q} slips {} last {} │ {lc} │ ε_T={:.3}{} R≤{:.3}×{}{} │ {mode} ",
+            " {mode} │ ε={:+.4} Σ={:+.4} cycle {} {q} slips {} last {} │ {lc} │ ε_T={:.3}{} R≤{:.3}/{}{} ",
             lat.strain(),
             lat.macro_stress(),
             s.cycle(),
@@ -651,6 +652,7 @@ impl App {
             p.readout_points,
             if p.readout_phase > 0 { "+" } else { "−" },
         );
+        let left: String = left.chars().take(area.width as usize).collect();
         let style = match self.theme.mode {
             ColorMode::Mono => Style::default().add_modifier(Modifier::REVERSED),
             _ => Style::default()
@@ -670,7 +672,7 @@ impl App {
     }
 
     fn draw_help(&self, area: Rect, buf: &mut Buffer) {
-        let w = area.width.saturating_sub(8).min(96);
+        let w = area.width.saturating_sub(4).min(120);
         let h = area.height.saturating_sub(2);
         let r = Rect::new(area.x + (area.width - w) / 2, area.y + 1, w, h);
         Clear.render(r, buf);
@@ -690,18 +692,19 @@ impl App {
                 Span::raw(desc.to_string()),
             ]));
         }
-        lines.push(Line::from(""));
-        lines.push(Line::from(
+        let notes = [
             "Mouse: click a cell to inspect it; with the mouse on, hold Shift to select text.",
-        ));
-        lines.push(Line::from(
-            "Keys can be rebound in the [keys] table of the config (see qmep.sample.toml).",
-        ));
+            "Rebind keys in the [keys] table of the config (qmep.sample.toml).",
+        ];
         // Two columns when the list is taller than the popup.
         let inner_h = h.saturating_sub(2) as usize;
         let block = Block::bordered().title(" keys (? or esc closes) ");
         let inner = block.inner(r);
         block.render(r, buf);
+        let [inner, foot] =
+            Layout::vertical([Constraint::Min(1), Constraint::Length(2)]).areas(inner);
+        Paragraph::new(notes.map(Line::from).to_vec()).dim().render(foot, buf);
+        let inner_h = inner_h.saturating_sub(2);
         if lines.len() > inner_h && inner.width > 60 {
             let half = lines.len().div_ceil(2);
             let right = lines.split_off(half);
