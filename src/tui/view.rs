@@ -58,7 +58,14 @@ impl Widget for &App {
             too_small(area, buf);
             return;
         }
-        let caption_h = if self.caption().is_some() { 4 } else { 0 };
+        // The caption box grows with its text (word wrap needs a little slack), up to 8 lines.
+        let caption_h = match self.caption() {
+            Some(c) => {
+                let w = area.width.saturating_sub(2).max(1) as usize;
+                (c.text.chars().count() * 11 / 10 / w + 3).min(8) as u16
+            }
+            None => 0,
+        };
         let [main, cap, status, message, hints] = Layout::vertical([
             Constraint::Min(10),
             Constraint::Length(caption_h),
