@@ -43,9 +43,17 @@ fn main() {
     let t0 = Instant::now();
     s.run(Step::Cycles(cycles)).unwrap();
     let bare = t0.elapsed();
-    assert_eq!(s.lattice().configuration(), lat.configuration(), "same dynamics");
+    assert_eq!(
+        s.lattice().configuration(),
+        lat.configuration(),
+        "same dynamics"
+    );
 
-    let mut app = App::new(Session::new(setup).unwrap(), Keymap::default(), Theme::default());
+    let mut app = App::new(
+        Session::new(setup).unwrap(),
+        Keymap::default(),
+        Theme::default(),
+    );
     let mut term = Terminal::new(TestBackend::new(120, 36)).unwrap();
     let t0 = Instant::now();
     let mut frames = 0u64;
@@ -62,8 +70,14 @@ fn main() {
     assert_eq!(app.session.lattice().configuration(), lat.configuration());
     let slips = app.session.lattice().slips();
     println!("N={n}, {cycles} cycles at ε_T=0.06, {slips} slips");
-    println!("engine (protocol::full_cycle): {:8.1} ms", engine.as_secs_f64() * 1e3);
-    println!("session, unsliced:             {:8.1} ms", bare.as_secs_f64() * 1e3);
+    println!(
+        "engine (protocol::full_cycle): {:8.1} ms",
+        engine.as_secs_f64() * 1e3
+    );
+    println!(
+        "session, unsliced:             {:8.1} ms",
+        bare.as_secs_f64() * 1e3
+    );
     println!(
         "explorer, 8 ms slices + draws: {:8.1} ms  ({frames} draws, {:.2} ms per draw)",
         tui.as_secs_f64() * 1e3,

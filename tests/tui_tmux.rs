@@ -29,7 +29,9 @@ fn wait_for(session: &str, what: &str, secs: u64) -> String {
 struct Kill(String);
 impl Drop for Kill {
     fn drop(&mut self) {
-        let _ = Command::new("tmux").args(["kill-session", "-t", &self.0]).output();
+        let _ = Command::new("tmux")
+            .args(["kill-session", "-t", &self.0])
+            .output();
     }
 }
 
@@ -57,13 +59,26 @@ fn explorer_in_tmux_start_step_help_save_quit() {
         cfg.display()
     );
     let st = Command::new("tmux")
-        .args(["new-session", "-d", "-s", &session, "-x", "110", "-y", "34", &cmd])
+        .args([
+            "new-session",
+            "-d",
+            "-s",
+            &session,
+            "-x",
+            "110",
+            "-y",
+            "34",
+            &cmd,
+        ])
         .env("COLORTERM", "truecolor")
         .status()
         .unwrap();
     assert!(st.success());
     wait_for(&session, "PAUSED", 20);
-    assert_eq!(tmux(&["display", "-p", "-t", &session, "#{alternate_on}"]).trim(), "1");
+    assert_eq!(
+        tmux(&["display", "-p", "-t", &session, "#{alternate_on}"]).trim(),
+        "1"
+    );
     tmux(&["send-keys", "-t", &session, "?"]);
     wait_for(&session, "keys (? or esc closes)", 10);
     tmux(&["send-keys", "-t", &session, "Escape"]);
@@ -74,7 +89,10 @@ fn explorer_in_tmux_start_step_help_save_quit() {
     tmux(&["send-keys", "-t", &session, "q"]);
     let screen = wait_for(&session, "EXIT=", 10);
     assert!(screen.contains("EXIT=0"), "{screen}");
-    assert_eq!(tmux(&["display", "-p", "-t", &session, "#{alternate_on}"]).trim(), "0");
+    assert_eq!(
+        tmux(&["display", "-p", "-t", &session, "#{alternate_on}"]).trim(),
+        "0"
+    );
     // The saved scenario replays.
     let saved = std::fs::read_dir(dir.path())
         .unwrap()
@@ -85,7 +103,12 @@ fn explorer_in_tmux_start_step_help_save_quit() {
         .args(["replay".as_ref(), saved.as_os_str()])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stdout));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
     let _ = Path::new(&saved);
 }
 

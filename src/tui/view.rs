@@ -710,7 +710,9 @@ impl App {
         block.render(r, buf);
         let [inner, foot] =
             Layout::vertical([Constraint::Min(1), Constraint::Length(2)]).areas(inner);
-        Paragraph::new(notes.map(Line::from).to_vec()).dim().render(foot, buf);
+        Paragraph::new(notes.map(Line::from).to_vec())
+            .dim()
+            .render(foot, buf);
         let inner_h = inner_h.saturating_sub(2);
         if lines.len() > inner_h && inner.width > 60 {
             let half = lines.len().div_ceil(2);
