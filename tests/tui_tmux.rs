@@ -126,3 +126,19 @@ fn without_a_terminal_it_says_so_and_exits_non_zero() {
         assert!(err.contains("needs a terminal"), "{err}");
     }
 }
+
+#[test]
+fn a_bad_config_is_reported_before_anything_else() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("bad.toml");
+    std::fs::write(&cfg, "[theme]\npalete = \"cividis\"\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_qmep"))
+        .args(["tui".as_ref(), "--config".as_ref(), cfg.as_os_str()])
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.toml:2:1"), "{err}");
+    assert!(err.contains("palete") && err.contains("palette"), "{err}");
+}

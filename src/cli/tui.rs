@@ -83,13 +83,13 @@ pub fn build_app(args: &TuiArgs) -> Result<(App, u32), CliError> {
 
 /// Runs `qmep tui`.
 pub fn run(args: TuiArgs) -> Result<(), CliError> {
-    // Check the terminal first: without one there is nothing to build the explorer for.
+    // Settings and scenario errors come first (they are the user's to fix, terminal or not).
+    let (mut app, fps) = build_app(&args)?;
     if !crate::tui::run::have_terminal() {
         return Err(CliError::input(
             "the explorer needs a terminal, and stdin/stdout are not one. Run qmep in a terminal, \
              or use `qmep replay FILE.ron` to re-run a scenario headless (`qmep --help` lists all commands)",
         ));
     }
-    let (mut app, fps) = build_app(&args)?;
     crate::tui::run(&mut app, fps).map_err(CliError::run)
 }

@@ -180,7 +180,6 @@ pub struct App {
     /// Where the lattice was drawn last (for mouse clicks): area and cells per lattice cell.
     pub map_area: Cell<(Rect, i32, usize, usize)>,
     next_play: Option<Instant>,
-    pending_jump: Option<u64>,
 }
 
 impl App {
@@ -210,7 +209,6 @@ impl App {
             amplitude_step: 0.005,
             map_area: Cell::new((Rect::default(), 1, 0, 0)),
             next_play: None,
-            pending_jump: None,
         }
     }
 
@@ -247,7 +245,7 @@ impl App {
 
     /// Whether work is pending: the loop then polls with a frame timeout instead of blocking.
     pub fn running(&self) -> bool {
-        self.session.busy() || self.playing || self.pending_jump.is_some()
+        self.session.busy() || self.playing
     }
 
     /// The caption to show, if any.
@@ -265,9 +263,8 @@ impl App {
                     self.help = false;
                 } else if self.prompt.is_some() {
                     self.prompt = None;
-                } else if self.session.busy() || self.playing || self.pending_jump.is_some() {
+                } else if self.session.busy() || self.playing {
                     self.playing = false;
-                    self.pending_jump = None;
                     self.session.cancel();
                     if let Some(t) = &mut self.tour
                         && t.inflight
@@ -505,7 +502,6 @@ impl App {
 
     fn rewind(&mut self, tick: u64, what: &str) {
         self.playing = false;
-        self.pending_jump = None;
         match self.session.rewind_to_tick(tick) {
             Ok(()) => self.status = format!("{what} (cycle {})", self.session.cycle()),
             Err(e) => self.status = format!("rewind failed: {e}"),
@@ -580,7 +576,7 @@ impl App {
         if self.session.busy() {
             if self.session.work(Budget::Time(budget)) {
                 self.after_step();
-                if self.pending_jump.is_none() && !self.playing && self.tour.is_none() {
+                if !self.playing && self.tour.is_none() {
                     self.status = match self.session.log().last() {
                         Some(d) if self.status.starts_with("running") => {
                             format!("done: {}", d.step.label())
