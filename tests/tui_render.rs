@@ -115,7 +115,7 @@ fn resize_sweep_never_panics() {
     a.view = View::Distances;
     let mut t = Terminal::new(TestBackend::new(1, 1)).unwrap();
     for w in 1..=200u16 {
-        for h in (1..=60u16).step_by(if w % 10 == 0 { 1 } else { 7 }) {
+        for h in 1..=60u16 {
             t.backend_mut().resize(w, h);
             t.resize(ratatui::layout::Rect::new(0, 0, w, h)).unwrap();
             t.draw(|f| f.render_widget(&a, f.area())).unwrap();
