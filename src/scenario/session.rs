@@ -586,7 +586,7 @@ impl Session {
     pub fn cancel(&mut self) {
         if let Some(job) = self.job.take() {
             self.message = Some(format!(
-                "{} cancelled after {} units",
+                "{} cancelled after {} engine steps (read-out: points)",
                 job.step.label(),
                 job.units
             ));
