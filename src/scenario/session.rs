@@ -586,7 +586,7 @@ impl Session {
     pub fn cancel(&mut self) {
         if let Some(job) = self.job.take() {
             self.message = Some(format!(
-                "{} cancelled after {} units",
+                "{} cancelled after {} engine steps (read-out: points)",
                 job.step.label(),
                 job.units
             ));
@@ -857,13 +857,16 @@ impl Session {
         c.cycle += 1;
         let conf = Arc::new(c.lat.configuration().to_vec());
         let h = c.lat.hash();
-        if c.detector.states() > 0 {
-            c.detector.cycle_done(c.lat.slips() - c.cycle_slips0);
-            c.epoch_cycles += 1;
-        }
-        c.cycle_slips0 = c.lat.slips();
-        let found = c.detector.record(&conf, h);
+        c.epoch_cycles += 1;
+        // Once a cycle is found the detector has done its job (the state is periodic).
         if !matches!(c.state, CycleState::Limit { .. }) {
+            if c.detector.states() > 0 {
+                c.detector.cycle_done(c.lat.slips() - c.cycle_slips0);
+            } else {
+                c.epoch_cycles = 0;
+            }
+            c.cycle_slips0 = c.lat.slips();
+            let found = c.detector.record(&conf, h);
             c.state = match found {
                 Some(lc) => CycleState::Limit {
                     transient: lc.transient as u64,

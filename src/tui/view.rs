@@ -59,10 +59,18 @@ impl Widget for &App {
             too_small(area, buf);
             return;
         }
-        let caption_h = if self.caption().is_some() { 4 } else { 0 };
-        let [main, cap, status, hints] = Layout::vertical([
+        // The caption box grows with its text (word wrap needs a little slack), up to 8 lines.
+        let caption_h = match self.caption() {
+            Some(c) => {
+                let w = area.width.saturating_sub(2).max(1) as usize;
+                (c.text.chars().count() * 11 / 10 / w + 3).min(8) as u16
+            }
+            None => 0,
+        };
+        let [main, cap, status, message, hints] = Layout::vertical([
             Constraint::Min(10),
             Constraint::Length(caption_h),
+            Constraint::Length(1),
             Constraint::Length(1),
             Constraint::Length(1),
         ])
@@ -70,10 +78,9 @@ impl Widget for &App {
         let n = self.session.lattice().size();
         let mono = self.theme.mode == ColorMode::Mono;
         let left_w = {
-            let (w, _) = extent(n, 1, mono);
-            ((w + 2).clamp(28, (main.width as usize * 45) / 100)) as u16
+            let (w, _) = extent(n, 2, mono);
+            (w + 2).min(main.width as usize * 45 / 100).max(30) as u16
         };
-        let left_w = left_w.max(28).min(main.width / 2);
         let [left, right] =
             Layout::horizontal([Constraint::Length(left_w), Constraint::Min(20)]).areas(main);
         let [map, inspector] =
@@ -110,6 +117,14 @@ impl Widget for &App {
                 .render(cap, buf);
         }
         self.draw_status(status, buf);
+        let mut msg = vec![Span::raw(format!(" {}", self.status))];
+        if let Some(k) = self.tour.as_ref().and_then(|t| t.diverged) {
+            msg.insert(
+                0,
+                Span::styled(format!(" tour diverged at step {k}! "), self.theme.warn()),
+            );
+        }
+        Line::from(msg).render(message, buf);
         self.draw_hints(hints, buf);
         if let Some(p) = &self.prompt {
             let what = match p.kind {
@@ -225,6 +240,7 @@ impl App {
 
     fn draw_colorbar(&self, d: &FieldData, zoom: i32, area: Rect, buf: &mut Buffer) {
         let fmt = |v: f64| {
+            let v = v + 0.0;
             if v.fract() == 0.0 && v.abs() < 1e6 {
                 format!("{v:.0}")
             } else {
@@ -384,6 +400,7 @@ impl App {
                     .labels([lbl(y0), lbl(y1)]),
             )
             .legend_position(Some(ratatui::widgets::LegendPosition::TopLeft))
+            .hidden_legend_constraints((Constraint::Ratio(2, 3), Constraint::Ratio(2, 3)))
             .render(area, buf);
     }
 
@@ -493,6 +510,7 @@ impl App {
             )
             .y_axis(Axis::default().bounds([0.0, ymax * 1.05]))
             .legend_position(Some(ratatui::widgets::LegendPosition::TopRight))
+            .hidden_legend_constraints((Constraint::Ratio(2, 3), Constraint::Ratio(2, 3)))
             .render(area, buf);
     }
 
@@ -562,6 +580,7 @@ impl App {
                     .labels([lbl(0.0), lbl(ymax)]),
             )
             .legend_position(Some(ratatui::widgets::LegendPosition::TopLeft))
+            .hidden_legend_constraints((Constraint::Ratio(2, 3), Constraint::Ratio(2, 3)))
             .render(area, buf);
     }
 
@@ -630,7 +649,7 @@ impl App {
         };
         let q = ["↗", "↘", "↙", "↖"][s.quarter() as usize % 4];
         let left = format!(
-            " ε={:+.4} Σ={:+.4} cycle {} {q} slips {} last {} │ {lc} │ ε_T={:.3}{} R≤{:.3}×{}{} │ {mode} ",
+            " {mode} │ ε={:+.4} Σ={:+.4} cycle {} {q} slips {} last {} │ {lc} │ ε_T={:.3}{} R≤{:.3}/{}{} ",
             lat.strain(),
             lat.macro_stress(),
             s.cycle(),
@@ -642,22 +661,14 @@ impl App {
             p.readout_points,
             if p.readout_phase > 0 { "+" } else { "−" },
         );
+        let left: String = left.chars().take(area.width as usize).collect();
         let style = match self.theme.mode {
             ColorMode::Mono => Style::default().add_modifier(Modifier::REVERSED),
             _ => Style::default()
                 .fg(ratatui::style::Color::Black)
                 .bg(ratatui::style::Color::Gray),
         };
-        let mut spans = vec![Span::styled(left, style)];
-        let warn = self.tour.as_ref().and_then(|t| t.diverged);
-        if let Some(k) = warn {
-            spans.push(Span::styled(
-                format!(" tour diverged at step {k}! "),
-                self.theme.warn(),
-            ));
-        }
-        spans.push(Span::raw(format!(" {}", self.status)));
-        Line::from(spans).render(area, buf);
+        Line::from(Span::styled(left, style)).render(area, buf);
     }
 
     fn draw_hints(&self, area: Rect, buf: &mut Buffer) {
@@ -670,7 +681,7 @@ impl App {
     }
 
     fn draw_help(&self, area: Rect, buf: &mut Buffer) {
-        let w = area.width.saturating_sub(8).min(96);
+        let w = area.width.saturating_sub(4).min(120);
         let h = area.height.saturating_sub(2);
         let r = Rect::new(area.x + (area.width - w) / 2, area.y + 1, w, h);
         Clear.render(r, buf);
@@ -690,18 +701,21 @@ impl App {
                 Span::raw(desc.to_string()),
             ]));
         }
-        lines.push(Line::from(""));
-        lines.push(Line::from(
+        let notes = [
             "Mouse: click a cell to inspect it; with the mouse on, hold Shift to select text.",
-        ));
-        lines.push(Line::from(
-            "Keys can be rebound in the [keys] table of the config (see qmep.sample.toml).",
-        ));
+            "Rebind keys in the [keys] table of the config (qmep.sample.toml).",
+        ];
         // Two columns when the list is taller than the popup.
         let inner_h = h.saturating_sub(2) as usize;
         let block = Block::bordered().title(" keys (? or esc closes) ");
         let inner = block.inner(r);
         block.render(r, buf);
+        let [inner, foot] =
+            Layout::vertical([Constraint::Min(1), Constraint::Length(2)]).areas(inner);
+        Paragraph::new(notes.map(Line::from).to_vec())
+            .dim()
+            .render(foot, buf);
+        let inner_h = inner_h.saturating_sub(2);
         if lines.len() > inner_h && inner.width > 60 {
             let half = lines.len().div_ceil(2);
             let right = lines.split_off(half);
