@@ -11,7 +11,7 @@
 
 use std::fmt;
 
-use super::cursor::{move_to, set_strain_fixed};
+use super::cursor::move_to;
 use super::store::{ConfigArena, HashIndex};
 use crate::model::fixed::Scale;
 use crate::model::{Advance, Lattice, ModelError, Observer, SlipEvent};
@@ -395,7 +395,7 @@ impl Explorer {
         if !inside || !g.scale.strain_in_range(g.scale.strain_of(strain) * 1.001) {
             return Ok(edge);
         }
-        set_strain_fixed(lat, strain);
+        lat.set_strain_fixed(strain)?;
         log.0.clear();
         let target = match dir {
             Dir::Up => strain + 1,

@@ -7,15 +7,6 @@
 
 use crate::model::{Lattice, ModelError, NoObserver};
 
-/// Puts the applied strain at `e` (engine units) without relaxing. Only the graph and the previews
-/// call it, and only with a strain inside the current configuration's stability interval or to
-/// restore a saved strain. The model has no public strain setter; this is the one place that
-/// reaches into it.
-#[inline]
-pub(crate) fn set_strain_fixed(lat: &mut Lattice, e: i64) {
-    lat.e = e;
-}
-
 /// Moves `lat` to configuration `target` (same strain). `diff` is scratch space: the cells that
 /// differ and by how many branches. Slips cell by cell when that is cheaper than a rebuild from
 /// scratch, else rebuilds.

@@ -70,8 +70,13 @@ impl fmt::Display for ModelError {
             } => write!(f, "invalid {field} = {value}: expected {expected}"),
             ModelError::StrainOutOfRange { what, value, max } => write!(
                 f,
-                "{what} {value} is outside the representable range |ε| < {max:.4} \
-                 (the engine's fixed-point range is a few thousand λ); lower it or raise λ"
+                "{what} {value} is outside the representable range |ε| < {} \
+                 (the engine's fixed-point range is a few thousand λ); lower it or raise λ",
+                if *max >= 0.01 {
+                    format!("{max:.4}")
+                } else {
+                    format!("{max:.3e}")
+                }
             ),
             ModelError::AvalancheLoop {
                 strain,
