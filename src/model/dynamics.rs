@@ -47,7 +47,7 @@ pub struct Avalanche {
     pub forward: u64,
     /// Slips backward.
     pub backward: u64,
-    /// Macroscopic stress before the trigger.
+    /// Macroscopic stress at the trigger strain, before the first slip.
     pub stress_before: f64,
     /// Macroscopic stress after relaxation.
     pub stress_after: f64,
@@ -140,7 +140,12 @@ impl Lattice {
         self.hash ^= zobrist(j, l) ^ zobrist(j, nl);
         let layout = self.phys.layout();
         let isa = self.phys.isa();
-        if d == d as i32 as i64 {
+        if let Some(local) = self.phys.local() {
+            self.min = local.apply(&mut self.a, &mut self.b, &mut self.row_min, j, d);
+            self.shift = self
+                .shift
+                .wrapping_add(d.wrapping_mul(local.uniform() as i64));
+        } else if d == d as i32 as i64 {
             self.min = layout.apply(isa, &mut self.a, &mut self.b, j, d as i32);
         } else {
             // Increments beyond ±2³¹ units (over 512 λ) go in exact pieces.
@@ -151,7 +156,7 @@ impl Lattice {
                 rest -= piece;
             }
         }
-        self.sum_s += d as i128 * self.phys.kernel().fixed_sum() as i128;
+        self.sum_s += d as i128 * self.phys.kernel_sum() as i128;
         self.slips += 1;
         self.forward_slips += (dir > 0) as u64;
         if O::ACTIVE {
@@ -175,8 +180,9 @@ impl Lattice {
     /// plastic strength wins; ties go to the lowest index.
     #[inline]
     pub fn most_unstable(&self) -> Option<(usize, i8)> {
-        let xp = self.min.a.wrapping_sub(self.e);
-        let xm = self.min.b.wrapping_add(self.e);
+        let u = self.uniform_stress();
+        let xp = self.min.a.wrapping_sub(u);
+        let xm = self.min.b.wrapping_add(u);
         if xp >= 0 && xm >= 0 {
             return None;
         }
@@ -190,10 +196,11 @@ impl Lattice {
     /// Every unstable cell with its direction, in index order.
     pub fn unstable_cells(&self) -> Vec<(usize, i8)> {
         let mut v = Vec::new();
+        let u = self.uniform_stress();
         for i in 0..self.cells() {
-            if self.a[i].wrapping_sub(self.e) < 0 {
+            if self.a[i].wrapping_sub(u) < 0 {
                 v.push((i, 1));
-            } else if self.b[i].wrapping_add(self.e) < 0 {
+            } else if self.b[i].wrapping_add(u) < 0 {
                 v.push((i, -1));
             }
         }
@@ -316,21 +323,23 @@ impl Lattice {
             return Err(ModelError::Unstable);
         }
         if target_fixed >= self.e {
-            // Forward: the next instability is at e = min a.
-            if self.min.a >= target_fixed {
+            // Forward: the next instability is at e = min a (less the uniform shift).
+            let reach = self.min.a - self.shift;
+            if reach >= target_fixed {
                 self.e = target_fixed;
                 return Ok(Advance::Reached);
             }
-            self.e = self.min.a;
+            self.e = reach;
             let j = self.min.a_idx;
             self.slip(j, 1, obs)?;
             Ok(Advance::Triggered(j))
         } else {
-            if -self.min.b <= target_fixed {
+            let reach = -self.min.b - self.shift;
+            if reach <= target_fixed {
                 self.e = target_fixed;
                 return Ok(Advance::Reached);
             }
-            self.e = -self.min.b;
+            self.e = reach;
             let j = self.min.b_idx;
             self.slip(j, -1, obs)?;
             Ok(Advance::Triggered(j))
@@ -350,12 +359,21 @@ impl Lattice {
         target_fixed: i64,
         obs: &mut O,
     ) -> Result<Option<Avalanche>, ModelError> {
-        let before = if O::ACTIVE { self.macro_stress() } else { 0.0 };
+        let sum_before = self.sum_s;
         let dir = if target_fixed >= self.e { 1 } else { -1 };
         let f0 = self.forward_slips;
         match self.advance(target_fixed, obs)? {
             Advance::Reached => Ok(None),
             Advance::Triggered(j) => {
+                // Σ just before the trigger slipped: the old plastic strain at the new strain.
+                let n2 = self.cells() as i128;
+                let before = if O::ACTIVE {
+                    self.scale()
+                        .stress_of_wide(self.e as i128 * n2 + sum_before)
+                        / n2 as f64
+                } else {
+                    0.0
+                };
                 let extra = self.relax(obs)?;
                 let total = 1 + extra;
                 let av = Avalanche {
@@ -386,10 +404,56 @@ impl Lattice {
             self.relax(obs)?;
         }
         let mut st = DriveStats::default();
+        // Avalanches that follow each other at one strain (a cell left exactly at threshold)
+        // can return to a configuration already seen: the drive would then never advance.
+        // Brent's detector over the configurations between such avalanches catches it.
+        let mut at = self.e;
+        let mut saved = self.hash;
+        let (mut power, mut lam) = (1u64, 0u64);
         while let Some(av) = self.avalanche(target_fixed, obs)? {
             st.add(&av);
+            if self.e != at {
+                at = self.e;
+                saved = self.hash;
+                (power, lam) = (1, 0);
+                continue;
+            }
+            lam += 1;
+            if self.hash == saved {
+                self.confirm_drive_loop(lam, target_fixed)?;
+            }
+            if lam == power {
+                saved = self.hash;
+                power *= 2;
+                lam = 0;
+            }
         }
         Ok(st)
+    }
+
+    /// `period` avalanches at one strain came back to a hashed configuration: run as many more
+    /// and compare whole configurations.
+    #[cold]
+    fn confirm_drive_loop(&mut self, period: u64, target_fixed: i64) -> Result<(), ModelError> {
+        let start = self.ell.clone();
+        let e0 = self.e;
+        let mut rec = Recorder::default();
+        for _ in 0..period {
+            if self.avalanche(target_fixed, &mut rec)?.is_none() || self.e != e0 {
+                return Ok(());
+            }
+        }
+        if self.ell == start {
+            let mut cells: Vec<usize> = rec.slips.iter().map(|s| s.cell).collect();
+            cells.sort_unstable();
+            cells.dedup();
+            return Err(ModelError::AvalancheLoop {
+                strain: self.strain(),
+                period: rec.slips.len() as u64,
+                cells,
+            });
+        }
+        Ok(())
     }
 
     /// Drives the strain monotonically to `eps`, relaxing every avalanche.
