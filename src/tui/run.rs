@@ -73,6 +73,22 @@ pub fn run(app: &mut App, fps: u32) -> Result<(), String> {
     for sig in [signal_hook::consts::SIGTERM, signal_hook::consts::SIGHUP] {
         let _ = signal_hook::flag::register(sig, stop.clone());
     }
+    // The flag lets the loop finish its frame, but a hung-up terminal can keep crossterm's
+    // reader spinning on end-of-file inside `poll`, so the loop never looks at it (seen: a
+    // killed tmux session left the explorer at 25 % CPU). A watchdog ends the process shortly
+    // after the signal either way, with the terminal restored.
+    if let Ok(mut signals) = signal_hook::iterator::Signals::new([
+        signal_hook::consts::SIGTERM,
+        signal_hook::consts::SIGHUP,
+    ]) {
+        std::thread::spawn(move || {
+            if let Some(sig) = signals.forever().next() {
+                std::thread::sleep(Duration::from_millis(300));
+                restore();
+                std::process::exit(128 + sig);
+            }
+        });
+    }
     event_loop(terminal, app, fps, &stop)
 }
 
