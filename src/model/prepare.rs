@@ -150,6 +150,16 @@ struct Aged {
     slips: u64,
 }
 
+/// The cell with the smallest plastic strength at ε = 0 and its weak direction (forward when
+/// x⁺ ≤ x⁻; lowest index among ties).
+fn weakest(min: &super::pass::Minima) -> (usize, i8) {
+    if min.a < min.b || (min.a == min.b && min.a_idx <= min.b_idx) {
+        (min.a_idx, 1)
+    } else {
+        (min.b_idx, -1)
+    }
+}
+
 /// Renewal extremal aging.
 fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64) -> Result<Aged, ModelError> {
     let p = *phys.params();
@@ -197,20 +207,12 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64) -> Result<Aged, ModelError> 
     };
     for _ in 0..steps {
         // The weakest cell overall slips in its weak direction.
-        let (j, dir) = if min.a < min.b || (min.a == min.b && min.a_idx <= min.b_idx) {
-            (min.a_idx, 1)
-        } else {
-            (min.b_idx, -1)
-        };
+        let (j, dir) = weakest(&min);
         min = renew_slip(j, dir, &mut rng, &mut a, &mut b, &mut thr);
         slips += 1;
         let mut aval = 0u64;
         while min.a < 0 || min.b < 0 {
-            let (j, dir) = if min.a < min.b || (min.a == min.b && min.a_idx <= min.b_idx) {
-                (min.a_idx, 1)
-            } else {
-                (min.b_idx, -1)
-            };
+            let (j, dir) = weakest(&min);
             min = renew_slip(j, dir, &mut rng, &mut a, &mut b, &mut thr);
             slips += 1;
             aval += 1;
