@@ -145,16 +145,8 @@ impl Lattice {
             self.shift = self
                 .shift
                 .wrapping_add(d.wrapping_mul(local.uniform() as i64));
-        } else if d == d as i32 as i64 {
-            self.min = layout.apply(isa, &mut self.a, &mut self.b, j, d as i32);
         } else {
-            // Increments beyond ±2³¹ units (over 512 λ) go in exact pieces.
-            let mut rest = d;
-            while rest != 0 {
-                let piece = rest.clamp(-(i32::MAX as i64), i32::MAX as i64);
-                self.min = layout.apply(isa, &mut self.a, &mut self.b, j, piece as i32);
-                rest -= piece;
-            }
+            self.min = layout.apply_wide(isa, &mut self.a, &mut self.b, j, d);
         }
         self.sum_s += d as i128 * self.phys.kernel_sum() as i128;
         self.slips += 1;

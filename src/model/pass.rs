@@ -478,6 +478,24 @@ impl KernelLayout {
         }
     }
 
+    /// As [`KernelLayout::apply`] for any 64-bit amplitude: increments beyond ±2³¹ units (over
+    /// 512 λ) go in exact i32 pieces, the common case in one pass.
+    #[inline]
+    pub fn apply_wide(&self, isa: Isa, a: &mut [i64], b: &mut [i64], j: usize, d: i64) -> Minima {
+        if d == d as i32 as i64 {
+            return self.apply(isa, a, b, j, d as i32);
+        }
+        let mut rest = d;
+        loop {
+            let piece = rest.clamp(-(i32::MAX as i64), i32::MAX as i64);
+            let m = self.apply(isa, a, b, j, piece as i32);
+            rest -= piece;
+            if rest == 0 {
+                return m;
+            }
+        }
+    }
+
     /// Bytes held by the layout.
     pub fn bytes(&self) -> usize {
         self.data.len() * 4

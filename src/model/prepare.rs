@@ -193,17 +193,7 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64) -> Result<Aged, ModelError> 
         a[j] += sp - old_sp;
         b[j] += sm - old_sm;
         thr[j] = (sp, sm);
-        let mut rest = d;
-        let mut m;
-        loop {
-            let piece = rest.clamp(-(i32::MAX as i64), i32::MAX as i64);
-            m = layout.apply(isa, a, b, j, piece as i32);
-            rest -= piece;
-            if rest == 0 {
-                break;
-            }
-        }
-        m
+        layout.apply_wide(isa, a, b, j, d)
     };
     for _ in 0..steps {
         // The weakest cell overall slips in its weak direction.
