@@ -11,7 +11,10 @@ use serde_json::json;
 use super::CliError;
 use super::train::ModelArgs;
 use crate::ensemble::Shard;
-use crate::ensemble::experiment::{Config, Needs, Outcome, run_experiment};
+use crate::ensemble::experiment::{Config, Needs, Outcome, RunError, run_resumable};
+use crate::ensemble::journal::{Journal, journal_name};
+use crate::io::Interrupt;
+use crate::io::interrupt::EXIT_INTERRUPTED;
 use crate::report::figures::{self, NAMES};
 use crate::report::{ensure_dir, write_atomic, write_csv, write_json};
 
@@ -54,6 +57,10 @@ pub struct FigureArgs {
     /// Hide the progress bar.
     #[arg(long)]
     pub no_progress: bool,
+    /// Discard the journal of an earlier, interrupted run of the same experiment and start over
+    /// (by default the run resumes from it).
+    #[arg(long)]
+    pub fresh: bool,
 }
 
 /// What a shard file holds.
@@ -185,7 +192,7 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
         None => Shard::WHOLE,
     };
     ensure_dir(&args.out).map_err(|e| CliError::input(e.to_string()))?;
-    let o = run_experiment(&cfg, shard, !args.no_progress)?;
+    let (o, journal) = run_journaled(&args, &args.name, &cfg, shard)?;
     if args.shard.is_some() {
         let path = args
             .out
@@ -197,9 +204,84 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
         };
         write_json(&path, &f).map_err(|e| CliError::run(e.to_string()))?;
         eprintln!("wrote {}", path.display());
-        return Ok(());
+        return finish(journal);
     }
-    write_figures(&names, &o, &args.out)
+    write_figures(&names, &o, &args.out)?;
+    finish(journal)
+}
+
+/// Runs an experiment through its journal in `args.out`: realizations finished by an earlier,
+/// interrupted run of the same experiment are read back instead of recomputed, and each new one
+/// is appended as it finishes. The first Ctrl-C lets the running realizations finish, then stops
+/// with exit code 130; the next run of the same command resumes.
+fn run_journaled(
+    args: &FigureArgs,
+    label: &str,
+    cfg: &Config,
+    shard: Shard,
+) -> Result<(Outcome, Journal), CliError> {
+    let path = args.out.join(journal_name(label, cfg, shard));
+    if args.fresh {
+        match std::fs::remove_file(&path) {
+            Ok(()) => eprintln!("--fresh: discarded {}", path.display()),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => {
+                return Err(CliError::run(format!(
+                    "--fresh: cannot remove {}: {e}",
+                    path.display()
+                )));
+            }
+        }
+    }
+    note_other_journals(&args.out, &path);
+    let (journal, done) =
+        Journal::open(&path, label, cfg, shard).map_err(|e| CliError::run(e.to_string()))?;
+    let total = shard.range(cfg.realizations).len();
+    if !done.is_empty() {
+        eprintln!(
+            "resuming from {}: {} of {total} realizations already finished",
+            path.display(),
+            done.len()
+        );
+    }
+    let stop = Interrupt::install()
+        .map_err(|e| CliError::run(format!("cannot install the Ctrl-C handler: {e}")))?;
+    match run_resumable(cfg, shard, !args.no_progress, Some((&journal, done)), &stop) {
+        Ok(o) => Ok((o, journal)),
+        Err(RunError::Interrupted { done, total }) => Err(CliError {
+            message: format!(
+                "interrupted: {done} of {total} realizations are saved in {}; run the same \
+                 command again to resume (--fresh starts over)",
+                path.display()
+            ),
+            code: EXIT_INTERRUPTED,
+        }),
+        Err(RunError::Model(e)) => Err(e.into()),
+        Err(RunError::Journal(e)) => Err(CliError::run(e.to_string())),
+    }
+}
+
+/// Journals of other experiments in the same directory are left alone, but said, so that a user
+/// who changed a flag knows why the run did not resume.
+fn note_other_journals(dir: &Path, mine: &Path) {
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for p in rd.filter_map(|e| e.ok().map(|e| e.path())) {
+        let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+        let journal = name.is_some_and(|n| n.starts_with("partial-") && n.ends_with(".jsonl"));
+        if journal && p != mine {
+            eprintln!(
+                "note: {} is the journal of another experiment (other flags); it is left alone",
+                p.display()
+            );
+        }
+    }
+}
+
+/// Removes the journal of a run whose results are written.
+fn finish(journal: Journal) -> Result<(), CliError> {
+    journal.remove().map_err(|e| CliError::run(e.to_string()))
 }
 
 /// One calibration variant: a label and the flags it overrides.
@@ -261,7 +343,7 @@ fn calibration(args: &FigureArgs) -> Result<(), CliError> {
             "calibration variant {spec}: {} realizations, {} cycles",
             cfg.realizations, cfg.cycles
         );
-        let o = run_experiment(&cfg, Shard::WHOLE, !args.no_progress)?;
+        let (o, journal) = run_journaled(args, "calibration", &cfg, Shard::WHOLE)?;
         let h = figures::headline(&o);
         let f = |v: &serde_json::Value| -> String {
             v.as_f64()
@@ -298,6 +380,7 @@ fn calibration(args: &FigureArgs) -> Result<(), CliError> {
         table.push(json!({"variant": spec, "headline": h, "fractions": fr}));
         // Written after every variant, so a long sweep leaves its finished rows behind.
         write_calibration(&args.out, &rows, &table, &md)?;
+        finish(journal)?;
     }
     print!("{md}");
     Ok(())

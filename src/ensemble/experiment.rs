@@ -3,11 +3,14 @@
 //! are kept in realization order; integer histograms are pooled per amplitude. Shards of an
 //! experiment merge into exactly the unsharded result.
 
+use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use super::{Shard, progress, realization_seed, run};
+use super::journal::{Entry, Journal, JournalError};
+use super::{Shard, progress, realization_seed, run_until};
+use crate::io::Interrupt;
 use crate::model::{Lattice, ModelError, ModelParams, NoObserver, Physics, Preparation, prepare};
 use crate::observe::{AvalancheSizes, BranchMeans, LoopTrace, StateHistograms};
 use crate::protocol::{
@@ -203,22 +206,102 @@ pub fn run_experiment(
     shard: Shard,
     show_progress: bool,
 ) -> Result<Outcome, ModelError> {
+    run_resumable(cfg, shard, show_progress, None, &Interrupt::detached()).map_err(|e| match e {
+        RunError::Model(m) => m,
+        RunError::Journal(_) | RunError::Interrupted { .. } => {
+            unreachable!("no journal and no interrupt")
+        }
+    })
+}
+
+/// Why a resumable run stopped without a result.
+#[derive(Debug)]
+pub enum RunError {
+    /// A realization failed.
+    Model(ModelError),
+    /// The journal could not be written.
+    Journal(JournalError),
+    /// Stopped by the interrupt; `done` of `total` realizations are in the journal.
+    Interrupted {
+        /// Realizations finished (in this run and earlier ones).
+        done: usize,
+        /// Realizations in the shard.
+        total: usize,
+    },
+}
+
+impl From<ModelError> for RunError {
+    fn from(e: ModelError) -> Self {
+        RunError::Model(e)
+    }
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunError::Model(e) => e.fmt(f),
+            RunError::Journal(e) => e.fmt(f),
+            RunError::Interrupted { done, total } => {
+                write!(
+                    f,
+                    "interrupted with {done} of {total} realizations finished"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+/// Runs the realizations of `shard` that `journal` does not hold yet, appending each one to it
+/// as it finishes, and stops starting new ones once `stop` is set. `done` holds what the journal
+/// already had (from [`Journal::open`]). The result equals [`run_experiment`]'s bit for bit
+/// (except `seconds`, which counts this run only), however often the run was interrupted.
+pub fn run_resumable(
+    cfg: &Config,
+    shard: Shard,
+    show_progress: bool,
+    journal: Option<(&Journal, BTreeMap<usize, Entry>)>,
+    stop: &Interrupt,
+) -> Result<Outcome, RunError> {
     let phys = Physics::new(cfg.params)?;
     for &a in cfg.amps.iter().chain(&cfg.readout_amps) {
         cfg.params.check_strain("amplitude", a)?;
     }
     let range = shard.range(cfg.realizations);
+    let (journal, mut done) = match journal {
+        Some((j, d)) => (Some(j), d),
+        None => (None, BTreeMap::new()),
+    };
+    done.retain(|k, _| range.contains(k));
+    let todo: Vec<usize> = range.clone().filter(|k| !done.contains_key(k)).collect();
     let bar = progress(range.len() as u64, "realizations", show_progress);
+    bar.set_position(done.len() as u64);
     let t0 = std::time::Instant::now();
-    let out = run(range, |k| realization(cfg, &phys, k), &bar)?;
+    let job = |k: usize| -> Result<Entry, RunError> {
+        let (record, pools) = realization(cfg, &phys, k)?;
+        let e = Entry { record, pools };
+        if let Some(j) = journal {
+            j.append(&e).map_err(RunError::Journal)?;
+        }
+        Ok(e)
+    };
+    let fresh = run_until(&todo, job, &bar, stop)?;
     bar.finish_and_clear();
+    done.extend(fresh);
+    if done.len() < range.len() {
+        return Err(RunError::Interrupted {
+            done: done.len(),
+            total: range.len(),
+        });
+    }
     let mut pools = vec![Pool::default(); cfg.amps.len()];
-    let mut records = Vec::with_capacity(out.len());
-    for (rec, ps) in out {
-        for (p, q) in pools.iter_mut().zip(&ps) {
+    let mut records = Vec::with_capacity(done.len());
+    for (_, e) in done {
+        for (p, q) in pools.iter_mut().zip(&e.pools) {
             p.merge(q);
         }
-        records.push(rec);
+        records.push(e.record);
     }
     Ok(Outcome {
         config: cfg.clone(),
@@ -385,6 +468,7 @@ fn measure(
 
 #[cfg(test)]
 mod tests {
+    use super::super::journal;
     use super::*;
 
     pub(crate) fn small(needs: Needs) -> Config {
@@ -443,6 +527,79 @@ mod tests {
         let txt = serde_json::to_string(&whole).unwrap();
         let back: Outcome = serde_json::from_str(&txt).unwrap();
         assert_eq!(back, whole);
+    }
+
+    #[test]
+    fn an_interrupted_run_resumes_from_its_journal_without_recomputing() {
+        let cfg = small(all_needs());
+        let whole = run_experiment(&cfg, Shard::WHOLE, false).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("j.jsonl");
+        // Stopped before anything ran: nothing is computed, nothing but the header written.
+        let stop = Interrupt::detached();
+        stop.trigger();
+        let (j, done) = Journal::open(&path, "t", &cfg, Shard::WHOLE).unwrap();
+        assert!(done.is_empty());
+        let e = run_resumable(&cfg, Shard::WHOLE, false, Some((&j, done)), &stop).unwrap_err();
+        assert!(
+            matches!(e, RunError::Interrupted { done: 0, total: 6 }),
+            "{e}"
+        );
+        // A full run through the journal.
+        let go = Interrupt::detached();
+        let full = run_resumable(&cfg, Shard::WHOLE, false, Some((&j, BTreeMap::new())), &go);
+        assert_eq!(full.unwrap().records, whole.records);
+        drop(j);
+        // Keep the header and three realizations, plus half of a fourth line, as a kill during
+        // an append leaves it.
+        let text = std::fs::read_to_string(&path).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 7);
+        let mut cut = lines[..4].join("\n");
+        cut.push('\n');
+        cut.push_str(&lines[4][..lines[4].len() / 2]);
+        std::fs::write(&path, &cut).unwrap();
+        let (j, done) = Journal::open(&path, "t", &cfg, Shard::WHOLE).unwrap();
+        assert_eq!(done.len(), 3);
+        let mut resumed = run_resumable(&cfg, Shard::WHOLE, false, Some((&j, done)), &go).unwrap();
+        resumed.seconds = whole.seconds;
+        assert_eq!(resumed, whole);
+        drop(j);
+        // Exactly the three missing realizations were appended: a recomputed one would appear
+        // twice, which reopening rejects.
+        let (_, done) = Journal::open(&path, "t", &cfg, Shard::WHOLE).unwrap();
+        assert_eq!(done.len(), 6);
+        assert_eq!(std::fs::read_to_string(&path).unwrap().lines().count(), 7);
+    }
+
+    #[test]
+    fn a_journal_of_another_experiment_is_refused() {
+        let cfg = small(Needs::default());
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("j.jsonl");
+        drop(Journal::open(&path, "t", &cfg, Shard::WHOLE).unwrap());
+        let mut other = cfg.clone();
+        other.cycles += 1;
+        let e = Journal::open(&path, "t", &other, Shard::WHOLE).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("j.jsonl:1: the journal belongs to a different experiment"),
+            "{e}"
+        );
+        assert_ne!(
+            journal::journal_name("t", &cfg, Shard::WHOLE),
+            journal::journal_name("t", &other, Shard::WHOLE)
+        );
+        // A corrupt complete line is an error with its line number, never silently dropped.
+        let mut text = std::fs::read_to_string(&path).unwrap();
+        text.push_str("{\"record\": 3}\n");
+        std::fs::write(&path, text).unwrap();
+        let e = Journal::open(&path, "t", &cfg, Shard::WHOLE).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("j.jsonl:2: expected a finished realization"),
+            "{e}"
+        );
     }
 
     #[test]

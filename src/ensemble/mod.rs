@@ -4,6 +4,7 @@
 //! another machine give bit-identical results.
 
 pub mod experiment;
+pub mod journal;
 pub mod stats;
 
 use std::ops::Range;
@@ -12,6 +13,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::io::Interrupt;
 use crate::model::ModelError;
 use crate::model::rng::mix64;
 
@@ -80,15 +82,43 @@ where
     T: Send,
     F: Fn(usize) -> Result<T, ModelError> + Sync + Send,
 {
-    let out: Vec<Result<T, ModelError>> = range
-        .into_par_iter()
-        .map(|k| {
+    let idx: Vec<usize> = range.collect();
+    let out = run_until(&idx, job, bar, &Interrupt::detached())?;
+    Ok(out.into_iter().map(|(_, t)| t).collect())
+}
+
+/// Runs `job(k)` for every realization k of `indices`, in parallel, until `stop` is set: from
+/// then on no new realization starts (the running ones finish). Returns the finished ones as
+/// (k, result) in the order of `indices`, or the first error in that order.
+pub fn run_until<T, E, F>(
+    indices: &[usize],
+    job: F,
+    bar: &ProgressBar,
+    stop: &Interrupt,
+) -> Result<Vec<(usize, T)>, E>
+where
+    T: Send,
+    E: Send,
+    F: Fn(usize) -> Result<T, E> + Sync + Send,
+{
+    let out: Vec<Option<Result<T, E>>> = indices
+        .par_iter()
+        .map(|&k| {
+            if stop.is_set() {
+                return None;
+            }
             let r = job(k);
             bar.inc(1);
-            r
+            Some(r)
         })
         .collect();
-    out.into_iter().collect()
+    let mut done = Vec::with_capacity(out.len());
+    for (&k, r) in indices.iter().zip(out) {
+        if let Some(r) = r {
+            done.push((k, r?));
+        }
+    }
+    Ok(done)
 }
 
 #[cfg(test)]
