@@ -8,6 +8,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::Lattice;
 use crate::observe::Histogram;
 use crate::protocol::Phase;
 
@@ -44,6 +45,34 @@ impl<'a> Preisach<'a> {
             Phase::In => self.f(xr) - self.f(xt),
         }
     }
+}
+
+/// The prediction for one sample: read-outs of `state` at each of `eps_r` whose first drive is
+/// `first` (+ or −), trained at `eps_t`. `forward` is the direction the training drove first
+/// from `state`: + at T, − at T′ (the mid-cycle zero after the + half). By the parity x±[T] ↔
+/// x∓[T′] the predictor then uses the strengths in the forward direction (x⁺ at T, x⁻ at T′)
+/// and calls a read-out in phase when its first drive is forward.
+pub fn predict_state(
+    state: &Lattice,
+    eps_t: f64,
+    forward: Phase,
+    first: Phase,
+    eps_r: &[f64],
+) -> Vec<f64> {
+    let mut h = Histogram::for_stresses();
+    for i in 0..state.cells() {
+        h.add(match forward {
+            Phase::In => state.x_plus(i),
+            Phase::Out => state.x_minus(i),
+        });
+    }
+    let phase = if first == forward {
+        Phase::In
+    } else {
+        Phase::Out
+    };
+    let p = Preisach::new(&h, eps_t);
+    eps_r.iter().map(|&e| p.d_st(e, phase)).collect()
 }
 
 /// How well the prediction matches a simulated curve.
@@ -117,6 +146,31 @@ mod tests {
         assert!((p.d_st(0.025, Phase::In) - 0.125).abs() < 1e-9);
         assert!(p.d_st(0.05, Phase::In).abs() < 1e-12, "zero at ε_R = ε_T");
         assert!((p.d_st(0.075, Phase::In) - 0.25).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_sample_prediction_uses_the_forward_strengths_of_its_state() {
+        use crate::model::{ModelParams, Preparation, build};
+        let (lat, _) = build(ModelParams::with_size(8), 5, Preparation::POORLY_AGED).unwrap();
+        let grid = [0.01, 0.03, 0.06];
+        let at_t = predict_state(&lat, 0.03, Phase::In, Phase::Out, &grid);
+        let mut h = Histogram::for_stresses();
+        for i in 0..lat.cells() {
+            h.add(lat.x_plus(i));
+        }
+        let p = Preisach::new(&h, 0.03);
+        let want: Vec<f64> = grid.iter().map(|&e| p.d_st(e, Phase::Out)).collect();
+        assert_eq!(at_t, want);
+        // From T′ the roles of + and − swap: a − first read-out is the in-phase one.
+        let at_tp = predict_state(&lat, 0.03, Phase::Out, Phase::Out, &grid);
+        let mut h = Histogram::for_stresses();
+        for i in 0..lat.cells() {
+            h.add(lat.x_minus(i));
+        }
+        let p = Preisach::new(&h, 0.03);
+        let want: Vec<f64> = grid.iter().map(|&e| p.d_st(e, Phase::In)).collect();
+        assert_eq!(at_tp, want);
+        assert!(at_tp[1].abs() < 1e-12, "in phase: zero at ε_R = ε_T");
     }
 
     #[test]

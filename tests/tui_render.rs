@@ -143,3 +143,25 @@ fn a_large_lattice_zooms_and_pans() {
     let s = screen(&a, 100, 30);
     assert!(s.contains("×1") || s.contains("×2"), "{s}");
 }
+
+#[test]
+fn the_preisach_overlay_shows_and_hides_with_o() {
+    let mut a = trained();
+    a.update(Action::NextView);
+    let on = screen(&a, 110, 34);
+    assert!(on.contains("Preisach #1 T+ rms"), "{on}");
+    let key = a
+        .keymap
+        .lookup(
+            qmep::tui::Context::Main,
+            ratatui::crossterm::event::KeyEvent::from(ratatui::crossterm::event::KeyCode::Char(
+                'o',
+            )),
+        )
+        .unwrap();
+    a.update(key);
+    let off = screen(&a, 110, 34);
+    assert!(!off.contains("Preisach #1"), "{off}");
+    assert!(off.contains("Preisach prediction hidden"), "{off}");
+    assert!(off.contains("d_st #1 T+"), "{off}");
+}

@@ -87,8 +87,22 @@ fn stepping_training_readout_and_back() {
     );
     let trained = a.session.state_hash();
     let cycles = a.session.cycle();
+    let start = a.session.lattice().clone();
     key(&mut a, 'r');
-    assert_eq!(a.session.readouts()[0].points.len(), 4);
+    let r = &a.session.readouts()[0];
+    assert_eq!(r.points.len(), 4);
+    // The Preisach curve is predicted from the start state T, on the same ε_R grid.
+    let grid: Vec<f64> = r.points.iter().map(|p| p.0).collect();
+    let want = qmep::preisach::predict_state(
+        &start,
+        0.03,
+        qmep::protocol::Phase::In,
+        qmep::protocol::Phase::In,
+        &grid,
+    );
+    let got: Vec<(f64, f64)> = grid.iter().copied().zip(want).collect();
+    assert_eq!(r.preisach, got);
+    assert!(r.preisach_rms().is_some_and(|e| e.is_finite()));
     assert!(a.status.starts_with("read-out done"), "{}", a.status);
     key(&mut a, '3');
     assert_eq!(a.session.cycle(), cycles + 1);

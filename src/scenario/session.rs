@@ -17,6 +17,7 @@ use super::step::{Protocol, Step};
 use crate::model::{
     self, Lattice, ModelError, ModelParams, NoObserver, Observer, Physics, Preparation, SlipEvent,
 };
+use crate::preisach::predict_state;
 use crate::protocol::{CycleClass, CycleDetector, Phase, parallel_readout};
 
 /// How much work a job may do before returning.
@@ -114,6 +115,26 @@ pub struct Readout {
     pub antipode: bool,
     /// (ε_R, d_st(T,R), d_m(T,M)), filled point by point.
     pub points: Vec<(f64, f64, f64)>,
+    /// The Preisach-like prediction of d_st from the start state's forward plastic strengths,
+    /// (ε_R, predicted d_st) on the whole read-out grid (see [`crate::preisach::predict_state`]).
+    pub preisach: Vec<(f64, f64)>,
+}
+
+impl Readout {
+    /// Root-mean-square difference between the simulated and the predicted d_st over the points
+    /// measured so far (`None` before the first point).
+    pub fn preisach_rms(&self) -> Option<f64> {
+        if self.points.is_empty() {
+            return None;
+        }
+        let s: f64 = self
+            .points
+            .iter()
+            .zip(&self.preisach)
+            .map(|(p, q)| (p.1 - q.1).powi(2))
+            .sum();
+        Some((s / self.points.len() as f64).sqrt())
+    }
 }
 
 /// A stroboscopic sample: the state at the end of a cycle.
@@ -534,12 +555,24 @@ impl Session {
                     );
                 }
                 let antipode = self.core.quarter == 2;
+                let p = &self.core.proto;
+                let grid = p.readout_amplitudes();
+                let (forward, first) = (
+                    if antipode { Phase::Out } else { Phase::In },
+                    if p.readout_phase < 0 {
+                        Phase::Out
+                    } else {
+                        Phase::In
+                    },
+                );
+                let pred = predict_state(&self.core.lat, p.amplitude, forward, first, &grid);
                 self.readouts.push(Readout {
                     from_cycle: self.core.cycle,
-                    amplitude: self.core.proto.amplitude,
-                    phase: self.core.proto.readout_phase,
+                    amplitude: p.amplitude,
+                    phase: p.readout_phase,
                     antipode,
                     points: Vec::new(),
+                    preisach: grid.into_iter().zip(pred).collect(),
                 });
             }
             _ => {}

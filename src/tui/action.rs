@@ -57,6 +57,8 @@ pub enum Action {
     ZoomFit,
     /// Switch the lower-right panel (histograms, distances, avalanche log, …).
     NextView,
+    /// Show or hide the Preisach-like prediction on the distance panel.
+    TogglePreisach,
     /// Next colour map.
     NextPalette,
     /// Export the visible panels' data and a text capture of the screen.

@@ -153,6 +153,8 @@ pub struct App {
     pub field: Field,
     /// Lower-right panel.
     pub view: View,
+    /// Overlay the Preisach-like prediction on the distance curves.
+    pub preisach: bool,
     /// Cell cursor (x, y).
     pub cursor: (usize, usize),
     /// Zoom: ≥ 1 magnifies (screen cells per lattice cell), ≤ −2 shrinks; 0 fits.
@@ -200,6 +202,7 @@ impl App {
             theme,
             field: Field::Branch,
             view: View::Histograms,
+            preisach: true,
             cursor: (n / 2, n / 2),
             zoom: 0,
             help: false,
@@ -366,6 +369,14 @@ impl App {
             }
             Action::NextField => self.field = self.field.step(1),
             Action::PrevField => self.field = self.field.step(-1),
+            Action::TogglePreisach => {
+                self.preisach = !self.preisach;
+                self.status = if self.preisach {
+                    "Preisach prediction shown on the distance curves (o hides it)".into()
+                } else {
+                    "Preisach prediction hidden".into()
+                };
+            }
             Action::NextView => {
                 let i = View::ALL.iter().position(|v| *v == self.view).unwrap_or(0);
                 self.view = View::ALL[(i + 1) % View::ALL.len()];

@@ -59,19 +59,21 @@ pub fn export(app: &App) -> Result<PathBuf, String> {
             put("histograms.csv", &s)?;
         }
         View::Distances => {
-            let mut s = String::from("readout,from_cycle,start,phase,eps_r,d_st,d_m\n");
+            let mut s =
+                String::from("readout,from_cycle,start,phase,eps_r,d_st,d_m,d_st_preisach\n");
             for (k, r) in app.session.readouts().iter().enumerate() {
-                for p in &r.points {
+                for (p, q) in r.points.iter().zip(&r.preisach) {
                     let _ = writeln!(
                         s,
-                        "{},{},{},{},{},{},{}",
+                        "{},{},{},{},{},{},{},{}",
                         k + 1,
                         r.from_cycle,
                         if r.antipode { "T'" } else { "T" },
                         r.phase,
                         p.0,
                         p.1,
-                        p.2
+                        p.2,
+                        q.1
                     );
                 }
             }

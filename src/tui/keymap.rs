@@ -260,6 +260,14 @@ const DEFAULTS: &[Row] = &[
         true,
     ),
     (
+        "preisach",
+        Action::TogglePreisach,
+        &["o"],
+        "Preisach prediction on the distances on/off",
+        "view",
+        false,
+    ),
+    (
         "left",
         Action::Move(-1, 0),
         &["left", "h"],

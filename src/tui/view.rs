@@ -17,8 +17,19 @@ use crate::scenario::CycleState;
 
 /// A histogram series: name, points, colour index.
 type Series<'a> = (&'a str, Vec<(f64, f64)>, usize);
-/// A distance curve: name, points, colour index, dotted.
-type Curve = (String, Vec<(f64, f64)>, usize, bool);
+/// How a distance curve is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Look {
+    /// A line (simulated d_st).
+    Line,
+    /// Dots joined by a line (simulated d_m).
+    Dots,
+    /// Points only (the Preisach prediction).
+    Blocks,
+}
+
+/// A distance curve: name, points, colour index, look.
+type Curve = (String, Vec<(f64, f64)>, usize, Look);
 
 /// Below this size only a notice is drawn.
 pub const MIN_SIZE: (u16, u16) = (80, 24);
@@ -533,22 +544,42 @@ impl App {
                 xmax = xmax.max(p.0);
                 ymax = ymax.max(p.1).max(p.2);
             }
-            data.push((format!("d_st {tag}"), dst, *k, false));
-            data.push((format!("d_m {tag}"), dm, *k, true));
+            data.push((format!("d_st {tag}"), dst, *k, Look::Line));
+            data.push((format!("d_m {tag}"), dm, *k, Look::Dots));
+            if self.preisach {
+                for p in &r.preisach {
+                    xmax = xmax.max(p.0);
+                    ymax = ymax.max(p.1);
+                }
+                let rms = r
+                    .preisach_rms()
+                    .map(|e| format!(" rms {e:.3}"))
+                    .unwrap_or_default();
+                data.push((
+                    format!("Preisach {tag}{rms}"),
+                    r.preisach.clone(),
+                    *k,
+                    Look::Blocks,
+                ));
+            }
         }
         let a = self.session.protocol().amplitude;
         let mark: Vec<(f64, f64)> = (0..=20).map(|j| (a, ymax * j as f64 / 20.0)).collect();
         let mut ds: Vec<Dataset> = data
             .iter()
-            .map(|(name, d, k, dashed)| {
+            .map(|(name, d, k, look)| {
                 Dataset::default()
                     .name(name.clone())
-                    .marker(if *dashed {
-                        Marker::Dot
-                    } else {
-                        Marker::Braille
+                    .marker(match look {
+                        Look::Line => Marker::Braille,
+                        Look::Dots => Marker::Dot,
+                        Look::Blocks => Marker::HalfBlock,
                     })
-                    .graph_type(GraphType::Line)
+                    .graph_type(if *look == Look::Blocks {
+                        GraphType::Scatter
+                    } else {
+                        GraphType::Line
+                    })
                     .style(Style::default().fg(self.theme.series(*k)))
                     .data(d)
             })
@@ -564,7 +595,11 @@ impl App {
         let title = if ros.is_empty() {
             " distances d_st, d_m vs ε_R: press r for a read-out ".to_string()
         } else {
-            " distances to T: d_st (line), d_m (dots) vs ε_R ".to_string()
+            if self.preisach {
+                " distances to T: d_st line, d_m dots, Preisach ▄ (o) vs ε_R ".to_string()
+            } else {
+                " distances to T: d_st (line), d_m (dots) vs ε_R ".to_string()
+            }
         };
         let lbl = |v: f64| Span::raw(format!("{v:.3}"));
         Chart::new(ds)
