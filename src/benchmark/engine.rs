@@ -138,12 +138,13 @@ pub fn pass_ns(size: usize, isa: Isa, reps: usize) -> f64 {
     use crate::model::kernel::{Kernel, KernelParams};
     use crate::model::pass::KernelLayout;
     let k = Kernel::new(size, &KernelParams::default());
-    let layout = KernelLayout::new(size, k.fixed());
+    let layout = KernelLayout::for_isa(size, k.fixed(), isa);
     let n2 = size * size;
     let mut a: Vec<i64> = (0..n2)
         .map(|i| (i as i64 * 7919) % 1000 + (1 << 40))
         .collect();
-    let mut b = a.clone();
+    // Branch widths w = σ⁺ + σ⁻ (b = w − a).
+    let w: Vec<i64> = a.iter().map(|&x| 2 * x).collect();
     let mut best = f64::INFINITY;
     let mut sink = 0usize;
     for _ in 0..7 {
@@ -154,7 +155,7 @@ pub fn pass_ns(size: usize, isa: Isa, reps: usize) -> f64 {
             let m = layout.apply(
                 isa,
                 &mut a,
-                &mut b,
+                &w,
                 j,
                 if r % 2 == 0 { 1000 } else { -1000 },
             );

@@ -135,18 +135,18 @@ impl Lattice {
         };
         let nl = l + dir as i32;
         self.a[j] = self.a[j].wrapping_add(new.sp.wrapping_sub(old.sp));
-        self.b[j] = self.b[j].wrapping_add(new.sm.wrapping_sub(old.sm));
+        self.w[j] = new.sp.wrapping_add(new.sm);
         self.ell[j] = nl;
         self.hash ^= zobrist(j, l) ^ zobrist(j, nl);
         let layout = self.phys.layout();
         let isa = self.phys.isa();
         if let Some(local) = self.phys.local() {
-            self.min = local.apply(&mut self.a, &mut self.b, &mut self.row_min, j, d);
+            self.min = local.apply(&mut self.a, &self.w, &mut self.row_min, j, d);
             self.shift = self
                 .shift
                 .wrapping_add(d.wrapping_mul(local.uniform() as i64));
         } else {
-            self.min = layout.apply_wide(isa, &mut self.a, &mut self.b, j, d);
+            self.min = layout.apply_wide(isa, &mut self.a, &self.w, j, d);
         }
         self.sum_s += d as i128 * self.phys.kernel_sum() as i128;
         self.slips += 1;
@@ -192,7 +192,7 @@ impl Lattice {
         for i in 0..self.cells() {
             if self.a[i].wrapping_sub(u) < 0 {
                 v.push((i, 1));
-            } else if self.b[i].wrapping_add(u) < 0 {
+            } else if self.b(i).wrapping_add(u) < 0 {
                 v.push((i, -1));
             }
         }

@@ -38,7 +38,7 @@ impl Physics {
         params.validate()?;
         let isa = if isa.supported() { isa } else { Isa::Portable };
         let kernel = Kernel::new(params.size, &params.kernel);
-        let layout = KernelLayout::new(params.size, kernel.fixed());
+        let layout = KernelLayout::for_isa(params.size, kernel.fixed(), isa);
         // A cutoff that covers the whole lattice is no approximation.
         let local = params
             .kernel
@@ -116,8 +116,10 @@ pub struct Lattice {
     pub(crate) land: Landscape,
     pub(crate) s0: Arc<Vec<i64>>,
     pub(crate) ell: Vec<i32>,
+    /// Distance to the forward threshold at zero strain, σ⁺ − s (see `pass`).
     pub(crate) a: Vec<i64>,
-    pub(crate) b: Vec<i64>,
+    /// Width of the current branch, σ⁺ + σ⁻: the backward distance is w − a.
+    pub(crate) w: Vec<i64>,
     pub(crate) e: i64,
     pub(crate) min: Minima,
     pub(crate) sum_s: i128,
@@ -147,7 +149,7 @@ impl Lattice {
             s0,
             ell: vec![0; n2],
             a: vec![0; n2],
-            b: vec![0; n2],
+            w: vec![0; n2],
             e: 0,
             min: scan(&[], &[]),
             sum_s: 0,
@@ -171,14 +173,14 @@ impl Lattice {
         for (i, &si) in s.iter().enumerate() {
             let br = *self.land.branch(i, self.ell[i]);
             self.a[i] = br.sp.wrapping_sub(si);
-            self.b[i] = br.sm.wrapping_add(si);
+            self.w[i] = br.sp.wrapping_add(br.sm);
         }
         self.shift = shift;
         self.sum_s = s.iter().map(|&v| v as i128).sum::<i128>() + n2 as i128 * shift as i128;
         self.hash = config_hash(&self.ell);
         self.min = match self.phys.local() {
-            Some(l) => l.rebuild(&self.a, &self.b, &mut self.row_min),
-            None => scan(&self.a, &self.b),
+            Some(l) => l.rebuild(&self.a, &self.w, &mut self.row_min),
+            None => scan(&self.a, &self.w),
         };
         Ok(())
     }
@@ -232,7 +234,7 @@ impl Lattice {
     pub fn recompute(&mut self) -> Result<bool, ModelError> {
         let before = (
             self.a.clone(),
-            self.b.clone(),
+            self.w.clone(),
             self.sum_s,
             self.hash,
             self.min,
@@ -242,7 +244,7 @@ impl Lattice {
         Ok(before
             == (
                 self.a.clone(),
-                self.b.clone(),
+                self.w.clone(),
                 self.sum_s,
                 self.hash,
                 self.min,
@@ -349,10 +351,16 @@ impl Lattice {
             .stress_of(self.a[i].wrapping_sub(self.uniform_stress()))
     }
 
+    /// b_i = σ⁻_i + s_i, the backward distance to threshold at zero strain (engine units).
+    #[inline]
+    pub(crate) fn b(&self, i: usize) -> i64 {
+        self.w[i].wrapping_sub(self.a[i])
+    }
+
     /// Backward plastic strength x⁻_i = σ⁻_{i,ℓ_i} + σ_i.
     pub fn x_minus(&self, i: usize) -> f64 {
         self.scale()
-            .stress_of(self.b[i].wrapping_add(self.uniform_stress()))
+            .stress_of(self.b(i).wrapping_add(self.uniform_stress()))
     }
 
     /// Forward threshold of the current branch of cell i.

@@ -74,7 +74,7 @@ impl LocalLayout {
     pub fn apply(
         &self,
         a: &mut [i64],
-        b: &mut [i64],
+        w: &[i64],
         row_min: &mut [Minima],
         j: usize,
         d: i64,
@@ -94,27 +94,26 @@ impl LocalLayout {
                 }
                 let p = (g as i64).wrapping_mul(d);
                 a[base + ix] = a[base + ix].wrapping_sub(p);
-                b[base + ix] = b[base + ix].wrapping_add(p);
             }
-            row_min[iy] = row_minima(&a[base..base + n], &b[base..base + n], base);
+            row_min[iy] = row_minima(&a[base..base + n], &w[base..base + n], base);
         }
         global(row_min)
     }
 
     /// Rebuilds every row's minima from scratch and returns the global minima.
-    pub fn rebuild(&self, a: &[i64], b: &[i64], row_min: &mut Vec<Minima>) -> Minima {
+    pub fn rebuild(&self, a: &[i64], w: &[i64], row_min: &mut Vec<Minima>) -> Minima {
         let n = self.n;
         row_min.clear();
         for iy in 0..n {
             let base = iy * n;
-            row_min.push(row_minima(&a[base..base + n], &b[base..base + n], base));
+            row_min.push(row_minima(&a[base..base + n], &w[base..base + n], base));
         }
         global(row_min)
     }
 }
 
-fn row_minima(a: &[i64], b: &[i64], offset: usize) -> Minima {
-    let mut m = super::pass::scan(a, b);
+fn row_minima(a: &[i64], w: &[i64], offset: usize) -> Minima {
+    let mut m = super::pass::scan(a, w);
     m.a_idx += offset;
     m.b_idx += offset;
     m
@@ -164,13 +163,13 @@ mod tests {
         let k = Kernel::new(16, &KernelParams::default());
         let l = LocalLayout::new(&k, 3.0);
         let mut a: Vec<i64> = (0..256).map(|i| (i * 7919 % 613) as i64).collect();
-        let mut b: Vec<i64> = (0..256).map(|i| (i * 104729 % 419) as i64).collect();
+        let w: Vec<i64> = (0..256).map(|i| (i * 104729 % 419) as i64).collect();
         let mut rows = Vec::new();
-        l.rebuild(&a, &b, &mut rows);
+        l.rebuild(&a, &w, &mut rows);
         for step in 0..50 {
             let j = step * 37 % 256;
-            let m = l.apply(&mut a, &mut b, &mut rows, j, 1000 - 40 * step as i64);
-            assert_eq!(m, crate::model::pass::scan(&a, &b));
+            let m = l.apply(&mut a, &w, &mut rows, j, 1000 - 40 * step as i64);
+            assert_eq!(m, crate::model::pass::scan(&a, &w));
         }
     }
 }

@@ -1,10 +1,16 @@
 //! The one pass every slip needs: add the slip's stress to all N² cells and find, in the same
 //! sweep, the weakest cell in each direction.
 //!
-//! The engine keeps, per cell, the two distances to threshold at zero applied strain,
-//! a_i = σ⁺_i − s_i and b_i = σ⁻_i + s_i (s_i the stress at ε = 0), so x⁺_i = a_i − e and
-//! x⁻_i = b_i + e. A slip of amplitude d at cell j adds d·G(r_i − r_j) to s_i: a_i −= d·G,
-//! b_i += d·G. The minima of a and b give the next instability in both directions.
+//! The engine keeps, per cell, the distance to the forward threshold at zero applied strain,
+//! a_i = σ⁺_i − s_i (s_i the stress at ε = 0), and the width of the elastic branch,
+//! w_i = σ⁺_i + σ⁻_i, so the backward distance is b_i = σ⁻_i + s_i = w_i − a_i, x⁺_i = a_i − e
+//! and x⁻_i = b_i + e. A slip of amplitude d at cell j adds d·G(r_i − r_j) to s_i: a_i −= d·G,
+//! and w changes only at the slipping cell (a new branch). The minima of a and b give the next
+//! instability in both directions.
+//!
+//! Why w and not b: w is read-only in the pass, so a pass writes one array instead of two. At
+//! N = 64 the state no longer fits in L1 and the write-back of the second array cost about a
+//! third of the pass.
 //!
 //! Speed (see guide/performance.md): the kernel row for cell j is one contiguous slice (tables
 //! pre-shifted by column), the minimum is taken lane-wise over blocks of 64 cells so LLVM can
@@ -53,16 +59,9 @@ const BLOCK: usize = 64;
 const LANES: usize = 8;
 
 #[inline(always)]
-fn update_block(
-    a: &mut [i64; BLOCK],
-    b: &mut [i64; BLOCK],
-    g: &[i32; BLOCK],
-    d: i32,
-) -> (i64, i64) {
+fn update_block(a: &mut [i64; BLOCK], w: &[i64; BLOCK], g: &[i32; BLOCK], d: i32) -> (i64, i64) {
     for k in 0..BLOCK {
-        let p = (g[k] as i64).wrapping_mul(d as i64);
-        a[k] = a[k].wrapping_sub(p);
-        b[k] = b[k].wrapping_add(p);
+        a[k] = a[k].wrapping_sub((g[k] as i64).wrapping_mul(d as i64));
     }
     // Lane-wise running minima over the fixed-size block, re-read from L1: this form
     // vectorizes (a fused update-and-reduce loop did not).
@@ -70,8 +69,9 @@ fn update_block(
     let mut mb = [i64::MAX; LANES];
     for c in 0..BLOCK / LANES {
         for k in 0..LANES {
-            ma[k] = ma[k].min(a[c * LANES + k]);
-            mb[k] = mb[k].min(b[c * LANES + k]);
+            let i = c * LANES + k;
+            ma[k] = ma[k].min(a[i]);
+            mb[k] = mb[k].min(w[i].wrapping_sub(a[i]));
         }
     }
     let mut ra = ma[0];
@@ -88,10 +88,19 @@ fn first_index_of(x: &[i64], v: i64) -> usize {
     x.iter().position(|&y| y == v).unwrap_or(0)
 }
 
+/// The first index where b = w − a equals `v`.
 #[inline(always)]
-fn segment_body(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
+fn first_index_of_b(a: &[i64], w: &[i64], v: i64) -> usize {
+    a.iter()
+        .zip(w)
+        .position(|(&x, &y)| y.wrapping_sub(x) == v)
+        .unwrap_or(0)
+}
+
+#[inline(always)]
+fn segment_body(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
     let len = a.len();
-    let b = &mut b[..len];
+    let w = &w[..len];
     let g = &g[..len];
     let mut best_a = (i64::MAX, 0usize);
     let mut best_b = (i64::MAX, 0usize);
@@ -99,9 +108,9 @@ fn segment_body(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
     let mut start = 0;
     while start < full {
         let ab: &mut [i64; BLOCK] = (&mut a[start..start + BLOCK]).try_into().unwrap();
-        let bb: &mut [i64; BLOCK] = (&mut b[start..start + BLOCK]).try_into().unwrap();
+        let wb: &[i64; BLOCK] = (&w[start..start + BLOCK]).try_into().unwrap();
         let gb: &[i32; BLOCK] = (&g[start..start + BLOCK]).try_into().unwrap();
-        let (ma, mb) = update_block(ab, bb, gb, d);
+        let (ma, mb) = update_block(ab, wb, gb, d);
         if ma < best_a.0 {
             best_a = (ma, start);
         }
@@ -115,11 +124,9 @@ fn segment_body(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
         let mut ma = i64::MAX;
         let mut mb = i64::MAX;
         for k in full..len {
-            let p = (g[k] as i64).wrapping_mul(d as i64);
-            a[k] = a[k].wrapping_sub(p);
-            b[k] = b[k].wrapping_add(p);
+            a[k] = a[k].wrapping_sub((g[k] as i64).wrapping_mul(d as i64));
             ma = ma.min(a[k]);
-            mb = mb.min(b[k]);
+            mb = mb.min(w[k].wrapping_sub(a[k]));
         }
         if ma < best_a.0 {
             best_a = (ma, full);
@@ -134,15 +141,14 @@ fn segment_body(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
         a: best_a.0,
         a_idx: best_a.1 + first_index_of(&a[best_a.1..ea], best_a.0),
         b: best_b.0,
-        b_idx: best_b.1 + first_index_of(&b[best_b.1..eb], best_b.0),
+        b_idx: best_b.1 + first_index_of_b(&a[best_b.1..eb], &w[best_b.1..eb], best_b.0),
     }
 }
 
-fn segment_portable(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
-    segment_body(a, b, g, d)
+fn segment_portable(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
+    segment_body(a, w, g, d)
 }
 
-/// Picks the lane with the smallest value, lowest index among equal values.
 #[inline(always)]
 fn reduce_lanes(vals: &[i64], idxs: &[i64], best: &mut (i64, usize)) {
     for (&v, &i) in vals.iter().zip(idxs) {
@@ -153,11 +159,10 @@ fn reduce_lanes(vals: &[i64], idxs: &[i64], best: &mut (i64, usize)) {
     }
 }
 
-/// The scalar tail after the vector part: indices are above all vector ones, so strict `<`.
 #[inline(always)]
 fn scalar_tail(
     a: &mut [i64],
-    b: &mut [i64],
+    w: &[i64],
     g: &[i32],
     d: i32,
     from: usize,
@@ -165,25 +170,23 @@ fn scalar_tail(
     bb: &mut (i64, usize),
 ) {
     for k in from..a.len() {
-        let p = (g[k] as i64).wrapping_mul(d as i64);
-        a[k] = a[k].wrapping_sub(p);
-        b[k] = b[k].wrapping_add(p);
+        a[k] = a[k].wrapping_sub((g[k] as i64).wrapping_mul(d as i64));
+        let b = w[k].wrapping_sub(a[k]);
         if a[k] < ba.0 {
             *ba = (a[k], k);
         }
-        if b[k] < bb.0 {
-            *bb = (b[k], k);
+        if b < bb.0 {
+            *bb = (b, k);
         }
     }
 }
 
-/// AVX2: 4 cells a vector, two independent accumulator chains, lane-wise (value, index) minima.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn segment_avx2(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
+fn segment_avx2(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
     use std::arch::x86_64::*;
     let len = a.len();
-    assert!(b.len() == len && g.len() >= len);
+    assert!(w.len() >= len && g.len() >= len);
     let full = len / 8 * 8;
     let dv = _mm256_set1_epi64x(d as i64);
     let max = _mm256_set1_epi64x(i64::MAX);
@@ -193,10 +196,9 @@ fn segment_avx2(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
     let mut idx0 = _mm256_setr_epi64x(0, 1, 2, 3);
     let mut idx1 = _mm256_setr_epi64x(4, 5, 6, 7);
     let eight = _mm256_set1_epi64x(8);
-    let (pa, pb, pg) = (a.as_mut_ptr(), b.as_mut_ptr(), g.as_ptr());
+    let (pa, pw, pg) = (a.as_mut_ptr(), w.as_ptr(), g.as_ptr());
     let mut i = 0;
     while i < full {
-        // SAFETY: i + 8 <= full <= len, and every slice holds at least len elements.
         unsafe {
             let g0 = _mm256_cvtepi32_epi64(_mm_loadu_si128(pg.add(i) as *const __m128i));
             let g1 = _mm256_cvtepi32_epi64(_mm_loadu_si128(pg.add(i + 4) as *const __m128i));
@@ -204,12 +206,10 @@ fn segment_avx2(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
             let p1 = _mm256_mul_epi32(g1, dv);
             let a0 = _mm256_sub_epi64(_mm256_loadu_si256(pa.add(i) as *const __m256i), p0);
             let a1 = _mm256_sub_epi64(_mm256_loadu_si256(pa.add(i + 4) as *const __m256i), p1);
-            let b0 = _mm256_add_epi64(_mm256_loadu_si256(pb.add(i) as *const __m256i), p0);
-            let b1 = _mm256_add_epi64(_mm256_loadu_si256(pb.add(i + 4) as *const __m256i), p1);
             _mm256_storeu_si256(pa.add(i) as *mut __m256i, a0);
             _mm256_storeu_si256(pa.add(i + 4) as *mut __m256i, a1);
-            _mm256_storeu_si256(pb.add(i) as *mut __m256i, b0);
-            _mm256_storeu_si256(pb.add(i + 4) as *mut __m256i, b1);
+            let b0 = _mm256_sub_epi64(_mm256_loadu_si256(pw.add(i) as *const __m256i), a0);
+            let b1 = _mm256_sub_epi64(_mm256_loadu_si256(pw.add(i + 4) as *const __m256i), a1);
             let ka0 = _mm256_cmpgt_epi64(ma0, a0);
             let ka1 = _mm256_cmpgt_epi64(ma1, a1);
             let kb0 = _mm256_cmpgt_epi64(mb0, b0);
@@ -232,7 +232,6 @@ fn segment_avx2(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
     if full > 0 {
         let mut v = [0i64; 16];
         let mut x = [0i64; 16];
-        // SAFETY: the arrays hold 16 lanes; unaligned stores.
         unsafe {
             _mm256_storeu_si256(v.as_mut_ptr() as *mut __m256i, ma0);
             _mm256_storeu_si256(v.as_mut_ptr().add(4) as *mut __m256i, ma1);
@@ -246,7 +245,7 @@ fn segment_avx2(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
         reduce_lanes(&v[..8], &x[..8], &mut ba);
         reduce_lanes(&v[8..], &x[8..], &mut bb);
     }
-    scalar_tail(a, b, g, d, full, &mut ba, &mut bb);
+    scalar_tail(a, w, g, d, full, &mut ba, &mut bb);
     Minima {
         a: ba.0,
         a_idx: ba.1,
@@ -255,13 +254,12 @@ fn segment_avx2(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
     }
 }
 
-/// AVX-512: 8 cells a vector, two independent accumulator chains, masked (value, index) minima.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn segment_avx512(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
+fn segment_avx512(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
     use std::arch::x86_64::*;
     let len = a.len();
-    assert!(b.len() == len && g.len() >= len);
+    assert!(w.len() >= len && g.len() >= len);
     let full = len / 16 * 16;
     let dv = _mm512_set1_epi64(d as i64);
     let max = _mm512_set1_epi64(i64::MAX);
@@ -271,10 +269,9 @@ fn segment_avx512(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
     let mut idx0 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
     let mut idx1 = _mm512_setr_epi64(8, 9, 10, 11, 12, 13, 14, 15);
     let sixteen = _mm512_set1_epi64(16);
-    let (pa, pb, pg) = (a.as_mut_ptr(), b.as_mut_ptr(), g.as_ptr());
+    let (pa, pw, pg) = (a.as_mut_ptr(), w.as_ptr(), g.as_ptr());
     let mut i = 0;
     while i < full {
-        // SAFETY: i + 16 <= full <= len, and every slice holds at least len elements.
         unsafe {
             let g0 = _mm512_cvtepi32_epi64(_mm256_loadu_si256(pg.add(i) as *const __m256i));
             let g1 = _mm512_cvtepi32_epi64(_mm256_loadu_si256(pg.add(i + 8) as *const __m256i));
@@ -282,12 +279,10 @@ fn segment_avx512(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
             let p1 = _mm512_mul_epi32(g1, dv);
             let a0 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i) as *const _), p0);
             let a1 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i + 8) as *const _), p1);
-            let b0 = _mm512_add_epi64(_mm512_loadu_si512(pb.add(i) as *const _), p0);
-            let b1 = _mm512_add_epi64(_mm512_loadu_si512(pb.add(i + 8) as *const _), p1);
             _mm512_storeu_si512(pa.add(i) as *mut _, a0);
             _mm512_storeu_si512(pa.add(i + 8) as *mut _, a1);
-            _mm512_storeu_si512(pb.add(i) as *mut _, b0);
-            _mm512_storeu_si512(pb.add(i + 8) as *mut _, b1);
+            let b0 = _mm512_sub_epi64(_mm512_loadu_si512(pw.add(i) as *const _), a0);
+            let b1 = _mm512_sub_epi64(_mm512_loadu_si512(pw.add(i + 8) as *const _), a1);
             let ka0 = _mm512_cmplt_epi64_mask(a0, ma0);
             let ka1 = _mm512_cmplt_epi64_mask(a1, ma1);
             let kb0 = _mm512_cmplt_epi64_mask(b0, mb0);
@@ -310,7 +305,6 @@ fn segment_avx512(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
     if full > 0 {
         let mut v = [0i64; 32];
         let mut x = [0i64; 32];
-        // SAFETY: the arrays hold 32 lanes; unaligned stores.
         unsafe {
             _mm512_storeu_si512(v.as_mut_ptr() as *mut _, ma0);
             _mm512_storeu_si512(v.as_mut_ptr().add(8) as *mut _, ma1);
@@ -324,7 +318,7 @@ fn segment_avx512(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
         reduce_lanes(&v[..16], &x[..16], &mut ba);
         reduce_lanes(&v[16..], &x[16..], &mut bb);
     }
-    scalar_tail(a, b, g, d, full, &mut ba, &mut bb);
+    scalar_tail(a, w, g, d, full, &mut ba, &mut bb);
     Minima {
         a: ba.0,
         a_idx: ba.1,
@@ -333,7 +327,135 @@ fn segment_avx512(a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
     }
 }
 
-/// Which compiled variant of the pass runs.
+/// Cells per group of the paired kernel order (one 512-bit load of i32).
+const PAIR_GROUP: usize = 16;
+/// Cells per block of the paired AVX-512 pass: the unit whose lane minima are kept.
+const PAIR_BLOCK: usize = 256;
+/// Blocks in the largest lattice that uses the paired order (64×64).
+const PAIR_MAX_BLOCKS: usize = SHIFTED_MAX * SHIFTED_MAX / PAIR_BLOCK;
+
+/// Where natural position `k` (0..16) of a group sits in the paired order: cells 0..8 in the
+/// low halves of the eight 64-bit lanes, cells 8..16 in the high halves, so one 512-bit load
+/// of i32 kernel values feeds two 8-lane i64 multiplies without a widening conversion.
+#[inline(always)]
+fn paired_pos(k: usize) -> usize {
+    if k < 8 { 2 * k } else { 2 * (k - 8) + 1 }
+}
+
+/// The pass over a kernel slice in the paired order, for any ISA (the reference for the AVX-512
+/// version and the fallback when a paired layout meets another ISA).
+fn segment_paired_portable(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
+    let len = a.len();
+    assert!(len.is_multiple_of(PAIR_GROUP) && w.len() >= len && g.len() >= len);
+    let mut m = Minima::NONE;
+    for i in 0..len {
+        let grp = i / PAIR_GROUP * PAIR_GROUP;
+        let p = (g[grp + paired_pos(i - grp)] as i64).wrapping_mul(d as i64);
+        a[i] = a[i].wrapping_sub(p);
+        let b = w[i].wrapping_sub(a[i]);
+        if a[i] < m.a {
+            m.a = a[i];
+            m.a_idx = i;
+        }
+        if b < m.b {
+            m.b = b;
+            m.b_idx = i;
+        }
+    }
+    m
+}
+
+/// The AVX-512 pass over a paired kernel slice. Why it is faster than [`segment_avx512`]: 512-bit
+/// integer ops issue on two ports only, so the count of vector ops per cell is the limit. The
+/// paired order removes the widening conversions, and keeping only lane minima per block of 256
+/// cells (the argmin is recovered afterwards from the winning block) removes the compare, blend
+/// and index updates of a lane-wise argmin: 11 vector ops per 16 cells instead of 22.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn segment_avx512_paired(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
+    use std::arch::x86_64::*;
+    let len = a.len();
+    assert!(len.is_multiple_of(PAIR_BLOCK) && w.len() >= len && g.len() >= len);
+    let blocks = len / PAIR_BLOCK;
+    assert!(blocks <= PAIR_MAX_BLOCKS);
+    let dv = _mm512_set1_epi64(d as i64);
+    let max = _mm512_set1_epi64(i64::MAX);
+    let mut lanes_a = [0i64; PAIR_MAX_BLOCKS * 8];
+    let mut lanes_b = [0i64; PAIR_MAX_BLOCKS * 8];
+    let (mut ga, mut gb) = (max, max);
+    let (pa, pw, pg) = (a.as_mut_ptr(), w.as_ptr(), g.as_ptr());
+    for blk in 0..blocks {
+        let (mut ma0, mut ma1, mut mb0, mut mb1) = (max, max, max, max);
+        for it in 0..PAIR_BLOCK / PAIR_GROUP {
+            let i = blk * PAIR_BLOCK + it * PAIR_GROUP;
+            unsafe {
+                let gv = _mm512_loadu_si512(pg.add(i) as *const _);
+                let p0 = _mm512_mul_epi32(gv, dv);
+                let p1 = _mm512_mul_epi32(_mm512_srli_epi64::<32>(gv), dv);
+                let a0 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i) as *const _), p0);
+                let a1 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i + 8) as *const _), p1);
+                _mm512_storeu_si512(pa.add(i) as *mut _, a0);
+                _mm512_storeu_si512(pa.add(i + 8) as *mut _, a1);
+                let b0 = _mm512_sub_epi64(_mm512_loadu_si512(pw.add(i) as *const _), a0);
+                let b1 = _mm512_sub_epi64(_mm512_loadu_si512(pw.add(i + 8) as *const _), a1);
+                ma0 = _mm512_min_epi64(ma0, a0);
+                ma1 = _mm512_min_epi64(ma1, a1);
+                mb0 = _mm512_min_epi64(mb0, b0);
+                mb1 = _mm512_min_epi64(mb1, b1);
+            }
+        }
+        let va = _mm512_min_epi64(ma0, ma1);
+        let vb = _mm512_min_epi64(mb0, mb1);
+        unsafe {
+            _mm512_storeu_si512(lanes_a.as_mut_ptr().add(blk * 8) as *mut _, va);
+            _mm512_storeu_si512(lanes_b.as_mut_ptr().add(blk * 8) as *mut _, vb);
+        }
+        ga = _mm512_min_epi64(ga, va);
+        gb = _mm512_min_epi64(gb, vb);
+    }
+    let min_a = _mm512_reduce_min_epi64(ga);
+    let min_b = _mm512_reduce_min_epi64(gb);
+    Minima {
+        a: min_a,
+        a_idx: first_at(a, None, &lanes_a[..blocks * 8], min_a),
+        b: min_b,
+        b_idx: first_at(a, Some(w), &lanes_b[..blocks * 8], min_b),
+    }
+}
+
+/// The lowest index where a (or, given w, b = w − a) equals `v`, given the lane minima of each
+/// block of [`PAIR_BLOCK`] cells: the first block whose minima hold `v`, then the first cell of
+/// it, with vector compares.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn first_at(a: &[i64], w: Option<&[i64]>, lanes: &[i64], v: i64) -> usize {
+    use std::arch::x86_64::*;
+    let vv = _mm512_set1_epi64(v);
+    let blocks = lanes.len() / 8;
+    let mut blk = 0;
+    while blk + 1 < blocks {
+        let l = unsafe { _mm512_loadu_si512(lanes.as_ptr().add(blk * 8) as *const _) };
+        if _mm512_cmpeq_epi64_mask(l, vv) != 0 {
+            break;
+        }
+        blk += 1;
+    }
+    let lo = blk * PAIR_BLOCK;
+    for c in 0..PAIR_BLOCK / 8 {
+        let at = lo + c * 8;
+        let mut y = unsafe { _mm512_loadu_si512(a[at..at + 8].as_ptr() as *const _) };
+        if let Some(w) = w {
+            let wv = unsafe { _mm512_loadu_si512(w[at..at + 8].as_ptr() as *const _) };
+            y = _mm512_sub_epi64(wv, y);
+        }
+        let m = _mm512_cmpeq_epi64_mask(y, vv);
+        if m != 0 {
+            return at + m.trailing_zeros() as usize;
+        }
+    }
+    lo
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Isa {
     /// Baseline x86-64 (SSE2) or any other architecture.
@@ -377,17 +499,18 @@ impl Isa {
         }
     }
 
-    /// One segment: a −= d·g, b += d·g over equal-length slices, returning the minima.
+    /// One segment: a −= d·g over equal-length slices, returning the minima of a and of
+    /// b = w − a.
     #[inline]
-    pub fn segment(self, a: &mut [i64], b: &mut [i64], g: &[i32], d: i32) -> Minima {
+    pub fn segment(self, a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
         match self {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Isa::Avx512` is only constructed after run-time detection.
-            Isa::Avx512 => unsafe { segment_avx512(a, b, g, d) },
+            Isa::Avx512 => unsafe { segment_avx512(a, w, g, d) },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as above, for AVX2.
-            Isa::Avx2 => unsafe { segment_avx2(a, b, g, d) },
-            _ => segment_portable(a, b, g, d),
+            Isa::Avx2 => unsafe { segment_avx2(a, w, g, d) },
+            _ => segment_portable(a, w, g, d),
         }
     }
 }
@@ -401,6 +524,8 @@ impl Isa {
 pub struct KernelLayout {
     n: usize,
     shifted: bool,
+    /// Kernel slices stored in the paired order of [`segment_avx512_paired`].
+    paired: bool,
     data: Vec<i32>,
     /// Start of the contiguous run for each source cell (shifted layout): saves two divisions
     /// per slip.
@@ -411,6 +536,24 @@ pub struct KernelLayout {
 pub const SHIFTED_MAX: usize = 64;
 
 impl KernelLayout {
+    /// The layout that suits `isa` best: with AVX-512 and N a multiple of 16 (up to 64) the
+    /// kernel slices are stored in the paired order of the fastest pass; otherwise as
+    /// [`KernelLayout::new`]. Any layout works with any ISA (bit for bit the same results).
+    pub fn for_isa(n: usize, g: &[i32], isa: Isa) -> KernelLayout {
+        let mut l = KernelLayout::new(n, g);
+        if isa == Isa::Avx512 && l.shifted && (n * n).is_multiple_of(PAIR_BLOCK) {
+            // Slices start at multiples of N, so the groups of 16 are aligned in every slice.
+            for grp in l.data.chunks_exact_mut(PAIR_GROUP) {
+                let natural: [i32; PAIR_GROUP] = (&*grp).try_into().expect("a full group");
+                for (k, v) in natural.into_iter().enumerate() {
+                    grp[paired_pos(k)] = v;
+                }
+            }
+            l.paired = true;
+        }
+        l
+    }
+
     /// Lays out an N×N integer kernel table (index dy·N + dx).
     pub fn new(n: usize, g: &[i32]) -> KernelLayout {
         assert_eq!(g.len(), n * n);
@@ -431,6 +574,7 @@ impl KernelLayout {
             KernelLayout {
                 n,
                 shifted: true,
+                paired: false,
                 data,
                 base,
             }
@@ -444,21 +588,30 @@ impl KernelLayout {
             KernelLayout {
                 n,
                 shifted: false,
+                paired: false,
                 data,
                 base: Vec::new(),
             }
         }
     }
 
-    /// Applies a slip of amplitude `d` (increment units) at cell `j` to (a, b) and returns the
-    /// minima over all cells.
+    /// Applies a slip of amplitude `d` (increment units) at cell `j` to a (b = w − a follows)
+    /// and returns the minima of a and b over all cells.
     #[inline]
-    pub fn apply(&self, isa: Isa, a: &mut [i64], b: &mut [i64], j: usize, d: i32) -> Minima {
+    pub fn apply(&self, isa: Isa, a: &mut [i64], w: &[i64], j: usize, d: i32) -> Minima {
         let n = self.n;
         if self.shifted {
             // Row iy of the target needs kernel row (iy − jy) mod N = row iy + N − jy of copy jx.
             let base = self.base[j] as usize;
-            isa.segment(a, b, &self.data[base..base + n * n], d)
+            let g = &self.data[base..base + n * n];
+            if self.paired {
+                return match isa {
+                    #[cfg(target_arch = "x86_64")]
+                    Isa::Avx512 => unsafe { segment_avx512_paired(a, w, g, d) },
+                    _ => segment_paired_portable(a, w, g, d),
+                };
+            }
+            isa.segment(a, w, g, d)
         } else {
             let (jx, jy) = (j % n, j / n);
             let mut m = Minima::NONE;
@@ -468,7 +621,7 @@ impl KernelLayout {
                 let lo = iy * n;
                 let seg = isa.segment(
                     &mut a[lo..lo + n],
-                    &mut b[lo..lo + n],
+                    &w[lo..lo + n],
                     &self.data[start..start + n],
                     d,
                 );
@@ -481,14 +634,14 @@ impl KernelLayout {
     /// As [`KernelLayout::apply`] for any 64-bit amplitude: increments beyond ±2³¹ units (over
     /// 512 λ) go in exact i32 pieces, the common case in one pass.
     #[inline]
-    pub fn apply_wide(&self, isa: Isa, a: &mut [i64], b: &mut [i64], j: usize, d: i64) -> Minima {
+    pub fn apply_wide(&self, isa: Isa, a: &mut [i64], w: &[i64], j: usize, d: i64) -> Minima {
         if d == d as i32 as i64 {
-            return self.apply(isa, a, b, j, d as i32);
+            return self.apply(isa, a, w, j, d as i32);
         }
         let mut rest = d;
         loop {
             let piece = rest.clamp(-(i32::MAX as i64), i32::MAX as i64);
-            let m = self.apply(isa, a, b, j, piece as i32);
+            let m = self.apply(isa, a, w, j, piece as i32);
             rest -= piece;
             if rest == 0 {
                 return m;
@@ -502,10 +655,11 @@ impl KernelLayout {
     }
 }
 
-/// The minima of (a, b) without changing them.
-pub fn scan(a: &[i64], b: &[i64]) -> Minima {
+/// The minima of a and b = w − a without changing them.
+pub fn scan(a: &[i64], w: &[i64]) -> Minima {
     let mut m = Minima::NONE;
-    for (i, (&x, &y)) in a.iter().zip(b).enumerate() {
+    for (i, (&x, &wi)) in a.iter().zip(w).enumerate() {
+        let y = wi.wrapping_sub(x);
         if x < m.a {
             m.a = x;
             m.a_idx = i;
@@ -533,7 +687,19 @@ mod tests {
                 b[iy * n + ix] += p;
             }
         }
-        scan(a, b)
+        // Minima of a and of b kept explicitly, independent of the w = a + b form.
+        let mut m = Minima::NONE;
+        for i in 0..n * n {
+            if a[i] < m.a {
+                m.a = a[i];
+                m.a_idx = i;
+            }
+            if b[i] < m.b {
+                m.b = b[i];
+                m.b_idx = i;
+            }
+        }
+        m
     }
 
     fn lcg(s: &mut u64) -> u64 {
@@ -545,19 +711,28 @@ mod tests {
 
     #[test]
     fn every_variant_and_layout_matches_the_reference() {
-        for n in [4, 5, 16, 17, 64, 65, 80] {
+        for n in [4, 5, 16, 17, 32, 48, 64, 65, 80] {
             let mut s = 1u64;
             let g: Vec<i32> = (0..n * n)
                 .map(|_| (lcg(&mut s) % 2001) as i32 - 1000)
                 .collect();
-            let layout = KernelLayout::new(n, &g);
-            for isa in [Isa::Portable, Isa::Avx2, Isa::Avx512] {
+            let layouts = [
+                KernelLayout::new(n, &g),
+                KernelLayout::for_isa(n, &g, Isa::Avx512),
+            ];
+            for (layout, isa) in layouts.iter().flat_map(|l| {
+                [Isa::Portable, Isa::Avx2, Isa::Avx512]
+                    .into_iter()
+                    .map(move |i| (l, i))
+            }) {
                 if !isa.supported() {
                     continue;
                 }
                 // Few distinct values so that ties happen.
                 let mut a: Vec<i64> = (0..n * n).map(|_| (lcg(&mut s) % 50) as i64).collect();
-                let mut b: Vec<i64> = (0..n * n).map(|_| (lcg(&mut s) % 50) as i64).collect();
+                let b: Vec<i64> = (0..n * n).map(|_| (lcg(&mut s) % 50) as i64).collect();
+                // The pass keeps a and w = a + b; the reference keeps a and b.
+                let w: Vec<i64> = a.iter().zip(&b).map(|(x, y)| x + y).collect();
                 let (mut ra, mut rb) = (a.clone(), b.clone());
                 for step in 0..40 {
                     let j = (lcg(&mut s) as usize) % (n * n);
@@ -566,7 +741,7 @@ mod tests {
                     } else {
                         (lcg(&mut s) % 7) as i32 - 3
                     };
-                    let m = layout.apply(isa, &mut a, &mut b, j, d);
+                    let m = layout.apply(isa, &mut a, &w, j, d);
                     let r = reference(n, &g, &mut ra, &mut rb, j, d);
                     assert_eq!(a, ra, "N={n} {isa:?}");
                     assert_eq!(m, r, "N={n} {isa:?} step {step}");

@@ -168,10 +168,10 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64) -> Result<Aged, ModelError> 
     let scale = (STRESS_BITS as f64).exp2();
     let draw = |rng: &mut ChaCha8Rng| (weibull_unit(rng.open01(), p.kappa) * scale).round() as i64;
     let mut thr: Vec<(i64, i64)> = (0..n2).map(|_| (draw(&mut rng), draw(&mut rng))).collect();
-    // At ε = 0 and s = 0: a = σ⁺, b = σ⁻.
+    // At ε = 0 and s = 0: a = σ⁺, and w = σ⁺ + σ⁻ (b = w − a = σ⁻).
     let mut a: Vec<i64> = thr.iter().map(|t| t.0).collect();
-    let mut b: Vec<i64> = thr.iter().map(|t| t.1).collect();
-    let mut min = scan(&a, &b);
+    let mut w: Vec<i64> = thr.iter().map(|t| t.0 + t.1).collect();
+    let mut min = scan(&a, &w);
     let steps = (sweeps * n2 as f64).round() as u64;
     let cap = p.effective_avalanche_cap();
     let mut slips = 0u64;
@@ -181,7 +181,7 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64) -> Result<Aged, ModelError> 
                       dir: i8,
                       rng: &mut ChaCha8Rng,
                       a: &mut Vec<i64>,
-                      b: &mut Vec<i64>,
+                      w: &mut Vec<i64>,
                       thr: &mut Vec<(i64, i64)>| {
         let (sp, sm) = (draw(rng), draw(rng));
         let (old_sp, old_sm) = thr[j];
@@ -191,19 +191,19 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64) -> Result<Aged, ModelError> 
         let de = (u * 0.5 * p.eta * pair as f64 * (-(KERNEL_BITS as f64)).exp2()).round() as i64;
         let d = if dir > 0 { de } else { -de };
         a[j] += sp - old_sp;
-        b[j] += sm - old_sm;
+        w[j] = sp + sm;
         thr[j] = (sp, sm);
-        layout.apply_wide(isa, a, b, j, d)
+        layout.apply_wide(isa, a, w, j, d)
     };
     for _ in 0..steps {
         // The weakest cell overall slips in its weak direction.
         let (j, dir) = weakest(&min);
-        min = renew_slip(j, dir, &mut rng, &mut a, &mut b, &mut thr);
+        min = renew_slip(j, dir, &mut rng, &mut a, &mut w, &mut thr);
         slips += 1;
         let mut aval = 0u64;
         while min.a < 0 || min.b < 0 {
             let (j, dir) = weakest(&min);
-            min = renew_slip(j, dir, &mut rng, &mut a, &mut b, &mut thr);
+            min = renew_slip(j, dir, &mut rng, &mut a, &mut w, &mut thr);
             slips += 1;
             aval += 1;
             if aval > cap {
