@@ -54,6 +54,17 @@ fn csvs(dir: &Path) -> Vec<(String, String)> {
     v
 }
 
+/// `qmep figure ARGS --out DIR` in the background, stderr captured.
+fn spawn(dir: &Path) -> std::process::Child {
+    Command::new(QMEP)
+        .args(ARGS)
+        .arg("--out")
+        .arg(dir)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
 fn wait(child: &mut std::process::Child) -> (Option<i32>, String) {
     let start = Instant::now();
     let status = loop {
@@ -92,13 +103,7 @@ fn an_interrupted_figure_resumes_without_recomputing() {
     );
 
     let run = d.path().join("run");
-    let mut child = Command::new(QMEP)
-        .args(ARGS)
-        .arg("--out")
-        .arg(&run)
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = spawn(&run);
     // Wait for two finished realizations in the journal (header + 2 lines), then press Ctrl-C.
     let start = Instant::now();
     loop {
@@ -133,13 +138,7 @@ fn an_interrupted_figure_resumes_without_recomputing() {
     );
 
     // The same command again: resumes, computes the rest, and writes the same figure.
-    let mut child = Command::new(QMEP)
-        .args(ARGS)
-        .arg("--out")
-        .arg(&run)
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = spawn(&run);
     let (code, err) = wait(&mut child);
     assert_eq!(code, Some(0), "{err}");
     assert!(

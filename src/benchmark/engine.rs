@@ -152,13 +152,7 @@ pub fn pass_ns(size: usize, isa: Isa, reps: usize) -> f64 {
         for r in 0..reps {
             // Each pass depends on the last through the chosen cell, as in the engine.
             let j = (sink + r * 31) % n2;
-            let m = layout.apply(
-                isa,
-                &mut a,
-                &w,
-                j,
-                if r % 2 == 0 { 1000 } else { -1000 },
-            );
+            let m = layout.apply(isa, &mut a, &w, j, if r % 2 == 0 { 1000 } else { -1000 });
             sink = m.a_idx ^ m.b_idx;
         }
         best = best.min(t.elapsed().as_secs_f64() * 1e9 / reps as f64);
