@@ -12,7 +12,7 @@ use super::CliError;
 use super::train::ModelArgs;
 use crate::ensemble::Shard;
 use crate::ensemble::experiment::{Config, Needs, Outcome, RunError, run_resumable};
-use crate::ensemble::journal::{Journal, journal_name};
+use crate::ensemble::journal::{Journal, is_journal_file, journal_name};
 use crate::io::Interrupt;
 use crate::io::interrupt::EXIT_INTERRUPTED;
 use crate::report::figures::{self, NAMES};
@@ -268,9 +268,7 @@ fn note_other_journals(dir: &Path, mine: &Path) {
         return;
     };
     for p in rd.filter_map(|e| e.ok().map(|e| e.path())) {
-        let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
-        let journal = name.is_some_and(|n| n.starts_with("partial-") && n.ends_with(".jsonl"));
-        if journal && p != mine {
+        if is_journal_file(&p) && p != mine {
             eprintln!(
                 "note: {} is the journal of another experiment (other flags); it is left alone",
                 p.display()

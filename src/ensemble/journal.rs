@@ -110,6 +110,13 @@ pub fn journal_name(label: &str, cfg: &Config, shard: Shard) -> String {
     )
 }
 
+/// Whether `path` is named like a journal ([`journal_name`]), of whatever experiment.
+pub fn is_journal_file(path: &Path) -> bool {
+    path.file_name()
+        .map(|n| n.to_string_lossy())
+        .is_some_and(|n| n.starts_with("partial-") && n.ends_with(".jsonl"))
+}
+
 fn header_line(label: &str, cfg: &Config, shard: Shard) -> String {
     let h = Header {
         qmep_journal: JOURNAL_VERSION,

@@ -14,7 +14,6 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::io::Interrupt;
-use crate::model::ModelError;
 use crate::model::rng::mix64;
 
 /// The landscape seed of realization `index` of an ensemble with master seed `master`.
@@ -75,18 +74,6 @@ pub fn progress(len: u64, label: &str, show: bool) -> ProgressBar {
     pb
 }
 
-/// Runs `job(k)` for every realization k in `range`, in parallel, and returns the results in
-/// order. The first error (in realization order) is returned.
-pub fn run<T, F>(range: Range<usize>, job: F, bar: &ProgressBar) -> Result<Vec<T>, ModelError>
-where
-    T: Send,
-    F: Fn(usize) -> Result<T, ModelError> + Sync + Send,
-{
-    let idx: Vec<usize> = range.collect();
-    let out = run_until(&idx, job, bar, &Interrupt::detached())?;
-    Ok(out.into_iter().map(|(_, t)| t).collect())
-}
-
 /// Runs `job(k)` for every realization k of `indices`, in parallel, until `stop` is set: from
 /// then on no new realization starts (the running ones finish). Returns the finished ones as
 /// (k, result) in the order of `indices`, or the first error in that order.
@@ -124,6 +111,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::ModelError;
 
     #[test]
     fn seeds_differ_and_are_stable() {
@@ -173,8 +161,10 @@ mod tests {
             .num_threads(3)
             .build()
             .unwrap();
-        let a = one.install(|| run(0..12, job, &bar)).unwrap();
-        let b = three.install(|| run(0..12, job, &bar)).unwrap();
+        let all: Vec<usize> = (0..12).collect();
+        let go = Interrupt::detached();
+        let a = one.install(|| run_until(&all, job, &bar, &go)).unwrap();
+        let b = three.install(|| run_until(&all, job, &bar, &go)).unwrap();
         assert_eq!(a, b);
     }
 }

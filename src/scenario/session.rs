@@ -17,7 +17,7 @@ use super::step::{Protocol, Step};
 use crate::model::{
     self, Lattice, ModelError, ModelParams, NoObserver, Observer, Physics, Preparation, SlipEvent,
 };
-use crate::preisach::predict_state;
+use crate::preisach::{compare, predict_state};
 use crate::protocol::{CycleClass, CycleDetector, Phase, parallel_readout};
 
 /// How much work a job may do before returning.
@@ -127,13 +127,16 @@ impl Readout {
         if self.points.is_empty() {
             return None;
         }
-        let s: f64 = self
-            .points
-            .iter()
-            .zip(&self.preisach)
-            .map(|(p, q)| (p.1 - q.1).powi(2))
-            .sum();
-        Some((s / self.points.len() as f64).sqrt())
+        let n = self.points.len().min(self.preisach.len());
+        let eps: Vec<f64> = self.points[..n].iter().map(|p| p.0).collect();
+        let sim: Vec<f64> = self.points[..n].iter().map(|p| p.1).collect();
+        let pred: Vec<f64> = self.preisach[..n].iter().map(|q| q.1).collect();
+        let phase = if self.phase < 0 {
+            Phase::Out
+        } else {
+            Phase::In
+        };
+        Some(compare(self.amplitude, phase, &eps, &sim, &pred).rms)
     }
 }
 
