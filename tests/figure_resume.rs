@@ -54,15 +54,16 @@ fn csvs(dir: &Path) -> Vec<(String, String)> {
     v
 }
 
-/// `qmep figure ARGS --out DIR` in the background, stderr captured.
+/// `qmep figure ARGS EXTRA --out DIR`, ready to run.
+fn figure(dir: &Path, extra: &[&str]) -> Command {
+    let mut c = Command::new(QMEP);
+    c.args(ARGS).args(extra).arg("--out").arg(dir);
+    c
+}
+
+/// The figure command in the background, stderr captured.
 fn spawn(dir: &Path) -> std::process::Child {
-    Command::new(QMEP)
-        .args(ARGS)
-        .arg("--out")
-        .arg(dir)
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap()
+    figure(dir, &[]).stderr(Stdio::piped()).spawn().unwrap()
 }
 
 fn wait(child: &mut std::process::Child) -> (Option<i32>, String) {
@@ -86,12 +87,7 @@ fn wait(child: &mut std::process::Child) -> (Option<i32>, String) {
 fn an_interrupted_figure_resumes_without_recomputing() {
     let d = tempfile::tempdir().unwrap();
     let reference = d.path().join("reference");
-    let out = Command::new(QMEP)
-        .args(ARGS)
-        .arg("--out")
-        .arg(&reference)
-        .output()
-        .unwrap();
+    let out = figure(&reference, &[]).output().unwrap();
     assert!(
         out.status.success(),
         "{}",
@@ -154,13 +150,7 @@ fn an_interrupted_figure_resumes_without_recomputing() {
 #[test]
 fn a_killed_run_keeps_its_journal_and_a_corrupt_one_is_refused_with_its_line() {
     let d = tempfile::tempdir().unwrap();
-    let mut child = Command::new(QMEP)
-        .args(ARGS)
-        .arg("--out")
-        .arg(d.path())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = figure(d.path(), &[]).stderr(Stdio::null()).spawn().unwrap();
     let start = Instant::now();
     while journals(d.path()).is_empty() {
         assert!(start.elapsed() < Duration::from_secs(60), "no journal");
@@ -179,12 +169,7 @@ fn a_killed_run_keeps_its_journal_and_a_corrupt_one_is_refused_with_its_line() {
     let junk_line = text.lines().count() + 1;
     text.push_str("{\"record\": \"junk\"}\n");
     std::fs::write(&j, text).unwrap();
-    let out = Command::new(QMEP)
-        .args(ARGS)
-        .arg("--out")
-        .arg(d.path())
-        .output()
-        .unwrap();
+    let out = figure(d.path(), &[]).output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     let at = format!(
@@ -194,13 +179,7 @@ fn a_killed_run_keeps_its_journal_and_a_corrupt_one_is_refused_with_its_line() {
     assert!(err.contains(&at), "{err}");
     assert!(err.contains("--fresh"), "{err}");
     // --fresh discards it and runs to the end.
-    let out = Command::new(QMEP)
-        .args(ARGS)
-        .arg("--fresh")
-        .arg("--out")
-        .arg(d.path())
-        .output()
-        .unwrap();
+    let out = figure(d.path(), &["--fresh"]).output().unwrap();
     assert!(
         out.status.success(),
         "{}",
