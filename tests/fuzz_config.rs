@@ -9,7 +9,7 @@ use proptest::prelude::*;
 use qmep::config::Config;
 
 mod fuzz_common;
-use fuzz_common::{apply, cases, corpus, edit};
+use fuzz_common::{cases, corpus, edit, mutate, truncate};
 
 fn seeds() -> Vec<Vec<u8>> {
     let mut v: Vec<Vec<u8>> = corpus("tests/valid", "config-")
@@ -50,18 +50,11 @@ proptest! {
     #[test]
     fn mutated_seeds(which in any::<prop::sample::Index>(),
                      edits in prop::collection::vec(edit(), 1..6)) {
-        let seeds = seeds();
-        let mut bytes = seeds[which.index(seeds.len())].clone();
-        for e in &edits {
-            bytes = apply(&bytes, e);
-        }
-        check(bytes);
+        check(mutate(&seeds(), which, &edits));
     }
 
     #[test]
     fn truncations(which in any::<prop::sample::Index>(), cut in any::<prop::sample::Index>()) {
-        let seeds = seeds();
-        let b = &seeds[which.index(seeds.len())];
-        check(b[..cut.index(b.len() + 1)].to_vec());
+        check(truncate(&seeds(), which, cut));
     }
 }

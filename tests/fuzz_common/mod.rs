@@ -122,3 +122,22 @@ pub fn apply(src: &[u8], e: &Edit) -> Vec<u8> {
     }
     v
 }
+
+/// The seed chosen by `which` with every edit applied in turn.
+pub fn mutate(seeds: &[Vec<u8>], which: prop::sample::Index, edits: &[Edit]) -> Vec<u8> {
+    let mut bytes = seeds[which.index(seeds.len())].clone();
+    for e in edits {
+        bytes = apply(&bytes, e);
+    }
+    bytes
+}
+
+/// The seed chosen by `which`, cut at the position chosen by `cut` (anywhere, ends included).
+pub fn truncate(
+    seeds: &[Vec<u8>],
+    which: prop::sample::Index,
+    cut: prop::sample::Index,
+) -> Vec<u8> {
+    let b = &seeds[which.index(seeds.len())];
+    b[..cut.index(b.len() + 1)].to_vec()
+}
