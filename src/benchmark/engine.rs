@@ -50,6 +50,8 @@ pub struct EngineRow {
     pub ns_per_slip: f64,
     /// Compiled variant of the slip pass.
     pub isa: &'static str,
+    /// Whether the trailing minimum was kept lazily (the engine's default).
+    pub lazy_trail: bool,
 }
 
 /// Strain reached by one monotonic ramp.
@@ -63,9 +65,10 @@ pub fn measure(
     protocol: Protocol,
     budget: Duration,
     isa: Isa,
+    lazy_trail: bool,
 ) -> Result<EngineRow, ModelError> {
     let params = ModelParams::with_size(size);
-    let phys = Physics::with_isa(params, isa)?;
+    let phys = Physics::with_pass(params, isa, lazy_trail)?;
     // Machines are shared: the work is cut into trials and the fastest trial is reported (the
     // totals are kept too), as with the bare-pass benchmark.
     let mut slips = 0u64;
@@ -116,6 +119,7 @@ pub fn measure(
         seconds: secs,
         ns_per_slip: 1e9 / best,
         isa: phys.isa().name(),
+        lazy_trail,
     })
 }
 

@@ -76,6 +76,10 @@ pub struct EngineArgs {
     /// Print a JSON array instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Keep the trailing minimum exactly after every slip instead of lazily (same results; to
+    /// measure what the lazy bookkeeping saves).
+    #[arg(long)]
+    pub exact_trail: bool,
 }
 
 /// Runs `qmep bench`.
@@ -112,7 +116,7 @@ fn engine(a: EngineArgs) -> Result<(), CliError> {
     let mut rows: Vec<EngineRow> = Vec::new();
     for &n in &a.sizes {
         for p in [Protocol::Monotonic, Protocol::Cycling] {
-            rows.push(measure(n, p, budget, isa)?);
+            rows.push(measure(n, p, budget, isa, !a.exact_trail)?);
         }
     }
     if a.json {
@@ -130,12 +134,13 @@ fn engine(a: EngineArgs) -> Result<(), CliError> {
         println!("|---|---|---|---|---|");
         for r in &rows {
             println!(
-                "| {} | {} | {:.3} M | {:.1} | {} |",
+                "| {} | {} | {:.3} M | {:.1} | {}{} |",
                 r.size,
                 r.protocol.name(),
                 r.slips_per_sec / 1e6,
                 r.ns_per_slip,
-                r.isa
+                r.isa,
+                if r.lazy_trail { "" } else { ", exact trail" }
             );
         }
     }

@@ -134,19 +134,45 @@ impl Lattice {
             (*self.land.branch(j, l), below, -below.de)
         };
         let nl = l + dir as i32;
-        self.a[j] = self.a[j].wrapping_add(new.sp.wrapping_sub(old.sp));
-        self.w[j] = new.sp.wrapping_add(new.sm);
+        let a_new = self.a(j).wrapping_add(new.sp.wrapping_sub(old.sp));
+        let w_new = new.sp.wrapping_add(new.sm);
+        self.w[j] = w_new;
+        self.lead[j] = if self.flipped {
+            w_new.wrapping_sub(a_new)
+        } else {
+            a_new
+        };
         self.ell[j] = nl;
         self.hash ^= zobrist(j, l) ^ zobrist(j, nl);
+        let lazy = self.lazy();
+        let cut = self.trail_cut();
         let layout = self.phys.layout();
         let isa = self.phys.isa();
         if let Some(local) = self.phys.local() {
-            self.min = local.apply(&mut self.a, &self.w, &mut self.row_min, j, d);
+            self.min = local.apply(&mut self.lead, &self.w, &mut self.row_min, j, d);
             self.shift = self
                 .shift
                 .wrapping_add(d.wrapping_mul(local.uniform() as i64));
+        } else if lazy {
+            // a −= d·G, so a lead b = w − a gets +d·G: the pass subtracts −d.
+            let dl = if self.flipped { d.wrapping_neg() } else { d };
+            let need = self.trail.loosen(layout.reach(j), dl.unsigned_abs(), cut);
+            let (lead, lead_idx, tmin, tidx) = layout.apply_lazy(
+                isa,
+                &mut self.lead,
+                &self.w,
+                j,
+                dl,
+                need,
+                &mut self.trail.scratch,
+            );
+            let t_j = self.w[j].wrapping_sub(self.lead[j]);
+            let t = self
+                .trail
+                .finish(need, tmin, tidx, j, t_j, cut, &self.lead, &self.w);
+            self.set_minima(lead, lead_idx, t);
         } else {
-            self.min = layout.apply_wide(isa, &mut self.a, &self.w, j, d);
+            self.min = layout.apply_wide(isa, &mut self.lead, &self.w, j, d);
         }
         self.sum_s += d as i128 * self.phys.kernel_sum() as i128;
         self.slips += 1;
@@ -173,16 +199,27 @@ impl Lattice {
     #[inline]
     pub fn most_unstable(&self) -> Option<(usize, i8)> {
         let u = self.uniform_stress();
-        let xp = self.min.a.wrapping_sub(u);
-        let xm = self.min.b.wrapping_add(u);
+        // A trailing minimum that is only a bound is at or above its cut here, so its
+        // direction is stable and the comparison below still picks the right cell.
+        let m = self.decided_minima();
+        let xp = m.a.wrapping_sub(u);
+        let xm = m.b.wrapping_add(u);
         if xp >= 0 && xm >= 0 {
             return None;
         }
-        if xp < xm || (xp == xm && self.min.a_idx <= self.min.b_idx) {
-            Some((self.min.a_idx, 1))
+        if xp < xm || (xp == xm && m.a_idx <= m.b_idx) {
+            Some((m.a_idx, 1))
         } else {
-            Some((self.min.b_idx, -1))
+            Some((m.b_idx, -1))
         }
+    }
+
+    /// [`Lattice::most_unstable`] after making the trailing minimum exact where it matters, so
+    /// that the read-only fallback scan is never needed on the hot path.
+    #[inline]
+    fn settled_most_unstable(&mut self) -> Option<(usize, i8)> {
+        self.settle();
+        self.most_unstable()
     }
 
     /// Every unstable cell with its direction, in index order.
@@ -190,7 +227,7 @@ impl Lattice {
         let mut v = Vec::new();
         let u = self.uniform_stress();
         for i in 0..self.cells() {
-            if self.a[i].wrapping_sub(u) < 0 {
+            if self.a(i).wrapping_sub(u) < 0 {
                 v.push((i, 1));
             } else if self.b(i).wrapping_add(u) < 0 {
                 v.push((i, -1));
@@ -204,7 +241,7 @@ impl Lattice {
     /// number of slips (0 when the state was already stable).
     pub fn relax_step<O: Observer>(&mut self, obs: &mut O) -> Result<u64, ModelError> {
         match self.phys.params().rule {
-            AvalancheRule::Sequential => match self.most_unstable() {
+            AvalancheRule::Sequential => match self.settled_most_unstable() {
                 None => Ok(0),
                 Some((j, d)) => {
                     self.slip(j, d, obs)?;
@@ -311,6 +348,10 @@ impl Lattice {
         target_fixed: i64,
         obs: &mut O,
     ) -> Result<Advance, ModelError> {
+        if target_fixed != self.e {
+            self.orient(target_fixed > self.e);
+        }
+        self.settle();
         if !self.is_stable() {
             return Err(ModelError::Unstable);
         }

@@ -5,6 +5,11 @@
 //! s_i = s⁰_i + Σ_j G(r_i − r_j) ε^p_{j,ℓ_j} is the stress at zero applied strain. Because the
 //! arithmetic is exact, the maintained values always equal a from-scratch evaluation of (ℓ, ε)
 //! ([`Lattice::recompute`] checks this).
+//!
+//! Storage: the distance in the current driving direction (a when the strain last rose, b when
+//! it fell) is stored as the "lead" with the branch width w = a + b; the other follows as
+//! w − lead. Its minimum is kept lazily, as per-block lower bounds (see `trail`), so a slip
+//! writes one array and reads w only where a cell could be near its trailing threshold.
 
 use std::sync::Arc;
 
@@ -16,6 +21,7 @@ use super::local::LocalLayout;
 use super::params::ModelParams;
 use super::pass::{Isa, KernelLayout, Minima, scan};
 use super::rng::mix64;
+use super::trail::{Trail, TrailBounds, scan_trail, to_minima};
 
 /// Everything shared by all realizations of one parameter set: the kernel and its fast layout.
 #[derive(Debug)]
@@ -25,6 +31,9 @@ pub struct Physics {
     layout: KernelLayout,
     local: Option<LocalLayout>,
     isa: Isa,
+    /// Whether slips may keep the trailing minimum lazily (see `trail`); off only to measure
+    /// or test the exact bookkeeping against it.
+    lazy_trail: bool,
 }
 
 impl Physics {
@@ -35,6 +44,17 @@ impl Physics {
 
     /// As [`Physics::new`], forcing one compiled variant of the slip pass (for tests and benches).
     pub fn with_isa(params: ModelParams, isa: Isa) -> Result<Arc<Physics>, ModelError> {
+        Self::with_pass(params, isa, true)
+    }
+
+    /// As [`Physics::with_isa`], choosing whether the trailing minimum is kept lazily (the
+    /// default, see `trail`) or exactly after every slip. Both give bit-identical results; the
+    /// exact one exists to measure and test the lazy one against.
+    pub fn with_pass(
+        params: ModelParams,
+        isa: Isa,
+        lazy_trail: bool,
+    ) -> Result<Arc<Physics>, ModelError> {
         params.validate()?;
         let isa = if isa.supported() { isa } else { Isa::Portable };
         let kernel = Kernel::new(params.size, &params.kernel);
@@ -51,6 +71,7 @@ impl Physics {
             layout,
             local,
             isa,
+            lazy_trail,
         }))
     }
 
@@ -116,12 +137,20 @@ pub struct Lattice {
     pub(crate) land: Landscape,
     pub(crate) s0: Arc<Vec<i64>>,
     pub(crate) ell: Vec<i32>,
-    /// Distance to the forward threshold at zero strain, σ⁺ − s (see `pass`).
-    pub(crate) a: Vec<i64>,
-    /// Width of the current branch, σ⁺ + σ⁻: the backward distance is w − a.
+    /// The leading distance at zero strain: a = σ⁺ − s, or b = σ⁻ + s when `flipped`.
+    pub(crate) lead: Vec<i64>,
+    /// Width of the current branch, σ⁺ + σ⁻ = a + b: the trailing distance is w − lead.
     pub(crate) w: Vec<i64>,
+    /// Whether the lead is b (the strain last moved down).
+    pub(crate) flipped: bool,
     pub(crate) e: i64,
+    /// min a and min b. The trailing one (b, or a when flipped) may be a lower bound: see
+    /// `trail_exact`.
     pub(crate) min: Minima,
+    /// Whether the trailing minimum in `min` is exact (else a lower bound, index unknown).
+    pub(crate) trail_exact: bool,
+    /// Per-block lower bounds on the trailing distance (empty when the pass is not lazy).
+    pub(crate) trail: TrailBounds,
     pub(crate) sum_s: i128,
     pub(crate) hash: u64,
     pub(crate) slips: u64,
@@ -148,10 +177,13 @@ impl Lattice {
             land,
             s0,
             ell: vec![0; n2],
-            a: vec![0; n2],
+            lead: vec![0; n2],
             w: vec![0; n2],
+            flipped: false,
             e: 0,
             min: scan(&[], &[]),
+            trail_exact: true,
+            trail: TrailBounds::default(),
             sum_s: 0,
             hash: 0,
             slips: 0,
@@ -172,17 +204,143 @@ impl Lattice {
         let (s, shift) = self.stored_stress_from_scratch()?;
         for (i, &si) in s.iter().enumerate() {
             let br = *self.land.branch(i, self.ell[i]);
-            self.a[i] = br.sp.wrapping_sub(si);
+            self.lead[i] = br.sp.wrapping_sub(si);
             self.w[i] = br.sp.wrapping_add(br.sm);
         }
+        self.flipped = false;
         self.shift = shift;
         self.sum_s = s.iter().map(|&v| v as i128).sum::<i128>() + n2 as i128 * shift as i128;
         self.hash = config_hash(&self.ell);
         self.min = match self.phys.local() {
-            Some(l) => l.rebuild(&self.a, &self.w, &mut self.row_min),
-            None => scan(&self.a, &self.w),
+            Some(l) => l.rebuild(&self.lead, &self.w, &mut self.row_min),
+            None => scan(&self.lead, &self.w),
         };
+        self.trail_exact = true;
+        if self.lazy() {
+            self.trail = TrailBounds::new(n2);
+            self.trail.reset_exact(&self.lead, &self.w);
+        }
         Ok(())
+    }
+
+    /// Whether slips use the lazy pass (exact kernel, and a layout and ISA where it pays): only
+    /// then does the lead flip with the driving direction.
+    #[inline]
+    pub(crate) fn lazy(&self) -> bool {
+        self.phys.lazy_trail
+            && self.phys.local.is_none()
+            && self.phys.layout.lazy_pays(self.phys.isa)
+    }
+
+    /// a_i = σ⁺_i − s_i, the forward distance to threshold at zero strain (engine units).
+    #[inline]
+    pub(crate) fn a(&self, i: usize) -> i64 {
+        if self.flipped {
+            self.w[i].wrapping_sub(self.lead[i])
+        } else {
+            self.lead[i]
+        }
+    }
+
+    /// The cut below which the trailing minimum must be exact at the current strain: a cell
+    /// with a trailing distance below it is unstable in the trailing direction.
+    #[inline]
+    pub(crate) fn trail_cut(&self) -> i64 {
+        let u = self.uniform_stress();
+        if self.flipped { u } else { u.wrapping_neg() }
+    }
+
+    /// The trailing minimum held in `min` (exact or a bound).
+    #[inline]
+    fn trail_value(&self) -> i64 {
+        if self.flipped { self.min.a } else { self.min.b }
+    }
+
+    /// Stores the minima of a pass or a refinement.
+    #[inline]
+    pub(crate) fn set_minima(&mut self, lead: i64, lead_idx: usize, trail: Trail) {
+        self.min = to_minima(lead, lead_idx, trail, self.flipped);
+        self.trail_exact = trail.exact;
+    }
+
+    /// Whether `min` decides stability at the current strain: the trailing minimum is exact
+    /// or its bound is at or above the cut.
+    #[inline]
+    fn decided(&self) -> bool {
+        self.trail_exact || self.trail_value() >= self.trail_cut()
+    }
+
+    /// `min` with the trailing minimum decided at the current strain, computed by a read-only
+    /// scan when it is not (only after the strain was set by hand).
+    pub(crate) fn decided_minima(&self) -> Minima {
+        if self.decided() {
+            self.min
+        } else {
+            self.exact_minima()
+        }
+    }
+
+    /// Both minima exactly, with their lowest indices.
+    pub(crate) fn exact_minima(&self) -> Minima {
+        if self.trail_exact {
+            return self.min;
+        }
+        let (v, i) = scan_trail(&self.lead, &self.w);
+        let t = Trail {
+            value: v,
+            idx: i,
+            exact: true,
+        };
+        let (lead, lead_idx) = if self.flipped {
+            (self.min.b, self.min.b_idx)
+        } else {
+            (self.min.a, self.min.a_idx)
+        };
+        to_minima(lead, lead_idx, t, self.flipped)
+    }
+
+    /// Makes the trailing minimum decided at the current strain, refining the block bounds
+    /// that are below the cut.
+    #[inline]
+    pub(crate) fn settle(&mut self) {
+        if self.decided() {
+            return;
+        }
+        let cut = self.trail_cut();
+        let t = self.trail.refine(&self.lead, &self.w, cut);
+        let (lead, lead_idx) = if self.flipped {
+            (self.min.b, self.min.b_idx)
+        } else {
+            (self.min.a, self.min.a_idx)
+        };
+        self.set_minima(lead, lead_idx, t);
+    }
+
+    /// Makes the distance in the driving direction the lead: a when `forward`, b otherwise.
+    /// One read-write sweep, and every minimum exact afterwards. No-op without the lazy pass.
+    pub(crate) fn orient(&mut self, forward: bool) {
+        if !self.lazy() || self.flipped != forward {
+            return;
+        }
+        for (l, &w) in self.lead.iter_mut().zip(&self.w) {
+            *l = w.wrapping_sub(*l);
+        }
+        self.flipped = !forward;
+        // A pass of amplitude 0 with every block flagged: the exact minima, fast.
+        let (layout, isa) = (self.phys.layout(), self.phys.isa());
+        let all = self.trail.all_blocks();
+        let (lead, lead_idx, t, t_idx) =
+            layout.apply_lazy(isa, &mut self.lead, &self.w, 0, 0, all, &mut self.trail.scratch);
+        self.trail.adopt_scratch();
+        self.set_minima(
+            lead,
+            lead_idx,
+            Trail {
+                value: t,
+                idx: t_idx,
+                exact: true,
+            },
+        );
     }
 
     /// s_i = s⁰_i + Σ_j G(r_i − r_j) ε^p_j, evaluated directly from ℓ (O(N²) per non-zero ε^p),
@@ -232,23 +390,38 @@ impl Lattice {
     /// Rebuilds (a, b, Σs, hash) from (ℓ, ε) and reports whether they equal the maintained ones
     /// bit for bit.
     pub fn recompute(&mut self) -> Result<bool, ModelError> {
-        let before = (
-            self.a.clone(),
-            self.w.clone(),
-            self.sum_s,
-            self.hash,
-            self.min,
-        );
+        let a_values = |l: &Lattice| (0..l.cells()).map(|i| l.a(i)).collect::<Vec<_>>();
+        // The lazy bookkeeping must be sound: the leading minimum exact, the trailing one
+        // exact or a valid bound, every block bound below its block's minimum.
+        let exact = self.exact_minima();
+        let sound = if self.trail_exact {
+            self.min == exact
+        } else {
+            let (lead_ok, trail) = if self.flipped {
+                (
+                    (self.min.b, self.min.b_idx) == (exact.b, exact.b_idx),
+                    exact.a,
+                )
+            } else {
+                (
+                    (self.min.a, self.min.a_idx) == (exact.a, exact.a_idx),
+                    exact.b,
+                )
+            };
+            lead_ok && self.trail_value() <= trail
+        } && (!self.lazy() || self.trail.valid(&self.lead, &self.w));
+        let before = (a_values(self), self.w.clone(), self.sum_s, self.hash, exact);
         let ell = self.ell.clone();
         self.set_configuration(&ell)?;
-        Ok(before
-            == (
-                self.a.clone(),
-                self.w.clone(),
-                self.sum_s,
-                self.hash,
-                self.min,
-            ))
+        Ok(sound
+            && before
+                == (
+                    a_values(self),
+                    self.w.clone(),
+                    self.sum_s,
+                    self.hash,
+                    self.min,
+                ))
     }
 
     /// The shared physics.
@@ -335,7 +508,7 @@ impl Lattice {
     pub fn stress(&self, i: usize) -> f64 {
         let sp = self.branch(i).sp;
         self.scale().stress_of(
-            sp.wrapping_sub(self.a[i])
+            sp.wrapping_sub(self.a(i))
                 .wrapping_add(self.uniform_stress()),
         )
     }
@@ -348,13 +521,17 @@ impl Lattice {
     /// Forward plastic strength x⁺_i = σ⁺_{i,ℓ_i} − σ_i.
     pub fn x_plus(&self, i: usize) -> f64 {
         self.scale()
-            .stress_of(self.a[i].wrapping_sub(self.uniform_stress()))
+            .stress_of(self.a(i).wrapping_sub(self.uniform_stress()))
     }
 
     /// b_i = σ⁻_i + s_i, the backward distance to threshold at zero strain (engine units).
     #[inline]
     pub(crate) fn b(&self, i: usize) -> i64 {
-        self.w[i].wrapping_sub(self.a[i])
+        if self.flipped {
+            self.lead[i]
+        } else {
+            self.w[i].wrapping_sub(self.lead[i])
+        }
     }
 
     /// Backward plastic strength x⁻_i = σ⁻_{i,ℓ_i} + σ_i.
@@ -398,16 +575,15 @@ impl Lattice {
 
     /// The same interval in engine units, with the cells that bound it: ((ε⁻, cell), (ε⁺, cell)).
     pub fn stability_interval_fixed(&self) -> ((i64, usize), (i64, usize)) {
-        (
-            (-self.min.b - self.shift, self.min.b_idx),
-            (self.min.a - self.shift, self.min.a_idx),
-        )
+        let m = self.exact_minima();
+        ((-m.b - self.shift, m.b_idx), (m.a - self.shift, m.a_idx))
     }
 
     /// Whether every cell is within its thresholds at the current strain.
     pub fn is_stable(&self) -> bool {
         let u = self.uniform_stress();
-        self.min.a >= u && self.min.b >= -u
+        let m = self.decided_minima();
+        m.a >= u && m.b >= -u
     }
 
     /// Hamming distance to another configuration, as a fraction of cells (the paper's d_st).
@@ -422,7 +598,7 @@ impl Lattice {
     pub fn stress_fixed(&self, i: usize) -> i64 {
         self.branch(i)
             .sp
-            .wrapping_sub(self.a[i])
+            .wrapping_sub(self.a(i))
             .wrapping_add(self.e)
     }
 

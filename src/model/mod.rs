@@ -12,6 +12,7 @@ pub mod params;
 pub mod pass;
 pub mod prepare;
 pub mod rng;
+pub mod trail;
 
 pub use dynamics::{Advance, Avalanche, DriveStats, NoObserver, Observer, Recorder, SlipEvent};
 pub use error::ModelError;

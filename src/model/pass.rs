@@ -19,6 +19,8 @@
 //! variant is picked at run time. All are integer code, so they agree bit for bit (tested
 //! against the portable reference).
 
+use super::trail::{LAZY_BLOCK, blocks_of, reach_table};
+
 /// The weakest cell in each direction after a pass: min over i of a_i and of b_i, with the
 /// lowest index among ties.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -373,6 +375,31 @@ fn segment_paired_portable(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minim
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn segment_avx512_paired(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
+    let all = u64::MAX >> (64 - a.len() / PAIR_BLOCK);
+    let (lead, lead_idx, trail, trail_idx) = segment_avx512_paired_lazy(a, w, g, d, all, None);
+    Minima {
+        a: lead,
+        a_idx: lead_idx,
+        b: trail,
+        b_idx: trail_idx,
+    }
+}
+
+/// The paired AVX-512 pass that reads w and takes the minimum of b = w − a only in the blocks
+/// flagged in `need` (see `trail`): elsewhere it updates a and its minimum alone, 7 vector ops
+/// and 3 cache lines per 16 cells instead of 11 and 5. Returns (min a, its index, min b over
+/// the flagged blocks, its index), with `usize::MAX` as the index when no block is flagged, and
+/// writes each flagged block's exact min b to `block_min`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn segment_avx512_paired_lazy(
+    a: &mut [i64],
+    w: &[i64],
+    g: &[i32],
+    d: i32,
+    need: u64,
+    mut block_min: Option<&mut [i64]>,
+) -> (i64, usize, i64, usize) {
     use std::arch::x86_64::*;
     let len = a.len();
     assert!(len.is_multiple_of(PAIR_BLOCK) && w.len() >= len && g.len() >= len);
@@ -380,47 +407,102 @@ fn segment_avx512_paired(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima 
     assert!(blocks <= PAIR_MAX_BLOCKS);
     let dv = _mm512_set1_epi64(d as i64);
     let max = _mm512_set1_epi64(i64::MAX);
-    let mut lanes_a = [0i64; PAIR_MAX_BLOCKS * 8];
-    let mut lanes_b = [0i64; PAIR_MAX_BLOCKS * 8];
+    // Lane minima of each block; only the first `blocks` are written and read, so they are
+    // not initialized (at N = 16 clearing both arrays cost more than the skipped work).
+    let mut lanes_a = [std::mem::MaybeUninit::<i64>::uninit(); PAIR_MAX_BLOCKS * 8];
+    let mut lanes_b = [std::mem::MaybeUninit::<i64>::uninit(); PAIR_MAX_BLOCKS * 8];
     let (mut ga, mut gb) = (max, max);
     let (pa, pw, pg) = (a.as_mut_ptr(), w.as_ptr(), g.as_ptr());
     for blk in 0..blocks {
-        let (mut ma0, mut ma1, mut mb0, mut mb1) = (max, max, max, max);
-        for it in 0..PAIR_BLOCK / PAIR_GROUP {
-            let i = blk * PAIR_BLOCK + it * PAIR_GROUP;
-            unsafe {
-                let gv = _mm512_loadu_si512(pg.add(i) as *const _);
-                let p0 = _mm512_mul_epi32(gv, dv);
-                let p1 = _mm512_mul_epi32(_mm512_srli_epi64::<32>(gv), dv);
-                let a0 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i) as *const _), p0);
-                let a1 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i + 8) as *const _), p1);
-                _mm512_storeu_si512(pa.add(i) as *mut _, a0);
-                _mm512_storeu_si512(pa.add(i + 8) as *mut _, a1);
-                let b0 = _mm512_sub_epi64(_mm512_loadu_si512(pw.add(i) as *const _), a0);
-                let b1 = _mm512_sub_epi64(_mm512_loadu_si512(pw.add(i + 8) as *const _), a1);
-                ma0 = _mm512_min_epi64(ma0, a0);
-                ma1 = _mm512_min_epi64(ma1, a1);
-                mb0 = _mm512_min_epi64(mb0, b0);
-                mb1 = _mm512_min_epi64(mb1, b1);
+        if need >> blk & 1 == 1 {
+            let (mut ma0, mut ma1, mut mb0, mut mb1) = (max, max, max, max);
+            for it in 0..PAIR_BLOCK / PAIR_GROUP {
+                let i = blk * PAIR_BLOCK + it * PAIR_GROUP;
+                unsafe {
+                    let gv = _mm512_loadu_si512(pg.add(i) as *const _);
+                    let p0 = _mm512_mul_epi32(gv, dv);
+                    let p1 = _mm512_mul_epi32(_mm512_srli_epi64::<32>(gv), dv);
+                    let a0 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i) as *const _), p0);
+                    let a1 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i + 8) as *const _), p1);
+                    _mm512_storeu_si512(pa.add(i) as *mut _, a0);
+                    _mm512_storeu_si512(pa.add(i + 8) as *mut _, a1);
+                    let b0 = _mm512_sub_epi64(_mm512_loadu_si512(pw.add(i) as *const _), a0);
+                    let b1 = _mm512_sub_epi64(_mm512_loadu_si512(pw.add(i + 8) as *const _), a1);
+                    ma0 = _mm512_min_epi64(ma0, a0);
+                    ma1 = _mm512_min_epi64(ma1, a1);
+                    mb0 = _mm512_min_epi64(mb0, b0);
+                    mb1 = _mm512_min_epi64(mb1, b1);
+                }
             }
+            let va = _mm512_min_epi64(ma0, ma1);
+            let vb = _mm512_min_epi64(mb0, mb1);
+            unsafe {
+                _mm512_storeu_si512(lanes_a.as_mut_ptr().add(blk * 8) as *mut _, va);
+                _mm512_storeu_si512(lanes_b.as_mut_ptr().add(blk * 8) as *mut _, vb);
+            }
+            ga = _mm512_min_epi64(ga, va);
+            gb = _mm512_min_epi64(gb, vb);
+            if let Some(bm) = block_min.as_deref_mut() {
+                bm[blk] = _mm512_reduce_min_epi64(vb);
+            }
+        } else {
+            let (mut ma0, mut ma1) = (max, max);
+            for it in 0..PAIR_BLOCK / PAIR_GROUP {
+                let i = blk * PAIR_BLOCK + it * PAIR_GROUP;
+                unsafe {
+                    let gv = _mm512_loadu_si512(pg.add(i) as *const _);
+                    let p0 = _mm512_mul_epi32(gv, dv);
+                    let p1 = _mm512_mul_epi32(_mm512_srli_epi64::<32>(gv), dv);
+                    let a0 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i) as *const _), p0);
+                    let a1 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i + 8) as *const _), p1);
+                    _mm512_storeu_si512(pa.add(i) as *mut _, a0);
+                    _mm512_storeu_si512(pa.add(i + 8) as *mut _, a1);
+                    ma0 = _mm512_min_epi64(ma0, a0);
+                    ma1 = _mm512_min_epi64(ma1, a1);
+                }
+            }
+            let va = _mm512_min_epi64(ma0, ma1);
+            unsafe {
+                _mm512_storeu_si512(lanes_a.as_mut_ptr().add(blk * 8) as *mut _, va);
+                _mm512_storeu_si512(lanes_b.as_mut_ptr().add(blk * 8) as *mut _, max);
+            }
+            ga = _mm512_min_epi64(ga, va);
         }
-        let va = _mm512_min_epi64(ma0, ma1);
-        let vb = _mm512_min_epi64(mb0, mb1);
-        unsafe {
-            _mm512_storeu_si512(lanes_a.as_mut_ptr().add(blk * 8) as *mut _, va);
-            _mm512_storeu_si512(lanes_b.as_mut_ptr().add(blk * 8) as *mut _, vb);
-        }
-        ga = _mm512_min_epi64(ga, va);
-        gb = _mm512_min_epi64(gb, vb);
     }
+    // SAFETY: the loop above wrote lanes 0..blocks·8 of both arrays.
+    let (lanes_a, lanes_b) = unsafe {
+        (
+            std::slice::from_raw_parts(lanes_a.as_ptr() as *const i64, blocks * 8),
+            std::slice::from_raw_parts(lanes_b.as_ptr() as *const i64, blocks * 8),
+        )
+    };
     let min_a = _mm512_reduce_min_epi64(ga);
-    let min_b = _mm512_reduce_min_epi64(gb);
-    Minima {
-        a: min_a,
-        a_idx: first_at(a, None, &lanes_a[..blocks * 8], min_a),
-        b: min_b,
-        b_idx: first_at(a, Some(w), &lanes_b[..blocks * 8], min_b),
+    let (min_b, b_idx) = if need & (u64::MAX >> (64 - blocks)) == 0 {
+        (i64::MAX, usize::MAX)
+    } else {
+        let min_b = _mm512_reduce_min_epi64(gb);
+        (min_b, first_at(a, Some(w), lanes_b, min_b))
+    };
+    (min_a, first_at(a, None, lanes_a, min_a), min_b, b_idx)
+}
+
+/// a −= d·g over one block and the minimum of a with its lowest index, without reading w (the
+/// portable counterpart of the skipped blocks of [`segment_avx512_paired_lazy`]).
+fn lead_only(a: &mut [i64], g: &[i32], d: i32, paired: bool) -> (i64, usize) {
+    let mut best = (i64::MAX, usize::MAX);
+    for (i, x) in a.iter_mut().enumerate() {
+        let k = if paired {
+            let grp = i / PAIR_GROUP * PAIR_GROUP;
+            grp + paired_pos(i - grp)
+        } else {
+            i
+        };
+        *x = x.wrapping_sub((g[k] as i64).wrapping_mul(d as i64));
+        if *x < best.0 {
+            best = (*x, i);
+        }
     }
+    best
 }
 
 /// The lowest index where a (or, given w, b = w − a) equals `v`, given the lane minima of each
@@ -441,16 +523,21 @@ fn first_at(a: &[i64], w: Option<&[i64]>, lanes: &[i64], v: i64) -> usize {
         blk += 1;
     }
     let lo = blk * PAIR_BLOCK;
-    for c in 0..PAIR_BLOCK / 8 {
-        let at = lo + c * 8;
-        let mut y = unsafe { _mm512_loadu_si512(a[at..at + 8].as_ptr() as *const _) };
-        if let Some(w) = w {
-            let wv = unsafe { _mm512_loadu_si512(w[at..at + 8].as_ptr() as *const _) };
-            y = _mm512_sub_epi64(wv, y);
+    // Four independent compares of 8 cells per step, one branch.
+    for c in 0..PAIR_BLOCK / 32 {
+        let at = lo + c * 32;
+        let mut hits = 0u32;
+        for k in 0..4 {
+            let p = at + 8 * k;
+            let mut y = unsafe { _mm512_loadu_si512(a[p..p + 8].as_ptr() as *const _) };
+            if let Some(w) = w {
+                let wv = unsafe { _mm512_loadu_si512(w[p..p + 8].as_ptr() as *const _) };
+                y = _mm512_sub_epi64(wv, y);
+            }
+            hits |= (_mm512_cmpeq_epi64_mask(y, vv) as u32) << (8 * k);
         }
-        let m = _mm512_cmpeq_epi64_mask(y, vv);
-        if m != 0 {
-            return at + m.trailing_zeros() as usize;
+        if hits != 0 {
+            return at + hits.trailing_zeros() as usize;
         }
     }
     lo
@@ -530,7 +617,13 @@ pub struct KernelLayout {
     /// Start of the contiguous run for each source cell (shifted layout): saves two divisions
     /// per slip.
     base: Vec<u32>,
+    /// The reach table of `trail` (shifted layout only): how far a slip can lower each
+    /// block's trailing minimum.
+    reach: Vec<i32>,
 }
+
+// The fused lazy pass flags the same blocks as `trail` does.
+const _: () = assert!(PAIR_BLOCK == LAZY_BLOCK);
 
 /// Largest N that uses the fully shifted layout.
 pub const SHIFTED_MAX: usize = 64;
@@ -577,6 +670,7 @@ impl KernelLayout {
                 paired: false,
                 data,
                 base,
+                reach: reach_table(n, g),
             }
         } else {
             let mut data = Vec::with_capacity(2 * n * n);
@@ -591,6 +685,7 @@ impl KernelLayout {
                 paired: false,
                 data,
                 base: Vec::new(),
+                reach: Vec::new(),
             }
         }
     }
@@ -649,9 +744,114 @@ impl KernelLayout {
         }
     }
 
+    /// Number of blocks of the lazy trailing minimum (see `trail`), or 0 when this layout has
+    /// no lazy pass (N > [`SHIFTED_MAX`]).
+    pub fn lazy_blocks(&self) -> usize {
+        if self.shifted {
+            blocks_of(self.n * self.n)
+        } else {
+            0
+        }
+    }
+
+    /// Whether the lazy pass is worth its bookkeeping with `isa` (measured with `qmep bench
+    /// engine --exact-trail`): only the fused AVX-512 pass over the paired order skips w fast
+    /// enough, and only with two blocks or more. With one block (N = 16) the bound loosens
+    /// with every nearby slip, the state sits in L1 and the pass is bound by vector ops, so
+    /// the bookkeeping costs more than it saves; the per-block portable path is slower than
+    /// the exact pass (2× at N = 24) and serves as the tested reference only.
+    pub fn lazy_pays(&self, isa: Isa) -> bool {
+        self.paired && isa == Isa::Avx512 && self.lazy_blocks() >= 2
+    }
+
+    /// The row of the reach table for source cell `j` (one entry per lazy block).
+    #[inline]
+    pub fn reach(&self, j: usize) -> &[i32] {
+        let b = self.lazy_blocks();
+        &self.reach[j * b..(j + 1) * b]
+    }
+
+    /// The lazy pass (shifted layouts only): a −= d·G(· − r_j) everywhere, the exact minimum of
+    /// a, and the minimum of b = w − a only over the blocks flagged in `need`, whose exact
+    /// minima go to `block_min`. Returns (min a, index, min b over flagged blocks, index), the
+    /// index `usize::MAX` when nothing was flagged. Any 64-bit amplitude, as
+    /// [`KernelLayout::apply_wide`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn apply_lazy(
+        &self,
+        isa: Isa,
+        a: &mut [i64],
+        w: &[i64],
+        j: usize,
+        d: i64,
+        need: u64,
+        block_min: &mut [i64],
+    ) -> (i64, usize, i64, usize) {
+        assert!(self.shifted, "lazy passes need the shifted layout");
+        assert!(block_min.len() >= self.lazy_blocks());
+        let mut rest = d;
+        loop {
+            let piece = rest.clamp(-(i32::MAX as i64), i32::MAX as i64);
+            rest -= piece;
+            let r = self.lazy_piece(isa, a, w, j, piece as i32, need, block_min);
+            if rest == 0 {
+                return r;
+            }
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn lazy_piece(
+        &self,
+        isa: Isa,
+        a: &mut [i64],
+        w: &[i64],
+        j: usize,
+        d: i32,
+        need: u64,
+        block_min: &mut [i64],
+    ) -> (i64, usize, i64, usize) {
+        let n2 = self.n * self.n;
+        let base = self.base[j] as usize;
+        let g = &self.data[base..base + n2];
+        #[cfg(target_arch = "x86_64")]
+        if self.paired && isa == Isa::Avx512 {
+            // SAFETY: `Isa::Avx512` is only constructed after run-time detection.
+            return unsafe { segment_avx512_paired_lazy(a, w, g, d, need, Some(block_min)) };
+        }
+        let mut lead = (i64::MAX, usize::MAX);
+        let mut trail = (i64::MAX, usize::MAX);
+        for (blk, bmin) in block_min.iter_mut().enumerate().take(blocks_of(n2)) {
+            let lo = blk * LAZY_BLOCK;
+            let hi = (lo + LAZY_BLOCK).min(n2);
+            let (ab, wb, gb) = (&mut a[lo..hi], &w[lo..hi], &g[lo..hi]);
+            if need >> blk & 1 == 1 {
+                let m = if self.paired {
+                    segment_paired_portable(ab, wb, gb, d)
+                } else {
+                    isa.segment(ab, wb, gb, d)
+                };
+                *bmin = m.b;
+                if m.a < lead.0 {
+                    lead = (m.a, m.a_idx + lo);
+                }
+                if m.b < trail.0 {
+                    trail = (m.b, m.b_idx + lo);
+                }
+            } else {
+                let (v, i) = lead_only(ab, gb, d, self.paired);
+                if v < lead.0 {
+                    lead = (v, i + lo);
+                }
+            }
+        }
+        (lead.0, lead.1, trail.0, trail.1)
+    }
+
     /// Bytes held by the layout.
     pub fn bytes(&self) -> usize {
-        self.data.len() * 4
+        self.data.len() * 4 + self.reach.len() * 4
     }
 }
 
@@ -745,6 +945,59 @@ mod tests {
                     let r = reference(n, &g, &mut ra, &mut rb, j, d);
                     assert_eq!(a, ra, "N={n} {isa:?}");
                     assert_eq!(m, r, "N={n} {isa:?} step {step}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_lazy_pass_matches_the_reference_on_every_mask() {
+        for n in [16, 17, 20, 32, 48, 64] {
+            let mut s = 5u64;
+            let g: Vec<i32> = (0..n * n)
+                .map(|_| (lcg(&mut s) % 2001) as i32 - 1000)
+                .collect();
+            let blocks = blocks_of(n * n);
+            for layout in [
+                KernelLayout::new(n, &g),
+                KernelLayout::for_isa(n, &g, Isa::Avx512),
+            ] {
+                assert_eq!(layout.lazy_blocks(), blocks);
+                for isa in [Isa::Portable, Isa::Avx2, Isa::Avx512] {
+                    if !isa.supported() {
+                        continue;
+                    }
+                    let mut a: Vec<i64> = (0..n * n).map(|_| (lcg(&mut s) % 50) as i64).collect();
+                    let b: Vec<i64> = (0..n * n).map(|_| (lcg(&mut s) % 50) as i64).collect();
+                    let w: Vec<i64> = a.iter().zip(&b).map(|(x, y)| x + y).collect();
+                    let (mut ra, mut rb) = (a.clone(), b.clone());
+                    let mut block_min = vec![i64::MIN; blocks];
+                    for step in 0..30 {
+                        let j = (lcg(&mut s) as usize) % (n * n);
+                        let d = (lcg(&mut s) % 7) as i64 - 3;
+                        // Masks: none, all, and random subsets.
+                        let need = match step % 3 {
+                            0 => 0,
+                            1 => u64::MAX >> (64 - blocks),
+                            _ => lcg(&mut s) & (u64::MAX >> (64 - blocks)),
+                        };
+                        let (lead, lead_idx, tmin, tidx) =
+                            layout.apply_lazy(isa, &mut a, &w, j, d, need, &mut block_min);
+                        let r = reference(n, &g, &mut ra, &mut rb, j, d as i32);
+                        let what = format!("N={n} {isa:?} step {step} need {need:b}");
+                        assert_eq!(a, ra, "{what}");
+                        assert_eq!((lead, lead_idx), (r.a, r.a_idx), "{what}");
+                        let mut want = (i64::MAX, usize::MAX);
+                        for blk in (0..blocks).filter(|b| need >> b & 1 == 1) {
+                            let cells = blk * LAZY_BLOCK..((blk + 1) * LAZY_BLOCK).min(n * n);
+                            let (v, i) = cells.map(|i| (rb[i], i)).min().unwrap();
+                            assert_eq!(block_min[blk], v, "{what} block {blk}");
+                            if v < want.0 {
+                                want = (v, i);
+                            }
+                        }
+                        assert_eq!((tmin, tidx), want, "{what}");
+                    }
                 }
             }
         }

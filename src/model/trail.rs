@@ -1,0 +1,353 @@
+//! The lazy minimum of the trailing distance: why a slip need not read every branch width.
+//!
+//! Under a drive in one direction only the leading distance (a = σ⁺ − s when the strain rises,
+//! b = σ⁻ + s when it falls) decides where the next instability is. The trailing one matters
+//! only if some cell is close to its threshold on the other side, which after a few slips in
+//! the driving direction is rare. The engine therefore stores the leading distance, L, with
+//! the branch width w (the trailing distance is T = w − L), and keeps for each block of
+//! [`LAZY_BLOCK`] cells a lower bound on min T instead of the exact minimum.
+//!
+//! A slip of amplitude d at cell j changes T_i by d·G(r_i − r_j), so a block's minimum drops by
+//! at most |d| · max_{i in block, i ≠ j} |G(r_i − r_j)| (the [`reach_table`]); the slipping cell
+//! itself gets a new branch and its T is known exactly. A pass computes the exact minimum only
+//! for blocks whose bound has fallen below a cut, the value below which the exact minimum could
+//! matter (a cell unstable in the trailing direction at the current strain); elsewhere it reads
+//! neither w nor the trailing minimum. The bounds are conservative, so every decision the
+//! dynamics takes is the one the exact minima would give: results are bit for bit those of the
+//! exact pass (tested in `lattice` and `tests/engine_dynamics.rs`).
+
+use super::pass::Minima;
+
+/// Cells per block whose trailing minimum is bounded as one unit.
+pub const LAZY_BLOCK: usize = 256;
+
+/// The largest number of blocks a lazy pass handles (a 64×64 lattice): blocks are flagged in a
+/// 64-bit mask.
+pub const MAX_LAZY_BLOCKS: usize = 64;
+
+/// Number of blocks covering `cells` cells.
+pub fn blocks_of(cells: usize) -> usize {
+    cells.div_ceil(LAZY_BLOCK)
+}
+
+/// For every source cell j, for every block B: max over cells i of B other than j of
+/// |G(r_i − r_j)| (kernel units), laid out `[j * blocks + B]`. `g` is the N×N kernel table
+/// (index dy·N + dx).
+pub fn reach_table(n: usize, g: &[i32]) -> Vec<i32> {
+    let cells = n * n;
+    let blocks = blocks_of(cells);
+    let mut t = vec![0i32; cells * blocks];
+    for j in 0..cells {
+        let (jx, jy) = (j % n, j / n);
+        let row = &mut t[j * blocks..(j + 1) * blocks];
+        for iy in 0..n {
+            let dy = (iy + n - jy) % n;
+            let grow = &g[dy * n..dy * n + n];
+            for ix in 0..n {
+                let i = iy * n + ix;
+                if i == j {
+                    continue;
+                }
+                let v = grow[(ix + n - jx) % n].unsigned_abs().min(i32::MAX as u32) as i32;
+                let r = &mut row[i / LAZY_BLOCK];
+                *r = (*r).max(v);
+            }
+        }
+    }
+    t
+}
+
+/// The trailing minimum after a pass: its value, and whether the value is exact (then `idx` is
+/// its lowest index) or only a lower bound (then `idx` is `usize::MAX`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Trail {
+    /// min T, or a lower bound on it.
+    pub value: i64,
+    /// Lowest index attaining it (exact only).
+    pub idx: usize,
+    /// Whether `value` is the exact minimum.
+    pub exact: bool,
+}
+
+/// Per-block lower bounds on the trailing distance T = w − L.
+#[derive(Debug, Clone, Default)]
+pub struct TrailBounds {
+    /// Lower bound on min T for each block.
+    lb: Vec<i64>,
+    /// Exact block minima written by the last pass for the blocks it computed.
+    pub(crate) scratch: Vec<i64>,
+}
+
+impl TrailBounds {
+    /// Bounds for a lattice of `cells` cells (all unknown until [`TrailBounds::reset_exact`]).
+    pub fn new(cells: usize) -> TrailBounds {
+        let blocks = blocks_of(cells);
+        TrailBounds {
+            lb: vec![i64::MIN; blocks],
+            scratch: vec![i64::MAX; blocks],
+        }
+    }
+
+    /// Number of blocks.
+    pub fn blocks(&self) -> usize {
+        self.lb.len()
+    }
+
+    /// Sets every bound to its block's exact minimum and returns the global exact minimum.
+    pub fn reset_exact(&mut self, lead: &[i64], w: &[i64]) -> Trail {
+        let mut best = (i64::MAX, usize::MAX);
+        for (b, lb) in self.lb.iter_mut().enumerate() {
+            let (v, i) = block_min(lead, w, b);
+            *lb = v;
+            if v < best.0 {
+                best = (v, i);
+            }
+        }
+        Trail {
+            value: best.0,
+            idx: best.1,
+            exact: true,
+        }
+    }
+
+    /// The mask flagging every block.
+    pub fn all_blocks(&self) -> u64 {
+        u64::MAX >> (64 - self.lb.len())
+    }
+
+    /// Takes the exact block minima a pass with [`TrailBounds::all_blocks`] left in `scratch`
+    /// as the bounds.
+    pub fn adopt_scratch(&mut self) {
+        self.lb.copy_from_slice(&self.scratch);
+    }
+
+    /// Loosens every bound for a slip of amplitude `abs_d` at a cell whose row of the reach
+    /// table is `reach`, and returns the mask of blocks whose bound is now below `cut`: the
+    /// blocks the pass must compute exactly.
+    #[inline]
+    pub fn loosen(&mut self, reach: &[i32], abs_d: u64, cut: i64) -> u64 {
+        let mut need = 0u64;
+        let d = abs_d.min(i64::MAX as u64) as i64;
+        for (b, (lb, &r)) in self.lb.iter_mut().zip(reach).enumerate() {
+            // |d| < 2⁶³ and r < 2³¹: the product is exact in i128, then saturates.
+            let drop = (d as i128 * r as i128).min(i64::MAX as i128) as i64;
+            *lb = lb.saturating_sub(drop);
+            need |= ((*lb < cut) as u64) << b;
+        }
+        need
+    }
+
+    /// Completes a pass: blocks in `need` take the exact minima the pass left in `scratch`
+    /// (`exact_min` and `exact_idx` are the smallest of them), the slipping cell `j`, whose
+    /// trailing distance is now `t_j`, tightens its block, and the trailing minimum is exact
+    /// when it is below every bound of the skipped blocks. If a skipped block would still be
+    /// undecided against `cut` (only when the slipping cell itself lands below the cut), it is
+    /// computed here from `lead` and `w`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn finish(
+        &mut self,
+        need: u64,
+        exact_min: i64,
+        exact_idx: usize,
+        j: usize,
+        t_j: i64,
+        cut: i64,
+        lead: &[i64],
+        w: &[i64],
+    ) -> Trail {
+        let bj = j / LAZY_BLOCK;
+        let mut skipped_min = i64::MAX;
+        let mut best = (exact_min, exact_idx);
+        for b in 0..self.lb.len() {
+            if need >> b & 1 == 1 {
+                self.lb[b] = self.scratch[b];
+                continue;
+            }
+            if b == bj {
+                self.lb[b] = self.lb[b].min(t_j);
+                if self.lb[b] < cut {
+                    // The slip left its own cell below the cut: this block must be exact.
+                    let (v, i) = block_min(lead, w, b);
+                    self.lb[b] = v;
+                    if v < best.0 || (v == best.0 && i < best.1) {
+                        best = (v, i);
+                    }
+                    continue;
+                }
+            }
+            skipped_min = skipped_min.min(self.lb[b]);
+        }
+        if best.0 < skipped_min {
+            Trail {
+                value: best.0,
+                idx: best.1,
+                exact: true,
+            }
+        } else {
+            Trail {
+                value: skipped_min,
+                idx: usize::MAX,
+                exact: false,
+            }
+        }
+    }
+
+    /// Makes the minimum decided against `cut`: computes exactly every block whose bound is
+    /// below it (reading `lead` and `w`) and returns the trailing minimum as [`finish`] would.
+    ///
+    /// [`finish`]: TrailBounds::finish
+    pub fn refine(&mut self, lead: &[i64], w: &[i64], cut: i64) -> Trail {
+        let mut best = (i64::MAX, usize::MAX);
+        let mut skipped_min = i64::MAX;
+        for b in 0..self.lb.len() {
+            if self.lb[b] < cut {
+                let (v, i) = block_min(lead, w, b);
+                self.lb[b] = v;
+                if v < best.0 {
+                    best = (v, i);
+                }
+            } else {
+                skipped_min = skipped_min.min(self.lb[b]);
+            }
+        }
+        if best.0 < skipped_min {
+            Trail {
+                value: best.0,
+                idx: best.1,
+                exact: true,
+            }
+        } else {
+            Trail {
+                value: skipped_min,
+                idx: usize::MAX,
+                exact: false,
+            }
+        }
+    }
+
+    /// Whether every bound is at most its block's exact minimum (for the self-check of
+    /// `Lattice::recompute`).
+    pub fn valid(&self, lead: &[i64], w: &[i64]) -> bool {
+        (0..self.lb.len()).all(|b| self.lb[b] <= block_min(lead, w, b).0)
+    }
+}
+
+/// The exact minimum of T = w − L over block `b`, with its lowest index.
+fn block_min(lead: &[i64], w: &[i64], b: usize) -> (i64, usize) {
+    let lo = b * LAZY_BLOCK;
+    let hi = (lo + LAZY_BLOCK).min(lead.len());
+    let mut best = (i64::MAX, usize::MAX);
+    for i in lo..hi {
+        let t = w[i].wrapping_sub(lead[i]);
+        if t < best.0 {
+            best = (t, i);
+        }
+    }
+    best
+}
+
+/// The exact minimum of T = w − L over all cells, with its lowest index (read only).
+pub fn scan_trail(lead: &[i64], w: &[i64]) -> (i64, usize) {
+    let mut best = (i64::MAX, usize::MAX);
+    for (i, (&l, &wi)) in lead.iter().zip(w).enumerate() {
+        let t = wi.wrapping_sub(l);
+        if t < best.0 {
+            best = (t, i);
+        }
+    }
+    best
+}
+
+/// Puts a (lead, trail) pair in the physical a/b slots: when `flipped` the lead is b.
+pub fn to_minima(lead: i64, lead_idx: usize, trail: Trail, flipped: bool) -> Minima {
+    if flipped {
+        Minima {
+            a: trail.value,
+            a_idx: trail.idx,
+            b: lead,
+            b_idx: lead_idx,
+        }
+    } else {
+        Minima {
+            a: lead,
+            a_idx: lead_idx,
+            b: trail.value,
+            b_idx: trail.idx,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_reach_table_bounds_every_kernel_entry_but_the_source() {
+        let n = 20; // 400 cells: one full block and a partial one
+        let g: Vec<i32> = (0..n * n).map(|k| (k as i32 * 37 % 101) - 50).collect();
+        let t = reach_table(n, &g);
+        let blocks = blocks_of(n * n);
+        assert_eq!(blocks, 2);
+        for j in [0, 7, 255, 256, 399] {
+            for b in 0..blocks {
+                let want = (b * LAZY_BLOCK..((b + 1) * LAZY_BLOCK).min(n * n))
+                    .filter(|&i| i != j)
+                    .map(|i| {
+                        let dx = (i % n + n - j % n) % n;
+                        let dy = (i / n + n - j / n) % n;
+                        g[dy * n + dx].abs()
+                    })
+                    .max()
+                    .unwrap();
+                assert_eq!(t[j * blocks + b], want, "j={j} b={b}");
+            }
+        }
+    }
+
+    #[test]
+    fn loosening_flags_exactly_the_blocks_below_the_cut() {
+        let lead = vec![0i64; 600];
+        let w: Vec<i64> = (0..600).map(|i| 1000 + i as i64).collect();
+        let mut tb = TrailBounds::new(600);
+        let t = tb.reset_exact(&lead, &w);
+        assert_eq!((t.value, t.idx, t.exact), (1000, 0, true));
+        // Block minima 1000, 1256, 1512; a slip of 10 with reaches 30, 0, 10.
+        let need = tb.loosen(&[30, 0, 10], 10, 1300);
+        assert_eq!(need, 0b011);
+        assert_eq!(tb.lb, vec![700, 1256, 1412]);
+        // Saturation instead of overflow.
+        let need = tb.loosen(&[i32::MAX, 0, 0], u64::MAX, i64::MIN + 1000);
+        assert_eq!(need, 0b001);
+        assert_eq!(tb.lb[0], 700 - i64::MAX);
+        tb.loosen(&[i32::MAX, 0, 0], u64::MAX, 0);
+        assert_eq!(tb.lb[0], i64::MIN);
+    }
+
+    #[test]
+    fn a_skipped_block_below_every_exact_one_leaves_the_minimum_a_bound() {
+        let lead = vec![0i64; 512];
+        let mut w: Vec<i64> = vec![5000; 512];
+        w[300] = 100;
+        let mut tb = TrailBounds::new(512);
+        tb.reset_exact(&lead, &w);
+        // Block 1 (min 100) is skipped, block 0 computed exactly at 5000.
+        tb.scratch[0] = 5000;
+        let t = tb.finish(0b01, 5000, 0, 0, 5000, 50, &lead, &w);
+        assert_eq!((t.value, t.exact), (100, false));
+        // With the cut above it, refining computes block 1 and the minimum is exact.
+        let t = tb.refine(&lead, &w, 200);
+        assert_eq!((t.value, t.idx, t.exact), (100, 300, true));
+        assert!(tb.valid(&lead, &w));
+    }
+
+    #[test]
+    fn the_slipping_cell_below_the_cut_makes_its_block_exact() {
+        let lead = vec![0i64; 256];
+        let mut w: Vec<i64> = vec![5000; 256];
+        let mut tb = TrailBounds::new(256);
+        tb.reset_exact(&lead, &w);
+        w[9] = -7;
+        let t = tb.finish(0, i64::MAX, usize::MAX, 9, -7, 0, &lead, &w);
+        assert_eq!((t.value, t.idx, t.exact), (-7, 9, true));
+    }
+}
