@@ -329,8 +329,15 @@ impl Lattice {
         // A pass of amplitude 0 with every block flagged: the exact minima, fast.
         let (layout, isa) = (self.phys.layout(), self.phys.isa());
         let all = self.trail.all_blocks();
-        let (lead, lead_idx, t, t_idx) =
-            layout.apply_lazy(isa, &mut self.lead, &self.w, 0, 0, all, &mut self.trail.scratch);
+        let (lead, lead_idx, t, t_idx) = layout.apply_lazy(
+            isa,
+            &mut self.lead,
+            &self.w,
+            0,
+            0,
+            all,
+            &mut self.trail.scratch,
+        );
         self.trail.adopt_scratch();
         self.set_minima(
             lead,
