@@ -18,6 +18,10 @@
 //! AVX-512 have explicit versions that keep lane-wise (value, index) minima instead; the
 //! variant is picked at run time. All are integer code, so they agree bit for bit (tested
 //! against the portable reference).
+//!
+//! The lazy pass ([`KernelLayout::apply_lazy`]) is the same update with the minimum of b taken
+//! only over flagged blocks of cells; `trail` decides which blocks need it and why the result
+//! stays exact.
 
 use super::trail::{LAZY_BLOCK, blocks_of, reach_table};
 

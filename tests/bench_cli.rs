@@ -1,0 +1,74 @@
+//! `qmep bench engine`: the JSON the README's speed table is made from (a smoke test of the
+//! format and the flags, with tiny budgets; speed itself is never asserted here).
+
+use std::process::{Command, Output};
+
+fn qmep(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_qmep"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn rows(o: &Output) -> Vec<serde_json::Value> {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice::<Vec<serde_json::Value>>(&o.stdout).expect("a JSON array")
+}
+
+#[test]
+fn engine_json_has_one_row_per_size_and_protocol() {
+    let o = qmep(&[
+        "bench",
+        "engine",
+        "--sizes",
+        "16,32",
+        "--seconds",
+        "0.02",
+        "--json",
+    ]);
+    let rows = rows(&o);
+    let keys: Vec<(u64, String)> = rows
+        .iter()
+        .map(|r| {
+            (
+                r["size"].as_u64().unwrap(),
+                r["protocol"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect();
+    let want: Vec<(u64, String)> = [16u64, 32]
+        .iter()
+        .flat_map(|&n| ["monotonic", "cycling"].map(|p| (n, p.to_string())))
+        .collect();
+    assert_eq!(keys, want);
+    for r in &rows {
+        assert!(r["slips_per_sec"].as_f64().unwrap() > 0.0, "{r}");
+        assert!(r["slips"].as_u64().unwrap() > 0, "{r}");
+        assert_eq!(r["lazy_trail"], serde_json::Value::Bool(true), "{r}");
+    }
+}
+
+#[test]
+fn exact_trail_is_reported_in_every_row() {
+    let o = qmep(&[
+        "bench",
+        "engine",
+        "--sizes",
+        "32",
+        "--seconds",
+        "0.02",
+        "--json",
+        "--exact-trail",
+    ]);
+    for r in rows(&o) {
+        assert_eq!(r["lazy_trail"], serde_json::Value::Bool(false), "{r}");
+    }
+}
+
+#[test]
+fn a_bad_budget_is_refused_with_a_message() {
+    let o = qmep(&["bench", "engine", "--seconds", "0"]);
+    assert_eq!(o.status.code(), Some(2), "{o:?}");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--seconds must be in (0, 600]"), "{err}");
+}
