@@ -21,7 +21,7 @@ use super::local::LocalLayout;
 use super::params::ModelParams;
 use super::pass::{Isa, KernelLayout, Minima, scan};
 use super::rng::mix64;
-use super::trail::{Trail, TrailBounds, scan_trail, to_minima};
+use super::trail::{Trail, TrailBounds, to_minima};
 
 /// Everything shared by all realizations of one parameter set: the kernel and its fast layout.
 #[derive(Debug)]
@@ -31,8 +31,9 @@ pub struct Physics {
     layout: KernelLayout,
     local: Option<LocalLayout>,
     isa: Isa,
-    /// Whether slips may keep the trailing minimum lazily (see `trail`); off only to measure
-    /// or test the exact bookkeeping against it.
+    /// Whether slips keep the trailing minimum lazily (see `trail`): asked for (off only to
+    /// measure or test the exact bookkeeping against it), the exact kernel, and a layout and
+    /// ISA where it pays. Decided once here rather than on every slip.
     lazy_trail: bool,
 }
 
@@ -65,6 +66,7 @@ impl Physics {
             .cutoff
             .filter(|&rc| rc < params.size as f64 / 2.0)
             .map(|rc| LocalLayout::new(&kernel, rc));
+        let lazy_trail = lazy_trail && local.is_none() && layout.lazy_pays(isa);
         Ok(Arc::new(Physics {
             params,
             kernel,
@@ -228,8 +230,6 @@ impl Lattice {
     #[inline]
     pub(crate) fn lazy(&self) -> bool {
         self.phys.lazy_trail
-            && self.phys.local.is_none()
-            && self.phys.layout.lazy_pays(self.phys.isa)
     }
 
     /// a_i = σ⁺_i − s_i, the forward distance to threshold at zero strain (engine units).
@@ -254,6 +254,15 @@ impl Lattice {
     #[inline]
     fn trail_value(&self) -> i64 {
         if self.flipped { self.min.a } else { self.min.b }
+    }
+
+    /// The index held with the trailing minimum (meaningful only when it is exact).
+    fn min_trail_idx(&self) -> usize {
+        if self.flipped {
+            self.min.a_idx
+        } else {
+            self.min.b_idx
+        }
     }
 
     /// Stores the minima of a pass or a refinement.
@@ -285,18 +294,25 @@ impl Lattice {
         if self.trail_exact {
             return self.min;
         }
-        let (v, i) = scan_trail(&self.lead, &self.w);
+        // `scan` reads the trailing distance as its "b" = w − lead.
+        let m = scan(&self.lead, &self.w);
         let t = Trail {
-            value: v,
-            idx: i,
+            value: m.b,
+            idx: m.b_idx,
             exact: true,
         };
-        let (lead, lead_idx) = if self.flipped {
+        let (lead, lead_idx) = self.lead_min();
+        to_minima(lead, lead_idx, t, self.flipped)
+    }
+
+    /// The leading minimum held in `min` (always exact), with its index.
+    #[inline]
+    fn lead_min(&self) -> (i64, usize) {
+        if self.flipped {
             (self.min.b, self.min.b_idx)
         } else {
             (self.min.a, self.min.a_idx)
-        };
-        to_minima(lead, lead_idx, t, self.flipped)
+        }
     }
 
     /// Makes the trailing minimum decided at the current strain, refining the block bounds
@@ -308,11 +324,7 @@ impl Lattice {
         }
         let cut = self.trail_cut();
         let t = self.trail.refine(&self.lead, &self.w, cut);
-        let (lead, lead_idx) = if self.flipped {
-            (self.min.b, self.min.b_idx)
-        } else {
-            (self.min.a, self.min.a_idx)
-        };
+        let (lead, lead_idx) = self.lead_min();
         self.set_minima(lead, lead_idx, t);
     }
 
@@ -399,24 +411,22 @@ impl Lattice {
     pub fn recompute(&mut self) -> Result<bool, ModelError> {
         let a_values = |l: &Lattice| (0..l.cells()).map(|i| l.a(i)).collect::<Vec<_>>();
         // The lazy bookkeeping must be sound: the leading minimum exact, the trailing one
-        // exact or a valid bound, every block bound below its block's minimum.
-        let exact = self.exact_minima();
-        let sound = if self.trail_exact {
-            self.min == exact
-        } else {
-            let (lead_ok, trail) = if self.flipped {
-                (
-                    (self.min.b, self.min.b_idx) == (exact.b, exact.b_idx),
-                    exact.a,
-                )
+        // exact or a valid bound, every block bound below its block's minimum. `scan` of
+        // (lead, w) gives both exactly, in lead/trail terms, independently of `min`.
+        let m = scan(&self.lead, &self.w);
+        let trail = Trail {
+            value: m.b,
+            idx: m.b_idx,
+            exact: true,
+        };
+        let sound = self.lead_min() == (m.a, m.a_idx)
+            && if self.trail_exact {
+                (self.trail_value(), self.min_trail_idx()) == (m.b, m.b_idx)
             } else {
-                (
-                    (self.min.a, self.min.a_idx) == (exact.a, exact.a_idx),
-                    exact.b,
-                )
-            };
-            lead_ok && self.trail_value() <= trail
-        } && (!self.lazy() || self.trail.valid(&self.lead, &self.w));
+                self.trail_value() <= m.b
+            }
+            && (!self.lazy() || self.trail.valid(&self.lead, &self.w));
+        let exact = to_minima(m.a, m.a_idx, trail, self.flipped);
         let before = (a_values(self), self.w.clone(), self.sum_s, self.hash, exact);
         let ell = self.ell.clone();
         self.set_configuration(&ell)?;

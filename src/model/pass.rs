@@ -389,6 +389,23 @@ fn segment_avx512_paired(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima 
     }
 }
 
+/// One group of 16 cells of the paired AVX-512 pass: a −= d·g for cells i..i+16 (one 512-bit load
+/// of i32 kernel values feeds both 8-lane multiplies), stored back and returned as two vectors.
+/// A macro rather than a function so that it compiles inside the caller's `target_feature`.
+#[cfg(target_arch = "x86_64")]
+macro_rules! paired_group {
+    ($pa:expr, $pg:expr, $dv:expr, $i:expr) => {{
+        let gv = _mm512_loadu_si512($pg.add($i) as *const _);
+        let p0 = _mm512_mul_epi32(gv, $dv);
+        let p1 = _mm512_mul_epi32(_mm512_srli_epi64::<32>(gv), $dv);
+        let a0 = _mm512_sub_epi64(_mm512_loadu_si512($pa.add($i) as *const _), p0);
+        let a1 = _mm512_sub_epi64(_mm512_loadu_si512($pa.add($i + 8) as *const _), p1);
+        _mm512_storeu_si512($pa.add($i) as *mut _, a0);
+        _mm512_storeu_si512($pa.add($i + 8) as *mut _, a1);
+        (a0, a1)
+    }};
+}
+
 /// The paired AVX-512 pass that reads w and takes the minimum of b = w − a only in the blocks
 /// flagged in `need` (see `trail`): elsewhere it updates a and its minimum alone, 7 vector ops
 /// and 3 cache lines per 16 cells instead of 11 and 5. Returns (min a, its index, min b over
@@ -423,13 +440,7 @@ fn segment_avx512_paired_lazy(
             for it in 0..PAIR_BLOCK / PAIR_GROUP {
                 let i = blk * PAIR_BLOCK + it * PAIR_GROUP;
                 unsafe {
-                    let gv = _mm512_loadu_si512(pg.add(i) as *const _);
-                    let p0 = _mm512_mul_epi32(gv, dv);
-                    let p1 = _mm512_mul_epi32(_mm512_srli_epi64::<32>(gv), dv);
-                    let a0 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i) as *const _), p0);
-                    let a1 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i + 8) as *const _), p1);
-                    _mm512_storeu_si512(pa.add(i) as *mut _, a0);
-                    _mm512_storeu_si512(pa.add(i + 8) as *mut _, a1);
+                    let (a0, a1) = paired_group!(pa, pg, dv, i);
                     let b0 = _mm512_sub_epi64(_mm512_loadu_si512(pw.add(i) as *const _), a0);
                     let b1 = _mm512_sub_epi64(_mm512_loadu_si512(pw.add(i + 8) as *const _), a1);
                     ma0 = _mm512_min_epi64(ma0, a0);
@@ -454,13 +465,7 @@ fn segment_avx512_paired_lazy(
             for it in 0..PAIR_BLOCK / PAIR_GROUP {
                 let i = blk * PAIR_BLOCK + it * PAIR_GROUP;
                 unsafe {
-                    let gv = _mm512_loadu_si512(pg.add(i) as *const _);
-                    let p0 = _mm512_mul_epi32(gv, dv);
-                    let p1 = _mm512_mul_epi32(_mm512_srli_epi64::<32>(gv), dv);
-                    let a0 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i) as *const _), p0);
-                    let a1 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i + 8) as *const _), p1);
-                    _mm512_storeu_si512(pa.add(i) as *mut _, a0);
-                    _mm512_storeu_si512(pa.add(i + 8) as *mut _, a1);
+                    let (a0, a1) = paired_group!(pa, pg, dv, i);
                     ma0 = _mm512_min_epi64(ma0, a0);
                     ma1 = _mm512_min_epi64(ma1, a1);
                 }

@@ -16,7 +16,7 @@
 //! dynamics takes is the one the exact minima would give: results are bit for bit those of the
 //! exact pass (tested in `lattice` and `tests/engine_dynamics.rs`).
 
-use super::pass::Minima;
+use super::pass::{Minima, scan};
 
 /// Cells per block whose trailing minimum is bounded as one unit.
 pub const LAZY_BLOCK: usize = 256;
@@ -82,6 +82,10 @@ impl TrailBounds {
     /// Bounds for a lattice of `cells` cells (all unknown until [`TrailBounds::reset_exact`]).
     pub fn new(cells: usize) -> TrailBounds {
         let blocks = blocks_of(cells);
+        assert!(
+            blocks <= MAX_LAZY_BLOCKS,
+            "{cells} cells exceed the block mask"
+        );
         TrailBounds {
             lb: vec![i64::MIN; blocks],
             scratch: vec![i64::MAX; blocks],
@@ -177,19 +181,7 @@ impl TrailBounds {
             }
             skipped_min = skipped_min.min(self.lb[b]);
         }
-        if best.0 < skipped_min {
-            Trail {
-                value: best.0,
-                idx: best.1,
-                exact: true,
-            }
-        } else {
-            Trail {
-                value: skipped_min,
-                idx: usize::MAX,
-                exact: false,
-            }
-        }
+        decide(best, skipped_min)
     }
 
     /// Makes the minimum decided against `cut`: computes exactly every block whose bound is
@@ -210,19 +202,7 @@ impl TrailBounds {
                 skipped_min = skipped_min.min(self.lb[b]);
             }
         }
-        if best.0 < skipped_min {
-            Trail {
-                value: best.0,
-                idx: best.1,
-                exact: true,
-            }
-        } else {
-            Trail {
-                value: skipped_min,
-                idx: usize::MAX,
-                exact: false,
-            }
-        }
+        decide(best, skipped_min)
     }
 
     /// Whether every bound is at most its block's exact minimum (for the self-check of
@@ -232,30 +212,32 @@ impl TrailBounds {
     }
 }
 
+/// The trailing minimum from the smallest exactly computed value (with its index) and the
+/// smallest bound of the blocks left out: exact only when strictly below every such bound (a
+/// skipped block could hold an equal value at a lower index).
+fn decide(best: (i64, usize), skipped_min: i64) -> Trail {
+    if best.0 < skipped_min {
+        Trail {
+            value: best.0,
+            idx: best.1,
+            exact: true,
+        }
+    } else {
+        Trail {
+            value: skipped_min,
+            idx: usize::MAX,
+            exact: false,
+        }
+    }
+}
+
 /// The exact minimum of T = w − L over block `b`, with its lowest index.
 fn block_min(lead: &[i64], w: &[i64], b: usize) -> (i64, usize) {
     let lo = b * LAZY_BLOCK;
     let hi = (lo + LAZY_BLOCK).min(lead.len());
-    let mut best = (i64::MAX, usize::MAX);
-    for i in lo..hi {
-        let t = w[i].wrapping_sub(lead[i]);
-        if t < best.0 {
-            best = (t, i);
-        }
-    }
-    best
-}
-
-/// The exact minimum of T = w − L over all cells, with its lowest index (read only).
-pub fn scan_trail(lead: &[i64], w: &[i64]) -> (i64, usize) {
-    let mut best = (i64::MAX, usize::MAX);
-    for (i, (&l, &wi)) in lead.iter().zip(w).enumerate() {
-        let t = wi.wrapping_sub(l);
-        if t < best.0 {
-            best = (t, i);
-        }
-    }
-    best
+    // `scan` reads the trailing distance as its "b" = w − lead.
+    let m = scan(&lead[lo..hi], &w[lo..hi]);
+    (m.b, lo + m.b_idx)
 }
 
 /// Puts a (lead, trail) pair in the physical a/b slots: when `flipped` the lead is b.
