@@ -2,14 +2,13 @@
 //! valid configs in `tests/valid/` and the invalid fixtures must end in `Ok` or a message, never
 //! a panic or a hang.
 //!
-//! Bounded for CI; `QMEP_FUZZ_CASES=100000 cargo test --release --test fuzz_config` for a long
+//! Bounded for CI; `QMEP_FUZZ_CASES=100000 cargo test --release --test integration fuzz_config` for a long
 //! run.
 
 use proptest::prelude::*;
 use qmep::config::Config;
 
-mod fuzz_common;
-use fuzz_common::{cases, corpus, edit, mutate, truncate};
+use crate::fuzz_common::{cases, corpus, edit, mutate, truncate};
 
 fn seeds() -> Vec<Vec<u8>> {
     let mut v: Vec<Vec<u8>> = corpus("tests/valid", "config-")

@@ -3,14 +3,13 @@
 //! in `Ok` or a message, never a panic or a hang; an accepted scenario must re-serialize stably
 //! and, when small, open as a session.
 //!
-//! Bounded for CI; `QMEP_FUZZ_CASES=100000 cargo test --release --test fuzz_scenario` for a long
+//! Bounded for CI; `QMEP_FUZZ_CASES=100000 cargo test --release --test integration fuzz_scenario` for a long
 //! run.
 
 use proptest::prelude::*;
 use qmep::scenario::{Scenario, Session};
 
-mod fuzz_common;
-use fuzz_common::{cases, corpus, edit, mutate, truncate};
+use crate::fuzz_common::{cases, corpus, edit, mutate, truncate};
 
 fn seeds() -> Vec<Vec<u8>> {
     let mut v: Vec<Vec<u8>> = corpus("tests/valid", "scenario-")

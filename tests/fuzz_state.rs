@@ -3,7 +3,7 @@
 //! `Ok` or a diagnostic, never a panic or a hang.
 //!
 //! Bounded for CI (a few hundred cases per property, seconds in all). For a longer manual run:
-//! `QMEP_FUZZ_CASES=200000 cargo test --release --test fuzz_state`.
+//! `QMEP_FUZZ_CASES=200000 cargo test --release --test integration fuzz_state`.
 
 use std::path::Path;
 
@@ -12,8 +12,7 @@ use qmep::io::Format;
 use qmep::io::diag::text_from_bytes;
 use qmep::io::state::{StateFile, load_str, parse_state};
 
-mod fuzz_common;
-use fuzz_common::{apply, cases, edit};
+use crate::fuzz_common::{apply, cases, edit};
 
 /// The seed corpus: every valid state file, with its format.
 fn corpus() -> Vec<(String, Format)> {

@@ -44,7 +44,7 @@ fn terminal_child() {
 fn run_child(mode: &str) -> Option<String> {
     let exe = std::env::current_exe().unwrap();
     let cmd = format!(
-        "{} terminal_child --exact --nocapture --test-threads=1",
+        "{} inputs_terminal::terminal_child --exact --nocapture --test-threads=1",
         exe.display()
     );
     let out = Command::new("script")

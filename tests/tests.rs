@@ -1,0 +1,30 @@
+//! The integration tests, one crate (ripgrep style): each file beside this one is a module,
+//! `fuzz_common` holds the shared fuzz fixtures. One crate links the library once instead of once
+//! per file, which was most of the test build time.
+
+mod bench_cli;
+mod engine_dynamics;
+mod engine_hard_cases;
+mod engine_lazy_trail;
+mod engine_stability;
+mod figure_resume;
+mod figure_shards;
+mod fuzz_common;
+mod fuzz_config;
+mod fuzz_scenario;
+mod fuzz_state;
+mod graph_bruteforce;
+mod graph_export;
+mod graph_preview;
+mod graph_training;
+mod inputs_fixtures;
+mod inputs_interrupt;
+mod inputs_kill_save;
+mod inputs_limits;
+mod inputs_terminal;
+mod protocol_effects;
+mod replay_divergence;
+mod replay_scenarios;
+mod tui_render;
+mod tui_tmux;
+mod tui_update;
