@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use super::app::{App, Field, View};
-use super::view::{field_data, histogram};
+use super::data::{field_data, histogram};
 use crate::scenario::file::write_atomic;
 
 /// Writes `export-NNN/` under the output folder and returns its path.

@@ -10,6 +10,7 @@ pub mod theme;
 pub use action::Action;
 pub use keymap::{Context, Keymap};
 pub mod app;
+pub mod data;
 pub mod export;
 pub mod graph_panel;
 pub mod heatmap;

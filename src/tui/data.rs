@@ -1,0 +1,64 @@
+//! The numbers behind the panels, shared by the drawing code and the export: lattice fields,
+//! histograms and curve decimation. Nothing here draws.
+
+use super::app::{App, Field};
+use super::heatmap::FieldData;
+
+/// The values of a lattice field for the current state.
+pub fn field_data(app: &App, field: Field) -> FieldData {
+    let s = &app.session;
+    let lat = s.lattice();
+    let n = lat.size();
+    let n2 = n * n;
+    let v: Vec<f64> = match field {
+        Field::Branch => lat.configuration().iter().map(|&l| l as f64).collect(),
+        Field::Delta => {
+            let r = s.reference();
+            lat.configuration()
+                .iter()
+                .zip(r)
+                .map(|(a, b)| (a - b) as f64)
+                .collect()
+        }
+        Field::Stress => (0..n2).map(|i| lat.stress(i)).collect(),
+        Field::XPlus => (0..n2).map(|i| lat.x_plus(i)).collect(),
+        Field::XMinus => (0..n2).map(|i| lat.x_minus(i)).collect(),
+        Field::Footprint => s.footprint().iter().map(|&c| c as f64).collect(),
+        Field::Slips => s.slips_per_cell().iter().map(|&c| c as f64).collect(),
+        Field::WhatIf => super::graph_panel::what_if_field(app),
+    };
+    FieldData::new(n, v, field.signed())
+}
+
+/// Normalised histogram (density) as a step line: points at bin edges.
+pub fn histogram(v: &[f64], lo: f64, hi: f64, bins: usize) -> Vec<(f64, f64)> {
+    let mut c = vec![0usize; bins];
+    let w = (hi - lo) / bins as f64;
+    for &x in v {
+        if x.is_finite() && x >= lo && x < hi {
+            c[((x - lo) / w) as usize % bins] += 1;
+        }
+    }
+    let total = v.len().max(1) as f64;
+    let mut out = Vec::with_capacity(2 * bins);
+    for (k, &n) in c.iter().enumerate() {
+        let d = n as f64 / total / w;
+        out.push((lo + k as f64 * w, d));
+        out.push((lo + (k + 1) as f64 * w, d));
+    }
+    out
+}
+
+/// Keeps at most about `max` points, evenly strided, always including the last.
+pub fn decimate(it: impl Iterator<Item = (f64, f64)>, max: usize) -> Vec<(f64, f64)> {
+    let v: Vec<(f64, f64)> = it.collect();
+    if v.len() <= max {
+        return v;
+    }
+    let stride = v.len().div_ceil(max);
+    let mut out: Vec<(f64, f64)> = v.iter().step_by(stride).copied().collect();
+    if let Some(l) = v.last() {
+        out.push(*l);
+    }
+    out
+}

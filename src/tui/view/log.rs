@@ -1,0 +1,45 @@
+//! The avalanche log, newest first.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::{Constraint, Rect};
+use ratatui::style::Stylize;
+use ratatui::widgets::{Cell, Row, Table, Widget};
+
+use super::panel;
+use crate::tui::app::App;
+
+pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
+    let av = app.session.avalanches();
+    let rows_fit = area.height.saturating_sub(3) as usize;
+    let rows: Vec<Row> = av
+        .iter()
+        .enumerate()
+        .rev()
+        .take(rows_fit)
+        .map(|(k, a)| {
+            let n = app.session.lattice().size();
+            Row::new(vec![
+                Cell::from(format!("{}", k + 1)),
+                Cell::from(format!("{}", a.cycle)),
+                Cell::from(format!("{:+.5}", a.strain)),
+                Cell::from(format!("{}", a.size)),
+                Cell::from(format!("({}, {})", a.trigger % n, a.trigger / n)),
+                Cell::from(format!("{:+.5}", a.stress_after - a.stress_before)),
+            ])
+        })
+        .collect();
+    Table::new(
+        rows,
+        [
+            Constraint::Length(7),
+            Constraint::Length(6),
+            Constraint::Length(10),
+            Constraint::Length(6),
+            Constraint::Length(10),
+            Constraint::Length(10),
+        ],
+    )
+    .header(Row::new(vec!["#", "cycle", "ε", "size", "trigger", "ΔΣ"]).bold())
+    .block(panel(app, format!(" avalanches ({}) ", av.len()), false))
+    .render(area, buf);
+}

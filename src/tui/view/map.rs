@@ -1,0 +1,117 @@
+//! The lattice map panel: the heat map of the chosen field, its colour bar and the zoom.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::{Style, Stylize};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Widget;
+
+use super::panel;
+use crate::tui::app::App;
+use crate::tui::data::field_data;
+use crate::tui::heatmap::{FieldData, HeatMap, extent, fit_zoom};
+use crate::tui::theme::{ColorMode, SHADES};
+
+pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
+    let data = field_data(app, app.field);
+    let n = data.n;
+    let mono = app.theme.mode == ColorMode::Mono;
+    let title = format!(" {} ({n}×{n}) ", app.field.title());
+    let block = panel(app, title, true);
+    let inner = block.inner(area);
+    block.render(area, buf);
+    if inner.height < 2 {
+        return;
+    }
+    let [mapr, bar] = Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(inner);
+    let zoom = if app.zoom == 0 {
+        fit_zoom(n, mapr.width as usize, mapr.height as usize, mono)
+    } else {
+        app.zoom
+    };
+    // Pan so the cursor stays visible.
+    let (cw, ch) = extent(n, zoom, mono);
+    let per_col = if zoom >= 1 {
+        1.0 / zoom as f64
+    } else {
+        (-zoom) as f64
+    };
+    let rows_per_line = if mono { 1.0 } else { 2.0 };
+    let vis_x = ((mapr.width as f64) * per_col).floor() as usize;
+    let vis_y = ((mapr.height as f64) * per_col * rows_per_line).floor() as usize;
+    let pan = |c: usize, vis: usize| {
+        if vis >= n || vis == 0 {
+            0
+        } else {
+            c.saturating_sub(vis / 2).min(n - vis)
+        }
+    };
+    let origin = if cw as u16 > mapr.width || ch as u16 > mapr.height {
+        (pan(app.cursor.0, vis_x), pan(app.cursor.1, vis_y))
+    } else {
+        (0, 0)
+    };
+    let origin = if zoom <= -2 {
+        let f = (-zoom) as usize;
+        (origin.0 / f * f, origin.1 / f * f)
+    } else {
+        origin
+    };
+    let w = (cw as u16).min(mapr.width);
+    let h = (ch as u16).min(mapr.height);
+    let mr = Rect::new(mapr.x, mapr.y, w, h);
+    app.map_area.set((mr, zoom, origin.0, origin.1));
+    HeatMap {
+        data: &data,
+        theme: &app.theme,
+        zoom,
+        origin,
+        cursor: Some(app.cursor),
+    }
+    .render(mr, buf);
+    colorbar(app, &data, zoom, bar, buf);
+}
+
+fn colorbar(app: &App, d: &FieldData, zoom: i32, area: Rect, buf: &mut Buffer) {
+    let fmt = |v: f64| {
+        let v = v + 0.0;
+        if v.fract() == 0.0 && v.abs() < 1e6 {
+            format!("{v:.0}")
+        } else {
+            format!("{v:.3}")
+        }
+    };
+    let lo = fmt(d.lo);
+    let hi = fmt(d.hi);
+    let zoom_s = match zoom {
+        z if z >= 1 => format!(" ×{z}"),
+        z => format!(" 1/{}", -z),
+    };
+    let room = (area.width as usize).saturating_sub(lo.len() + hi.len() + zoom_s.len() + 2);
+    let mut spans = vec![Span::raw(format!("{lo} "))];
+    for k in 0..room {
+        let t = if room > 1 {
+            k as f64 / (room - 1) as f64
+        } else {
+            0.0
+        };
+        let (c, ch) = match app.theme.mode {
+            ColorMode::Mono => {
+                let i = ((t * 4.0).round() as usize).min(4);
+                (ratatui::style::Color::Reset, SHADES[i])
+            }
+            _ => (
+                if d.signed {
+                    app.theme.div(2.0 * t - 1.0)
+                } else {
+                    app.theme.seq(t)
+                },
+                '█',
+            ),
+        };
+        spans.push(Span::styled(ch.to_string(), Style::default().fg(c)));
+    }
+    spans.push(Span::raw(format!(" {hi}")));
+    spans.push(Span::raw(zoom_s).dim());
+    Line::from(spans).render(area, buf);
+}
