@@ -53,7 +53,8 @@ pub struct Defaults {
     pub size: usize,
     /// Landscape seed.
     pub seed: u64,
-    /// "pa" (poorly aged, default), "fresh" or "aged:SWEEPS".
+    /// "pa" (poorly aged, default), "fresh", "aged:SWEEPS" or "aged:SWEEPS:RELAX" (RELAX: the
+    /// fraction of aging steps without slip).
     pub preparation: String,
     /// Training amplitude ε_T.
     pub amplitude: f64,
@@ -198,10 +199,14 @@ impl Config {
         let d = &self.defaults;
         let preparation = Preparation::parse(&d.preparation).ok_or_else(|| {
             format!(
-                "defaults.preparation = \"{}\": expected \"pa\", \"fresh\" or \"aged:SWEEPS\"",
+                "defaults.preparation = \"{}\": expected \"pa\", \"fresh\", \"aged:SWEEPS\" \
+                 or \"aged:SWEEPS:RELAX\"",
                 d.preparation
             )
         })?;
+        preparation
+            .validate()
+            .map_err(|e| format!("defaults.preparation = \"{}\": {e}", d.preparation))?;
         let params = crate::model::ModelParams::with_size(d.size);
         params.validate().map_err(|e| format!("defaults: {e}"))?;
         let protocol = Protocol {

@@ -16,7 +16,8 @@ pub struct ModelArgs {
     /// Lattice side N (N×N cells).
     #[arg(long, default_value_t = 16)]
     pub size: usize,
-    /// Preparation: pa (poorly aged, default), fresh, or aged:SWEEPS.
+    /// Preparation: pa (poorly aged, default), fresh, aged:SWEEPS or aged:SWEEPS:RELAX (RELAX:
+    /// the fraction of aging steps that renew the weakest cell without a slip).
     #[arg(long, default_value = "pa")]
     pub prep: String,
     /// Kernel strength: physical, full-release, or a factor a on the q ≠ 0 part.
@@ -111,7 +112,8 @@ impl ModelArgs {
     pub fn preparation(&self) -> Result<Preparation, CliError> {
         let prep = Preparation::parse(&self.prep).ok_or_else(|| {
             CliError::input(format!(
-                "--prep {}: expected pa, fresh or aged:SWEEPS (e.g. aged:1.5)",
+                "--prep {}: expected pa, fresh, aged:SWEEPS or aged:SWEEPS:RELAX (e.g. aged:1.5 \
+                 or aged:1.5:0.5)",
                 self.prep
             ))
         })?;

@@ -26,7 +26,8 @@ pub struct ModelArgs {
     /// Landscape seed.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Preparation: fresh, pa (poorly aged) or aged:SWEEPS.
+    /// Preparation: fresh, pa (poorly aged), aged:SWEEPS or aged:SWEEPS:RELAX (RELAX: the
+    /// fraction of aging steps that renew the weakest cell without a slip).
     #[arg(long, default_value = "pa")]
     pub prep: String,
     /// Stop an avalanche after this many slips (0: the default, 100·N² + 10⁵).
@@ -105,24 +106,41 @@ impl ModelArgs {
 
 /// Parses and validates a preparation name, suggesting the nearest valid one.
 pub fn parse_preparation(s: &str) -> Result<Preparation, CliError> {
-    if let Some(sweeps) = s.trim().strip_prefix("aged:")
+    if let Some(rest) = s.trim().strip_prefix("aged:")
         && Preparation::parse(s.trim()).is_none()
     {
-        return Err(CliError::input(format!(
-            "invalid --prep {s}: the number of sweeps `{sweeps}` must be a number from 0 to 1000"
-        )));
+        let (sweeps, relax) = rest.split_once(':').unwrap_or((rest, "0"));
+        let what = if sweeps.parse::<f64>().is_err() {
+            format!("the number of sweeps `{sweeps}` must be a number from 0 to 1000")
+        } else if relax.parse::<f64>().is_err() {
+            format!(
+                "the fraction of aging steps without slip `{relax}` must be a number from 0 to 1"
+            )
+        } else {
+            "expected aged:SWEEPS or aged:SWEEPS:RELAX (e.g. aged:1.5:0.5)".to_string()
+        };
+        return Err(CliError::input(format!("invalid --prep {s}: {what}")));
     }
     let Some(p) = Preparation::parse(s.trim()) else {
         let hint = did_you_mean(s, &["fresh", "pa", "aged"])
             .map(|m| format!("; did you mean `{m}`?"))
             .unwrap_or_default();
         return Err(CliError::input(format!(
-            "unknown preparation `{s}`: expected fresh, pa or aged:SWEEPS (SWEEPS a number \
-             ≥ 0){hint}"
+            "unknown preparation `{s}`: expected fresh, pa, aged:SWEEPS or aged:SWEEPS:RELAX \
+             (SWEEPS a number ≥ 0, RELAX the fraction of aging steps without slip){hint}"
         )));
     };
-    p.validate()
-        .map_err(|e| CliError::input(format!("invalid --prep {s}: {e}")))?;
+    p.validate().map_err(|e| match e {
+        ModelError::InvalidParameter {
+            field,
+            value,
+            expected,
+        } => CliError::input(format!(
+            "invalid --prep {s}: {} = {value}, expected {expected}",
+            field.trim_start_matches("preparation.")
+        )),
+        other => CliError::input(format!("invalid --prep {s}: {other}")),
+    })?;
     Ok(p)
 }
 

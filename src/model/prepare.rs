@@ -8,6 +8,19 @@
 //! frozen residual stress s⁰, optionally shifted to zero mean so Σ = 0 at ε = 0. If that shift
 //! leaves a few cells beyond threshold, the glass is relaxed once in its quenched landscape;
 //! the report says how many slips that took.
+//!
+//! Aging steps without slip (a model CHOICE, the third preparation knob): in a fraction `relax`
+//! of the aging steps the weakest cell only draws fresh thresholds. It does not slip, makes no
+//! plastic strain and sends no stress: a local structural relaxation of the weakest region with
+//! no shear strain. The other steps are the extremal slips above. The two kinds of step age the
+//! glass differently. A slip leaves the cell with stress correlated to its thresholds, and the
+//! stress it sends weakens neighbours; a relaxation only removes the weakest threshold. So the
+//! fraction moves the elastic range of the trained glass (ε_hys) at nearly fixed mean threshold
+//! (σ_ini), which the number of sweeps alone cannot (docs/calibration.md). Which step is which is
+//! decided by a keyed ChaCha coin on its own stream, so for a given seed the coins do not depend
+//! on the threshold draws and a larger fraction turns exactly the same steps plus some more into
+//! relaxations. A fresh threshold can lie below the cell's current stress. The cell is then
+//! unstable and relaxes like any other, with slips.
 
 use std::sync::Arc;
 
@@ -28,14 +41,25 @@ use super::rng::{Domain, Draw, keyed_rng, weibull_unit};
 pub enum Preparation {
     /// Stress free, raw Weibull thresholds at ℓ = 0.
     Fresh,
-    /// Renewal extremal aging: `sweeps` forced slips per cell (the age knob; 1.2 gives the
-    /// paper's poorly aged glass), and whether the residual stress is shifted to zero mean.
+    /// Renewal extremal aging: `sweeps` aging steps per cell (the age knob; 1.2 gives the
+    /// poorly aged glass of spec §5), whether the residual stress is shifted to zero mean, and the
+    /// fraction of steps that renew the weakest cell's thresholds without a slip.
     Aged {
-        /// Forced extremal slips per cell.
+        /// Aging steps per cell (extremal slips and relaxations together).
         sweeps: f64,
         /// Shift s⁰ to zero mean (default true).
         zero_mean: bool,
+        /// Fraction of the aging steps in which the weakest cell draws fresh thresholds without
+        /// slipping (0 to 1; absent in files written before it existed, which means 0).
+        #[serde(default, skip_serializing_if = "is_zero")]
+        relax: f64,
     },
+}
+
+/// Serde helper: a fraction of zero is left out of files, so files of the older two-knob
+/// preparation are written as before.
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl Preparation {
@@ -43,33 +67,68 @@ impl Preparation {
     pub const POORLY_AGED: Preparation = Preparation::Aged {
         sweeps: 1.2,
         zero_mean: true,
+        relax: 0.0,
     };
 
-    /// Parses "fresh" or "pa" (also "aged:SWEEPS").
+    /// Renewal extremal aging with `sweeps` steps per cell, a fraction `relax` of them without
+    /// slip, and the zero-mean shift.
+    pub fn aged(sweeps: f64, relax: f64) -> Preparation {
+        Preparation::Aged {
+            sweeps,
+            zero_mean: true,
+            relax,
+        }
+    }
+
+    /// Parses "fresh", "pa", "aged:SWEEPS" or "aged:SWEEPS:RELAX" (RELAX the fraction of aging
+    /// steps without slip). Range checks are [`Preparation::validate`]'s.
     pub fn parse(s: &str) -> Option<Preparation> {
         match s {
             "fresh" => Some(Preparation::Fresh),
             "pa" | "aged" => Some(Preparation::POORLY_AGED),
             _ => {
-                let v: f64 = s.strip_prefix("aged:")?.parse().ok()?;
-                (v.is_finite() && v >= 0.0).then_some(Preparation::Aged {
-                    sweeps: v,
-                    zero_mean: true,
-                })
+                let rest = s.strip_prefix("aged:")?;
+                let (sweeps, relax) = match rest.split_once(':') {
+                    Some((a, b)) => (a.parse().ok()?, b.parse().ok()?),
+                    None => (rest.parse().ok()?, 0.0),
+                };
+                Some(Preparation::aged(sweeps, relax))
             }
+        }
+    }
+
+    /// The short form [`Preparation::parse`] reads back, when there is one (a glass aged without
+    /// the zero-mean shift has none).
+    pub fn label(&self) -> Option<String> {
+        match *self {
+            Preparation::Fresh => Some("fresh".into()),
+            Preparation::Aged {
+                zero_mean: false, ..
+            } => None,
+            Preparation::Aged {
+                sweeps, relax: 0.0, ..
+            } => Some(format!("aged:{sweeps}")),
+            Preparation::Aged { sweeps, relax, .. } => Some(format!("aged:{sweeps}:{relax}")),
         }
     }
 
     /// Checks the knobs.
     pub fn validate(&self) -> Result<(), ModelError> {
-        if let Preparation::Aged { sweeps, .. } = *self
-            && !(sweeps.is_finite() && (0.0..=1000.0).contains(&sweeps))
-        {
-            return Err(ModelError::InvalidParameter {
-                field: "preparation.sweeps",
-                value: sweeps.to_string(),
-                expected: "a number of sweeps from 0 to 1000",
-            });
+        if let Preparation::Aged { sweeps, relax, .. } = *self {
+            if !(sweeps.is_finite() && (0.0..=1000.0).contains(&sweeps)) {
+                return Err(ModelError::InvalidParameter {
+                    field: "preparation.sweeps",
+                    value: sweeps.to_string(),
+                    expected: "a number of sweeps from 0 to 1000",
+                });
+            }
+            if !(relax.is_finite() && (0.0..=1.0).contains(&relax)) {
+                return Err(ModelError::InvalidParameter {
+                    field: "preparation.relax",
+                    value: relax.to_string(),
+                    expected: "a fraction of aging steps without slip, from 0 to 1",
+                });
+            }
         }
         Ok(())
     }
@@ -107,12 +166,16 @@ pub fn prepare(
     let mut report = PrepReport::default();
     let s0 = match prep {
         Preparation::Fresh => vec![0i64; n2],
-        Preparation::Aged { sweeps, zero_mean } => {
+        Preparation::Aged {
+            sweeps,
+            zero_mean,
+            relax,
+        } => {
             let Aged {
                 thresholds: thr,
                 stress: mut s,
                 slips,
-            } = age(phys, seed, sweeps)?;
+            } = age(phys, seed, sweeps, relax)?;
             report.aging_slips = slips;
             if zero_mean {
                 let mean = (s.iter().map(|&v| v as i128).sum::<i128>() / n2 as i128) as i64;
@@ -160,11 +223,15 @@ fn weakest(min: &super::pass::Minima) -> (usize, i8) {
     }
 }
 
-/// Renewal extremal aging.
-fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64) -> Result<Aged, ModelError> {
+/// Renewal extremal aging, a fraction `relax` of the steps without slip.
+fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64, relax: f64) -> Result<Aged, ModelError> {
     let p = *phys.params();
     let n2 = p.cells();
     let mut rng = keyed_rng(seed, Domain::Preparation);
+    // The coins that pick the steps without slip come from stream 1 of the same key, so they
+    // neither shift the threshold draws of stream 0 nor depend on them.
+    let mut coins = keyed_rng(seed, Domain::Preparation);
+    coins.set_stream(1);
     let scale = (STRESS_BITS as f64).exp2();
     let draw = |rng: &mut ChaCha8Rng| (weibull_unit(rng.open01(), p.kappa) * scale).round() as i64;
     let mut thr: Vec<(i64, i64)> = (0..n2).map(|_| (draw(&mut rng), draw(&mut rng))).collect();
@@ -196,10 +263,21 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64) -> Result<Aged, ModelError> 
         layout.apply_wide(isa, a, w, j, d)
     };
     for _ in 0..steps {
-        // The weakest cell overall slips in its weak direction.
         let (j, dir) = weakest(&min);
-        min = renew_slip(j, dir, &mut rng, &mut a, &mut w, &mut thr);
-        slips += 1;
+        // No coin is drawn at relax = 0, which keeps the older preparation's numbers.
+        if relax > 0.0 && coins.open01() < relax {
+            // The weakest cell relaxes in place: fresh thresholds, no slip, no stress sent. Its
+            // stress s_j = σ⁺_old − a_j is kept: a_j = σ⁺_new − s_j and w_j = σ⁺_new + σ⁻_new.
+            let (sp, sm) = (draw(&mut rng), draw(&mut rng));
+            a[j] += sp - thr[j].0;
+            w[j] = sp + sm;
+            thr[j] = (sp, sm);
+            min = scan(&a, &w);
+        } else {
+            // The weakest cell overall slips in its weak direction.
+            min = renew_slip(j, dir, &mut rng, &mut a, &mut w, &mut thr);
+            slips += 1;
+        }
         let mut aval = 0u64;
         while min.a < 0 || min.b < 0 {
             let (j, dir) = weakest(&min);
@@ -221,4 +299,98 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64) -> Result<Aged, ModelError> 
         stress,
         slips,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{ModelParams, build};
+
+    fn glass(prep: Preparation, seed: u64) -> (Lattice, PrepReport) {
+        build(ModelParams::with_size(8), seed, prep).unwrap()
+    }
+
+    #[test]
+    fn parse_and_label_round_trip() {
+        for s in ["fresh", "aged:1.5", "aged:1.5:0.5", "aged:2:1"] {
+            let p = Preparation::parse(s).unwrap();
+            assert_eq!(Preparation::parse(&p.label().unwrap()), Some(p), "{s}");
+        }
+        assert_eq!(
+            Preparation::parse("aged:1.5:0.5"),
+            Some(Preparation::Aged {
+                sweeps: 1.5,
+                zero_mean: true,
+                relax: 0.5
+            })
+        );
+        assert_eq!(
+            Preparation::parse("aged:1.2"),
+            Some(Preparation::POORLY_AGED)
+        );
+        for bad in ["aged:", "aged:1.5:", "aged:x", "aged:1.5:y", "aged:1:2:3"] {
+            assert_eq!(Preparation::parse(bad), None, "{bad}");
+        }
+    }
+
+    #[test]
+    fn relax_outside_zero_one_is_refused() {
+        for f in [-0.1, 1.5, f64::NAN, f64::INFINITY] {
+            let e = Preparation::aged(1.5, f).validate().unwrap_err();
+            assert!(e.to_string().contains("preparation.relax"), "{e}");
+        }
+        Preparation::aged(1.5, 0.0).validate().unwrap();
+        Preparation::aged(1.5, 1.0).validate().unwrap();
+    }
+
+    #[test]
+    fn files_without_relax_still_load_and_are_written_as_before() {
+        let old = "aged(sweeps: 1.2, zero_mean: true)";
+        let p: Preparation = ron::from_str(old).unwrap();
+        assert_eq!(p, Preparation::POORLY_AGED);
+        assert_eq!(
+            ron::to_string(&p).unwrap(),
+            "aged(sweeps:1.2,zero_mean:true)"
+        );
+        let new: Preparation =
+            ron::from_str("aged(sweeps: 1.5, zero_mean: true, relax: 0.5)").unwrap();
+        assert_eq!(new, Preparation::aged(1.5, 0.5));
+        let back: Preparation = ron::from_str(&ron::to_string(&new).unwrap()).unwrap();
+        assert_eq!(back, new);
+        assert!(
+            ron::from_str::<Preparation>("aged(sweeps: 1.5, zero_mean: true, relx: 0.5)").is_err()
+        );
+    }
+
+    #[test]
+    fn zero_fraction_is_the_two_knob_preparation() {
+        let (a, ra) = glass(Preparation::aged(1.2, 0.0), 4);
+        let (b, rb) = glass(Preparation::POORLY_AGED, 4);
+        assert_eq!(ra, rb);
+        assert_eq!(a.residual_stress(), b.residual_stress());
+    }
+
+    #[test]
+    fn steps_without_slip_are_deterministic_and_change_the_glass() {
+        let (a, ra) = glass(Preparation::aged(1.5, 0.5), 9);
+        let (b, rb) = glass(Preparation::aged(1.5, 0.5), 9);
+        assert_eq!(ra, rb);
+        assert_eq!(a.residual_stress(), b.residual_stress());
+        let (_, r0) = glass(Preparation::aged(1.5, 0.0), 9);
+        // Half the steps make no slip, so there are fewer slips (avalanches included).
+        assert!(ra.aging_slips < r0.aging_slips, "{ra:?} vs {r0:?}");
+        assert_ne!(ra.sigma_ini, r0.sigma_ini);
+    }
+
+    #[test]
+    fn all_steps_without_slip_leave_no_stress() {
+        // Thresholds are positive, so at zero stress no relaxation can make a cell unstable: no
+        // slip at all, a stress-free glass whose thresholds are raised by extremal renewal.
+        let (lat, r) = glass(Preparation::aged(3.0, 1.0), 5);
+        assert_eq!(r.aging_slips, 0);
+        assert_eq!(r.residual_std, 0.0);
+        assert!(lat.residual_stress().iter().all(|&s| s == 0.0));
+        let (_, fresh) = glass(Preparation::Fresh, 5);
+        assert!(r.sigma_ini > fresh.sigma_ini, "{r:?} vs {fresh:?}");
+    }
 }
