@@ -1,5 +1,6 @@
 //! Reading protocols off a transition graph: monotone drives, the training cycle at amplitude
-//! ε_T, its check against direct simulation, and return-point-memory tests (spec §7, §9).
+//! ε_T, its check against direct simulation, and return-point-memory tests (docs/model.md §8,
+//! §11).
 //!
 //! A drive to strain t from a node follows U edges while ε⁺ < t (or D edges while ε⁻ > t),
 //! exactly as [`Lattice::drive_to`] triggers an avalanche only strictly before its target.

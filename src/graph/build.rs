@@ -1,4 +1,5 @@
-//! Breadth-first construction of the transition graph of stable configurations (spec §9).
+//! Breadth-first construction of the transition graph of stable configurations
+//! (docs/model.md §11).
 //!
 //! A node is a stable configuration ℓ with its stability interval [ε⁻(ℓ), ε⁺(ℓ)]. Its U edge is
 //! what the engine does when the strain reaches ε⁺: the cell bounding the interval slips forward

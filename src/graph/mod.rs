@@ -1,4 +1,4 @@
-//! Transition graphs of mesostates (spec §9) and what-if previews for the explorer.
+//! Transition graphs of mesostates (docs/model.md §11) and what-if previews for the explorer.
 //!
 //! Nodes are stable configurations ℓ with their stability interval; each has one U and one D
 //! transition. [`Graph::build`] explores them breadth first, [`Explorer`] on demand (a protocol

@@ -1,5 +1,5 @@
 //! Athermal quasi-static driving: jump to the next instability, then relax the avalanche at fixed
-//! strain, in either direction, with both slip directions active (spec §6).
+//! strain, in either direction, with both slip directions active (docs/model.md §6).
 //!
 //! Granularity, finest first: [`Lattice::relax_step`] (one slip, or one synchronous sweep),
 //! [`Lattice::advance`] (move the strain up to the next instability and trigger it),

@@ -1,9 +1,9 @@
 //! The lattice Eshelby propagator G(r), computed once per lattice and kept as a real-space table.
 //!
-//! In Fourier space (spec §3.1), Ĝ(q ≠ 0) = −8 a μ* q_x² q_y² / q⁴ with μ* = μK/(K+μ), and
-//! Ĝ(0) = −2μ (strain control: one slip of δe lowers the mean stress by 2μ δe/N²). `a` is the
-//! kernel-strength factor of spec §3.3. The table is inverted with rustfft's scalar planner,
-//! whose output does not depend on which SIMD unit the machine has.
+//! In Fourier space (docs/model.md §3.2), Ĝ(q ≠ 0) = −8 a μ* q_x² q_y² / q⁴ with
+//! μ* = μK/(K+μ), and Ĝ(0) = −2μ (strain control: one slip of δe lowers the mean stress by
+//! 2μ δe/N²). `a` is the kernel-strength factor of docs/model.md §3.4. The table is inverted with
+//! rustfft's scalar planner, whose output does not depend on which SIMD unit the machine has.
 
 use rustfft::FftPlannerScalar;
 use rustfft::num_complex::Complex64;
@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::fixed::kernel_to_fixed;
 
-/// How the continuum wave vector is put on the lattice (spec §3.2).
+/// How the continuum wave vector is put on the lattice (docs/model.md §3.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum Discretization {
@@ -33,7 +33,7 @@ pub enum Bulk {
     Ratio(f64),
 }
 
-/// The factor on the q ≠ 0 part of the kernel (spec §3.3).
+/// The factor on the q ≠ 0 part of the kernel (docs/model.md §3.4).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum Strength {
@@ -246,7 +246,7 @@ mod tests {
 
     #[test]
     fn spec_table_values() {
-        // spec/model.md §3.2, computed independently.
+        // docs/model.md §3.3, computed independently.
         let rows: [(usize, Discretization, f64, f64, f64); 6] = [
             (16, Discretization::Cont, -1.13703, 0.15904, -0.20849),
             (32, Discretization::Cont, -1.14045, 0.15829, -0.21018),

@@ -9,7 +9,7 @@
 //! Each branch holds its thresholds σ⁺_ℓ, σ⁻_ℓ (Weibull(κ, λ), independent) and the increment
 //! Δε_ℓ ~ U[0, η(σ⁺_ℓ + σ⁻_{ℓ+1})/2] to the branch above, all in engine units (`fixed`).
 //! A prepared (aged) glass overrides the ℓ = 0 thresholds; the increments that touch ℓ = 0 are
-//! then computed from the aged values with the same uniform draws (spec §5, open question 12).
+//! then computed from the aged values with the same uniform draws (docs/model.md §5.4).
 
 use std::sync::Arc;
 

@@ -583,7 +583,8 @@ impl Lattice {
         &mut self.land
     }
 
-    /// Stability interval [ε⁻(ℓ), ε⁺(ℓ)] of the current configuration (spec §4), as strains.
+    /// Stability interval [ε⁻(ℓ), ε⁺(ℓ)] of the current configuration (docs/model.md §4.2), as
+    /// strains.
     pub fn stability_interval(&self) -> (f64, f64) {
         let ((lo, _), (hi, _)) = self.stability_interval_fixed();
         let sc = self.scale();

@@ -1,4 +1,5 @@
-//! Model parameters, their defaults (spec tags in the docs) and their validation.
+//! Model parameters, their defaults and their validation; docs/model.md gives each one's status
+//! (from the paper, inferred, or our choice) and why.
 
 use serde::{Deserialize, Serialize};
 
@@ -6,13 +7,13 @@ use super::error::ModelError;
 use super::fixed::Scale;
 use super::kernel::KernelParams;
 
-/// How an avalanche at fixed strain is relaxed (spec §6, a CHOICE).
+/// How an avalanche at fixed strain is relaxed (docs/model.md §6.2, our choice).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum AvalancheRule {
     /// One slip at a time, the most unstable cell (most negative plastic strength) first; ties go
-    /// to the lowest index. Default: the calibration lead of spec §8 uses it, and it terminated in
-    /// every exploration run.
+    /// to the lowest index. Default: it terminates with the strong kernels the paper's numbers
+    /// need, where synchronous sweeps can oscillate forever (docs/model.md §6.2).
     #[default]
     Sequential,
     /// Every unstable cell slips at once, then the stresses are updated (TBGLPV's rule). Known to

@@ -12,7 +12,7 @@
 //! N = 64 the state no longer fits in L1 and the write-back of the second array cost about a
 //! third of the pass.
 //!
-//! Speed (see guide/performance.md): the kernel row for cell j is one contiguous slice (tables
+//! Speed (measured in README, "Speed"): the kernel row for cell j is one contiguous slice (tables
 //! pre-shifted by column), the minimum is taken lane-wise over blocks of 64 cells so LLVM can
 //! vectorize it, and the argmin is recovered by rescanning only the winning block. AVX2 and
 //! AVX-512 have explicit versions that keep lane-wise (value, index) minima instead; the

@@ -1,4 +1,5 @@
-//! Sample preparation: the ℓ = 0 branch and residual stress of the untrained glass (spec §5).
+//! Sample preparation: the ℓ = 0 branch and residual stress of the untrained glass
+//! (docs/model.md §5).
 //!
 //! "fresh": stress free, ℓ = 0 thresholds straight from the Weibull law.
 //! "aged" (the paper's poorly aged glass, default 1.2 sweeps): renewal extremal aging at zero
@@ -39,7 +40,7 @@ pub enum Preparation {
 }
 
 impl Preparation {
-    /// The paper's poorly aged (PA) glass, as calibrated in spec §5.
+    /// The paper's poorly aged (PA) glass, as calibrated in docs/model.md §5.3.
     pub const POORLY_AGED: Preparation = Preparation::Aged {
         sweeps: 1.2,
         zero_mean: true,

@@ -280,7 +280,7 @@ mod tests {
 
     #[test]
     fn means_obey_the_papers_identity() {
-        // x̄± = σ̄± ∓ Σ at any state (spec §4).
+        // x̄± = σ̄± ∓ Σ at any state (docs/model.md §4.1).
         let (mut lat, _) = build(ModelParams::with_size(8), 1, Preparation::POORLY_AGED).unwrap();
         lat.drive_to(0.03, &mut crate::model::NoObserver).unwrap();
         let m = BranchMeans::of(&lat);

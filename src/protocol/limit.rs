@@ -5,7 +5,8 @@
 //! hit is confirmed by a full comparison with the stored configuration, so a hash collision can
 //! never fake a limit cycle. Because the dynamics is a deterministic function of ℓ, the first
 //! exact repeat T_n = T_m (m < n) proves a limit cycle with transient m and period n − m
-//! (spec §7). Every earlier T-state is kept, not only the last few, so long periods are found.
+//! (docs/model.md §8.1). Every earlier T-state is kept, not only the last few, so long periods
+//! are found.
 
 use std::collections::HashMap;
 
