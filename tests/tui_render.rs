@@ -66,6 +66,110 @@ fn snapshot_help_and_too_small() {
     a.update(Action::ToggleHelp);
     insta::assert_snapshot!("help", screen(&a, 110, 34));
     insta::assert_snapshot!("too_small", screen(&app(16), 60, 12));
+    // Even at 40×10 the notice keeps the size it needs.
+    let small = screen(&app(16), 40, 10);
+    assert!(
+        small.contains("need 80×24") && small.contains("have 40×10"),
+        "{small}"
+    );
+}
+
+#[test]
+fn at_80x24_the_hints_keep_help_and_quit_and_the_help_scrolls() {
+    let mut a = app(16);
+    let s = screen(&a, 80, 24);
+    insta::assert_snapshot!("start_80x24", s);
+    let hints = s.lines().last().unwrap();
+    assert!(
+        hints.contains("? help") && hints.contains("q quit"),
+        "{hints}"
+    );
+    // The status bar fits 80 columns with the mode, the play speed, ε and the cycle.
+    let status = s.lines().nth(21).unwrap();
+    assert!(status.chars().count() <= 80);
+    for want in ["PAUSED", "10/s", "ε +0.0000", "cycle 0"] {
+        assert!(status.contains(want), "{want}: {status}");
+    }
+    a.update(Action::ToggleHelp);
+    let first = screen(&a, 80, 24);
+    assert!(first.contains("↓ for more"), "{first}");
+    assert!(first.contains("one whole avalanche"));
+    a.update(Action::Scroll(10_000));
+    let last = screen(&a, 80, 24);
+    assert!(last.contains("end of the list"), "{last}");
+    // The last group and the notes are reachable.
+    assert!(
+        last.contains("quit") && last.contains("Rebind keys"),
+        "{last}"
+    );
+}
+
+#[test]
+fn a_tour_at_80x24_shows_its_title_caption_and_next_key() {
+    let sc =
+        qmep::scenario::Scenario::load("scenarios/01-first-plastic-event.ron".as_ref()).unwrap();
+    let a = App::with_scenario(sc, Keymap::default(), Theme::default()).unwrap();
+    let s = screen(&a, 80, 24);
+    insta::assert_snapshot!("tour_80x24", s);
+    assert!(s.starts_with(" The first plastic event"), "{s}");
+    assert!(s.contains("tour step 0/5 · paused · n next step"), "{s}");
+    // The whole caption is on screen: its last words show.
+    assert!(s.contains("slips."), "{s}");
+    assert!(s.lines().last().unwrap().starts_with("n next step"), "{s}");
+}
+
+#[test]
+fn no_color_legends_tell_series_apart_by_marker() {
+    let mut a = trained();
+    a.update(Action::Sim(Step::Half));
+    a.settle();
+    a.update(Action::Sim(Step::Readout));
+    a.settle();
+    a.theme.mode = ColorMode::Mono;
+    a.theme = Theme {
+        mode: ColorMode::Mono,
+        ..a.theme
+    };
+    a.view = View::Distances;
+    let s = screen(&a, 120, 40);
+    insta::assert_snapshot!("distances_mono", s);
+    // Every series in the legend, each with its own marker, also in the plot.
+    for (m, name) in [
+        ('●', "d_st #1 T+"),
+        ('○', "d_m #1 T+"),
+        ('■', "d_st #2 T′+"),
+        ('□', "d_m #2 T′+"),
+    ] {
+        assert!(s.contains(&format!("{m} {name}")), "{m} {name}:\n{s}");
+        assert!(s.matches(m).count() >= 2, "{m} is drawn on the plot too");
+    }
+    assert!(
+        s.contains("distances to the start state (#1 T, #2 T′)"),
+        "{s}"
+    );
+    assert!(s.contains("ε_R") && s.contains(" d"), "axis titles");
+}
+
+#[test]
+fn the_map_scales_to_its_panel_and_the_presentation_gives_it_the_screen() {
+    let a = app(32);
+    let zoom_of = |s: &str| {
+        s.lines()
+            .find_map(|l| {
+                l.split_whitespace()
+                    .find(|w| w.starts_with('×') || w.starts_with("1/"))
+                    .map(str::to_string)
+            })
+            .unwrap()
+    };
+    assert_eq!(zoom_of(&screen(&a, 120, 40)), "×1");
+    assert_eq!(zoom_of(&screen(&a, 200, 60)), "×2");
+    let mut b = app(32);
+    b.update(Action::TogglePresent);
+    let s = screen(&b, 200, 60);
+    insta::assert_snapshot!("present_200x60", s);
+    assert_eq!(zoom_of(&s), "×3");
+    assert!(!s.contains("cell ("), "no inspector in the presentation");
 }
 
 #[test]
@@ -77,10 +181,11 @@ fn heat_map_colours_follow_the_field() {
     let mut t = Terminal::new(TestBackend::new(100, 30)).unwrap();
     t.draw(|f| f.render_widget(&a, f.area())).unwrap();
     let buf = t.backend().buffer();
-    // The map starts inside the left panel's border; its cells are half blocks in colour.
+    // The map starts inside the left panel's border, under the header line; its cells are half
+    // blocks in colour.
     let (mut colours, mut blocks) = (std::collections::BTreeSet::new(), 0);
-    for y in 1..5 {
-        for x in 1..9 {
+    for y in 2..20 {
+        for x in 1..40 {
             let c = &buf[(x, y)];
             if c.symbol() == "▀" {
                 blocks += 1;

@@ -80,12 +80,12 @@ fn explorer_in_tmux_start_step_help_save_quit() {
         "1"
     );
     tmux(&["send-keys", "-t", &session, "?"]);
-    wait_for(&session, "keys (? or esc closes)", 10);
+    wait_for(&session, "esc closes", 10);
     tmux(&["send-keys", "-t", &session, "Escape"]);
     tmux(&["send-keys", "-t", &session, "a"]);
     wait_for(&session, "avalanche of", 10);
     tmux(&["send-keys", "-t", &session, "s"]);
-    wait_for(&session, "saved 1 steps", 10);
+    wait_for(&session, "saved 1 step to", 10);
     tmux(&["send-keys", "-t", &session, "q"]);
     let screen = wait_for(&session, "EXIT=", 10);
     assert!(screen.contains("EXIT=0"), "{screen}");

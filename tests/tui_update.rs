@@ -157,12 +157,118 @@ fn parameters_change_from_inside() {
     a.prompt_key(None, true, false);
     assert_eq!(a.session.protocol().readout_max, 0.06);
     assert_eq!(a.session.protocol().readout_points, 5);
-    // A bad value is refused with a message, and nothing changes.
+    // A bad value is refused with a message in the prompt, which stays open with the text.
     key(&mut a, 'A');
     a.prompt_key(Some('.'), false, false);
     a.prompt_key(None, true, false);
-    assert!(a.status.contains("not a strain"), "{}", a.status);
+    let p = a.prompt.as_ref().expect("the prompt stays open");
+    assert_eq!(p.text, ".");
+    assert!(
+        p.error.as_deref().unwrap().contains("not a number"),
+        "{p:?}"
+    );
     assert_eq!(a.session.protocol().amplitude, 0.05);
+}
+
+fn type_in(a: &mut App, text: &str) {
+    for c in text.chars() {
+        a.prompt_key(Some(c), false, false);
+    }
+}
+
+#[test]
+fn prompts_take_numbers_as_rust_parses_them_and_never_drop_characters() {
+    let mut a = app();
+    key(&mut a, 'A');
+    type_in(&mut a, "4e-2");
+    assert_eq!(a.prompt.as_ref().unwrap().text, "4e-2");
+    a.prompt_key(None, true, false);
+    assert!(a.prompt.is_none());
+    assert_eq!(a.session.protocol().amplitude, 0.04);
+    key(&mut a, 'A');
+    type_in(&mut a, ".05");
+    a.prompt_key(None, true, false);
+    assert_eq!(a.session.protocol().amplitude, 0.05);
+    // A negative amplitude parses but is refused, with the reason; nothing changes.
+    key(&mut a, 'A');
+    type_in(&mut a, "-0.03");
+    a.prompt_key(None, true, false);
+    let p = a.prompt.as_ref().unwrap();
+    assert_eq!(p.text, "-0.03");
+    assert!(p.error.as_deref().unwrap().contains("≥ 0"), "{p:?}");
+    assert_eq!(a.session.protocol().amplitude, 0.05);
+    // Out of the engine's range: the session's refusal stays in the prompt.
+    a.prompt.as_mut().unwrap().text = "1e9".into();
+    a.prompt_key(None, true, false);
+    assert!(a.prompt.as_ref().unwrap().error.is_some());
+    a.update(Action::Cancel);
+    assert!(a.prompt.is_none());
+    // "-1" is no cycle number.
+    key(&mut a, 'g');
+    type_in(&mut a, "-1");
+    a.prompt_key(None, true, false);
+    let p = a.prompt.as_ref().unwrap();
+    assert_eq!(p.text, "-1");
+    assert!(p.error.is_some());
+    a.update(Action::Cancel);
+    // The training budget has its key now.
+    key(&mut a, 'B');
+    type_in(&mut a, "2e3");
+    a.prompt_key(None, true, false);
+    assert_eq!(a.session.protocol().max_cycles, 2000);
+    assert_eq!(
+        a.session.log().last().unwrap().step,
+        Step::SetMaxCycles(2000)
+    );
+    // Too long: refused with a message, the text stays as it was.
+    key(&mut a, 'A');
+    type_in(&mut a, &"1".repeat(45));
+    let p = a.prompt.as_ref().unwrap();
+    assert_eq!(p.text.len(), qmep::tui::app::MAX_PROMPT);
+    assert!(p.error.as_deref().unwrap().contains("at most"));
+}
+
+#[test]
+fn messages_read_as_english() {
+    let mut a = app();
+    key(&mut a, 'e');
+    assert!(a.status.starts_with("one slip at ε"), "{}", a.status);
+    key(&mut a, 'a');
+    let size = a.session.avalanches().last().unwrap().size;
+    let want = if size == 1 {
+        "avalanche of 1 slip ".to_string()
+    } else {
+        format!("avalanche of {size} slips ")
+    };
+    assert!(a.status.starts_with(&want), "{}", a.status);
+    key(&mut a, 't');
+    assert!(
+        a.status.starts_with("limit cycle of period"),
+        "{}",
+        a.status
+    );
+    assert!(!a.status.contains("plastic1"), "{}", a.status);
+    a.update(Action::Sim(Step::SetReadout {
+        max: 0.08,
+        points: 200,
+    }));
+    a.update(Action::Sim(Step::Readout));
+    a.tick(std::time::Duration::ZERO, std::time::Instant::now());
+    a.update(Action::Cancel);
+    assert!(
+        a.status.starts_with("read-out cancelled after") && a.status.ends_with("of 200 points"),
+        "{}",
+        a.status
+    );
+    a.update(Action::Sim(Step::Cycles(50)));
+    a.tick(std::time::Duration::ZERO, std::time::Instant::now());
+    a.update(Action::Cancel);
+    assert!(
+        a.status.starts_with("50 cycles cancelled at ε"),
+        "{}",
+        a.status
+    );
+    assert!(!a.status.contains("engine"), "{}", a.status);
 }
 
 #[test]
@@ -234,28 +340,234 @@ fn a_tour_plays_to_its_pauses_and_saves_a_replayable_scenario() {
     let rep = qmep::scenario::replay(&back).unwrap();
     assert_eq!(rep.divergence, None);
     assert_eq!(rep.matched, 2);
-    // An own step leaves the tour.
+    // An own step is a detour: the tour stays, and n goes back to its exact state.
+    let at_tour = a.session.state_hash();
     key(&mut a, 'a');
-    assert!(a.tour.is_none());
+    assert!(a.tour.is_some() && a.detoured());
+    key(&mut a, 'n');
+    assert!(!a.detoured());
+    assert_eq!(a.tour.as_ref().unwrap().pos, 2);
+    assert_eq!(a.session.state_hash(), at_tour);
+}
+
+fn tour(name: &str) -> App {
+    let sc = Scenario::load(format!("scenarios/{name}").as_ref()).unwrap();
+    App::with_scenario(sc, Keymap::default(), Theme::default()).unwrap()
+}
+
+fn press(a: &mut App, code: KeyCode) {
+    let act = a.keymap.lookup(a.context(), KeyEvent::from(code));
+    if let Some(act) = act {
+        a.update(act);
+    }
 }
 
 #[test]
-fn export_writes_the_visible_data_and_the_screen() {
+fn a_tour_survives_every_stray_key() {
+    let mut a = tour("01-first-plastic-event.ron");
+    key(&mut a, 'n');
+    key(&mut a, 'n');
+    let pos = a.tour.as_ref().unwrap().pos;
+    let at = a.session.state_hash();
+    // Stray keys while paused on the tour: each leaves a detour, never the tour.
+    for c in ['a', '1', '2', '3', 'u', 'e', ']', 'p', 'b'] {
+        key(&mut a, c);
+        assert!(a.tour.is_some(), "{c} ended the tour");
+    }
+    for code in [KeyCode::Enter, KeyCode::Esc, KeyCode::Backspace] {
+        press(&mut a, code);
+        a.settle();
+        assert!(a.tour.is_some(), "{code:?} ended the tour");
+    }
+    assert!(a.detoured());
+    key(&mut a, 'n');
+    assert_eq!(a.tour.as_ref().unwrap().pos, pos);
+    assert_eq!(a.session.state_hash(), at, "back on the tour, exactly");
+    // Stray keys while a tour step runs: refused or cancelling, the tour stays.
+    a.update(Action::TourNext);
+    for c in ['a', 't', '3', 'u', 'g'] {
+        key(&mut a, c);
+        assert!(a.tour.is_some());
+    }
+    a.update(Action::Cancel);
+    a.update(Action::Cancel);
+    press(&mut a, KeyCode::Home);
+    a.settle();
+    let t = a.tour.as_ref().unwrap();
+    assert_eq!(t.pos, 0, "home restarts the tour");
+    assert!(!a.detoured());
+    assert_eq!(a.session.log().len(), 0);
+    // Previous step: back to exactly the state after the step before.
+    key(&mut a, 'n');
+    let one = a.session.state_hash();
+    key(&mut a, 'n');
+    key(&mut a, 'N');
+    assert_eq!(a.tour.as_ref().unwrap().pos, 1);
+    assert_eq!(a.session.state_hash(), one);
+    // Only quitting leaves.
+    key(&mut a, 'q');
+    assert!(a.quit);
+}
+
+#[test]
+fn the_picker_opens_a_shipped_tour() {
     let mut a = app();
-    key(&mut a, 'a');
     let dir = tempfile::tempdir().unwrap();
     a.out_dir = dir.path().to_path_buf();
-    a.last_screen = "screen text\n".into();
+    key(&mut a, 'O');
+    assert_eq!(a.context(), Context::Picker);
+    let p = a.picker.as_ref().unwrap();
+    let k = p
+        .entries
+        .iter()
+        .position(|e| e.file.starts_with("06-"))
+        .unwrap();
+    for _ in 0..k {
+        press(&mut a, KeyCode::Down);
+    }
+    press(&mut a, KeyCode::Enter);
+    assert!(a.picker.is_none());
+    let t = a.tour.as_ref().unwrap();
+    assert!(
+        t.scenario.name.to_lowercase().contains("amplitude"),
+        "{}",
+        t.scenario.name
+    );
+    assert_eq!(a.session.lattice().size(), t.scenario.params.size);
+}
+
+#[test]
+fn esc_then_a_key_typed_fast_is_both_keys() {
+    use ratatui::crossterm::event::Event;
+    let mut a = app();
+    key(&mut a, '?');
+    // The terminal reports "Esc a" typed fast as Alt+a.
+    qmep::tui::run::handle(
+        &mut a,
+        Event::Key(KeyEvent::new(KeyCode::Char('a'), KeyModifiers::ALT)),
+    );
+    a.settle();
+    assert!(!a.help, "esc closed the help");
+    assert_eq!(a.session.avalanches().len(), 1, "and a ran an avalanche");
+}
+
+#[test]
+fn help_scrolls_within_its_bounds() {
+    let mut a = app();
+    key(&mut a, '?');
+    a.help_max.set(12);
+    press(&mut a, KeyCode::Down);
+    press(&mut a, KeyCode::Down);
+    assert_eq!(a.help_scroll, 2);
+    press(&mut a, KeyCode::PageDown);
+    assert_eq!(a.help_scroll, 12);
+    press(&mut a, KeyCode::PageUp);
+    press(&mut a, KeyCode::PageUp);
+    assert_eq!(a.help_scroll, 0);
+    // Any other key closes it.
+    key(&mut a, 'a');
+    assert!(!a.help);
+}
+
+#[test]
+fn mouse_clicks_reach_every_row_and_the_wheel_zooms() {
+    use ratatui::crossterm::event::{Event, MouseButton, MouseEvent, MouseEventKind};
+    let mut a = app();
+    // As the map was drawn: at (1, 1), zoom ×1, so one terminal row holds two lattice rows.
+    a.map_area
+        .set((ratatui::layout::Rect::new(1, 1, 8, 4), 1, 0, 0));
+    let click = |a: &mut App, col, row| {
+        qmep::tui::run::handle(
+            a,
+            Event::Mouse(MouseEvent {
+                kind: MouseEventKind::Down(MouseButton::Left),
+                column: col,
+                row,
+                modifiers: KeyModifiers::NONE,
+            }),
+        );
+    };
+    click(&mut a, 3, 2);
+    assert_eq!(a.cursor, (2, 2));
+    click(&mut a, 3, 2);
+    assert_eq!(a.cursor, (2, 3), "a second click reaches the lower row");
+    click(&mut a, 3, 2);
+    assert_eq!(a.cursor, (2, 2));
+    let wheel = |a: &mut App, kind| {
+        qmep::tui::run::handle(
+            a,
+            Event::Mouse(MouseEvent {
+                kind,
+                column: 0,
+                row: 0,
+                modifiers: KeyModifiers::NONE,
+            }),
+        );
+    };
+    wheel(&mut a, MouseEventKind::ScrollUp);
+    assert_eq!(a.zoom, 2);
+    wheel(&mut a, MouseEventKind::ScrollDown);
+    wheel(&mut a, MouseEventKind::ScrollDown);
+    assert_eq!(a.zoom, -2);
+}
+
+#[test]
+fn c_offers_diverging_maps_on_signed_fields() {
+    let mut a = app();
+    assert!(a.field.signed());
+    let seq = a.theme.palette;
+    key(&mut a, 'c');
+    assert_eq!(a.theme.palette, seq, "the sequential map is left alone");
+    assert!(a.status.contains("purple–orange"), "{}", a.status);
+    a.field = Field::Slips;
+    key(&mut a, 'c');
+    assert_ne!(a.theme.palette, seq);
+}
+
+#[test]
+fn export_writes_every_panel_a_png_and_the_screen() {
+    let mut a = app();
+    key(&mut a, 't');
+    key(&mut a, 'r');
+    let dir = tempfile::tempdir().unwrap();
+    a.out_dir = dir.path().to_path_buf();
+    let mut term = ratatui::Terminal::new(ratatui::backend::TestBackend::new(100, 30)).unwrap();
+    let done = term.draw(|f| f.render_widget(&a, f.area())).unwrap();
+    a.last_screen = Some(done.buffer.clone());
     key(&mut a, 'x');
+    assert!(a.status.starts_with("exported to"), "{}", a.status);
     assert!(a.status.contains("export-001"), "{}", a.status);
     let d = dir.path().join("export-001");
-    for f in ["lattice.csv", "loop.csv", "histograms.csv", "screen.txt"] {
+    for f in [
+        "lattice.csv",
+        "loop.csv",
+        "histograms.csv",
+        "distances.csv",
+        "avalanches.csv",
+        "what_if.csv",
+        "screen.txt",
+        "screen.ans",
+        "view.png",
+    ] {
         assert!(d.join(f).exists(), "{f}");
     }
     let lat = std::fs::read_to_string(d.join("lattice.csv")).unwrap();
     assert_eq!(lat.lines().count(), 1 + 64);
-    assert_eq!(
-        std::fs::read_to_string(d.join("screen.txt")).unwrap(),
-        "screen text\n"
-    );
+    assert!(lat.starts_with("x,y,branch,"), "{lat}");
+    let ava = std::fs::read_to_string(d.join("avalanches.csv")).unwrap();
+    assert!(ava.starts_with("index,cycle,strain,size,trigger_x,trigger_y"));
+    // Read-out amplitudes are the grid's numbers: 0.02, 0.04, 0.06, 0.08.
+    let dist = std::fs::read_to_string(d.join("distances.csv")).unwrap();
+    let eps: Vec<&str> = dist
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(4).unwrap())
+        .collect();
+    assert_eq!(eps, ["0.02", "0.04", "0.06", "0.08"]);
+    let screen = std::fs::read_to_string(d.join("screen.txt")).unwrap();
+    assert!(screen.contains("stress–strain loop"), "{screen}");
+    let ans = std::fs::read_to_string(d.join("screen.ans")).unwrap();
+    assert!(ans.contains("\x1b[") && ans.contains("stress–strain loop"));
+    let png = std::fs::read(d.join("view.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
 }

@@ -57,6 +57,7 @@ pub fn build_app(args: &TuiArgs) -> Result<(App, u32), CliError> {
         mode: cfg
             .color_mode(true)
             .map_err(|e| CliError::input(format!("--colors: {e}")))?,
+        ..Theme::default()
     };
     let fps = args.fps.unwrap_or(cfg.ui.fps);
     if !(1..=60).contains(&fps) {
@@ -91,5 +92,19 @@ pub fn run(args: TuiArgs) -> Result<(), CliError> {
              or use `qmep replay FILE.ron` to re-run a scenario headless (`qmep --help` lists all commands)",
         ));
     }
-    crate::tui::run(&mut app, fps).map_err(CliError::run)
+    match crate::tui::run(&mut app, fps).map_err(CliError::run)? {
+        None => Ok(()),
+        // The shell convention: killed by signal s exits with 128 + s (SIGTERM: 143).
+        Some(sig) => Err(CliError {
+            message: format!(
+                "stopped by {} (the terminal is restored)",
+                if sig == signal_hook::consts::SIGTERM {
+                    "SIGTERM"
+                } else {
+                    "SIGHUP"
+                }
+            ),
+            code: 128 + sig,
+        }),
+    }
 }

@@ -84,7 +84,8 @@ pub struct Panel {
 
 static FONT: Once = Once::new();
 
-fn register_font() {
+/// Registers the bundled DejaVu Sans as plotters' "sans-serif" (once per process).
+pub fn register_font() {
     FONT.call_once(|| {
         let _ = plotters::style::register_font(
             "sans-serif",

@@ -29,8 +29,20 @@ pub enum Action {
     Slower,
     /// Cancel the running command; close a popup.
     Cancel,
-    /// Continue the guided tour by one step.
+    /// Continue the guided tour by one step (after a detour: go back to the tour's state).
     TourNext,
+    /// Go back one step of the guided tour.
+    TourBack,
+    /// Open the scenario picker (the shipped tours and the saved sessions).
+    OpenPicker,
+    /// Scroll the help or move in the picker by this many lines.
+    Scroll(i32),
+    /// Open the scenario chosen in the picker.
+    Confirm,
+    /// Map and one plot on the whole screen, or back to all panels.
+    TogglePresent,
+    /// Ask for the training budget of "until limit cycle" (cycles).
+    PromptBudget,
     /// ε_T up by the amplitude increment.
     AmplitudeUp,
     /// ε_T down by the amplitude increment.
@@ -59,7 +71,7 @@ pub enum Action {
     NextView,
     /// Show or hide the Preisach-like prediction on the distance panel.
     TogglePreisach,
-    /// Next colour map.
+    /// Next colour map (a diverging one when the field is signed).
     NextPalette,
     /// Export the visible panels' data and a text capture of the screen.
     Export,

@@ -21,13 +21,57 @@ pub fn field_data(app: &App, field: Field) -> FieldData {
                 .collect()
         }
         Field::Stress => (0..n2).map(|i| lat.stress(i)).collect(),
+        Field::DeltaStress => delta_stress(app),
         Field::XPlus => (0..n2).map(|i| lat.x_plus(i)).collect(),
         Field::XMinus => (0..n2).map(|i| lat.x_minus(i)).collect(),
         Field::Footprint => s.footprint().iter().map(|&c| c as f64).collect(),
         Field::Slips => s.slips_per_cell().iter().map(|&c| c as f64).collect(),
         Field::WhatIf => super::graph_panel::what_if_field(app),
     };
-    FieldData::new(n, v, field.signed())
+    let mut d = FieldData::new(n, v, field.signed());
+    if field == Field::DeltaStress {
+        // Scale by the cells that did not slip: the slipped ones saturate, and the far smaller
+        // Eshelby redistribution around them shows.
+        let fp = s.footprint();
+        let m = d
+            .values
+            .iter()
+            .zip(fp)
+            .filter(|(_, c)| **c == 0)
+            .fold(0.0f64, |m, (v, _)| m.max(v.abs()));
+        if m > 0.0 {
+            d.lo = -m;
+            d.hi = m;
+        }
+    }
+    d
+}
+
+/// σ now minus σ before the last step, per cell (zeros when the lattice size changed).
+pub fn delta_stress(app: &App) -> Vec<f64> {
+    let lat = app.session.lattice();
+    let n2 = lat.cells();
+    if app.stress_mark.len() != n2 {
+        return vec![0.0; n2];
+    }
+    (0..n2)
+        .map(|i| lat.stress(i) - app.stress_mark[i])
+        .collect()
+}
+
+/// Bins of the threshold and strength histograms.
+pub const HIST_BINS: usize = 24;
+
+/// Upper ends of the histogram panel's two x ranges: thresholds up to 3λ, strengths x± up to
+/// their largest value, between 3λ and 6λ.
+pub fn hist_tops(lambda: f64, x_plus: &[f64], x_minus: &[f64]) -> (f64, f64) {
+    let top = lambda * 3.0;
+    let xtop = x_plus
+        .iter()
+        .chain(x_minus)
+        .fold(top, |a, &b| a.max(b))
+        .min(top * 2.0);
+    (top, xtop)
 }
 
 /// Normalised histogram (density) as a step line: points at bin edges.

@@ -94,6 +94,40 @@ pub struct HeatMap<'a> {
     pub origin: (usize, usize),
     /// Cursor cell, drawn highlighted.
     pub cursor: Option<(usize, usize)>,
+    /// Cells to mark with a dot (the last avalanche), row-major.
+    pub marks: Option<&'a [bool]>,
+}
+
+/// Relative luminance (0 dark, 1 light) of a terminal colour; unknown colours count as dark.
+pub fn luma(c: Color) -> f64 {
+    let (r, g, b) = match c {
+        Color::Rgb(r, g, b) => (r, g, b),
+        Color::Indexed(i) if (16..232).contains(&i) => {
+            const STEPS: [u8; 6] = [0, 95, 135, 175, 215, 255];
+            let k = i - 16;
+            (
+                STEPS[(k / 36) as usize],
+                STEPS[(k / 6 % 6) as usize],
+                STEPS[(k % 6) as usize],
+            )
+        }
+        Color::Indexed(i) if i >= 232 => {
+            let v = 8 + 10 * (i - 232);
+            (v, v, v)
+        }
+        Color::White | Color::Gray | Color::LightYellow | Color::LightCyan => (230, 230, 230),
+        _ => (0, 0, 0),
+    };
+    (0.2126 * r as f64 + 0.7152 * g as f64 + 0.0722 * b as f64) / 255.0
+}
+
+/// Black on light colours, white on dark ones.
+pub fn contrast(c: Color) -> Color {
+    if luma(c) > 0.5 {
+        Color::Black
+    } else {
+        Color::White
+    }
 }
 
 impl HeatMap<'_> {
@@ -137,6 +171,17 @@ impl HeatMap<'_> {
             Some(k) => k == c,
         }
     }
+
+    fn marked(&self, c: (usize, usize)) -> bool {
+        let Some(m) = self.marks else { return false };
+        if self.zoom <= -2 {
+            let f = (-self.zoom) as usize;
+            (c.1..(c.1 + f).min(self.data.n))
+                .any(|y| (c.0..(c.0 + f).min(self.data.n)).any(|x| m[y * self.data.n + x]))
+        } else {
+            m.get(c.1 * self.data.n + c.0).copied().unwrap_or(false)
+        }
+    }
 }
 
 impl Widget for HeatMap<'_> {
@@ -153,23 +198,61 @@ impl Widget for HeatMap<'_> {
                     let u = self.data.unit(self.value(c));
                     let u = if self.data.signed { 0.5 + 0.5 * u } else { u };
                     let k = ((u * 4.0).round() as usize).min(4);
-                    let cell = &mut buf[pos];
-                    cell.set_char(if self.in_cursor(c) { '@' } else { SHADES[k] });
+                    let ch = if self.in_cursor(c) {
+                        '@'
+                    } else if self.marked(c) {
+                        '*'
+                    } else {
+                        SHADES[k]
+                    };
+                    buf[pos].set_char(ch);
                     continue;
                 }
                 let top = self.cell(tx as usize, 2 * ty as usize);
                 let bot = self.cell(tx as usize, 2 * ty as usize + 1);
                 let Some(t) = top else { continue };
-                let cell = &mut buf[pos];
-                cell.set_char('▀').set_fg(self.color(self.value(t)));
-                cell.set_bg(match bot {
+                let mut fg = self.color(self.value(t));
+                let mut bg = match bot {
                     Some(b) => self.color(self.value(b)),
                     None => Color::Reset,
-                });
-                if self.in_cursor(t) || bot.is_some_and(|b| self.in_cursor(b)) {
-                    // The cursor: a contrasting glyph on the cell's colours.
-                    let glyph = if self.in_cursor(t) { '▔' } else { '▁' };
-                    cell.set_char(glyph).set_fg(Color::White);
+                };
+                let mut ch = '▀';
+                let mark_t = self.marked(t);
+                let mark_b = bot.is_some_and(|b| self.marked(b));
+                if mark_t || mark_b {
+                    // A dot on the marked half's colour (the other half's colour gives way).
+                    let base = if mark_t { fg } else { bg };
+                    ch = if mark_t && !mark_b {
+                        '˙'
+                    } else if mark_b && !mark_t {
+                        '.'
+                    } else {
+                        ':'
+                    };
+                    bg = base;
+                    fg = contrast(base);
+                }
+                // The cursor: its half painted in the colour that contrasts most with the cell,
+                // so it shows on light (ℓ = 0 on the diverging map) and dark cells alike.
+                if self.in_cursor(t) {
+                    let c = contrast(fg);
+                    if ch == '▀' {
+                        fg = c;
+                    } else {
+                        ch = '▀';
+                        fg = contrast(bg);
+                    }
+                }
+                if bot.is_some_and(|b| self.in_cursor(b)) {
+                    if ch != '▀' {
+                        ch = '▀';
+                        fg = bg;
+                    }
+                    bg = contrast(bg);
+                }
+                let cell = &mut buf[pos];
+                cell.set_char(ch).set_fg(fg).set_bg(bg);
+                if ch != '▀' {
                     cell.modifier.insert(Modifier::BOLD);
                 }
             }
@@ -219,6 +302,7 @@ mod tests {
             zoom: 1,
             origin: (0, 0),
             cursor: None,
+            marks: None,
         }
         .render(buf.area, &mut buf);
         let c0 = &buf[(0, 0)];
@@ -226,6 +310,56 @@ mod tests {
         assert_eq!(c0.fg, theme.seq(0.0));
         assert_eq!(c0.bg, theme.seq(1.0));
         assert_eq!(buf[(1, 0)].fg, theme.seq(1.0));
+    }
+
+    #[test]
+    fn the_cursor_contrasts_with_light_and_dark_cells() {
+        // A white (0 on the diverging map) and a dark cell, cursor on each in turn.
+        let d = FieldData::new(2, vec![0.0, 0.0, -1.0, -1.0], true);
+        let theme = Theme::default();
+        for (cursor, want_dark) in [((0, 0), true), ((0, 1), false)] {
+            let mut buf = Buffer::empty(Rect::new(0, 0, 2, 1));
+            HeatMap {
+                data: &d,
+                theme: &theme,
+                zoom: 1,
+                origin: (0, 0),
+                cursor: Some(cursor),
+                marks: None,
+            }
+            .render(buf.area, &mut buf);
+            let c = &buf[(0, 0)];
+            let shown = if cursor.1 == 0 { c.fg } else { c.bg };
+            let under = if cursor.1 == 0 {
+                theme.div(0.0)
+            } else {
+                theme.div(-1.0)
+            };
+            assert!(
+                (luma(shown) - luma(under)).abs() > 0.4,
+                "{shown:?} on {under:?}"
+            );
+            assert_eq!(luma(shown) < 0.5, want_dark);
+        }
+    }
+
+    #[test]
+    fn marked_cells_get_a_dot() {
+        let d = FieldData::new(2, vec![0.0, 1.0, 2.0, 3.0], false);
+        let theme = Theme::default();
+        let marks = [false, true, false, false];
+        let mut buf = Buffer::empty(Rect::new(0, 0, 2, 1));
+        HeatMap {
+            data: &d,
+            theme: &theme,
+            zoom: 1,
+            origin: (0, 0),
+            cursor: None,
+            marks: Some(&marks),
+        }
+        .render(buf.area, &mut buf);
+        assert_eq!(buf[(0, 0)].symbol(), "▀");
+        assert_eq!(buf[(1, 0)].symbol(), "˙");
     }
 
     #[test]

@@ -6,13 +6,15 @@ use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use super::action::Action;
 use crate::scenario::Step;
 
-/// Where a key is pressed: the main screen or the help popup.
+/// Where a key is pressed: the main screen, the help popup or the scenario picker.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Context {
     /// The panels.
     Main,
     /// The help popup is open.
     Help,
+    /// The scenario picker is open.
+    Picker,
 }
 
 /// One binding.
@@ -28,19 +30,15 @@ pub struct Binding {
     pub desc: &'static str,
     /// Help group.
     pub group: &'static str,
-    /// Shown in the hint bar.
-    pub hint: bool,
 }
 
-/// The default table, one binding a row: config name, action, keys, help group, description,
-/// and whether the hint bar shows it.
+/// The default table, one binding a row: config name, action, keys, help group, description.
 type Row = (
     &'static str,
     Action,
     &'static [&'static str],
     &'static str,
     &'static str,
-    bool,
 );
 
 use Action as A;
@@ -48,48 +46,55 @@ use Step as S;
 
 #[rustfmt::skip]
 const DEFAULTS: &[Row] = &[
-    ("slip",              A::Sim(S::Slip),            &["e", "."],         "step",     "one plastic event (slip)", false),
-    ("avalanche",         A::Sim(S::Avalanche),       &["a", "enter"],     "step",     "one whole avalanche", true),
-    ("quarter",           A::Sim(S::Quarter),         &["1"],              "step",     "quarter cycle (to ±ε_T or 0)", false),
-    ("half",              A::Sim(S::Half),            &["2"],              "step",     "half cycle", false),
-    ("cycle",             A::Sim(S::Cycle),           &["3"],              "step",     "full cycle", true),
-    ("until-limit-cycle", A::Sim(S::UntilLimitCycle), &["t"],              "step",     "train until a limit cycle", true),
-    ("readout",           A::Sim(S::Readout),         &["r"],              "step",     "parallel read-out from here", true),
-    ("play",              A::TogglePlay,              &["space"],          "step",     "play / pause (a tour, if open)", true),
-    ("tour-next",         A::TourNext,                &["n"],              "step",     "next step of the guided tour", false),
-    ("faster",            A::Faster,                  &[">"],              "step",     "play faster", false),
-    ("slower",            A::Slower,                  &["<"],              "step",     "play slower", false),
-    ("cancel",            A::Cancel,                  &["esc"],            "step",     "cancel a running step, close popup", false),
-    ("step-back",         A::StepBack,                &["backspace", "u"], "time",     "step back one avalanche", true),
-    ("rewind",            A::RewindStart,             &["home"],           "time",     "rewind to the prepared glass", false),
-    ("jump",              A::PromptJump,              &["g"],              "time",     "jump to cycle number…", false),
-    ("amplitude-up",      A::AmplitudeUp,             &["]"],              "protocol", "training amplitude ε_T up", false),
-    ("amplitude-down",    A::AmplitudeDown,           &["["],              "protocol", "training amplitude ε_T down", false),
-    ("amplitude",         A::PromptAmplitude,         &["A"],              "protocol", "set ε_T exactly…", false),
-    ("phase",             A::FlipPhase,               &["p"],              "protocol", "flip cycle phase (±ε_T first)", false),
-    ("readout-up",        A::ReadoutUp,               &["}"],              "protocol", "read-out range up", false),
-    ("readout-down",      A::ReadoutDown,             &["{"],              "protocol", "read-out range down", false),
-    ("readout-range",     A::PromptReadout,           &["R"],              "protocol", "set read-out range: max points…", false),
-    ("readout-phase",     A::FlipReadoutPhase,        &["P"],              "protocol", "flip read-out phase (in/out)", false),
-    ("pin",               A::Sim(S::PinReference),    &["b"],              "protocol", "pin this state as Δℓ reference", false),
-    ("next-field",        A::NextField,               &["f", "tab"],       "view",     "next lattice field", true),
-    ("prev-field",        A::PrevField,               &["F", "backtab"],   "view",     "previous lattice field", false),
-    ("next-view",         A::NextView,                &["v"],              "view",     "lower panel: hist / distances / log", true),
-    ("preisach",          A::TogglePreisach,          &["o"],              "view",     "Preisach prediction on the distances on/off", false),
-    ("left",              A::Move(-1, 0),             &["left", "h"],      "view",     "cursor left", false),
-    ("right",             A::Move(1, 0),              &["right", "l"],     "view",     "cursor right", false),
-    ("up",                A::Move(0, -1),             &["up", "k"],        "view",     "cursor up", false),
-    ("down",              A::Move(0, 1),              &["down", "j"],      "view",     "cursor down", false),
-    ("zoom-in",           A::ZoomIn,                  &["+", "="],         "view",     "zoom in", false),
-    ("zoom-out",          A::ZoomOut,                 &["-"],              "view",     "zoom out", false),
-    ("zoom-fit",          A::ZoomFit,                 &["0"],              "view",     "zoom to fit", false),
-    ("palette",           A::NextPalette,             &["c"],              "view",     "next colour map", false),
-    ("mouse",             A::ToggleMouse,             &["m"],              "view",     "mouse on/off (off: select text)", false),
-    ("export",            A::Export,                  &["x"],              "file",     "export panels (CSV) + screen text", true),
-    ("save",              A::Save,                    &["s"],              "file",     "save the session as a scenario", true),
-    ("help",              A::ToggleHelp,              &["?", "f1"],        "app",      "this help", true),
-    ("quit",              A::Quit,                    &["q", "ctrl+c"],    "app",      "quit", true),
+    ("slip",              A::Sim(S::Slip),            &["e", "."],         "step",     "one plastic event (slip)"),
+    ("avalanche",         A::Sim(S::Avalanche),       &["a", "enter"],     "step",     "one whole avalanche"),
+    ("quarter",           A::Sim(S::Quarter),         &["1"],              "step",     "quarter cycle (to ±ε_T or 0)"),
+    ("half",              A::Sim(S::Half),            &["2"],              "step",     "half cycle"),
+    ("cycle",             A::Sim(S::Cycle),           &["3"],              "step",     "full cycle"),
+    ("until-limit-cycle", A::Sim(S::UntilLimitCycle), &["t"],              "step",     "train until a limit cycle"),
+    ("readout",           A::Sim(S::Readout),         &["r"],              "step",     "parallel read-out from here"),
+    ("play",              A::TogglePlay,              &["space"],          "step",     "play / pause (a tour, if open)"),
+    ("tour-next",         A::TourNext,                &["n"],              "tour",     "next tour step (after a detour: back to the tour)"),
+    ("tour-back",         A::TourBack,                &["N"],              "tour",     "previous tour step"),
+    ("open",              A::OpenPicker,              &["O"],              "tour",     "open a scenario: the tours and your saves…"),
+    ("faster",            A::Faster,                  &[">"],              "step",     "play faster"),
+    ("slower",            A::Slower,                  &["<"],              "step",     "play slower"),
+    ("cancel",            A::Cancel,                  &["esc"],            "step",     "cancel a running step, close popup"),
+    ("step-back",         A::StepBack,                &["backspace", "u"], "time",     "step back one avalanche"),
+    ("rewind",            A::RewindStart,             &["home"],           "time",     "rewind to the prepared glass (in a tour: restart it)"),
+    ("jump",              A::PromptJump,              &["g"],              "time",     "jump to cycle number…"),
+    ("amplitude-up",      A::AmplitudeUp,             &["]"],              "protocol", "training amplitude ε_T up"),
+    ("amplitude-down",    A::AmplitudeDown,           &["["],              "protocol", "training amplitude ε_T down"),
+    ("amplitude",         A::PromptAmplitude,         &["A"],              "protocol", "set ε_T exactly…"),
+    ("phase",             A::FlipPhase,               &["p"],              "protocol", "flip cycle phase (±ε_T first)"),
+    ("readout-up",        A::ReadoutUp,               &["}"],              "protocol", "read-out range up"),
+    ("readout-down",      A::ReadoutDown,             &["{"],              "protocol", "read-out range down"),
+    ("readout-range",     A::PromptReadout,           &["R"],              "protocol", "set read-out range: max points…"),
+    ("readout-phase",     A::FlipReadoutPhase,        &["P"],              "protocol", "flip read-out phase (in/out)"),
+    ("budget",            A::PromptBudget,            &["B"],              "protocol", "set the training budget of t (cycles)…"),
+    ("pin",               A::Sim(S::PinReference),    &["b"],              "protocol", "pin this state as Δℓ reference"),
+    ("next-field",        A::NextField,               &["f", "tab"],       "view",     "next lattice field"),
+    ("prev-field",        A::PrevField,               &["F", "backtab"],   "view",     "previous lattice field"),
+    ("next-view",         A::NextView,                &["v"],              "view",     "next lower panel: histograms, distances, log, graph"),
+    ("present",           A::TogglePresent,           &["z"],              "view",     "presentation: the map and one plot, full screen"),
+    ("preisach",          A::TogglePreisach,          &["o"],              "view",     "Preisach prediction on the distances on/off"),
+    ("left",              A::Move(-1, 0),             &["left", "h"],      "view",     "cursor left"),
+    ("right",             A::Move(1, 0),              &["right", "l"],     "view",     "cursor right"),
+    ("up",                A::Move(0, -1),             &["up", "k"],        "view",     "cursor up"),
+    ("down",              A::Move(0, 1),              &["down", "j"],      "view",     "cursor down"),
+    ("zoom-in",           A::ZoomIn,                  &["+", "="],         "view",     "zoom in"),
+    ("zoom-out",          A::ZoomOut,                 &["-"],              "view",     "zoom out"),
+    ("zoom-fit",          A::ZoomFit,                 &["0"],              "view",     "zoom to fit"),
+    ("palette",           A::NextPalette,             &["c"],              "view",     "next colour map (diverging ones on signed fields)"),
+    ("mouse",             A::ToggleMouse,             &["m"],              "view",     "mouse on/off (off: select text)"),
+    ("export",            A::Export,                  &["x"],              "file",     "export: every panel's data, a PNG, the screen"),
+    ("save",              A::Save,                    &["s"],              "file",     "save the session as a scenario"),
+    ("help",              A::ToggleHelp,              &["?", "f1"],        "app",      "this help"),
+    ("quit",              A::Quit,                    &["q", "ctrl+c"],    "app",      "quit"),
 ];
+
+/// The help groups, in order.
+pub const GROUPS: [&str; 7] = ["step", "tour", "time", "protocol", "view", "file", "app"];
 
 /// The bindings in force.
 #[derive(Debug, Clone, PartialEq)]
@@ -101,7 +106,7 @@ impl Default for Keymap {
     fn default() -> Self {
         let bindings = DEFAULTS
             .iter()
-            .map(|&(name, action, keys, group, desc, hint)| Binding {
+            .map(|&(name, action, keys, group, desc)| Binding {
                 name,
                 action,
                 keys: keys
@@ -110,7 +115,6 @@ impl Default for Keymap {
                     .collect(),
                 desc,
                 group,
-                hint,
             })
             .collect();
         Keymap { bindings }
@@ -165,19 +169,52 @@ impl Keymap {
         Ok(())
     }
 
+    /// Whether a binding has this key.
+    pub fn is_bound(&self, k: KeyEvent) -> bool {
+        self.bindings
+            .iter()
+            .any(|b| b.keys.iter().any(|x| same_key(x, &k)))
+    }
+
     /// The action for a key in a context.
     pub fn lookup(&self, ctx: Context, k: KeyEvent) -> Option<Action> {
-        let a = self
+        // Paging keys are fixed in the popups (they scroll; there is nothing to rebind).
+        let page = match k.code {
+            KeyCode::PageUp => Some(Action::Scroll(-10)),
+            KeyCode::PageDown => Some(Action::Scroll(10)),
+            KeyCode::Home => Some(Action::Scroll(-10_000)),
+            KeyCode::End => Some(Action::Scroll(10_000)),
+            _ => None,
+        };
+        let bound = self
             .bindings
             .iter()
-            .find(|b| b.keys.iter().any(|x| same_key(x, &k)))?
-            .action;
+            .find(|b| b.keys.iter().any(|x| same_key(x, &k)))
+            .map(|b| b.action);
         match ctx {
-            Context::Main => Some(a),
-            // In the help only closing, quitting and scrolling mean something.
-            Context::Help => match a {
-                Action::ToggleHelp | Action::Cancel | Action::Quit => Some(a),
+            Context::Main => bound,
+            // In the help only closing, quitting and scrolling mean something; any other key
+            // closes it.
+            Context::Help => match (page, bound) {
+                (Some(p), _) => Some(p),
+                (_, Some(Action::Move(0, d))) => Some(Action::Scroll(d)),
+                (_, Some(a @ (Action::ToggleHelp | Action::Cancel | Action::Quit))) => Some(a),
                 _ => Some(Action::ToggleHelp),
+            },
+            Context::Picker => match (page, bound) {
+                _ if k.code == KeyCode::Enter => Some(Action::Confirm),
+                (Some(p), _) => Some(p),
+                (_, Some(Action::Move(0, d))) => Some(Action::Scroll(d)),
+                (
+                    _,
+                    Some(
+                        a @ (Action::OpenPicker
+                        | Action::Cancel
+                        | Action::Quit
+                        | Action::ToggleHelp),
+                    ),
+                ) => Some(a),
+                _ => None,
             },
         }
     }
@@ -192,35 +229,16 @@ impl Keymap {
             .unwrap_or_else(|| "unbound".into())
     }
 
-    /// The hint-bar entries: (keys, description) of the bindings marked as hints.
-    pub fn hints(&self) -> Vec<(String, &'static str)> {
-        self.bindings
-            .iter()
-            .filter(|b| b.hint && !b.keys.is_empty())
-            .map(|b| (key_name(&b.keys[0]), short(b.name)))
-            .collect()
-    }
-
     /// The help lines, grouped: (group, keys, description).
     pub fn help(&self) -> Vec<(&'static str, String, &'static str)> {
         let mut out = Vec::new();
-        for g in ["step", "time", "protocol", "view", "file", "app"] {
+        for g in GROUPS {
             for b in self.bindings.iter().filter(|b| b.group == g) {
                 let keys: Vec<String> = b.keys.iter().map(key_name).collect();
                 out.push((g, keys.join(" "), b.desc));
             }
         }
         out
-    }
-}
-
-fn short(name: &'static str) -> &'static str {
-    match name {
-        "until-limit-cycle" => "train",
-        "next-field" => "field",
-        "next-view" => "panel",
-        "step-back" => "back",
-        other => other,
     }
 }
 

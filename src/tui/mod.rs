@@ -14,6 +14,7 @@ pub mod data;
 pub mod export;
 pub mod graph_panel;
 pub mod heatmap;
+pub mod picker;
 pub mod run;
 pub mod view;
 

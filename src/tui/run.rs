@@ -3,7 +3,7 @@
 
 use std::io::{IsTerminal, Write};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use ratatui::DefaultTerminal;
@@ -51,8 +51,9 @@ pub fn buffer_text(b: &Buffer) -> String {
     s
 }
 
-/// Runs the explorer until the user quits. The terminal is restored on every way out.
-pub fn run(app: &mut App, fps: u32) -> Result<(), String> {
+/// Runs the explorer until the user quits. The terminal is restored on every way out. Returns
+/// the signal that ended it (SIGTERM, SIGHUP), if one did, so the caller can exit with 128 + it.
+pub fn run(app: &mut App, fps: u32) -> Result<Option<i32>, String> {
     if !have_terminal() {
         return Err(
             "the explorer needs a terminal (stdin and stdout are not a TTY); \
@@ -69,9 +70,9 @@ pub fn run(app: &mut App, fps: u32) -> Result<(), String> {
         prev(info);
     }));
     let _guard = Guard;
-    let stop = Arc::new(AtomicBool::new(false));
+    let stop = Arc::new(AtomicUsize::new(0));
     for sig in [signal_hook::consts::SIGTERM, signal_hook::consts::SIGHUP] {
-        let _ = signal_hook::flag::register(sig, stop.clone());
+        let _ = signal_hook::flag::register_usize(sig, stop.clone(), sig as usize);
     }
     // The flag lets the loop finish its frame, but a hung-up terminal can keep crossterm's
     // reader spinning on end-of-file inside `poll`, so the loop never looks at it (seen: a
@@ -89,14 +90,18 @@ pub fn run(app: &mut App, fps: u32) -> Result<(), String> {
             }
         });
     }
-    event_loop(terminal, app, fps, &stop)
+    event_loop(terminal, app, fps, &stop)?;
+    Ok(match stop.load(Ordering::SeqCst) {
+        0 => None,
+        s => Some(s as i32),
+    })
 }
 
 fn event_loop(
     mut terminal: DefaultTerminal,
     app: &mut App,
     fps: u32,
-    stop: &AtomicBool,
+    stop: &AtomicUsize,
 ) -> Result<(), String> {
     let frame = Duration::from_millis(1000 / fps.clamp(1, 60) as u64);
     let slice = frame.mul_f64(0.6);
@@ -104,7 +109,7 @@ fn event_loop(
     let mut mouse_on = false;
     let mut dirty = true;
     let mut last_draw = Instant::now() - frame;
-    while !app.quit && !stop.load(Ordering::Relaxed) {
+    while !app.quit && stop.load(Ordering::Relaxed) == 0 {
         if app.mouse != mouse_on {
             if app.mouse {
                 execute!(std::io::stdout(), EnableMouseCapture).map_err(io)?;
@@ -117,7 +122,7 @@ fn event_loop(
             let done = terminal
                 .draw(|f| f.render_widget(&*app, f.area()))
                 .map_err(io)?;
-            app.last_screen = buffer_text(done.buffer);
+            app.last_screen = Some(done.buffer.clone());
             last_draw = Instant::now();
             dirty = false;
         }
@@ -154,6 +159,7 @@ pub fn handle(app: &mut App, ev: Event) -> bool {
     match ev {
         Event::Key(k) if k.kind == KeyEventKind::Press => {
             if app.prompt.is_some() {
+                let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
                 match k.code {
                     KeyCode::Esc => app.update(Action::Cancel),
                     KeyCode::Enter => {
@@ -162,37 +168,60 @@ pub fn handle(app: &mut App, ev: Event) -> bool {
                     KeyCode::Backspace => {
                         app.prompt_key(None, false, true);
                     }
-                    KeyCode::Char('c') if k.modifiers.contains(KeyModifiers::CONTROL) => {
-                        app.update(Action::Quit)
+                    KeyCode::Char('c') if ctrl => app.update(Action::Quit),
+                    KeyCode::Char('u') if ctrl => {
+                        if let Some(p) = &mut app.prompt {
+                            p.text.clear();
+                            p.error = None;
+                        }
                     }
                     KeyCode::Char(c) => {
                         app.prompt_key(Some(c), false, false);
                     }
-                    _ => {}
+                    _ => {
+                        if let Some(p) = &mut app.prompt {
+                            p.error = Some(
+                                "type the value, then enter; backspace deletes, esc cancels".into(),
+                            );
+                        }
+                    }
                 }
                 return true;
             }
-            match app.keymap.lookup(app.context(), k) {
-                Some(a) => app.update(a),
-                // A fast "Esc, key" arrives as Alt+key: treat it as the two keys it was.
-                None if k.modifiers.contains(KeyModifiers::ALT) => {
-                    app.update(Action::Cancel);
-                    let plain = KeyEvent::new(k.code, k.modifiers - KeyModifiers::ALT);
-                    if let Some(a) = app.keymap.lookup(app.context(), plain) {
-                        app.update(a);
-                    }
+            // A fast "Esc, key" arrives as Alt+key: unless Alt+key is bound, it is the two keys
+            // it was (checked before the context, which maps any key in the help to "close").
+            if k.modifiers.contains(KeyModifiers::ALT) && !app.keymap.is_bound(k) {
+                app.update(Action::Cancel);
+                let plain = KeyEvent::new(k.code, k.modifiers - KeyModifiers::ALT);
+                if let Some(a) = app.keymap.lookup(app.context(), plain) {
+                    app.update(a);
                 }
-                None => {}
+                return true;
+            }
+            if let Some(a) = app.keymap.lookup(app.context(), k) {
+                app.update(a);
             }
             true
         }
-        Event::Mouse(m) => {
-            if let MouseEventKind::Down(MouseButton::Left) = m.kind {
+        Event::Mouse(m) => match m.kind {
+            MouseEventKind::Down(MouseButton::Left) => {
                 app.update(Action::Click(m.column, m.row));
-                return true;
+                true
             }
-            false
-        }
+            MouseEventKind::ScrollUp | MouseEventKind::ScrollDown => {
+                let up = matches!(m.kind, MouseEventKind::ScrollUp);
+                let a = if app.help || app.picker.is_some() {
+                    Action::Scroll(if up { -3 } else { 3 })
+                } else if up {
+                    Action::ZoomIn
+                } else {
+                    Action::ZoomOut
+                };
+                app.update(a);
+                true
+            }
+            _ => false,
+        },
         Event::Resize(..) => true,
         _ => false,
     }

@@ -47,6 +47,37 @@ impl Palette {
     }
 }
 
+/// A colour map for signed fields, centred on 0.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Diverging {
+    /// Red (positive) to blue (negative), the default.
+    RedBlue,
+    /// Orange (positive) to purple (negative): colour-blind safe.
+    PurpleOrange,
+    /// Brown (positive) to green (negative).
+    BrownGreen,
+}
+
+impl Diverging {
+    /// The next one (`c` on a signed field).
+    pub fn next(self) -> Diverging {
+        match self {
+            Diverging::RedBlue => Diverging::PurpleOrange,
+            Diverging::PurpleOrange => Diverging::BrownGreen,
+            Diverging::BrownGreen => Diverging::RedBlue,
+        }
+    }
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Diverging::RedBlue => "red–blue",
+            Diverging::PurpleOrange => "purple–orange (colour-blind safe)",
+            Diverging::BrownGreen => "brown–green",
+        }
+    }
+}
+
 /// How colours reach the terminal.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ColorMode {
@@ -81,6 +112,8 @@ pub struct Theme {
     pub palette: Palette,
     /// The colour mode.
     pub mode: ColorMode,
+    /// The map of signed fields.
+    pub diverging: Diverging,
 }
 
 impl Default for Theme {
@@ -88,6 +121,7 @@ impl Default for Theme {
         Theme {
             palette: Palette::Viridis,
             mode: ColorMode::TrueColor,
+            diverging: Diverging::RedBlue,
         }
     }
 }
@@ -125,15 +159,25 @@ impl Theme {
         self.emit(g.eval_continuous(t))
     }
 
-    /// Diverging colour for t in [−1, 1] (0 is white-ish).
+    /// Diverging colour for t in [−1, 1] (0 is white-ish, positive warm).
     pub fn div(&self, t: f64) -> Color {
         let t = if t.is_finite() {
             t.clamp(-1.0, 1.0)
         } else {
             0.0
         };
-        // RED_BLUE goes red (0) → blue (1); positive values are red.
-        self.emit(colorous::RED_BLUE.eval_continuous(0.5 - 0.5 * t))
+        let g = match self.diverging {
+            Diverging::RedBlue => colorous::RED_BLUE,
+            Diverging::PurpleOrange => colorous::PURPLE_ORANGE,
+            Diverging::BrownGreen => colorous::BROWN_GREEN,
+        };
+        // Positive values take the warm end: red and brown sit at 0 of their gradients,
+        // orange at 1 of PURPLE_ORANGE.
+        let u = match self.diverging {
+            Diverging::RedBlue | Diverging::BrownGreen => 0.5 - 0.5 * t,
+            Diverging::PurpleOrange => 0.5 + 0.5 * t,
+        };
+        self.emit(g.eval_continuous(u))
     }
 
     /// A distinct colour for series k (curves, markers).

@@ -1,50 +1,53 @@
-//! Read-out distances d_st and d_m against ε_R, with the Preisach-like prediction.
+//! Read-out distances d_st and d_m against ε_R, with the Preisach-like prediction. Each read-out
+//! is measured against the state it started from (T at a cycle end, T′ half a cycle later); the
+//! title names them. Read-outs are told apart by marker shape, d_st from d_m by filled and
+//! hollow markers.
 
 use ratatui::buffer::Buffer;
-use ratatui::layout::{Constraint, Rect};
-use ratatui::style::Style;
-use ratatui::symbols::Marker;
-use ratatui::text::Span;
-use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Widget};
+use ratatui::layout::Rect;
+use ratatui::widgets::Widget;
 
 use super::panel;
+use super::plot::{Axis, Plot, Series, vline};
+use crate::scenario::session::Readout;
 use crate::tui::app::App;
 
-/// How a distance curve is drawn.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Look {
-    /// A line (simulated d_st).
-    Line,
-    /// Dots joined by a line (simulated d_m).
-    Dots,
-    /// Points only (the Preisach prediction).
-    Blocks,
-}
+/// Markers of the last three read-outs: (d_st, d_m, Preisach).
+const MARKS: [(char, char, char); 3] = [('●', '○', '×'), ('■', '□', '+'), ('▲', '△', '*')];
 
-/// A distance curve: name, points, colour index, look.
-type Curve = (String, Vec<(f64, f64)>, usize, Look);
+/// "T+", "T′−": the start state and the read-out's direction.
+pub fn tag(r: &Readout) -> String {
+    format!(
+        "{}{}",
+        if r.antipode { "T′" } else { "T" },
+        if r.phase > 0 { "+" } else { "−" }
+    )
+}
 
 pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     let ros = app.session.readouts();
-    let shown: Vec<_> = ros.iter().enumerate().rev().take(3).collect();
-    let mut data: Vec<Curve> = Vec::new();
+    let first = ros.len().saturating_sub(3);
+    let mut series = Vec::new();
     let mut xmax = app.session.protocol().readout_max;
     let mut ymax = 0.05f64;
-    for (k, r) in shown.iter().rev() {
-        let tag = format!(
-            "#{} {}{}",
+    let mut refs = Vec::new();
+    for (k, r) in ros.iter().enumerate().skip(first) {
+        let (ms, mm, mp) = MARKS[(k - first) % 3];
+        let c = app.theme.series(k - first);
+        let tag = format!("#{} {}", k + 1, tag(r));
+        refs.push(format!(
+            "#{} {}",
             k + 1,
-            if r.antipode { "T′" } else { "T" },
-            if r.phase > 0 { "+" } else { "−" }
-        );
-        let dst: Vec<(f64, f64)> = r.points.iter().map(|p| (p.0, p.1)).collect();
-        let dm: Vec<(f64, f64)> = r.points.iter().map(|p| (p.0, p.2)).collect();
+            if r.antipode { "T′" } else { "T" }
+        ));
         for p in &r.points {
             xmax = xmax.max(p.0);
             ymax = ymax.max(p.1).max(p.2);
         }
-        data.push((format!("d_st {tag}"), dst, *k, Look::Line));
-        data.push((format!("d_m {tag}"), dm, *k, Look::Dots));
+        let dst: Vec<(f64, f64)> = r.points.iter().map(|p| (p.0, p.1)).collect();
+        let dm: Vec<(f64, f64)> = r.points.iter().map(|p| (p.0, p.2)).collect();
+        series.push(Series::line(format!("d_st {tag}"), dst, c).marked(ms, 1));
+        series.push(Series::line(format!("d_m {tag}"), dm, c).marked(mm, 1));
         if app.preisach {
             for p in &r.preisach {
                 xmax = xmax.max(p.0);
@@ -54,66 +57,37 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
                 .preisach_rms()
                 .map(|e| format!(" rms {e:.3}"))
                 .unwrap_or_default();
-            data.push((
+            series.push(Series::points(
                 format!("Preisach {tag}{rms}"),
                 r.preisach.clone(),
-                *k,
-                Look::Blocks,
+                c,
+                mp,
             ));
         }
     }
     let a = app.session.protocol().amplitude;
-    let mark: Vec<(f64, f64)> = (0..=20).map(|j| (a, ymax * j as f64 / 20.0)).collect();
-    let mut ds: Vec<Dataset> = data
-        .iter()
-        .map(|(name, d, k, look)| {
-            Dataset::default()
-                .name(name.clone())
-                .marker(match look {
-                    Look::Line => Marker::Braille,
-                    Look::Dots => Marker::Dot,
-                    Look::Blocks => Marker::HalfBlock,
-                })
-                .graph_type(if *look == Look::Blocks {
-                    GraphType::Scatter
-                } else {
-                    GraphType::Line
-                })
-                .style(Style::default().fg(app.theme.series(*k)))
-                .data(d)
-        })
-        .collect();
-    ds.push(
-        Dataset::default()
-            .name("ε_T")
-            .marker(Marker::Braille)
-            .graph_type(GraphType::Line)
-            .style(Style::default().fg(app.theme.faded()))
-            .data(&mark),
-    );
+    series.push(vline("ε_T", a, 0.0, ymax, app.theme.faded()));
     let title = if ros.is_empty() {
-        " distances d_st, d_m vs ε_R: press r for a read-out ".to_string()
+        " read-out distances d_st, d_m vs ε_R ".to_string()
     } else {
-        if app.preisach {
-            " distances to T: d_st line, d_m dots, Preisach ▄ (o) vs ε_R ".to_string()
-        } else {
-            " distances to T: d_st (line), d_m (dots) vs ε_R ".to_string()
-        }
-    };
-    let lbl = |v: f64| Span::raw(format!("{v:.3}"));
-    Chart::new(ds)
-        .block(panel(app, title, false))
-        .x_axis(Axis::default().title("ε_R").bounds([0.0, xmax]).labels([
-            lbl(0.0),
-            lbl(xmax / 2.0),
-            lbl(xmax),
-        ]))
-        .y_axis(
-            Axis::default()
-                .bounds([0.0, ymax * 1.05])
-                .labels([lbl(0.0), lbl(ymax)]),
+        format!(
+            " distances to the start state ({}) vs ε_R ",
+            refs.join(", ")
         )
-        .legend_position(Some(ratatui::widgets::LegendPosition::TopLeft))
-        .hidden_legend_constraints((Constraint::Ratio(2, 3), Constraint::Ratio(2, 3)))
-        .render(area, buf);
+    };
+    let note = ros.is_empty().then(|| {
+        format!(
+            "no read-out yet: {} runs one from a zero-strain state",
+            app.keymap.key_of("readout")
+        )
+    });
+    let lbl = |v: f64| format!("{v:.3}");
+    Plot {
+        block: panel(app, title, false),
+        x: Axis::new("ε_R", (0.0, xmax), 3, lbl),
+        y: Axis::new("d", (0.0, ymax * 1.05), 2, lbl),
+        series,
+        note,
+    }
+    .render(area, buf);
 }

@@ -1,4 +1,5 @@
-//! The key help popup, generated from the keymap.
+//! The key help popup, generated from the keymap. It uses two columns when the terminal is wide
+//! enough and scrolls (↑↓, PgUp/PgDn) when it does not fit, so every group can be read at 80×24.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -8,49 +9,105 @@ use ratatui::widgets::{Block, Clear, Paragraph, Widget};
 
 use crate::tui::app::App;
 
-pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
-    let w = area.width.saturating_sub(4).min(120);
-    let h = area.height.saturating_sub(2);
-    let r = Rect::new(area.x + (area.width - w) / 2, area.y + 1, w, h);
-    Clear.render(r, buf);
-    let help = app.keymap.help();
-    let mut lines: Vec<Line> = Vec::new();
+/// Notes under the key list.
+const NOTES: [&str; 3] = [
+    "Mouse: click a cell to inspect it (click again for the lower of two rows), the wheel zooms; \
+     with the mouse on, hold Shift to select text.",
+    "A step of your own during a tour is a detour: the tour waits, and its next-step key goes back to it.",
+    "Rebind keys in the [keys] table of the config (qmep.sample.toml).",
+];
+
+fn lines(app: &App, key_w: usize) -> Vec<Line<'static>> {
+    let mut out: Vec<Line> = Vec::new();
     let mut last = "";
-    for (g, keys, desc) in &help {
-        if *g != last {
-            lines.push(Line::from(Span::styled(
+    for (g, keys, desc) in app.keymap.help() {
+        if g != last {
+            out.push(Line::from(Span::styled(
                 g.to_string(),
                 Style::default().add_modifier(Modifier::BOLD | Modifier::UNDERLINED),
             )));
             last = g;
         }
-        lines.push(Line::from(vec![
-            Span::styled(format!("  {keys:<16}"), app.theme.key()),
+        out.push(Line::from(vec![
+            Span::styled(format!("  {keys:<key_w$} "), app.theme.key()),
             Span::raw(desc.to_string()),
         ]));
     }
-    let notes = [
-        "Mouse: click a cell to inspect it; with the mouse on, hold Shift to select text.",
-        "Rebind keys in the [keys] table of the config (qmep.sample.toml).",
-    ];
-    // Two columns when the list is taller than the popup.
-    let inner_h = h.saturating_sub(2) as usize;
-    let block = Block::bordered().title(" keys (? or esc closes) ");
-    let inner = block.inner(r);
-    block.render(r, buf);
-    let [inner, foot] = Layout::vertical([Constraint::Min(1), Constraint::Length(2)]).areas(inner);
-    Paragraph::new(notes.map(Line::from).to_vec())
-        .dim()
-        .render(foot, buf);
-    let inner_h = inner_h.saturating_sub(2);
-    if lines.len() > inner_h && inner.width > 60 {
-        let half = lines.len().div_ceil(2);
-        let right = lines.split_off(half);
-        let [a, b] = Layout::horizontal([Constraint::Percentage(50), Constraint::Percentage(50)])
-            .areas(inner);
-        Paragraph::new(lines).render(a, buf);
-        Paragraph::new(right).render(b, buf);
+    out
+}
+
+/// The notes, wrapped to `width` by words (they scroll with the keys).
+fn notes(width: usize) -> Vec<Line<'static>> {
+    let mut out = vec![Line::from(Span::styled(
+        "notes",
+        Style::default().add_modifier(Modifier::BOLD | Modifier::UNDERLINED),
+    ))];
+    for n in NOTES {
+        let mut line = String::from(" ");
+        for w in n.split_whitespace() {
+            if line.chars().count() + 1 + w.chars().count() > width && line.len() > 1 {
+                out.push(Line::from(std::mem::take(&mut line)).dim());
+                line = String::from("   ");
+            }
+            line.push(' ');
+            line.push_str(w);
+        }
+        out.push(Line::from(line).dim());
+    }
+    out
+}
+
+pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
+    let w = area.width.saturating_sub(2).min(120);
+    let h = area.height.saturating_sub(2);
+    if w < 20 || h < 6 {
+        return;
+    }
+    let r = Rect::new(area.x + (area.width - w) / 2, area.y + 1, w, h);
+    Clear.render(r, buf);
+    let two = w >= 100;
+    let col_w = if two { (w - 2) / 2 } else { w - 2 } as usize;
+    let key_w = if col_w >= 60 { 16 } else { 12 };
+    let mut all = lines(app, key_w);
+    all.extend(notes(col_w.saturating_sub(1)));
+    let block = Block::bordered().title(" keys · ↑↓ pgup pgdn scroll · esc closes ");
+    let list = block.inner(r);
+    let cap = list.height as usize;
+    let cols: Vec<Vec<Line>> = if two {
+        let half = all.len().div_ceil(2);
+        let mut a = all;
+        let b = a.split_off(half);
+        vec![a, b]
     } else {
-        Paragraph::new(lines).render(inner, buf);
+        vec![all]
+    };
+    let longest = cols.iter().map(|c| c.len()).max().unwrap_or(0);
+    let max_scroll = longest.saturating_sub(cap) as u16;
+    app.help_max.set(max_scroll);
+    let scroll = app.help_scroll.min(max_scroll);
+    let title_bottom = if max_scroll == 0 {
+        String::new()
+    } else if scroll >= max_scroll {
+        format!(" end of the list · ↑ scrolls back ({} lines) ", longest)
+    } else {
+        format!(
+            " lines {}–{} of {} · ↓ for more ",
+            scroll + 1,
+            scroll as usize + cap,
+            longest
+        )
+    };
+    block
+        .title_bottom(Line::from(title_bottom).right_aligned())
+        .render(r, buf);
+    let areas: Vec<Rect> = if two {
+        Layout::horizontal([Constraint::Percentage(50), Constraint::Percentage(50)])
+            .split(list)
+            .to_vec()
+    } else {
+        vec![list]
+    };
+    for (c, a) in cols.into_iter().zip(areas) {
+        Paragraph::new(c).scroll((scroll, 0)).render(a, buf);
     }
 }

@@ -1,4 +1,6 @@
-//! The hint bar: the keys worth knowing now.
+//! The hint bar: the keys worth knowing now (in a tour, while a step runs, while paused), with
+//! `? help` and `q quit` always at its right end. Keys are looked up in the keymap, so a
+//! rebinding shows.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -7,11 +9,123 @@ use ratatui::widgets::Widget;
 
 use crate::tui::app::App;
 
-pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
-    let mut spans = Vec::new();
-    for (k, d) in app.keymap.hints() {
-        spans.push(Span::styled(k, app.theme.key()));
-        spans.push(Span::raw(format!(" {d}  ")));
+/// One hint: (key, what it does).
+pub type Hint = (String, &'static str);
+
+/// The hints, most useful first, and the tail that always stays at the right end.
+pub fn hints(app: &App) -> (Vec<Hint>, Vec<Hint>) {
+    let k = |name: &str| app.keymap.key_of(name);
+    let tail = vec![(k("help"), "help"), (k("quit"), "quit")];
+    if app.help {
+        return (
+            vec![
+                ("↑↓".into(), "scroll"),
+                ("pgup pgdn".into(), "page"),
+                (k("cancel"), "close"),
+            ],
+            vec![(k("quit"), "quit")],
+        );
     }
-    Line::from(spans).render(area, buf);
+    if app.picker.is_some() {
+        return (
+            vec![
+                ("↑↓".into(), "choose"),
+                ("enter".into(), "open"),
+                (k("cancel"), "close"),
+            ],
+            vec![(k("quit"), "quit")],
+        );
+    }
+    if app.prompt.is_some() {
+        return (
+            vec![
+                ("enter".into(), "set"),
+                (k("cancel"), "cancel"),
+                ("backspace".into(), "delete"),
+            ],
+            vec![("ctrl+c".into(), "quit")],
+        );
+    }
+    if app.rebuild.is_some() {
+        return (vec![(k("cancel"), "stop")], tail);
+    }
+    if app.session.busy() {
+        let mut v = vec![(k("cancel"), "cancel the step")];
+        if app.playing {
+            v.push((k("play"), "pause"));
+        }
+        v.push((k("next-field"), "field"));
+        v.push((k("next-view"), "panel"));
+        return (v, tail);
+    }
+    let mut v = Vec::new();
+    if let Some(t) = &app.tour {
+        if app.detoured() {
+            v.push((k("tour-next"), "back to the tour"));
+        } else if t.finished() {
+            v.push((k("rewind"), "restart the tour"));
+            v.push((k("open"), "scenarios"));
+        } else {
+            v.push((k("tour-next"), "next step"));
+            v.push((
+                k("play"),
+                if app.playing {
+                    "pause"
+                } else {
+                    "play the tour"
+                },
+            ));
+            v.push((k("tour-back"), "step back"));
+            v.push((k("rewind"), "restart"));
+            v.push((k("open"), "scenarios"));
+            v.push((k("next-field"), "field"));
+            v.push((k("next-view"), "panel"));
+            v.push((k("present"), "present"));
+            return (v, tail);
+        }
+    }
+    v.extend([
+        (k("avalanche"), "avalanche"),
+        (k("cycle"), "cycle"),
+        (k("until-limit-cycle"), "train"),
+        (k("readout"), "read-out"),
+        (k("play"), if app.playing { "pause" } else { "play" }),
+        (k("step-back"), "back"),
+        (k("next-field"), "field"),
+        (k("next-view"), "panel"),
+        (k("present"), "present"),
+        (k("export"), "export"),
+        (k("save"), "save"),
+        (k("open"), "scenarios"),
+    ]);
+    (v, tail)
+}
+
+fn width(v: &[(String, &str)]) -> usize {
+    v.iter()
+        .map(|(k, d)| k.chars().count() + 1 + d.chars().count() + 2)
+        .sum()
+}
+
+pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
+    let (mut head, tail) = hints(app);
+    let room = area.width as usize;
+    let tail_w = width(&tail);
+    while !head.is_empty() && width(&head) + tail_w > room {
+        head.pop();
+    }
+    let key = app.theme.key();
+    let spans = |v: &[(String, &str)]| {
+        let mut s = Vec::new();
+        for (k, d) in v {
+            s.push(Span::styled(k.clone(), key));
+            s.push(Span::raw(format!(" {d}  ")));
+        }
+        s
+    };
+    Line::from(spans(&head)).render(area, buf);
+    if tail_w <= room {
+        let x = area.x + (room - tail_w) as u16;
+        Line::from(spans(&tail)).render(Rect::new(x, area.y, tail_w as u16, 1), buf);
+    }
 }

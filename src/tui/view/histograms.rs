@@ -2,17 +2,22 @@
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
-use ratatui::style::Style;
-use ratatui::symbols::Marker;
-use ratatui::text::Span;
-use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Widget};
+use ratatui::widgets::Widget;
 
 use super::panel;
+use super::plot::{Axis, Plot, Series, vline};
 use crate::tui::app::App;
-use crate::tui::data::histogram;
+use crate::tui::data::{HIST_BINS as BINS, hist_tops, histogram};
 
-/// A histogram series: name, points, colour index.
-type Series<'a> = (&'a str, Vec<(f64, f64)>, usize);
+/// Every fourth bin centre of a step-line histogram, from bin `first`: where its markers go
+/// (two series take alternate bins, so their markers do not overwrite each other).
+fn centres(h: &[(f64, f64)], first: usize) -> Vec<(f64, f64)> {
+    h.chunks(2)
+        .skip(first)
+        .step_by(4)
+        .map(|p| (0.5 * (p[0].0 + p[1].0), p[0].1))
+        .collect()
+}
 
 pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     let lat = app.session.lattice();
@@ -23,9 +28,8 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     let sp: Vec<f64> = (0..n2).map(|i| lat.sigma_plus(i)).collect();
     let sm: Vec<f64> = (0..n2).map(|i| lat.sigma_minus(i)).collect();
     let top = p.lambda * 3.0;
-    let bins = 24;
-    let hp = histogram(&sp, 0.0, top, bins);
-    let hm = histogram(&sm, 0.0, top, bins);
+    let hp = histogram(&sp, 0.0, top, BINS);
+    let hm = histogram(&sm, 0.0, top, BINS);
     let (k, lam) = (p.kappa, p.lambda);
     let prior: Vec<(f64, f64)> = (0..=60)
         .map(|j| {
@@ -40,88 +44,59 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         .chain(&prior)
         .map(|p| p.1)
         .fold(1e-9, f64::max);
-    hist_chart(
+    let t = &app.theme;
+    let series = vec![
+        Series::line("σ⁺", hp.clone(), t.series(0)).marked_at('+', centres(&hp, 0)),
+        Series::line("σ⁻", hm.clone(), t.series(1)).marked_at('x', centres(&hm, 2)),
+        Series::points("Weibull prior", prior, t.series(2), '·').marked('·', 2),
+    ];
+    chart(
         app,
-        " σ⁺ σ⁻ and the Weibull prior ",
-        vec![("σ⁺", hp, 0), ("σ⁻", hm, 1), ("prior", prior, 2)],
-        (0.0, top),
+        " thresholds σ⁺, σ⁻ ",
+        ("σ (threshold)", top),
         ymax,
-        None,
+        series,
         l,
         buf,
     );
     let xp: Vec<f64> = (0..n2).map(|i| lat.x_plus(i)).collect();
     let xm: Vec<f64> = (0..n2).map(|i| lat.x_minus(i)).collect();
-    let xtop = xp
-        .iter()
-        .chain(&xm)
-        .fold(top, |a, &b| a.max(b))
-        .min(top * 2.0);
-    let hxp = histogram(&xp, 0.0, xtop, bins);
-    let hxm = histogram(&xm, 0.0, xtop, bins);
+    let (_, xtop) = hist_tops(p.lambda, &xp, &xm);
+    let hxp = histogram(&xp, 0.0, xtop, BINS);
+    let hxm = histogram(&xm, 0.0, xtop, BINS);
     let ymax = hxp.iter().chain(&hxm).map(|p| p.1).fold(1e-9, f64::max);
     let mark = 2.0 * app.session.protocol().amplitude;
-    hist_chart(
+    let series = vec![
+        Series::line("x⁺", hxp.clone(), t.series(0)).marked_at('+', centres(&hxp, 0)),
+        Series::line("x⁻", hxm.clone(), t.series(1)).marked_at('x', centres(&hxm, 2)),
+        vline("2ε_T", mark, 0.0, ymax, t.series(3)),
+    ];
+    chart(
         app,
-        " x⁺ x⁻, marker at 2ε_T ",
-        vec![("x⁺", hxp, 0), ("x⁻", hxm, 1)],
-        (0.0, xtop),
+        " distances to threshold x⁺, x⁻ ",
+        ("x (strength)", xtop),
         ymax,
-        Some(mark),
+        series,
         r,
         buf,
     );
 }
 
-#[allow(clippy::too_many_arguments)]
-fn hist_chart(
+fn chart(
     app: &App,
     title: &str,
-    series: Vec<Series>,
-    xr: (f64, f64),
+    (xt, xmax): (&str, f64),
     ymax: f64,
-    mark: Option<f64>,
+    series: Vec<Series>,
     area: Rect,
     buf: &mut Buffer,
 ) {
-    let markline: Vec<(f64, f64)> = mark
-        .map(|m| (0..=20).map(|j| (m, ymax * j as f64 / 20.0)).collect())
-        .unwrap_or_default();
-    let mut ds: Vec<Dataset> = series
-        .iter()
-        .map(|(name, d, k)| {
-            Dataset::default()
-                .name(*name)
-                .marker(if *k == 2 {
-                    Marker::Dot
-                } else {
-                    Marker::Braille
-                })
-                .graph_type(GraphType::Line)
-                .style(Style::default().fg(app.theme.series(*k)))
-                .data(d)
-        })
-        .collect();
-    if mark.is_some() {
-        ds.push(
-            Dataset::default()
-                .name("2ε_T")
-                .marker(Marker::Braille)
-                .graph_type(GraphType::Line)
-                .style(Style::default().fg(app.theme.series(3)))
-                .data(&markline),
-        );
+    Plot {
+        block: panel(app, title.into(), false),
+        x: Axis::new(xt, (0.0, xmax), 2, |v| format!("{v:.2}")),
+        y: Axis::new("density", (0.0, ymax * 1.05), 2, |v| format!("{v:.0}")),
+        series,
+        note: None,
     }
-    let lbl = |v: f64| Span::raw(format!("{v:.2}"));
-    Chart::new(ds)
-        .block(panel(app, title.into(), false))
-        .x_axis(
-            Axis::default()
-                .bounds([xr.0, xr.1])
-                .labels([lbl(xr.0), lbl(xr.1)]),
-        )
-        .y_axis(Axis::default().bounds([0.0, ymax * 1.05]))
-        .legend_position(Some(ratatui::widgets::LegendPosition::TopRight))
-        .hidden_legend_constraints((Constraint::Ratio(2, 3), Constraint::Ratio(2, 3)))
-        .render(area, buf);
+    .render(area, buf);
 }

@@ -23,7 +23,11 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
             lat.configuration()[i] - r,
             app.session.slips_per_cell()[i]
         )),
-        Line::from(format!("σ = {:+.4}", lat.stress(i))),
+        Line::from(format!(
+            "σ = {:+.4}   Δσ = {:+.4} (last step)",
+            lat.stress(i),
+            app.stress_mark.get(i).map_or(0.0, |m| lat.stress(i) - m)
+        )),
         Line::from(format!(
             "σ⁺ = {:.4}   σ⁻ = {:.4}",
             lat.sigma_plus(i),

@@ -12,23 +12,39 @@ use crate::tui::data::field_data;
 use crate::tui::heatmap::{FieldData, HeatMap, extent, fit_zoom};
 use crate::tui::theme::{ColorMode, SHADES};
 
-pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
+/// The zoom the map takes in a panel of at most `max_w × max_h` (borders and colour bar
+/// included), and the panel width it needs there.
+pub(super) fn fit(app: &App, max_w: usize, max_h: usize) -> (i32, usize) {
+    let n = app.session.lattice().size();
+    let mono = app.theme.mode == ColorMode::Mono;
+    let (w, h) = (max_w.saturating_sub(2), max_h.saturating_sub(3));
+    let zoom = if app.zoom == 0 {
+        fit_zoom(n, w, h, mono)
+    } else {
+        app.zoom
+    };
+    let (cw, _) = extent(n, zoom, mono);
+    (zoom, (cw + 2).min(max_w))
+}
+
+/// Draws the map at `zoom`; `cell_in_title` puts the cursor cell's value in the title (when
+/// there is no room for the inspector).
+pub(super) fn draw(app: &App, area: Rect, zoom: i32, cell_in_title: bool, buf: &mut Buffer) {
     let data = field_data(app, app.field);
     let n = data.n;
     let mono = app.theme.mode == ColorMode::Mono;
+    let (x, y) = app.cursor;
     let title = format!(" {} ({n}×{n}) ", app.field.title());
-    let block = panel(app, title, true);
+    let mut block = panel(app, title, true);
+    if cell_in_title {
+        block = block.title_bottom(format!(" ({x}, {y}) = {} ", number(data.at(x, y))));
+    }
     let inner = block.inner(area);
     block.render(area, buf);
     if inner.height < 2 {
         return;
     }
     let [mapr, bar] = Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(inner);
-    let zoom = if app.zoom == 0 {
-        fit_zoom(n, mapr.width as usize, mapr.height as usize, mono)
-    } else {
-        app.zoom
-    };
     // Pan so the cursor stays visible.
     let (cw, ch) = extent(n, zoom, mono);
     let per_col = if zoom >= 1 {
@@ -60,6 +76,11 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     let w = (cw as u16).min(mapr.width);
     let h = (ch as u16).min(mapr.height);
     let mr = Rect::new(mapr.x, mapr.y, w, h);
+    // The last avalanche's cells, marked on the stress maps: the slips behind the redistribution.
+    let marks: Option<Vec<bool>> = app
+        .field
+        .marks_avalanche()
+        .then(|| app.session.footprint().iter().map(|&c| c > 0).collect());
     app.map_area.set((mr, zoom, origin.0, origin.1));
     HeatMap {
         data: &data,
@@ -67,9 +88,20 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         zoom,
         origin,
         cursor: Some(app.cursor),
+        marks: marks.as_deref(),
     }
     .render(mr, buf);
     colorbar(app, &data, zoom, bar, buf);
+}
+
+/// A value as it is: integers without decimals, others with four significant decimals.
+pub fn number(v: f64) -> String {
+    let v = v + 0.0;
+    if v.fract() == 0.0 && v.abs() < 1e6 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:+.4}")
+    }
 }
 
 fn colorbar(app: &App, d: &FieldData, zoom: i32, area: Rect, buf: &mut Buffer) {

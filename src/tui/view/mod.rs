@@ -1,7 +1,13 @@
 //! Drawing: `impl Widget for &App` lays the screen out and hands each region to its panel, one
 //! file per panel. Each panel computes only the observables it shows, and only when it is on
 //! screen; the numbers shared with the export live in [`super::data`].
+//!
+//! Layout, top to bottom: a header (title and sample), the panels, the tour caption, the status
+//! bar, the message line (with progress) and the hint bar. The map's column is as wide as the
+//! map at the largest zoom that fits; the presentation layout (`z`) gives the map and one plot
+//! the whole screen.
 
+mod caption;
 mod distances;
 mod help;
 mod hints;
@@ -10,17 +16,22 @@ mod inspector;
 mod log;
 mod loop_plot;
 mod map;
+mod picker;
+pub mod plot;
+mod progress;
+mod prompt;
 mod status;
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::Style;
-use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Clear, Paragraph, Widget, Wrap};
+use ratatui::widgets::{Block, Widget};
 
-use super::app::{App, PromptKind, View};
-use super::heatmap::extent;
-use super::theme::ColorMode;
+pub use caption::sample_text;
+pub use hints::hints;
+pub use status::{fields as status_fields, fit as fit_status};
+
+use super::app::{App, View};
 
 /// Below this size only a notice is drawn.
 pub const MIN_SIZE: (u16, u16) = (80, 24);
@@ -35,15 +46,13 @@ impl Widget for &App {
             too_small(area, buf);
             return;
         }
-        // The caption box grows with its text (word wrap needs a little slack), up to 8 lines.
-        let caption_h = match self.caption() {
-            Some(c) => {
-                let w = area.width.saturating_sub(2).max(1) as usize;
-                (c.text.chars().count() * 11 / 10 / w + 3).min(8) as u16
-            }
-            None => 0,
-        };
-        let [main, cap, status, message, hints] = Layout::vertical([
+        // The caption may take a quarter of the height (6 lines at 24 rows, 8 from 32); below 32
+        // rows it drops its border.
+        let compact = area.height < 32;
+        let cap_max = (area.height / 4).clamp(5, 8);
+        let caption_h = caption::caption_height(self, area.width, cap_max, compact);
+        let [head, main, cap, status, message, hints] = Layout::vertical([
+            Constraint::Length(1),
             Constraint::Min(10),
             Constraint::Length(caption_h),
             Constraint::Length(1),
@@ -51,89 +60,87 @@ impl Widget for &App {
             Constraint::Length(1),
         ])
         .areas(area);
-        let n = self.session.lattice().size();
-        let mono = self.theme.mode == ColorMode::Mono;
-        let left_w = {
-            let (w, _) = extent(n, 2, mono);
-            (w + 2).min(main.width as usize * 45 / 100).max(30) as u16
-        };
-        let [left, right] =
-            Layout::horizontal([Constraint::Length(left_w), Constraint::Min(20)]).areas(main);
-        let [map, inspector] =
-            Layout::vertical([Constraint::Min(6), Constraint::Length(9)]).areas(left);
-        let [loop_area, lower] =
-            Layout::vertical([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(right);
-        map::draw(self, map, buf);
-        inspector::draw(self, inspector, buf);
-        loop_plot::draw(self, loop_area, buf);
-        match self.view {
-            View::Histograms => histograms::draw(self, lower, buf),
-            View::Distances => distances::draw(self, lower, buf),
-            View::Log => log::draw(self, lower, buf),
-            View::Graph => crate::tui::graph_panel::draw(self, lower, buf),
+        caption::header(self, head, buf);
+        if self.present {
+            self.present_panels(main, buf);
+        } else {
+            self.panels(main, buf);
         }
-        if let Some(c) = self.caption() {
-            let title = match &self.tour {
-                Some(t) => format!(
-                    " tour {}/{}{} ",
-                    t.pos,
-                    t.scenario.actions.len(),
-                    if c.pause && !self.playing {
-                        " · paused: space or n continues"
-                    } else {
-                        ""
-                    }
-                ),
-                None => " caption ".into(),
-            };
-            Paragraph::new(c.text.as_str())
-                .wrap(Wrap { trim: true })
-                .style(self.theme.caption())
-                .block(Block::bordered().title(title))
-                .render(cap, buf);
-        }
+        caption::caption(self, cap, compact, buf);
         status::draw(self, status, buf);
-        let mut msg = vec![Span::raw(format!(" {}", self.status))];
-        if let Some(k) = self.tour.as_ref().and_then(|t| t.diverged) {
-            msg.insert(
-                0,
-                Span::styled(format!(" tour diverged at step {k}! "), self.theme.warn()),
-            );
-        }
-        Line::from(msg).render(message, buf);
+        progress::draw(self, message, buf);
         hints::draw(self, hints, buf);
-        if let Some(p) = &self.prompt {
-            let what = match p.kind {
-                PromptKind::Jump => "jump to cycle",
-                PromptKind::Amplitude => "training amplitude ε_T",
-                PromptKind::Readout => "read-out: largest ε_R and points",
-            };
-            let r = Rect::new(
-                area.x + 2,
-                area.bottom().saturating_sub(6),
-                50.min(area.width - 4),
-                3,
-            );
-            Clear.render(r, buf);
-            Paragraph::new(format!("{}▏", p.text))
-                .block(Block::bordered().title(format!(" {what} (enter / esc) ")))
-                .render(r, buf);
-        }
+        prompt::draw(self, area, buf);
+        picker::draw(self, area, buf);
         if self.help {
             help::draw(self, area, buf);
         }
     }
 }
 
+impl App {
+    /// The normal layout: map and inspector on the left, the loop and a lower panel on the right.
+    fn panels(&self, main: Rect, buf: &mut Buffer) {
+        // The inspector shrinks before the map does.
+        let insp_h = match main.height {
+            h if h >= 30 => 8,
+            h if h >= 18 => 4,
+            _ => 0,
+        };
+        let max_w = (main.width as usize * 55 / 100).max(32);
+        let (zoom, map_w) = map::fit(self, max_w, main.height.saturating_sub(insp_h) as usize);
+        let left_w = (map_w as u16).max(32).min(main.width * 60 / 100);
+        let [left, right] =
+            Layout::horizontal([Constraint::Length(left_w), Constraint::Min(20)]).areas(main);
+        let [map_area, insp] =
+            Layout::vertical([Constraint::Min(5), Constraint::Length(insp_h)]).areas(left);
+        map::draw(self, map_area, zoom, insp_h == 0, buf);
+        if insp_h > 0 {
+            inspector::draw(self, insp, buf);
+        }
+        let [loop_area, lower] =
+            Layout::vertical([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(right);
+        loop_plot::draw(self, loop_area, buf);
+        self.lower(self.view, lower, buf);
+    }
+
+    /// The presentation layout: the map and one plot, nothing else.
+    fn present_panels(&self, main: Rect, buf: &mut Buffer) {
+        let max_w = (main.width as usize * 60 / 100).max(32);
+        let (zoom, map_w) = map::fit(self, max_w, main.height as usize);
+        let left_w = (map_w as u16).max(32).min(main.width * 65 / 100);
+        let [left, right] =
+            Layout::horizontal([Constraint::Length(left_w), Constraint::Min(20)]).areas(main);
+        map::draw(self, left, zoom, true, buf);
+        match self.present_view {
+            None => loop_plot::draw(self, right, buf),
+            Some(v) => self.lower(v, right, buf),
+        }
+    }
+
+    fn lower(&self, v: View, area: Rect, buf: &mut Buffer) {
+        match v {
+            View::Histograms => histograms::draw(self, area, buf),
+            View::Distances => distances::draw(self, area, buf),
+            View::Log => log::draw(self, area, buf),
+            View::Graph => crate::tui::graph_panel::draw(self, area, buf),
+        }
+    }
+}
+
 fn too_small(area: Rect, buf: &mut Buffer) {
-    let msg = format!(
-        "Terminal too small: {}×{}, need at least {}×{}",
-        area.width, area.height, MIN_SIZE.0, MIN_SIZE.1
-    );
-    let y = area.y + area.height / 2;
-    let lines = [msg.as_str(), "enlarge the window, or q to quit"];
+    // Short lines, the size first: they survive even a 20-column terminal.
+    let need = format!("need {}×{}", MIN_SIZE.0, MIN_SIZE.1);
+    let have = format!("have {}×{}", area.width, area.height);
+    let lines = [
+        "Terminal too small",
+        need.as_str(),
+        have.as_str(),
+        "enlarge it or press q",
+    ];
+    let y0 = area.y + area.height.saturating_sub(lines.len() as u16) / 2;
     for (k, l) in lines.iter().enumerate() {
-        let yy = y + k as u16;
+        let yy = y0 + k as u16;
         if yy >= area.bottom() {
             break;
         }

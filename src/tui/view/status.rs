@@ -1,62 +1,83 @@
-//! The status bar: mode, strain, stress, cycle, slips, training state and protocol.
+//! The status bar: mode and play speed, strain, stress, cycle, slips, training state and
+//! protocol. It fits any width from 80 columns up: the least important fields go first.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
-use ratatui::style::{Modifier, Style};
+use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
-use crate::scenario::CycleState;
-use crate::tui::app::App;
+use crate::tui::app::{App, cycle_state_short};
 use crate::tui::theme::ColorMode;
 
-pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
+/// The fields, in display order, with a rank (0: always shown; higher: dropped first).
+pub fn fields(app: &App) -> Vec<(u8, String)> {
     let s = &app.session;
     let lat = s.lattice();
     let p = s.protocol();
-    let lc = match s.cycle_state() {
-        CycleState::Training(c) => format!("training ({c})"),
-        CycleState::Limit {
-            transient,
-            period,
-            class,
-        } => format!(
-            "LIMIT CYCLE {} period {period} (after {transient})",
-            class.name()
-        ),
-        CycleState::NoLimit(c) => format!("no limit cycle in {c}"),
-    };
-    let last = s.avalanches().last().map(|a| a.size).unwrap_or(0);
-    let mode = if s.busy() {
+    let mode = if app.rebuild.is_some() {
+        "REWINDING".to_string()
+    } else if s.busy() {
         format!(
             "RUNNING {}",
             s.current().map(|c| c.label()).unwrap_or_default()
         )
     } else if app.playing {
-        "PLAYING".into()
+        format!("PLAYING {}", app.speed_label())
     } else {
-        "PAUSED".into()
+        format!("PAUSED · play {}", app.speed_label())
     };
     let q = ["↗", "↘", "↙", "↖"][s.quarter() as usize % 4];
-    let left = format!(
-        " {mode} │ ε={:+.4} Σ={:+.4} cycle {} {q} slips {} last {} │ {lc} │ ε_T={:.3}{} R≤{:.3}/{}{} ",
-        lat.strain(),
-        lat.macro_stress(),
-        s.cycle(),
-        lat.slips(),
-        last,
-        p.amplitude,
-        if p.phase > 0 { "+" } else { "−" },
-        p.readout_max,
-        p.readout_points,
-        if p.readout_phase > 0 { "+" } else { "−" },
-    );
-    let left: String = left.chars().take(area.width as usize).collect();
+    let sign = |v: i8| if v > 0 { "+" } else { "−" };
+    let last = s.avalanches().last().map(|a| a.size).unwrap_or(0);
+    vec![
+        (0, mode),
+        (0, format!("ε {:+.4}", lat.strain())),
+        (1, format!("Σ {:+.4}", lat.macro_stress())),
+        (0, format!("cycle {} {q}", s.cycle())),
+        (3, format!("slips {}", lat.slips())),
+        (4, format!("last avalanche {last}")),
+        (2, cycle_state_short(s.cycle_state())),
+        (1, format!("ε_T {:.4}{}", p.amplitude, sign(p.phase))),
+        (
+            5,
+            format!(
+                "ε_R ≤ {:.3} ×{}{}",
+                p.readout_max,
+                p.readout_points,
+                sign(p.readout_phase)
+            ),
+        ),
+        (6, format!("budget {}", p.max_cycles)),
+    ]
+}
+
+/// The fields that fit in `width` columns, joined.
+pub fn fit(fields: &[(u8, String)], width: usize) -> String {
+    let join = |keep: u8| {
+        let parts: Vec<&str> = fields
+            .iter()
+            .filter(|f| f.0 <= keep)
+            .map(|f| f.1.as_str())
+            .collect();
+        format!(" {} ", parts.join(" │ "))
+    };
+    let top = fields.iter().map(|f| f.0).max().unwrap_or(0);
+    for keep in (0..=top).rev() {
+        let s = join(keep);
+        if s.chars().count() <= width {
+            return s;
+        }
+    }
+    join(0).chars().take(width).collect()
+}
+
+pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
+    let text = fit(&fields(app), area.width as usize);
     let style = match app.theme.mode {
         ColorMode::Mono => Style::default().add_modifier(Modifier::REVERSED),
-        _ => Style::default()
-            .fg(ratatui::style::Color::Black)
-            .bg(ratatui::style::Color::Gray),
+        _ => Style::default().fg(Color::Black).bg(Color::Gray),
     };
-    Line::from(Span::styled(left, style)).render(area, buf);
+    buf.set_style(area, style);
+    Line::from(Span::styled(text, style)).render(area, buf);
 }

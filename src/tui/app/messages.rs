@@ -1,0 +1,204 @@
+//! What the explorer says after a step, in plain English: counts with their plurals, no internal
+//! names (engine ticks, class identifiers, Rust debug text).
+
+use crate::protocol::CycleClass;
+use crate::scenario::{CycleState, Session, Step};
+
+/// "1 slip", "2 slips".
+pub fn plural(n: u64, what: &str) -> String {
+    if n == 1 {
+        format!("1 {what}")
+    } else {
+        format!("{n} {what}s")
+    }
+}
+
+/// A limit-cycle class in words.
+pub fn class_text(class: CycleClass) -> String {
+    match class {
+        CycleClass::Elastic => "elastic (no slip in the cycle)".into(),
+        CycleClass::Plastic1 => "plastic, the same slips every cycle".into(),
+        CycleClass::Multi(p) => format!("multiperiodic (period {p})"),
+        CycleClass::None => "none".into(),
+    }
+}
+
+/// The training state in words, short enough for the status bar.
+pub fn cycle_state_short(s: CycleState) -> String {
+    match s {
+        CycleState::Training(0) => "not trained".into(),
+        CycleState::Training(c) => format!("training, {}", plural(c, "cycle")),
+        CycleState::Limit {
+            transient,
+            period,
+            class,
+        } => {
+            let kind = match class {
+                CycleClass::Elastic => "elastic",
+                CycleClass::Plastic1 => "plastic",
+                CycleClass::Multi(_) => "multiperiodic",
+                CycleClass::None => "none",
+            };
+            format!("limit cycle: {kind}, period {period}, after {transient}")
+        }
+        CycleState::NoLimit(c) => format!("no limit cycle in {}", plural(c, "cycle")),
+    }
+}
+
+/// The training state as a sentence (replay summaries, messages).
+pub fn cycle_state_text(s: CycleState) -> String {
+    match s {
+        CycleState::Training(0) => "not trained yet".into(),
+        CycleState::Training(c) => format!("trained for {} without a repeat", plural(c, "cycle")),
+        CycleState::Limit {
+            transient,
+            period,
+            class,
+        } => format!(
+            "limit cycle of period {period} reached after {} of training: {}",
+            plural(transient, "cycle"),
+            class_text(class)
+        ),
+        CycleState::NoLimit(c) => format!("no limit cycle within {}", plural(c, "cycle")),
+    }
+}
+
+/// The session at the start of a step, to say afterwards what the step did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Before {
+    /// The step.
+    pub step: Step,
+    /// Finished avalanches.
+    pub avalanches: usize,
+    /// Slips since preparation.
+    pub slips: u64,
+    /// Completed cycles.
+    pub cycle: u64,
+}
+
+impl Before {
+    /// Notes the session's counters.
+    pub fn of(step: Step, s: &Session) -> Before {
+        Before {
+            step,
+            avalanches: s.avalanches().len(),
+            slips: s.lattice().slips(),
+            cycle: s.cycle(),
+        }
+    }
+}
+
+/// What a finished step did. `note` is the session's own message, kept when it reports an error
+/// or an elastic response (those are already sentences).
+pub fn finished(b: &Before, s: &Session, note: Option<String>) -> String {
+    if let Some(n) = &note
+        && (n.contains(" stopped: ") || n.contains("elastic"))
+    {
+        return n.clone();
+    }
+    let lat = s.lattice();
+    let slips = lat.slips() - b.slips;
+    let avalanches = (s.avalanches().len() - b.avalanches) as u64;
+    match b.step {
+        Step::Slip => {
+            let more = if s.mid_avalanche() {
+                "the avalanche goes on (a finishes it)"
+            } else {
+                "and the glass is stable again"
+            };
+            format!("one slip at ε = {:+.5}, {more}", lat.strain())
+        }
+        Step::Avalanche => match s.avalanches().last() {
+            Some(a) if avalanches > 0 => format!(
+                "avalanche of {} at ε = {:+.5}, Σ {:+.4} → {:+.4}",
+                plural(a.size, "slip"),
+                a.strain,
+                a.stress_before,
+                a.stress_after
+            ),
+            _ => note.unwrap_or_else(|| "no avalanche".into()),
+        },
+        Step::Quarter | Step::Half | Step::Cycle | Step::Cycles(_) => format!(
+            "{} done: ε = {:+.4}, {}, {}",
+            b.step.label(),
+            lat.strain(),
+            plural(avalanches, "avalanche"),
+            plural(slips, "slip")
+        ),
+        Step::UntilLimitCycle => format!(
+            "{} ({} run, {})",
+            cycle_state_text(s.cycle_state()),
+            plural(s.cycle() - b.cycle, "cycle"),
+            plural(slips, "slip")
+        ),
+        Step::Readout => match s.readouts().last() {
+            Some(r) => {
+                let best = r.points.iter().fold(None::<(f64, f64)>, |m, p| match m {
+                    Some(bb) if bb.1 <= p.1 => Some(bb),
+                    _ => Some((p.0, p.1)),
+                });
+                match best {
+                    Some((e, d)) => format!(
+                        "read-out done, {}: smallest d_st = {d:.4} at ε_R = {e:.4}",
+                        plural(r.points.len() as u64, "point")
+                    ),
+                    None => "read-out done".into(),
+                }
+            }
+            None => "read-out done".into(),
+        },
+        _ => format!("set {}", b.step.label()),
+    }
+}
+
+/// What a cancelled step had done.
+pub fn cancelled(b: &Before, s: &Session) -> String {
+    let lat = s.lattice();
+    match b.step {
+        Step::Readout => {
+            let (done, of) = s
+                .readouts()
+                .last()
+                .map(|r| (r.points.len(), r.preisach.len()))
+                .unwrap_or((0, 0));
+            format!("read-out cancelled after {done} of {of} points")
+        }
+        Step::UntilLimitCycle => format!(
+            "training cancelled after {} (budget {})",
+            plural(s.cycle() - b.cycle, "cycle"),
+            s.protocol().max_cycles
+        ),
+        _ => format!(
+            "{} cancelled at ε = {:+.4}, after {}",
+            b.step.label(),
+            lat.strain(),
+            plural(lat.slips() - b.slips, "slip")
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plurals_and_classes_read_as_english() {
+        assert_eq!(plural(1, "slip"), "1 slip");
+        assert_eq!(plural(0, "slip"), "0 slips");
+        assert_eq!(plural(4, "avalanche"), "4 avalanches");
+        let s = cycle_state_text(CycleState::Limit {
+            transient: 4,
+            period: 1,
+            class: CycleClass::Plastic1,
+        });
+        assert_eq!(
+            s,
+            "limit cycle of period 1 reached after 4 cycles of training: plastic, the same slips every cycle"
+        );
+        assert!(!s.contains('{') && !s.contains("Plastic1"));
+        assert_eq!(
+            cycle_state_short(CycleState::NoLimit(1)),
+            "no limit cycle in 1 cycle"
+        );
+    }
+}

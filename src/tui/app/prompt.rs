@@ -1,0 +1,177 @@
+//! One-line prompts that work like a calculator: every typed character is kept, and Enter either
+//! takes a number Rust's parser accepts (`4e-2`, `-0.03`, `.05`) or says, in the prompt, why not.
+
+use crate::scenario::Step;
+
+/// What a prompt asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PromptKind {
+    /// A cycle number.
+    Jump,
+    /// ε_T.
+    Amplitude,
+    /// "max points".
+    Readout,
+    /// The training budget, in cycles.
+    Budget,
+}
+
+impl PromptKind {
+    /// The prompt's title.
+    pub fn title(self) -> &'static str {
+        match self {
+            PromptKind::Jump => "jump to the end of cycle",
+            PromptKind::Amplitude => "training amplitude ε_T",
+            PromptKind::Readout => "read-out: largest ε_R and number of points",
+            PromptKind::Budget => "training budget of t (cycles)",
+        }
+    }
+
+    /// What to type, shown under an empty prompt.
+    pub fn example(self) -> &'static str {
+        match self {
+            PromptKind::Jump => "a cycle number, e.g. 120",
+            PromptKind::Amplitude => "a strain ≥ 0, e.g. 0.04 or 4e-2",
+            PromptKind::Readout => "ε_R and points, e.g. 0.08 16 (points may be left out)",
+            PromptKind::Budget => "a whole number of cycles, 1 to 1000000",
+        }
+    }
+}
+
+/// Longest prompt text; a longer entry is refused with a message, never cut silently.
+pub const MAX_PROMPT: usize = 40;
+
+/// A one-line text prompt.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prompt {
+    /// What it is for.
+    pub kind: PromptKind,
+    /// Typed so far.
+    pub text: String,
+    /// Why the last Enter was refused (shown until the text changes).
+    pub error: Option<String>,
+}
+
+/// What a prompt's text asks the explorer to do.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Request {
+    /// Go to the end of this cycle.
+    Jump(u64),
+    /// A simulation command.
+    Sim(Step),
+}
+
+/// Parses a number as Rust does, with a message for anything else.
+pub fn number(t: &str) -> Result<f64, String> {
+    let t = t.trim();
+    if t.is_empty() {
+        return Err("type a number first".into());
+    }
+    match t.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(format!("\"{t}\" is not a finite number")),
+        Err(_) => Err(format!(
+            "\"{t}\" is not a number (numbers look like 0.04, 4e-2, .05, -1)"
+        )),
+    }
+}
+
+/// A whole number in `lo..=hi`, written any way Rust parses a number (`1e3` is 1000).
+pub fn whole(t: &str, what: &str, lo: u64, hi: u64) -> Result<u64, String> {
+    let v = number(t)?;
+    if v.fract() != 0.0 {
+        return Err(format!("{what} is a whole number, not {v}"));
+    }
+    if v < lo as f64 || v > hi as f64 {
+        return Err(format!("{what} goes from {lo} to {hi}, not {v}"));
+    }
+    Ok(v as u64)
+}
+
+/// Turns a prompt's text into a request, or says what is wrong with it. `points` is the current
+/// number of read-out points (kept when only ε_R is typed).
+pub fn parse(kind: PromptKind, text: &str, points: u32) -> Result<Request, String> {
+    match kind {
+        PromptKind::Jump => whole(text, "a cycle number", 0, u64::MAX >> 11).map(Request::Jump),
+        PromptKind::Amplitude => {
+            let v = number(text)?;
+            if v < 0.0 {
+                return Err(format!(
+                    "ε_T is an amplitude, so ≥ 0, not {v} (p flips the cycle's direction)"
+                ));
+            }
+            Ok(Request::Sim(Step::SetAmplitude(v)))
+        }
+        PromptKind::Readout => {
+            let mut it = text.split_whitespace();
+            let max = number(it.next().unwrap_or(""))?;
+            if max <= 0.0 {
+                return Err(format!("the largest ε_R must be > 0, not {max}"));
+            }
+            let points = match it.next() {
+                Some(p) => whole(p, "the number of points", 1, 1000)? as u32,
+                None => points,
+            };
+            if let Some(extra) = it.next() {
+                return Err(format!(
+                    "\"{extra}\": type two numbers at most, ε_R and points"
+                ));
+            }
+            Ok(Request::Sim(Step::SetReadout { max, points }))
+        }
+        PromptKind::Budget => whole(text, "the budget", 1, 1_000_000)
+            .map(|n| Request::Sim(Step::SetMaxCycles(n as u32))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_as_rust_parses_them() {
+        let amp = |t| parse(PromptKind::Amplitude, t, 16);
+        assert_eq!(amp("4e-2"), Ok(Request::Sim(Step::SetAmplitude(0.04))));
+        assert_eq!(amp(".05"), Ok(Request::Sim(Step::SetAmplitude(0.05))));
+        assert_eq!(amp(" 0.03 "), Ok(Request::Sim(Step::SetAmplitude(0.03))));
+        assert!(amp("-0.03").unwrap_err().contains("≥ 0"));
+        assert!(amp("4e-2x").unwrap_err().contains("not a number"));
+        assert!(amp("inf").unwrap_err().contains("finite"));
+        assert!(amp("").unwrap_err().contains("type a number"));
+        assert_eq!(parse(PromptKind::Jump, "1e3", 16), Ok(Request::Jump(1000)));
+        assert!(
+            parse(PromptKind::Jump, "-1", 16)
+                .unwrap_err()
+                .contains("from 0")
+        );
+        assert!(
+            parse(PromptKind::Jump, "2.5", 16)
+                .unwrap_err()
+                .contains("whole")
+        );
+        assert_eq!(
+            parse(PromptKind::Readout, "0.06", 16),
+            Ok(Request::Sim(Step::SetReadout {
+                max: 0.06,
+                points: 16
+            }))
+        );
+        assert_eq!(
+            parse(PromptKind::Readout, "6e-2 5", 16),
+            Ok(Request::Sim(Step::SetReadout {
+                max: 0.06,
+                points: 5
+            }))
+        );
+        assert!(
+            parse(PromptKind::Readout, "0.06 5 7", 16)
+                .unwrap_err()
+                .contains("two numbers")
+        );
+        assert_eq!(
+            parse(PromptKind::Budget, "2000", 16),
+            Ok(Request::Sim(Step::SetMaxCycles(2000)))
+        );
+        assert!(parse(PromptKind::Budget, "0", 16).is_err());
+    }
+}

@@ -1,0 +1,242 @@
+//! Guided tours that hold: only quitting leaves one. An own step during a tour is a detour the
+//! tour survives; `n` then rebuilds the tour's state (in time slices, see [`super::rebuild`]),
+//! `N` goes one tour step back and Home restarts the tour.
+
+use super::App;
+use super::messages::{Before, plural};
+use super::rebuild::Rebuild;
+use crate::scenario::{Caption, Scenario};
+
+/// A guided tour: a scenario's recorded steps, played on demand, with captions.
+#[derive(Debug, Clone)]
+pub struct Tour {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Steps done.
+    pub pos: usize,
+    /// A step of the tour is running.
+    pub inflight: bool,
+    /// First checkpoint mismatch seen while playing, if any.
+    pub diverged: Option<usize>,
+    /// The explorer's edit count when the session last matched the tour; any own step since
+    /// makes the session a detour.
+    pub edits_at: u64,
+}
+
+impl Tour {
+    /// A tour at its start.
+    pub fn new(scenario: Scenario, edits: u64) -> Tour {
+        Tour {
+            scenario,
+            pos: 0,
+            inflight: false,
+            diverged: None,
+            edits_at: edits,
+        }
+    }
+
+    /// The caption in force at the current position.
+    pub fn caption(&self) -> Option<&Caption> {
+        self.scenario
+            .captions
+            .iter()
+            .filter(|c| c.at <= self.pos)
+            .max_by_key(|c| c.at)
+    }
+
+    /// Whether all steps have run.
+    pub fn finished(&self) -> bool {
+        self.pos >= self.scenario.actions.len()
+    }
+
+    /// Number of steps.
+    pub fn len(&self) -> usize {
+        self.scenario.actions.len()
+    }
+
+    /// Whether the tour has no steps.
+    pub fn is_empty(&self) -> bool {
+        self.scenario.actions.is_empty()
+    }
+}
+
+impl App {
+    /// Whether the session has left the tour's script (own steps, a rewind, a cancelled tour
+    /// step); the tour waits and `n` returns to it.
+    pub fn detoured(&self) -> bool {
+        self.tour.as_ref().is_some_and(|t| t.edits_at != self.edits)
+    }
+
+    /// A tour is open and the session follows it.
+    pub fn on_tour(&self) -> bool {
+        self.tour.is_some() && !self.detoured()
+    }
+
+    /// `n`: the next tour step, or back to the tour after a detour.
+    pub(super) fn tour_next(&mut self) {
+        let Some(t) = &self.tour else {
+            self.status = format!(
+                "no tour is open: {} lists the scenarios",
+                self.keymap.key_of("open")
+            );
+            return;
+        };
+        if self.rebuild.is_some() {
+            self.status = "returning to the tour already (esc stops it)".into();
+            return;
+        }
+        if self.detoured() {
+            if self.session.busy() {
+                self.session.cancel();
+                let _ = self.session.take_message();
+            }
+            let pos = t.pos;
+            self.start_rebuild(pos, "back to the tour");
+            return;
+        }
+        if t.finished() {
+            self.status = format!(
+                "the tour is over: {} restarts it, {} opens another",
+                self.keymap.key_of("rewind"),
+                self.keymap.key_of("open")
+            );
+            return;
+        }
+        if !self.session.busy() {
+            self.start_tour_step();
+        } else {
+            self.status = "a tour step is running (esc stops it)".into();
+        }
+    }
+
+    /// `N`: one tour step back.
+    pub(super) fn tour_back(&mut self) {
+        let Some(t) = &self.tour else {
+            self.status = "no tour is open".into();
+            return;
+        };
+        // From a detour, "back" means the tour's current state; on the tour, the one before.
+        let target = if self.detoured() || t.inflight {
+            t.pos
+        } else {
+            t.pos.saturating_sub(1)
+        };
+        if target == t.pos && !self.detoured() && !t.inflight {
+            self.status = "at the start of the tour".into();
+            return;
+        }
+        self.stop_running();
+        self.start_rebuild(target, "one tour step back");
+    }
+
+    /// Home during a tour: back to its start.
+    pub(super) fn tour_restart(&mut self) {
+        self.stop_running();
+        self.start_rebuild(0, "tour restarted");
+    }
+
+    /// Stops playback and any running step, without a message.
+    fn stop_running(&mut self) {
+        self.playing = false;
+        if self.session.busy() {
+            self.session.cancel();
+            let _ = self.session.take_message();
+            self.edits += 1;
+        }
+        if let Some(t) = &mut self.tour {
+            t.inflight = false;
+        }
+        self.before = None;
+    }
+
+    /// Rebuilds the state after `pos` tour steps beside the current one.
+    fn start_rebuild(&mut self, pos: usize, what: &str) {
+        let Some(t) = &self.tour else { return };
+        let steps = t.scenario.actions[..pos].to_vec();
+        match Rebuild::new(t.scenario.setup(), steps, pos) {
+            Ok(r) => {
+                self.rebuild_note = what.to_string();
+                self.status = format!("{what}: replaying {}…", plural(pos as u64, "tour step"));
+                self.rebuild = Some(r);
+                // Nothing to replay: done at once.
+                self.work_rebuild(std::time::Duration::ZERO);
+            }
+            Err(e) => self.status = format!("cannot rebuild the tour: {e}"),
+        }
+    }
+
+    /// Works on a pending rebuild; swaps the rebuilt session in when it is done.
+    pub(super) fn work_rebuild(&mut self, budget: std::time::Duration) {
+        let Some(r) = &mut self.rebuild else { return };
+        match r.work(budget) {
+            Ok(false) => {}
+            Ok(true) => {
+                let r = self.rebuild.take().expect("a rebuild is pending");
+                let pos = r.tour_pos;
+                self.replace_session(r.into_session());
+                if let Some(t) = &mut self.tour {
+                    t.pos = pos;
+                    t.inflight = false;
+                    t.edits_at = self.edits;
+                    self.status =
+                        format!("{}: at tour step {} of {}", self.rebuild_note, pos, t.len());
+                }
+            }
+            Err(e) => {
+                self.rebuild = None;
+                self.status = format!("cannot rebuild the tour: {e}");
+            }
+        }
+    }
+
+    pub(super) fn start_tour_step(&mut self) {
+        let Some(t) = &mut self.tour else { return };
+        let d = t.scenario.actions[t.pos];
+        t.inflight = true;
+        let n = t.pos + 1;
+        self.stress_mark = self.session.lattice().stresses();
+        self.before = Some(Before::of(d.step, &self.session));
+        match self.session.start_limited(d.step, d.units) {
+            Ok(()) => self.status = format!("tour step {n}: {}…", d.step.label()),
+            Err(e) => {
+                self.status = format!("tour step {n} cannot run: {e}");
+                if let Some(t) = &mut self.tour {
+                    t.inflight = false;
+                }
+                self.playing = false;
+                self.before = None;
+            }
+        }
+        if !self.session.busy() && self.before.is_some() {
+            self.after_step();
+        }
+    }
+
+    /// Tour bookkeeping after a finished tour step: position, checkpoint, pauses.
+    pub(super) fn tour_step_done(&mut self) {
+        let hash = self.session.hashes().last().copied();
+        let edits = self.edits;
+        let Some(t) = &mut self.tour else { return };
+        if !t.inflight {
+            return;
+        }
+        t.inflight = false;
+        t.pos += 1;
+        t.edits_at = edits;
+        let want = t.scenario.checkpoints.iter().find(|c| c.after == t.pos);
+        if let (Some(w), Some(h)) = (want, hash)
+            && !w.hash.eq_ignore_ascii_case(&format!("{h:016x}"))
+            && t.diverged.is_none()
+        {
+            t.diverged = Some(t.pos);
+        }
+        if t.finished() {
+            self.playing = false;
+        }
+        if let Some(c) = t.scenario.captions.iter().find(|c| c.at == t.pos)
+            && c.pause
+        {
+            self.playing = false;
+        }
+    }
+}

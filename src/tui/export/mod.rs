@@ -1,0 +1,172 @@
+//! "Export what you see", for slides: every panel's data as CSV, a PNG of the current view drawn
+//! with plotters, and the screen as plain text and as ANSI colour, in a new numbered folder.
+//!
+//! The explorer takes a [`Snapshot`] of what it needs (quick: copies of a few vectors) and
+//! writes the files on a helper thread, so the screen does not wait for the PNG encoder.
+
+mod ansi;
+mod csv;
+mod png;
+
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, TryRecvError, channel};
+
+use ratatui::buffer::Buffer;
+
+use super::app::{App, Field, View};
+use super::data::field_data;
+use super::heatmap::FieldData;
+use super::theme::Theme;
+use crate::graph::Preview;
+use crate::scenario::session::{AvalancheRecord, LoopPoint, Readout};
+
+pub use ansi::ansi_text;
+pub use csv::grid;
+
+/// Everything an export writes, copied out of the explorer.
+#[derive(Debug, Clone)]
+pub struct Snapshot {
+    /// The folder to create.
+    pub dir: PathBuf,
+    /// Lattice side.
+    pub n: usize,
+    /// Every map field.
+    pub fields: Vec<(Field, FieldData)>,
+    /// The field on screen.
+    pub shown: Field,
+    /// Colours of the map.
+    pub theme: Theme,
+    /// The lower panel on screen.
+    pub view: View,
+    /// Title of the session (scenario name).
+    pub title: String,
+    /// The sample, in words.
+    pub sample: String,
+    /// The stress–strain curve.
+    pub curve: Vec<LoopPoint>,
+    /// Completed cycles.
+    pub cycle: u64,
+    /// ε_T.
+    pub amplitude: f64,
+    /// σ⁺, σ⁻, x⁺, x⁻ per cell.
+    pub thresholds: [Vec<f64>; 4],
+    /// Weibull (κ, λ).
+    pub weibull: (f64, f64),
+    /// Read-outs.
+    pub readouts: Vec<Readout>,
+    /// Finished avalanches.
+    pub avalanches: Vec<AvalancheRecord>,
+    /// The what-if preview of the cursor cell, if it could be computed.
+    pub what_if: Option<Preview>,
+    /// The last drawn screen.
+    pub screen: Option<Buffer>,
+}
+
+impl Snapshot {
+    /// Copies what the export needs from the explorer.
+    pub fn of(app: &App, dir: PathBuf) -> Snapshot {
+        let s = &app.session;
+        let lat = s.lattice();
+        let n2 = lat.cells();
+        let p = lat.params();
+        Snapshot {
+            dir,
+            n: lat.size(),
+            fields: Field::ALL
+                .iter()
+                .map(|f| (*f, field_data(app, *f)))
+                .collect(),
+            shown: app.field,
+            theme: app.theme,
+            view: app.view,
+            title: app.title.clone(),
+            sample: super::view::sample_text(app),
+            curve: s.curve().to_vec(),
+            cycle: s.cycle(),
+            amplitude: s.protocol().amplitude,
+            thresholds: [
+                (0..n2).map(|i| lat.sigma_plus(i)).collect(),
+                (0..n2).map(|i| lat.sigma_minus(i)).collect(),
+                (0..n2).map(|i| lat.x_plus(i)).collect(),
+                (0..n2).map(|i| lat.x_minus(i)).collect(),
+            ],
+            weibull: (p.kappa, p.lambda),
+            readouts: s.readouts().to_vec(),
+            avalanches: s.avalanches().to_vec(),
+            what_if: super::graph_panel::what_if(app).ok(),
+            screen: app.last_screen.clone(),
+        }
+    }
+
+    /// Writes every file into `self.dir` (which must not exist yet); returns the folder.
+    pub fn write(&self) -> Result<PathBuf, String> {
+        std::fs::create_dir_all(&self.dir)
+            .map_err(|e| format!("cannot create {}: {e}", self.dir.display()))?;
+        let put = |name: &str, text: &str| {
+            crate::scenario::file::write_atomic(&self.dir.join(name), text.as_bytes())
+        };
+        put("lattice.csv", &csv::lattice(self))?;
+        put("loop.csv", &csv::curve(self))?;
+        put("histograms.csv", &csv::histograms(self))?;
+        put("distances.csv", &csv::distances(self))?;
+        put("avalanches.csv", &csv::avalanches(self))?;
+        put("what_if.csv", &csv::what_if(self))?;
+        if let Some(b) = &self.screen {
+            put("screen.txt", &super::run::buffer_text(b))?;
+            put("screen.ans", &ansi_text(b))?;
+        }
+        png::draw(self, &self.dir.join("view.png"))?;
+        Ok(self.dir.clone())
+    }
+}
+
+/// The next free `export-NNN` folder under `out`.
+pub fn next_dir(out: &Path) -> Result<PathBuf, String> {
+    (1..10_000)
+        .map(|k| out.join(format!("export-{k:03}")))
+        .find(|p| !p.exists())
+        .ok_or_else(|| format!("no free export-NNN folder name in {}", out.display()))
+}
+
+/// An export being written on a helper thread.
+#[derive(Debug)]
+pub struct ExportJob {
+    rx: Receiver<Result<PathBuf, String>>,
+    /// Where it writes.
+    pub dir: PathBuf,
+}
+
+impl ExportJob {
+    /// Takes the snapshot now and writes it on a thread.
+    pub fn start(app: &App) -> Result<ExportJob, String> {
+        let dir = next_dir(&app.out_dir)?;
+        // Reserve the name at once, so a second export does not pick it too.
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        let snap = Snapshot::of(app, dir.clone());
+        let (tx, rx) = channel();
+        std::thread::Builder::new()
+            .name("qmep-export".into())
+            .spawn(move || {
+                let _ = tx.send(snap.write());
+            })
+            .map_err(|e| format!("cannot start the export: {e}"))?;
+        Ok(ExportJob { rx, dir })
+    }
+
+    /// The result, once the thread has finished.
+    pub fn poll(&self) -> Option<Result<PathBuf, String>> {
+        match self.rx.try_recv() {
+            Ok(r) => Some(r),
+            Err(TryRecvError::Empty) => None,
+            Err(TryRecvError::Disconnected) => Some(Err("the export thread stopped".into())),
+        }
+    }
+
+    /// Waits for the result (tests, quitting).
+    pub fn wait(self) -> Result<PathBuf, String> {
+        self.rx
+            .recv()
+            .unwrap_or_else(|_| Err("the export thread stopped".into()))
+    }
+}

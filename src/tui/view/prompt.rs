@@ -1,0 +1,32 @@
+//! The prompt popup: what is asked, the text typed so far, and either what it will do or why
+//! Enter refused it.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::Stylize;
+use ratatui::text::Line;
+use ratatui::widgets::{Block, Clear, Paragraph, Widget};
+
+use crate::tui::app::{App, Request, prompt_preview};
+
+pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
+    let Some(p) = &app.prompt else { return };
+    let w = 60.min(area.width.saturating_sub(4));
+    let r = Rect::new(area.x + 2, area.bottom().saturating_sub(7), w, 4);
+    if r.height < 4 || w < 20 {
+        return;
+    }
+    Clear.render(r, buf);
+    let second = match &p.error {
+        Some(e) => Line::from(e.clone()).style(app.theme.warn()),
+        None if p.text.trim().is_empty() => Line::from(p.kind.example()).dim(),
+        None => match prompt_preview(app) {
+            Ok(Request::Jump(n)) => Line::from(format!("enter: go to the end of cycle {n}")).dim(),
+            Ok(Request::Sim(s)) => Line::from(format!("enter: {}", s.label())).dim(),
+            Err(e) => Line::from(e).dim(),
+        },
+    };
+    Paragraph::new(vec![Line::from(format!("{}▏", p.text)), second])
+        .block(Block::bordered().title(format!(" {} · enter sets, esc cancels ", p.kind.title())))
+        .render(r, buf);
+}
