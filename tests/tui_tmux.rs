@@ -142,3 +142,198 @@ fn a_bad_config_is_reported_before_anything_else() {
     assert!(err.contains("bad.toml:2:1"), "{err}");
     assert!(err.contains("palete") && err.contains("palette"), "{err}");
 }
+
+/// A tmux session running the explorer with `args`, at `w`×`h`, in an empty output folder.
+struct Explorer {
+    session: String,
+    _kill: Kill,
+    dir: tempfile::TempDir,
+}
+
+impl Explorer {
+    fn start(name: &str, w: u16, h: u16, args: &str) -> Option<Explorer> {
+        Explorer::start_sized(name, w, h, 16, args)
+    }
+
+    fn start_sized(name: &str, w: u16, h: u16, size: usize, args: &str) -> Option<Explorer> {
+        if Command::new("tmux").arg("-V").output().is_err() {
+            eprintln!("SKIPPED: tmux is not installed");
+            return None;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let cfg = dir.path().join("qmep.toml");
+        std::fs::write(
+            &cfg,
+            format!(
+                "[defaults]\nsize = {size}\n[ui]\noutput_dir = \"{}\"\n",
+                dir.path().display()
+            ),
+        )
+        .unwrap();
+        let session = format!("qmep-{name}-{}", std::process::id());
+        let cmd = format!(
+            "{} tui --config {} {args}; echo EXIT=$?; sleep 30",
+            env!("CARGO_BIN_EXE_qmep"),
+            cfg.display()
+        );
+        let st = Command::new("tmux")
+            .args([
+                "new-session",
+                "-d",
+                "-s",
+                &session,
+                "-x",
+                &w.to_string(),
+                "-y",
+                &h.to_string(),
+                &cmd,
+            ])
+            .env("COLORTERM", "truecolor")
+            .status()
+            .unwrap();
+        assert!(st.success());
+        Some(Explorer {
+            _kill: Kill(session.clone()),
+            session,
+            dir,
+        })
+    }
+
+    fn keys(&self, keys: &[&str]) {
+        for k in keys {
+            // "--" so that keys such as "-1" are not read as options.
+            tmux(&["send-keys", "-t", &self.session, "--", k]);
+            sleep(Duration::from_millis(150));
+        }
+    }
+
+    fn wait(&self, what: &str, secs: u64) -> String {
+        wait_for(&self.session, what, secs)
+    }
+
+    fn screen(&self) -> String {
+        tmux(&["capture-pane", "-t", &self.session, "-p"])
+    }
+}
+
+#[test]
+fn a_tour_in_tmux_at_80x24_survives_stray_keys() {
+    let Some(e) = Explorer::start("tour", 80, 24, "scenarios/01-first-plastic-event.ron") else {
+        return;
+    };
+    let s = e.wait("tour step 0/5", 20);
+    let hints = s.lines().filter(|l| !l.trim().is_empty()).last().unwrap();
+    assert!(
+        hints.starts_with("n next step") && hints.ends_with("q quit"),
+        "{hints}"
+    );
+    assert!(hints.contains("? help"), "{hints}");
+    e.keys(&["n"]);
+    e.wait("tour step 1/5", 10);
+    // Stray keys: Enter, a, 1, Esc, u, Home are detours or restarts, never the end of the tour.
+    e.keys(&["Enter", "a", "1", "Escape"]);
+    e.wait("detour", 10);
+    e.keys(&["u"]);
+    let s = e.wait("n back to the tour", 10);
+    assert!(s.contains("tour step 1/5"), "{s}");
+    e.keys(&["n"]);
+    e.wait("tour step 1/5 · paused", 10);
+    e.keys(&["n", "n"]);
+    e.wait("tour step 3/5", 10);
+    e.keys(&["N"]);
+    e.wait("tour step 2/5 · paused", 10);
+    e.keys(&["Home"]);
+    e.wait("tour step 0/5 · paused", 10);
+    e.keys(&["q"]);
+    let s = e.wait("EXIT=", 10);
+    assert!(s.contains("EXIT=0"), "{s}");
+}
+
+#[test]
+fn prompts_in_tmux_take_4e_minus_2() {
+    let Some(e) = Explorer::start("prompt", 80, 24, "") else {
+        return;
+    };
+    e.wait("PAUSED", 20);
+    e.keys(&["A"]);
+    e.wait("training amplitude ε_T", 10);
+    e.keys(&["4e-2"]);
+    e.wait("4e-2▏", 10);
+    e.wait("enter: amplitude ε_T = 0.04", 10);
+    e.keys(&["Enter"]);
+    e.wait("set amplitude ε_T = 0.04", 10);
+    e.keys(&["A", "-1", "Enter"]);
+    let s = e.wait("≥ 0", 10);
+    assert!(s.contains("-1▏"), "the text stays: {s}");
+    e.keys(&["Escape", "q"]);
+    e.wait("EXIT=0", 10);
+}
+
+#[test]
+fn a_read_out_in_tmux_shows_its_progress_and_esc_stops_it() {
+    let Some(e) = Explorer::start_sized("readout", 100, 30, 64, "") else {
+        return;
+    };
+    e.wait("PAUSED", 30);
+    // Many points on a large lattice, so the sweep runs for a while.
+    e.keys(&["R", "0.08 1000", "Enter"]);
+    e.wait("read-out 1000 × up to 0.08", 10);
+    e.keys(&["r"]);
+    e.wait("read-out: point", 20);
+    e.keys(&["Escape"]);
+    let s = e.wait("read-out cancelled after", 10);
+    assert!(s.contains("of 1000 points"), "{s}");
+    e.keys(&["q"]);
+    e.wait("EXIT=0", 10);
+}
+
+#[test]
+fn sigterm_restores_the_terminal_and_exits_143() {
+    let Some(e) = Explorer::start("term", 80, 24, "") else {
+        return;
+    };
+    e.wait("PAUSED", 20);
+    let shell = tmux(&["display", "-p", "-t", &e.session, "#{pane_pid}"]);
+    let shell = shell.trim();
+    // The explorer is the shell's child.
+    let children = std::fs::read_dir(format!("/proc/{shell}/task"))
+        .unwrap()
+        .filter_map(|t| t.ok())
+        .flat_map(|t| {
+            std::fs::read_to_string(t.path().join("children"))
+                .unwrap_or_default()
+                .split_whitespace()
+                .map(str::to_string)
+                .collect::<Vec<_>>()
+        })
+        .collect::<Vec<_>>();
+    assert_eq!(children.len(), 1, "{children:?}");
+    let st = Command::new("kill")
+        .args(["-TERM", &children[0]])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let s = e.wait("EXIT=", 10);
+    assert!(s.contains("EXIT=143"), "{s}");
+    assert_eq!(
+        tmux(&["display", "-p", "-t", &e.session, "#{alternate_on}"]).trim(),
+        "0"
+    );
+    let _ = e.screen();
+    let _ = e.dir.path();
+}
+
+#[test]
+fn a_scenario_file_as_the_command_names_qmep_tui() {
+    let out = Command::new(env!("CARGO_BIN_EXE_qmep"))
+        .arg("scenarios/01-first-plastic-event.ron")
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("qmep tui scenarios/01-first-plastic-event.ron"),
+        "{err}"
+    );
+}
