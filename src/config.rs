@@ -211,9 +211,7 @@ impl Config {
             max_cycles: d.max_cycles,
             ..Protocol::default()
         };
-        protocol
-            .validate()
-            .map_err(|e| format!("defaults: {}", e.trim_start_matches("protocol.")))?;
+        protocol.validate("defaults.", params.scale())?;
         Ok(Setup {
             params,
             seed: d.seed,

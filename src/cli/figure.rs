@@ -9,12 +9,14 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use super::CliError;
-use super::train::ModelArgs;
+use super::model_args::ModelArgs;
+use super::validate::amplitude;
 use crate::ensemble::Shard;
 use crate::ensemble::experiment::{Config, Needs, Outcome, RunError, run_resumable};
 use crate::ensemble::journal::{Journal, is_journal_file, journal_name};
 use crate::io::Interrupt;
 use crate::io::interrupt::EXIT_INTERRUPTED;
+use crate::model::ModelParams;
 use crate::report::figures::{self, NAMES};
 use crate::report::{ensure_dir, write_atomic, write_csv, write_json};
 
@@ -74,16 +76,14 @@ pub struct ShardFile {
     pub outcome: Outcome,
 }
 
-fn check_amps(what: &str, v: &[f64]) -> Result<(), CliError> {
+fn check_amps(what: &str, v: &[f64], params: &ModelParams) -> Result<(), CliError> {
     if v.is_empty() {
         return Err(CliError::input(format!(
             "--{what}: give at least one amplitude"
         )));
     }
-    if let Some(a) = v.iter().find(|a| !(a.is_finite() && **a > 0.0)) {
-        return Err(CliError::input(format!(
-            "--{what}: {a} is not a positive strain"
-        )));
+    for &a in v {
+        amplitude(&format!("--{what}"), a, params)?;
     }
     for w in v.windows(2) {
         if w[1] <= w[0] {
@@ -129,11 +129,8 @@ pub fn config_for(args: &FigureArgs, names: &[&str]) -> Result<Config, CliError>
         .readout_amps
         .clone()
         .unwrap_or_else(|| figures::default_readout_amps(args.quick));
-    check_amps("amps", &amps)?;
-    check_amps("readout-amps", &readout_amps)?;
-    for &a in amps.iter().chain(&readout_amps) {
-        params.check_strain("amplitude", a)?;
-    }
+    check_amps("amps", &amps, &params)?;
+    check_amps("readout-amps", &readout_amps, &params)?;
     let realizations = args
         .realizations
         .unwrap_or(if args.quick { 40 } else { 1000 });
@@ -297,10 +294,9 @@ fn parse_variant(base: &ModelArgs, spec: &str) -> Result<ModelArgs, CliError> {
             "discretization" => m.discretization = Some(v),
             "bulk" => m.bulk = Some(v),
             "eta" => {
-                m.eta =
-                    Some(v.parse().map_err(|_| {
-                        CliError::input(format!("--variants: eta={v} is not a number"))
-                    })?)
+                m.eta = v
+                    .parse()
+                    .map_err(|_| CliError::input(format!("--variants: eta={v} is not a number")))?
             }
             _ => {
                 return Err(CliError::input(format!(

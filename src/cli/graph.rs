@@ -9,7 +9,8 @@ use clap::{Args, ValueEnum};
 use serde_json::json;
 
 use super::CliError;
-use super::train::ModelArgs;
+use super::model_args::ModelArgs;
+use super::validate::{amplitude, cycles};
 use crate::graph::{
     BuildOptions, Components, Explorer, Graph, GraphError, component_info, components,
     cycle_agrees, export, rpm_check, rpm_check_on, simulate_training, subloops, subloops_on,
@@ -79,7 +80,7 @@ impl Default for GraphArgs {
 
 fn graph_error(e: GraphError) -> CliError {
     match e {
-        GraphError::Invalid { .. } => CliError::input(e.to_string()),
+        GraphError::Invalid { .. } | GraphError::Amplitude(_) => CliError::input(e.to_string()),
         GraphError::Model(m) => m.into(),
         _ => CliError::run(e.to_string()),
     }
@@ -90,17 +91,8 @@ pub fn run(args: GraphArgs) -> Result<(), CliError> {
     let params = args.model.params()?;
     let prep = args.model.preparation()?;
     if let Some(a) = args.amp {
-        if !(a.is_finite() && a > 0.0) {
-            return Err(CliError::input(format!(
-                "--amp {a}: expected a positive strain amplitude such as 0.05"
-            )));
-        }
-        params.check_strain("--amp", a)?;
-        if args.cycles == 0 {
-            return Err(CliError::input(
-                "--cycles 0: expected at least 1 training cycle (default 1000)",
-            ));
-        }
+        amplitude("--amp", a, &params)?;
+        cycles("--cycles", args.cycles as i64)?;
     }
     let window = args.window.unwrap_or(args.amp.map_or(0.05, |a| 1.25 * a));
     if !(window.is_finite() && window > 0.0) {

@@ -6,6 +6,7 @@ pub mod bench;
 pub mod figure;
 pub mod graph;
 pub mod merge;
+pub mod model_args;
 pub mod replay;
 pub mod state;
 pub mod train;

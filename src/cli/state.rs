@@ -7,18 +7,22 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::CliError;
-use super::validate::{ModelArgs, amplitude, cycles};
+use super::model_args::ModelArgs;
+use super::validate::{amplitude, cycles};
 use crate::io::interrupt::EXIT_INTERRUPTED;
 use crate::io::state::{self, StateFile, Training, Visited};
 use crate::io::{Format, Interrupt, did_you_mean};
 use crate::model::{Physics, prepare};
 
 /// Arguments of `qmep state`.
-#[derive(Debug, Args, Default)]
+#[derive(Debug, Args)]
 pub struct StateArgs {
     /// Model parameters, seed and preparation.
     #[command(flatten)]
     pub model: ModelArgs,
+    /// Landscape seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
     /// Train first: strain amplitude A of the cycles 0 → A → −A → 0.
     #[arg(long, allow_hyphen_values = true)]
     pub amp: Option<f64>,
@@ -100,7 +104,7 @@ fn build(args: &StateArgs) -> Result<StateFile, CliError> {
         },
     };
     let phys = Physics::new(params)?;
-    let seed = args.model.seed;
+    let seed = args.seed;
     let (mut lat, report) = prepare(&phys, seed, prep).map_err(|e| {
         with_context(
             e,

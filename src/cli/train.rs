@@ -4,121 +4,10 @@ use clap::Args;
 use serde::Serialize;
 
 use super::CliError;
-use crate::model::{
-    AvalancheRule, Bulk, Discretization, ModelParams, NoObserver, Physics, PrepReport, Preparation,
-    Strength, prepare,
-};
+use super::model_args::ModelArgs;
+use super::validate::{amplitude, cycles};
+use crate::model::{NoObserver, Physics, PrepReport, prepare};
 use crate::protocol::{TrainOutcome, train};
-
-/// The model and preparation options shared by the ensemble commands.
-#[derive(Debug, Args, Clone)]
-pub struct ModelArgs {
-    /// Lattice side N (N×N cells).
-    #[arg(long, default_value_t = 16)]
-    pub size: usize,
-    /// Preparation: pa (poorly aged, default), fresh, or aged:SWEEPS.
-    #[arg(long, default_value = "pa")]
-    pub prep: String,
-    /// Kernel strength: physical, full-release, or a factor a on the q ≠ 0 part.
-    #[arg(long)]
-    pub strength: Option<String>,
-    /// Avalanche rule: sequential or synchronous.
-    #[arg(long)]
-    pub rule: Option<String>,
-    /// Kernel discretization: cont or sin.
-    #[arg(long)]
-    pub discretization: Option<String>,
-    /// Bulk modulus K/μ (a positive number, or inf for incompressible).
-    #[arg(long)]
-    pub bulk: Option<String>,
-    /// Interaction strength η.
-    #[arg(long, allow_negative_numbers = true)]
-    pub eta: Option<f64>,
-}
-
-impl Default for ModelArgs {
-    fn default() -> Self {
-        ModelArgs {
-            size: 16,
-            prep: "pa".into(),
-            strength: None,
-            rule: None,
-            discretization: None,
-            bulk: None,
-            eta: None,
-        }
-    }
-}
-
-/// Parses a kernel strength: "physical", "full-release" or a number.
-pub fn parse_strength(s: &str) -> Result<Strength, CliError> {
-    match s {
-        "physical" => Ok(Strength::Physical),
-        "full-release" | "full" => Ok(Strength::FullRelease),
-        _ => s.parse::<f64>().map(Strength::Factor).map_err(|_| {
-            CliError::input(format!(
-                "--strength {s}: expected physical, full-release or a number such as 1.5"
-            ))
-        }),
-    }
-}
-
-impl ModelArgs {
-    /// The model parameters, validated.
-    pub fn params(&self) -> Result<ModelParams, CliError> {
-        let mut p = ModelParams::with_size(self.size);
-        if let Some(s) = &self.strength {
-            p.kernel.strength = parse_strength(s)?;
-        }
-        if let Some(r) = &self.rule {
-            p.rule = match r.as_str() {
-                "sequential" | "seq" => AvalancheRule::Sequential,
-                "synchronous" | "sync" => AvalancheRule::Synchronous,
-                _ => {
-                    return Err(CliError::input(format!(
-                        "--rule {r}: expected sequential or synchronous"
-                    )));
-                }
-            };
-        }
-        if let Some(d) = &self.discretization {
-            p.kernel.discretization = match d.as_str() {
-                "cont" => Discretization::Cont,
-                "sin" => Discretization::Sin,
-                _ => {
-                    return Err(CliError::input(format!(
-                        "--discretization {d}: expected cont or sin"
-                    )));
-                }
-            };
-        }
-        if let Some(b) = &self.bulk {
-            p.kernel.bulk = match b.as_str() {
-                "inf" | "incompressible" => Bulk::Incompressible,
-                _ => Bulk::Ratio(b.parse().map_err(|_| {
-                    CliError::input(format!("--bulk {b}: expected a positive K/μ or inf"))
-                })?),
-            };
-        }
-        if let Some(e) = self.eta {
-            p.eta = e;
-        }
-        p.validate()?;
-        Ok(p)
-    }
-
-    /// The preparation.
-    pub fn preparation(&self) -> Result<Preparation, CliError> {
-        let prep = Preparation::parse(&self.prep).ok_or_else(|| {
-            CliError::input(format!(
-                "--prep {}: expected pa, fresh or aged:SWEEPS (e.g. aged:1.5)",
-                self.prep
-            ))
-        })?;
-        prep.validate()?;
-        Ok(prep)
-    }
-}
 
 /// Arguments of `qmep train`.
 #[derive(Debug, Args, Clone)]
@@ -191,18 +80,8 @@ pub struct TrainSummary {
 pub fn run(args: TrainArgs) -> Result<(), CliError> {
     let params = args.model.params()?;
     let prep = args.model.preparation()?;
-    if !(args.amp.is_finite() && args.amp > 0.0) {
-        return Err(CliError::input(format!(
-            "--amp {}: expected a positive strain amplitude such as 0.05",
-            args.amp
-        )));
-    }
-    params.check_strain("--amp", args.amp)?;
-    if args.cycles == 0 {
-        return Err(CliError::input(
-            "--cycles 0: expected at least 1 training cycle (default 10000)",
-        ));
-    }
+    amplitude("--amp", args.amp, &params)?;
+    cycles("--cycles", args.cycles as i64)?;
     let phys = Physics::new(params)?;
     let (mut lat, rep) = prepare(&phys, args.seed, prep)?;
     let t0 = std::time::Instant::now();

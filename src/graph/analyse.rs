@@ -189,13 +189,7 @@ pub fn training_cycle_on<W: Walk + ?Sized>(
 }
 
 fn check_amplitude(g: &Graph, amp: f64) -> Result<(), GraphError> {
-    if !(amp.is_finite() && amp > 0.0 && g.scale().strain_in_range(amp)) {
-        return Err(GraphError::Invalid {
-            what: "amplitude",
-            value: amp.to_string(),
-            expected: "a positive, representable strain",
-        });
-    }
+    crate::protocol::check_amplitude("amplitude", amp, g.scale())?;
     Ok(())
 }
 

@@ -15,6 +15,7 @@ use super::cursor::move_to;
 use super::store::{ConfigArena, HashIndex};
 use crate::model::fixed::Scale;
 use crate::model::{Advance, Lattice, ModelError, Observer, SlipEvent};
+use crate::protocol::AmplitudeError;
 
 /// Driving direction of an edge.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -112,6 +113,8 @@ pub enum GraphError {
         /// What is allowed.
         expected: &'static str,
     },
+    /// A bad driving amplitude.
+    Amplitude(AmplitudeError),
     /// A walk on the graph needed an edge that was not explored.
     Unexplored {
         /// The node the walk was at.
@@ -134,6 +137,7 @@ impl fmt::Display for GraphError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             GraphError::Model(e) => write!(f, "{e}"),
+            GraphError::Amplitude(e) => write!(f, "{e}"),
             GraphError::StartUnstable => write!(
                 f,
                 "the start state is mid-avalanche; relax it before building its graph"
@@ -168,6 +172,12 @@ impl std::error::Error for GraphError {}
 impl From<ModelError> for GraphError {
     fn from(e: ModelError) -> Self {
         GraphError::Model(e)
+    }
+}
+
+impl From<AmplitudeError> for GraphError {
+    fn from(e: AmplitudeError) -> Self {
+        GraphError::Amplitude(e)
     }
 }
 

@@ -4,12 +4,14 @@
 //! Everything here drives a [`crate::model::Lattice`] through its public API; nothing knows about
 //! terminals or files.
 
+pub mod amplitude;
 pub mod cycle;
 pub mod limit;
 pub mod readout;
 pub mod states;
 pub mod train;
 
+pub use amplitude::{AmplitudeError, check_amplitude};
 pub use cycle::{CycleStats, LegStats, Phase, full_cycle, half_cycle, quarter_cycle};
 pub use limit::{CycleClass, CycleDetector, LimitCycle, StateHistory};
 pub use readout::{ReadoutKind, ReadoutPoint, parallel_readout, sequential_readout};

@@ -138,7 +138,7 @@ impl Scenario {
             .validate()
             .map_err(|e| format!("{origin}: preparation: {e}"))?;
         sc.protocol
-            .validate()
+            .validate("protocol.", sc.params.scale())
             .map_err(|e| format!("{origin}: {e}"))?;
         for c in &sc.captions {
             if c.at > sc.actions.len() {

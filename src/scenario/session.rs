@@ -18,7 +18,7 @@ use crate::model::{
     self, Lattice, ModelError, ModelParams, NoObserver, Observer, Physics, Preparation, SlipEvent,
 };
 use crate::preisach::{compare, predict_state};
-use crate::protocol::{CycleClass, CycleDetector, Phase, parallel_readout};
+use crate::protocol::{CycleClass, CycleDetector, Phase, check_amplitude, parallel_readout};
 
 /// How much work a job may do before returning.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -251,16 +251,10 @@ impl Session {
     pub fn new(setup: Setup) -> Result<Session, String> {
         setup.params.validate().map_err(|e| e.to_string())?;
         setup.preparation.validate().map_err(|e| e.to_string())?;
-        setup.protocol.validate()?;
+        setup.protocol.validate("protocol.", setup.params.scale())?;
         let phys = Physics::new(setup.params).map_err(|e| e.to_string())?;
         let (lat, _) =
             model::prepare(&phys, setup.seed, setup.preparation).map_err(|e| e.to_string())?;
-        lat.params()
-            .check_strain(
-                "amplitude",
-                setup.protocol.amplitude.max(setup.protocol.readout_max),
-            )
-            .map_err(|e| e.to_string())?;
         let n2 = lat.cells();
         let initial = Arc::new(lat.configuration().to_vec());
         let stress = lat.macro_stress();
@@ -501,17 +495,15 @@ impl Session {
         }
         self.checkpoint();
         let p = &mut self.core.proto;
-        let check = |what: &'static str, v: f64, lat: &Lattice| {
-            lat.params()
-                .check_strain(what, v)
+        let scale = self.core.lat.scale();
+        let check = |what: &str, v: f64| {
+            check_amplitude(what, v, scale)
+                .map(|_| ())
                 .map_err(|e| e.to_string())
         };
         match step {
             Step::SetAmplitude(a) => {
-                if !(a.is_finite() && a >= 0.0) {
-                    return Err(format!("amplitude {a}: expected a strain ≥ 0"));
-                }
-                check("amplitude", a, &self.core.lat)?;
+                check("ε_T", a)?;
                 p.amplitude = a;
                 self.new_epoch();
                 self.finish_instant(step);
@@ -524,12 +516,12 @@ impl Session {
                 return Ok(());
             }
             Step::SetReadout { max, points } => {
-                if !(max.is_finite() && max > 0.0 && (1..=1000).contains(&points)) {
+                check("ε_R", max)?;
+                if !(1..=1000).contains(&points) {
                     return Err(format!(
-                        "read-out up to {max} with {points} points: expected ε_R > 0 and 1 to 1000 points"
+                        "read-out of {points} points: expected 1 to 1000 points"
                     ));
                 }
-                check("read-out amplitude", max, &self.core.lat)?;
                 p.readout_max = max;
                 p.readout_points = points;
                 self.finish_instant(step);

@@ -5,6 +5,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::fixed::Scale;
+use crate::protocol::check_amplitude;
+
 /// One recordable simulation command.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Step {
@@ -116,38 +119,32 @@ impl Default for Protocol {
 }
 
 impl Protocol {
-    /// Checks every field; the message names the field and what is allowed.
-    pub fn validate(&self) -> Result<(), String> {
-        if !(self.amplitude.is_finite() && self.amplitude >= 0.0 && self.amplitude <= 10.0) {
-            return Err(format!(
-                "protocol.amplitude = {}: expected a strain from 0 to 10",
-                self.amplitude
-            ));
-        }
+    /// Checks every field; the message names the field (as `{prefix}amplitude`, …) and what
+    /// is allowed. Amplitudes follow the one amplitude rule ([`check_amplitude`]) at the
+    /// threshold scale `scale`.
+    pub fn validate(&self, prefix: &str, scale: Scale) -> Result<(), String> {
+        check_amplitude(&format!("{prefix}amplitude"), self.amplitude, scale)
+            .map_err(|e| e.to_string())?;
         if self.phase != 1 && self.phase != -1 {
-            return Err(format!("protocol.phase = {}: expected 1 or -1", self.phase));
+            return Err(format!("{prefix}phase = {}: expected 1 or -1", self.phase));
         }
         if self.readout_phase != 1 && self.readout_phase != -1 {
             return Err(format!(
-                "protocol.readout_phase = {}: expected 1 or -1",
+                "{prefix}readout_phase = {}: expected 1 or -1",
                 self.readout_phase
             ));
         }
-        if !(self.readout_max.is_finite() && self.readout_max > 0.0 && self.readout_max <= 10.0) {
-            return Err(format!(
-                "protocol.readout_max = {}: expected a strain in (0, 10]",
-                self.readout_max
-            ));
-        }
+        check_amplitude(&format!("{prefix}readout_max"), self.readout_max, scale)
+            .map_err(|e| e.to_string())?;
         if !(1..=1000).contains(&self.readout_points) {
             return Err(format!(
-                "protocol.readout_points = {}: expected 1 to 1000",
+                "{prefix}readout_points = {}: expected 1 to 1000",
                 self.readout_points
             ));
         }
         if !(1..=1_000_000).contains(&self.max_cycles) {
             return Err(format!(
-                "protocol.max_cycles = {}: expected 1 to 1000000",
+                "{prefix}max_cycles = {}: expected 1 to 1000000",
                 self.max_cycles
             ));
         }

@@ -1,0 +1,326 @@
+//! The model flags, one set for every subcommand that builds a lattice (`state`, `train`,
+//! `figure`, `graph`): lattice size, threshold distribution, interaction, kernel, avalanche rule,
+//! engine caps and preparation. Every failure is a [`CliError::input`] (exit code 2) that names
+//! the flag, the value and what is allowed.
+
+use clap::Args;
+
+use super::CliError;
+use crate::io::did_you_mean;
+use crate::model::params::MAX_SIZE;
+use crate::model::{
+    AvalancheRule, Bulk, Discretization, ModelError, ModelParams, Preparation, Strength,
+};
+
+/// The model and preparation flags.
+#[derive(Debug, Clone, Args)]
+pub struct ModelArgs {
+    /// Lattice side N (N×N cells), 4 to 1024.
+    #[arg(long, short = 'n', default_value_t = 16, allow_hyphen_values = true)]
+    pub size: i64,
+    /// Weibull shape κ of the thresholds.
+    #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
+    pub kappa: f64,
+    /// Weibull scale λ of the thresholds.
+    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
+    pub lambda: f64,
+    /// Interaction strength η.
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub eta: f64,
+    /// Kernel strength: physical (default), full-release, or a factor a on the q ≠ 0 part.
+    #[arg(long)]
+    pub strength: Option<String>,
+    /// Kernel discretization: cont (default) or sin.
+    #[arg(long)]
+    pub discretization: Option<String>,
+    /// Bulk modulus K/μ (a positive number, or inf for incompressible).
+    #[arg(long)]
+    pub bulk: Option<String>,
+    /// Avalanche rule: sequential (default) or synchronous.
+    #[arg(long)]
+    pub rule: Option<String>,
+    /// Stop an avalanche after this many slips (0: the default, 100·N² + 10⁵).
+    #[arg(long, default_value_t = 0)]
+    pub avalanche_cap: u64,
+    /// Stop when the landscape holds this many branches (0: the default, 5·10⁷ ≈ 1.2 GB).
+    #[arg(long, default_value_t = 0)]
+    pub branch_cap: u64,
+    /// Preparation: pa (poorly aged, default), fresh or aged:SWEEPS.
+    #[arg(long, default_value = "pa")]
+    pub prep: String,
+}
+
+impl Default for ModelArgs {
+    fn default() -> Self {
+        let p = ModelParams::default();
+        ModelArgs {
+            size: p.size as i64,
+            kappa: p.kappa,
+            lambda: p.lambda,
+            eta: p.eta,
+            strength: None,
+            discretization: None,
+            bulk: None,
+            rule: None,
+            avalanche_cap: 0,
+            branch_cap: 0,
+            prep: "pa".into(),
+        }
+    }
+}
+
+/// Maps a parameter error to the flag that carries it.
+fn flag_of(field: &str) -> &str {
+    match field {
+        "size" => "--size",
+        "kappa" => "--kappa",
+        "lambda" => "--lambda",
+        "eta" => "--eta",
+        "kernel.strength" => "--strength",
+        "kernel.bulk" => "--bulk",
+        other => other,
+    }
+}
+
+/// "invalid FLAG VALUE: expected WHAT".
+fn invalid(flag: &str, value: &str, expected: &str) -> CliError {
+    CliError::input(format!("invalid {flag} {value}: expected {expected}"))
+}
+
+/// Parses a kernel strength: "physical", "full-release" or a number.
+pub fn parse_strength(s: &str) -> Result<Strength, CliError> {
+    match s {
+        "physical" => Ok(Strength::Physical),
+        "full-release" | "full" => Ok(Strength::FullRelease),
+        _ => s.parse::<f64>().map(Strength::Factor).map_err(|_| {
+            invalid(
+                "--strength",
+                s,
+                "physical, full-release or a number such as 1.5",
+            )
+        }),
+    }
+}
+
+fn parse_rule(r: &str) -> Result<AvalancheRule, CliError> {
+    match r {
+        "sequential" | "seq" => Ok(AvalancheRule::Sequential),
+        "synchronous" | "sync" => Ok(AvalancheRule::Synchronous),
+        _ => Err(invalid("--rule", r, "sequential or synchronous")),
+    }
+}
+
+fn parse_discretization(d: &str) -> Result<Discretization, CliError> {
+    match d {
+        "cont" => Ok(Discretization::Cont),
+        "sin" => Ok(Discretization::Sin),
+        _ => Err(invalid("--discretization", d, "cont or sin")),
+    }
+}
+
+fn parse_bulk(b: &str) -> Result<Bulk, CliError> {
+    match b {
+        "inf" | "incompressible" => Ok(Bulk::Incompressible),
+        _ => b
+            .parse()
+            .map(Bulk::Ratio)
+            .map_err(|_| invalid("--bulk", b, "a positive K/μ or inf")),
+    }
+}
+
+impl ModelArgs {
+    /// The validated parameters.
+    pub fn params(&self) -> Result<ModelParams, CliError> {
+        if !(4..=MAX_SIZE as i64).contains(&self.size) {
+            return Err(invalid(
+                "--size",
+                &self.size.to_string(),
+                &format!("an integer from 4 to {MAX_SIZE} (memory grows as N²)"),
+            ));
+        }
+        let mut p = ModelParams {
+            size: self.size as usize,
+            kappa: self.kappa,
+            lambda: self.lambda,
+            eta: self.eta,
+            avalanche_cap: self.avalanche_cap,
+            branch_cap: self.branch_cap,
+            ..ModelParams::default()
+        };
+        if let Some(s) = &self.strength {
+            p.kernel.strength = parse_strength(s)?;
+        }
+        if let Some(r) = &self.rule {
+            p.rule = parse_rule(r)?;
+        }
+        if let Some(d) = &self.discretization {
+            p.kernel.discretization = parse_discretization(d)?;
+        }
+        if let Some(b) = &self.bulk {
+            p.kernel.bulk = parse_bulk(b)?;
+        }
+        p.validate().map_err(|e| match e {
+            ModelError::InvalidParameter {
+                field,
+                value,
+                expected,
+            } => invalid(flag_of(field), &value, expected),
+            other => CliError::input(other.to_string()),
+        })?;
+        Ok(p)
+    }
+
+    /// The validated preparation.
+    pub fn preparation(&self) -> Result<Preparation, CliError> {
+        parse_preparation(&self.prep)
+    }
+}
+
+/// Parses and validates a preparation name, suggesting the nearest valid one.
+pub fn parse_preparation(s: &str) -> Result<Preparation, CliError> {
+    if let Some(sweeps) = s.trim().strip_prefix("aged:")
+        && Preparation::parse(s.trim()).is_none()
+    {
+        return Err(CliError::input(format!(
+            "invalid --prep {s}: the number of sweeps `{sweeps}` must be a number from 0 to 1000"
+        )));
+    }
+    let Some(p) = Preparation::parse(s.trim()) else {
+        let hint = did_you_mean(s, &["fresh", "pa", "aged"])
+            .map(|m| format!("; did you mean `{m}`?"))
+            .unwrap_or_default();
+        return Err(CliError::input(format!(
+            "invalid --prep {s}: expected fresh, pa or aged:SWEEPS (SWEEPS a number ≥ 0){hint}"
+        )));
+    };
+    p.validate()
+        .map_err(|e| CliError::input(format!("invalid --prep {s}: {e}")))?;
+    Ok(p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn msg(r: Result<impl std::fmt::Debug, CliError>) -> String {
+        let e = r.unwrap_err();
+        assert_eq!(e.code, 2, "{}", e.message);
+        e.message
+    }
+
+    #[test]
+    fn bad_model_flags_name_the_flag() {
+        let base = ModelArgs::default();
+        assert_eq!(base.params().unwrap(), ModelParams::default());
+        let cases: [(ModelArgs, &str); 11] = [
+            (
+                ModelArgs {
+                    size: 3,
+                    ..base.clone()
+                },
+                "invalid --size 3",
+            ),
+            (
+                ModelArgs {
+                    size: -5,
+                    ..base.clone()
+                },
+                "invalid --size -5",
+            ),
+            (
+                ModelArgs {
+                    size: 100_000,
+                    ..base.clone()
+                },
+                "1024",
+            ),
+            (
+                ModelArgs {
+                    lambda: 0.0,
+                    ..base.clone()
+                },
+                "invalid --lambda 0",
+            ),
+            (
+                ModelArgs {
+                    kappa: -1.0,
+                    ..base.clone()
+                },
+                "invalid --kappa -1",
+            ),
+            (
+                ModelArgs {
+                    eta: -0.5,
+                    ..base.clone()
+                },
+                "invalid --eta -0.5",
+            ),
+            (
+                ModelArgs {
+                    lambda: f64::NAN,
+                    ..base.clone()
+                },
+                "NaN",
+            ),
+            (
+                ModelArgs {
+                    strength: Some("strong".into()),
+                    ..base.clone()
+                },
+                "invalid --strength strong",
+            ),
+            (
+                ModelArgs {
+                    strength: Some("11".into()),
+                    ..base.clone()
+                },
+                "invalid --strength 11",
+            ),
+            (
+                ModelArgs {
+                    rule: Some("async".into()),
+                    ..base.clone()
+                },
+                "invalid --rule async",
+            ),
+            (
+                ModelArgs {
+                    bulk: Some("-2".into()),
+                    ..base.clone()
+                },
+                "invalid --bulk -2",
+            ),
+        ];
+        for (args, want) in cases {
+            let m = msg(args.params());
+            assert!(m.contains(want), "{m} lacks {want}");
+        }
+    }
+
+    #[test]
+    fn kernel_flags_reach_the_parameters() {
+        let p = ModelArgs {
+            strength: Some("1.5".into()),
+            rule: Some("sync".into()),
+            discretization: Some("sin".into()),
+            bulk: Some("inf".into()),
+            ..ModelArgs::default()
+        }
+        .params()
+        .unwrap();
+        assert_eq!(p.kernel.strength, Strength::Factor(1.5));
+        assert_eq!(p.rule, AvalancheRule::Synchronous);
+        assert_eq!(p.kernel.discretization, Discretization::Sin);
+        assert_eq!(p.kernel.bulk, Bulk::Incompressible);
+    }
+
+    #[test]
+    fn preparations() {
+        assert_eq!(parse_preparation("fresh").unwrap(), Preparation::Fresh);
+        assert_eq!(parse_preparation("pa").unwrap(), Preparation::POORLY_AGED);
+        let m = msg(parse_preparation("frsh"));
+        assert!(m.contains("did you mean `fresh`"), "{m}");
+        msg(parse_preparation("aged:-1"));
+        msg(parse_preparation("aged:1e9"));
+    }
+}
