@@ -216,7 +216,9 @@ impl Config {
             max_cycles: d.max_cycles,
             ..Protocol::default()
         };
-        protocol.validate("defaults.", params.scale())?;
+        protocol
+            .validate("defaults.", params.scale())
+            .map_err(|e| e.to_string())?;
         Ok(Setup {
             params,
             seed: d.seed,

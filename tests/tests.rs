@@ -25,6 +25,7 @@ mod inputs_terminal;
 mod protocol_effects;
 mod replay_divergence;
 mod replay_scenarios;
+mod train_parity;
 mod tui_render;
 mod tui_tmux;
 mod tui_update;

@@ -82,6 +82,15 @@ impl From<crate::model::ModelError> for CliError {
     }
 }
 
+impl From<crate::protocol::ProtocolError> for CliError {
+    fn from(e: crate::protocol::ProtocolError) -> Self {
+        match e {
+            crate::protocol::ProtocolError::Model(m) => m.into(),
+            crate::protocol::ProtocolError::Amplitude(a) => CliError::input(a.to_string()),
+        }
+    }
+}
+
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {

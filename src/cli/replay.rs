@@ -29,7 +29,8 @@ pub fn run(args: ReplayArgs) -> Result<(), CliError> {
         let mut sc = Scenario::load(f).map_err(CliError::input)?;
         if args.update {
             sc.checkpoints.clear();
-            let mut s = crate::scenario::Session::new(sc.setup()).map_err(CliError::input)?;
+            let mut s = crate::scenario::Session::new(sc.setup())
+                .map_err(|e| CliError::input(e.to_string()))?;
             for (i, d) in sc.actions.iter().enumerate() {
                 s.apply(*d).map_err(|e| {
                     CliError::run(format!(

@@ -13,6 +13,7 @@ use crate::io::interrupt::EXIT_INTERRUPTED;
 use crate::io::state::{self, StateFile, Training, Visited};
 use crate::io::{Format, Interrupt, did_you_mean};
 use crate::model::{Physics, prepare};
+use crate::protocol::{CycleDriver, Meter, Phase, Status};
 
 /// Arguments of `qmep state`.
 #[derive(Debug, Args)]
@@ -112,26 +113,34 @@ fn build(args: &StateArgs) -> Result<StateFile, CliError> {
         )
     })?;
     let mut visited = Visited::new(&lat);
-    // From here on the first Ctrl-C stops the training between half-cycles (a second one ends
-    // the process at once); before, during preparation, Ctrl-C simply ends it.
+    // From here on the first Ctrl-C stops the training at its next tick (a second one ends the
+    // process at once); before, during preparation, Ctrl-C simply ends it.
     let interrupt = Interrupt::install()
         .map_err(|e| CliError::run(format!("cannot install the Ctrl-C handler: {e}")))?;
-    let a = training.amplitude;
-    for k in 1..=training.cycles {
-        for target in [a, -a, 0.0] {
-            if interrupt.is_set() {
-                return Err(CliError {
-                    message: format!(
-                        "interrupted during training cycle {k} of {}; nothing was written",
-                        training.cycles
-                    ),
-                    code: EXIT_INTERRUPTED,
-                });
-            }
-            lat.drive_to(target, &mut visited).map_err(|e| {
-                with_context(e, format!("training cycle {k}, driving to strain {target}"))
-            })?;
-        }
+    let (a, cycles) = (training.amplitude, training.cycles);
+    let mut driver = CycleDriver::new(&lat, lat.scale().strain_to_fixed(a), Phase::In);
+    let mut meter = Meter::unlimited().with_stop(interrupt.flag());
+    let status = driver
+        .run_until(&mut lat, &mut visited, &mut meter, |d, _, _| {
+            d.cycles() >= cycles
+        })
+        .map_err(|e| {
+            let target = match driver.quarter() {
+                0 => a,
+                2 => -a,
+                _ => 0.0,
+            };
+            let k = driver.cycles() + 1;
+            with_context(e, format!("training cycle {k}, driving to strain {target}"))
+        })?;
+    if status == Status::Paused {
+        return Err(CliError {
+            message: format!(
+                "interrupted during training cycle {} of {cycles}; nothing was written",
+                driver.cycles() + 1
+            ),
+            code: EXIT_INTERRUPTED,
+        });
     }
     state::capture(&mut lat, seed, prep, training, report, &visited)
         .map_err(|e| with_context(e, "reading the landscape".into()))

@@ -72,6 +72,9 @@ pub struct TrainSummary {
     pub total_slips: u64,
     /// Σ at the final T-state.
     pub stress_t: f64,
+    /// Configuration hash of the final T-state, 16 hex digits (the explorer shows the same
+    /// state after `t` on the same sample).
+    pub hash: String,
     /// Wall time of the training, seconds.
     pub seconds: f64,
 }
@@ -101,6 +104,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         slips_per_period: o.limit.slips_per_period,
         total_slips: o.total_slips,
         stress_t: o.stress_t,
+        hash: format!("{:016x}", lat.hash()),
         seconds: t0.elapsed().as_secs_f64(),
     };
     if args.json {

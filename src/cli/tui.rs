@@ -71,7 +71,7 @@ pub fn build_app(args: &TuiArgs) -> Result<(App, u32), CliError> {
         }
         None => {
             let setup = cfg.setup().map_err(CliError::input)?;
-            let session = Session::new(setup).map_err(CliError::input)?;
+            let session = Session::new(setup).map_err(|e| CliError::input(e.to_string()))?;
             App::new(session, keymap, theme)
         }
     };

@@ -111,7 +111,6 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::ModelError;
 
     #[test]
     fn seeds_differ_and_are_stable() {
@@ -143,7 +142,7 @@ mod tests {
 
     #[test]
     fn results_do_not_depend_on_the_thread_count() {
-        let job = |k: usize| -> Result<u64, ModelError> {
+        let job = |k: usize| -> Result<u64, crate::protocol::ProtocolError> {
             let (mut lat, _) = crate::model::build(
                 crate::model::ModelParams::with_size(8),
                 realization_seed(1, k),

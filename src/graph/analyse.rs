@@ -9,7 +9,8 @@ use std::collections::HashMap;
 
 use super::build::{Dir, Explorer, Graph, GraphError, Target};
 use super::scc::Components;
-use crate::model::{Lattice, NoObserver, config_hash};
+use crate::model::{Lattice, NoObserver};
+use crate::protocol::{Tick, Training, check_amplitude};
 
 /// Something a protocol can be walked on: a finished [`Graph`] (through [`Fixed`]) or an
 /// [`Explorer`], which computes the edges it is asked for.
@@ -165,7 +166,7 @@ pub fn training_cycle_on<W: Walk + ?Sized>(
     amp: f64,
     max_cycles: usize,
 ) -> Result<Option<GraphCycle>, GraphError> {
-    check_amplitude(w.graph(), amp)?;
+    check_graph_amplitude(w.graph(), amp)?;
     let mut seen: HashMap<u32, usize> = HashMap::new();
     let mut cycles = Vec::new();
     let mut t = drive_on(w, start, 0.0)?;
@@ -189,8 +190,8 @@ pub fn training_cycle_on<W: Walk + ?Sized>(
     Ok(None)
 }
 
-fn check_amplitude(g: &Graph, amp: f64) -> Result<(), GraphError> {
-    crate::protocol::check_amplitude("amplitude", amp, g.scale())?;
+fn check_graph_amplitude(g: &Graph, amp: f64) -> Result<(), GraphError> {
+    check_amplitude("amplitude", amp, g.scale())?;
     Ok(())
 }
 
@@ -207,48 +208,43 @@ pub struct SimCycle {
     pub turning: Vec<[Vec<i32>; 3]>,
 }
 
-/// Trains a replica of `lat` (driven first to ε = 0) by direct simulation until the
-/// stroboscopic configuration repeats, for at most `max_cycles` cycles.
+/// Trains a replica of `lat` (driven first to ε = 0) by direct simulation, through the one
+/// training loop ([`Training`]), until the stroboscopic configuration repeats, for at most
+/// `max_cycles` cycles.
 pub fn simulate_training(
     lat: &Lattice,
     amp: f64,
     max_cycles: usize,
 ) -> Result<Option<SimCycle>, GraphError> {
     let mut l = lat.clone();
-    let (up, zero, down) = (l.strain_target(amp)?, 0, l.strain_target(-amp)?);
-    l.drive_to_fixed(zero, &mut NoObserver)?;
-    let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::new();
-    let mut strobes: Vec<Vec<i32>> = Vec::new();
+    let a = l
+        .scale()
+        .strain_to_fixed(check_amplitude("amplitude", amp, l.scale())?);
+    let mut training = Training::new(&mut l, a, max_cycles, &mut NoObserver)?;
+    let mut strobes = vec![l.configuration().to_vec()];
     let mut turning = Vec::new();
-    for k in 0..=max_cycles {
-        let c = l.configuration().to_vec();
-        let h = config_hash(&c);
-        if let Some(ids) = by_hash.get(&h)
-            && let Some(&m) = ids.iter().find(|&&m| strobes[m] == c)
-        {
-            strobes.push(c);
-            return Ok(Some(SimCycle {
-                transient: m,
-                period: k - m,
-                strobes,
-                turning,
-            }));
+    let mut legs: Vec<Vec<i32>> = Vec::with_capacity(3);
+    while let Some(t) = training.tick(&mut l, &mut NoObserver)? {
+        if let Tick::LegEnd { quarter } = t {
+            let c = l.configuration().to_vec();
+            if quarter < 3 {
+                legs.push(c);
+            } else {
+                let [y, tp, x]: [Vec<i32>; 3] = std::mem::take(&mut legs)
+                    .try_into()
+                    .expect("three legs before the cycle end");
+                turning.push([y, tp, x]);
+                strobes.push(c);
+            }
         }
-        if k == max_cycles {
-            break;
-        }
-        by_hash.entry(h).or_default().push(k);
-        strobes.push(c);
-        l.drive_to_fixed(up, &mut NoObserver)?;
-        let y = l.configuration().to_vec();
-        l.drive_to_fixed(zero, &mut NoObserver)?;
-        let tp = l.configuration().to_vec();
-        l.drive_to_fixed(down, &mut NoObserver)?;
-        let x = l.configuration().to_vec();
-        l.drive_to_fixed(zero, &mut NoObserver)?;
-        turning.push([y, tp, x]);
     }
-    Ok(None)
+    let limit = training.outcome(&l).limit;
+    Ok(limit.class.is_cycle().then_some(SimCycle {
+        transient: limit.transient,
+        period: limit.period,
+        strobes,
+        turning,
+    }))
 }
 
 /// Whether a cycle read off the graph is the one direct simulation follows: same transient and

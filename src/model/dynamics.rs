@@ -290,8 +290,14 @@ impl Lattice {
     }
 
     /// A hash match after `period` steps: run one more period and compare configurations.
+    /// Public for drivers that relax a step at a time (`protocol::drive`) and keep their own
+    /// Brent detector, so a loop is reported exactly as [`Lattice::relax`] reports it.
     #[cold]
-    fn confirm_loop<O: Observer>(&mut self, period: u64, obs: &mut O) -> Result<(), ModelError> {
+    pub fn confirm_loop<O: Observer>(
+        &mut self,
+        period: u64,
+        obs: &mut O,
+    ) -> Result<(), ModelError> {
         let start = self.ell.clone();
         let mut cells = Vec::new();
         let mut rec = Recorder::default();
@@ -317,8 +323,11 @@ impl Lattice {
         Ok(())
     }
 
+    /// The error of an avalanche that passed the cap after `slips` relaxation slips, naming the
+    /// cells that keep slipping (a window of further steps is run). Public for step-at-a-time
+    /// drivers, like [`Lattice::confirm_loop`].
     #[cold]
-    fn cap_error<O: Observer>(&mut self, slips: u64, _obs: &mut O) -> ModelError {
+    pub fn cap_error<O: Observer>(&mut self, slips: u64, _obs: &mut O) -> ModelError {
         // Name the cells that keep slipping: look at a window of further steps.
         let mut rec = Recorder::default();
         for _ in 0..1000 {
@@ -465,9 +474,10 @@ impl Lattice {
     }
 
     /// `period` avalanches at one strain came back to a hashed configuration: run as many more
-    /// and compare whole configurations.
+    /// and compare whole configurations. Public for step-at-a-time drivers, like
+    /// [`Lattice::confirm_loop`].
     #[cold]
-    fn confirm_drive_loop(&mut self, period: u64, target_fixed: i64) -> Result<(), ModelError> {
+    pub fn confirm_drive_loop(&mut self, period: u64, target_fixed: i64) -> Result<(), ModelError> {
         let start = self.ell.clone();
         let e0 = self.e;
         let mut rec = Recorder::default();

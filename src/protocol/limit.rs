@@ -12,6 +12,8 @@ use std::collections::HashMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::Lattice;
+
 /// Every stored configuration, compactly: a full keyframe every [`StateHistory::KEYFRAME`]
 /// states and, in between, the cells that changed since the previous state. Near a limit cycle
 /// few cells change per cycle, so memory stays far below one full copy per cycle.
@@ -239,6 +241,74 @@ impl CycleDetector {
     /// The stored history (T_0, T_1, ...).
     pub fn history(&self) -> &StateHistory {
         &self.history
+    }
+
+    /// Slips of every cycle reported, in order (cycle k leads from T_k to T_{k+1}).
+    pub fn cycle_slips(&self) -> &[u64] {
+        &self.slips
+    }
+}
+
+/// The search for a limit cycle over the stroboscopic states of one training epoch (one
+/// amplitude and phase): T_0, then the state at the end of every cycle, until one repeats. It
+/// reads the lattice at cycle ends only; the driving is the caller's ([`super::CycleDriver`]).
+#[derive(Debug, Clone)]
+pub struct LimitSearch {
+    detector: CycleDetector,
+    /// `lat.slips()` at the last recorded T-state.
+    slips_at_t: u64,
+    found: Option<LimitCycle>,
+}
+
+impl LimitSearch {
+    /// A search with T_0 = the current state of `lat` (at a cycle boundary, ε = 0).
+    pub fn start(lat: &Lattice) -> LimitSearch {
+        let mut s = LimitSearch::pending(lat.cells());
+        s.record(lat);
+        s
+    }
+
+    /// A search whose T_0 is the state at the next cycle end (an epoch that began mid-cycle).
+    pub fn pending(cells: usize) -> LimitSearch {
+        LimitSearch {
+            detector: CycleDetector::new(cells),
+            slips_at_t: 0,
+            found: None,
+        }
+    }
+
+    fn record(&mut self, lat: &Lattice) -> Option<LimitCycle> {
+        self.slips_at_t = lat.slips();
+        self.found = self.detector.record(lat.configuration(), lat.hash());
+        self.found
+    }
+
+    /// A cycle ended at the current state of `lat`: records it as the next T-state. Returns the
+    /// limit cycle when it repeats an earlier one. Once a limit cycle is found the search is over
+    /// (the state is periodic) and further cycle ends are not recorded.
+    pub fn cycle_end(&mut self, lat: &Lattice) -> Option<LimitCycle> {
+        if self.found.is_some() {
+            return self.found;
+        }
+        if self.detector.states() > 0 {
+            self.detector.cycle_done(lat.slips() - self.slips_at_t);
+        }
+        self.record(lat)
+    }
+
+    /// Cycles since T_0 (0 while T_0 is pending).
+    pub fn cycles(&self) -> usize {
+        self.detector.states().saturating_sub(1) + usize::from(self.found.is_some())
+    }
+
+    /// The limit cycle, once found.
+    pub fn found(&self) -> Option<LimitCycle> {
+        self.found
+    }
+
+    /// Slips of every cycle since T_0.
+    pub fn cycle_slips(&self) -> &[u64] {
+        self.detector.cycle_slips()
     }
 }
 

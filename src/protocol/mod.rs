@@ -6,6 +6,8 @@
 
 pub mod amplitude;
 pub mod cycle;
+pub mod drive;
+pub mod error;
 pub mod limit;
 pub mod readout;
 pub mod states;
@@ -13,7 +15,9 @@ pub mod train;
 
 pub use amplitude::{AmplitudeError, check_amplitude};
 pub use cycle::{CycleStats, LegStats, Phase, full_cycle, half_cycle, quarter_cycle};
-pub use limit::{CycleClass, CycleDetector, LimitCycle, StateHistory};
-pub use readout::{ReadoutKind, ReadoutPoint, parallel_readout, sequential_readout};
+pub use drive::{AvalancheEnd, AvalancheStart, Budget, CycleDriver, Meter, Progress, Status, Tick};
+pub use error::ProtocolError;
+pub use limit::{CycleClass, CycleDetector, LimitCycle, LimitSearch, StateHistory};
+pub use readout::{ReadoutCycle, ReadoutKind, ReadoutPoint, parallel_readout, sequential_readout};
 pub use states::{NamedStates, RpmDistances, named_states};
-pub use train::{TrainOutcome, train, train_fixed};
+pub use train::{TrainOutcome, Training, train, train_fixed};

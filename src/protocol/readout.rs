@@ -9,7 +9,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::cycle::{Phase, half_cycle};
+use super::cycle::Phase;
+use super::drive::{CycleDriver, Meter, Status, Tick};
 use crate::model::{Lattice, ModelError, NoObserver, distance};
 
 /// Sequential or parallel.
@@ -35,22 +36,79 @@ pub struct ReadoutPoint {
     pub slips: u64,
 }
 
+/// One read-out cycle 0 → ε·ε_R → 0 → −ε·ε_R → 0 of a replica, resumable after any tick
+/// (through the one cycle driver, [`CycleDriver`]): the explorer draws a read-out point by point
+/// without a frame ever waiting for a whole replica cycle.
+#[derive(Debug, Clone)]
+pub struct ReadoutCycle {
+    lat: Lattice,
+    driver: CycleDriver,
+    d_m: f64,
+    slips0: u64,
+}
+
+impl ReadoutCycle {
+    /// A read-out cycle of `replica` (at ε = 0) at amplitude `amp` (engine units, ≥ 0).
+    pub fn new(replica: Lattice, amp: i64, phase: Phase) -> ReadoutCycle {
+        let driver = CycleDriver::new(&replica, amp, phase);
+        ReadoutCycle {
+            slips0: replica.slips(),
+            lat: replica,
+            driver,
+            d_m: 0.0,
+        }
+    }
+
+    /// Drives the cycle on within `meter`; returns the point once the cycle is complete, with
+    /// the distances to `reference`.
+    pub fn run(
+        &mut self,
+        reference: &[i32],
+        meter: &mut Meter,
+    ) -> Result<Option<ReadoutPoint>, ModelError> {
+        let d_m = &mut self.d_m;
+        let status =
+            self.driver
+                .run_until(&mut self.lat, &mut NoObserver, meter, |_, lat, t| {
+                    match t {
+                        Tick::LegEnd { quarter: 1 } => {
+                            *d_m = distance(reference, lat.configuration())
+                        }
+                        Tick::LegEnd { quarter: 3 } => return true,
+                        _ => {}
+                    }
+                    false
+                })?;
+        Ok((status == Status::Done).then(|| ReadoutPoint {
+            amp: self.lat.scale().strain_of(self.driver.amplitude()),
+            d_st: distance(reference, self.lat.configuration()),
+            d_m: self.d_m,
+            slips: self.lat.slips() - self.slips0,
+        }))
+    }
+
+    /// Ticks done on the replica.
+    pub fn ticks(&self) -> u64 {
+        self.driver.ticks()
+    }
+
+    /// The replica, as far as it was driven.
+    pub fn into_lattice(self) -> Lattice {
+        self.lat
+    }
+}
+
 fn one_cycle(
-    lat: &mut Lattice,
+    lat: Lattice,
     reference: &[i32],
     amp: i64,
     phase: Phase,
-) -> Result<ReadoutPoint, ModelError> {
-    let o = &mut NoObserver;
-    let [a, b] = half_cycle(lat, amp, phase, o)?;
-    let d_m = distance(reference, lat.configuration());
-    let [c, d] = half_cycle(lat, amp, phase.flip(), o)?;
-    Ok(ReadoutPoint {
-        amp: lat.scale().strain_of(amp),
-        d_st: distance(reference, lat.configuration()),
-        d_m,
-        slips: a.slips + b.slips + c.slips + d.slips,
-    })
+) -> Result<(ReadoutPoint, Lattice), ModelError> {
+    let mut c = ReadoutCycle::new(lat, amp, phase);
+    let p = c
+        .run(reference, &mut Meter::unlimited())?
+        .expect("an unlimited run completes");
+    Ok((p, c.into_lattice()))
 }
 
 /// Parallel read-out of the current state of `lat` (at ε = 0) at each amplitude (engine units,
@@ -62,7 +120,7 @@ pub fn parallel_readout(
 ) -> Result<Vec<ReadoutPoint>, ModelError> {
     let reference = lat.configuration().to_vec();
     amps.iter()
-        .map(|&a| one_cycle(&mut lat.clone(), &reference, a, phase))
+        .map(|&a| one_cycle(lat.clone(), &reference, a, phase).map(|(p, _)| p))
         .collect()
 }
 
@@ -75,9 +133,13 @@ pub fn sequential_readout(
 ) -> Result<Vec<ReadoutPoint>, ModelError> {
     let reference = lat.configuration().to_vec();
     let mut r = lat.clone();
-    amps.iter()
-        .map(|&a| one_cycle(&mut r, &reference, a, phase))
-        .collect()
+    let mut out = Vec::with_capacity(amps.len());
+    for &a in amps {
+        let (p, next) = one_cycle(r, &reference, a, phase)?;
+        out.push(p);
+        r = next;
+    }
+    Ok(out)
 }
 
 /// Either read-out.

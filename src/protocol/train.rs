@@ -1,9 +1,13 @@
-//! Training: cycles 0 → ε_T → −ε_T → 0 until the T-state repeats or the cycle budget is spent.
+//! Training: cycles 0 → ε_T → 0 → −ε_T → 0 until the T-state repeats or the cycle budget is
+//! spent, driven by the one cycle driver ([`super::drive`]) and resumable after any tick.
 
 use serde::{Deserialize, Serialize};
 
-use super::cycle::{Phase, full_cycle};
-use super::limit::{CycleDetector, LimitCycle};
+use super::ProtocolError;
+use super::amplitude::check_amplitude;
+use super::cycle::Phase;
+use super::drive::{CycleDriver, Meter, Progress, Status, Tick};
+use super::limit::{LimitCycle, LimitSearch};
 use crate::model::{Lattice, ModelError, Observer};
 
 /// The result of [`train`].
@@ -25,69 +29,145 @@ pub struct TrainOutcome {
     pub stress_t: f64,
 }
 
-/// Trains `lat` at amplitude `amp` (a strain, > 0) for at most `max_cycles` cycles. The lattice
-/// must be at ε = 0 (its current state is T_0). On return it sits at the last T-state, which is
-/// on the limit cycle when one was found.
+/// A training run that can stop after any tick and resume: cycles 0 → ε_T → 0 → −ε_T → 0 from
+/// T_0 (the state it starts from) until the T-state repeats or the cycle budget is spent. It is
+/// [`train_fixed`] taken apart, so the explorer can slice it into frames and the CLI can stop it
+/// on Ctrl-C; [`Training::run`] with an unlimited [`Meter`] is [`train_fixed`].
+#[derive(Debug, Clone)]
+pub struct Training {
+    driver: CycleDriver,
+    search: LimitSearch,
+    max_cycles: usize,
+}
+
+impl Training {
+    /// Starts training `lat` at amplitude `amp` (engine units) for at most `max_cycles` cycles.
+    /// A lattice away from ε = 0 is first driven there (in one go); its state at ε = 0 is T_0.
+    pub fn new<O: Observer>(
+        lat: &mut Lattice,
+        amp: i64,
+        max_cycles: usize,
+        obs: &mut O,
+    ) -> Result<Training, ModelError> {
+        if lat.strain_fixed() != 0 {
+            lat.drive_to_fixed(0, obs)?;
+        }
+        Ok(Training {
+            driver: CycleDriver::new(lat, amp, Phase::In),
+            search: LimitSearch::start(lat),
+            max_cycles,
+        })
+    }
+
+    /// Whether training is over: a limit cycle was found or the budget is spent.
+    pub fn is_done(&self) -> bool {
+        self.search.found().is_some() || self.search.cycles() >= self.max_cycles
+    }
+
+    /// Cycles run so far.
+    pub fn cycles(&self) -> usize {
+        self.search.cycles()
+    }
+
+    /// The cycle budget 𝒩_T.
+    pub fn max_cycles(&self) -> usize {
+        self.max_cycles
+    }
+
+    /// The driver (quarter, ticks, …).
+    pub fn driver(&self) -> &CycleDriver {
+        &self.driver
+    }
+
+    /// One tick (see [`CycleDriver::tick`]); at a cycle end the T-state is recorded. Returns
+    /// `None` once training is over.
+    pub fn tick<O: Observer>(
+        &mut self,
+        lat: &mut Lattice,
+        obs: &mut O,
+    ) -> Result<Option<Tick>, ModelError> {
+        if self.is_done() {
+            return Ok(None);
+        }
+        let t = self.driver.tick(lat, obs)?;
+        if t.ends_cycle() {
+            self.search.cycle_end(lat);
+        }
+        Ok(Some(t))
+    }
+
+    /// Trains until done or until `meter` runs out, reporting every finished cycle to
+    /// `progress`.
+    pub fn run<O: Observer, P: Progress + ?Sized>(
+        &mut self,
+        lat: &mut Lattice,
+        obs: &mut O,
+        meter: &mut Meter,
+        progress: &mut P,
+    ) -> Result<Status, ModelError> {
+        while !self.is_done() {
+            if !meter.allow() {
+                return Ok(Status::Paused);
+            }
+            if self.tick(lat, obs)?.is_some_and(|t| t.ends_cycle()) {
+                progress.cycles(self.cycles(), self.max_cycles);
+            }
+        }
+        Ok(Status::Done)
+    }
+
+    /// What training found so far (`lat` is the lattice trained, at its current T-state).
+    pub fn outcome(&self, lat: &Lattice) -> TrainOutcome {
+        let cycle_slips = self.search.cycle_slips().to_vec();
+        let cycles_run = self.search.cycles();
+        TrainOutcome {
+            amp: lat.scale().strain_of(self.driver.amplitude()),
+            cycles_run,
+            max_cycles: self.max_cycles,
+            limit: self
+                .search
+                .found()
+                .unwrap_or_else(|| LimitCycle::none(cycles_run)),
+            total_slips: cycle_slips.iter().sum(),
+            cycle_slips,
+            stress_t: lat.macro_stress(),
+        }
+    }
+}
+
+/// Trains `lat` at amplitude `amp` (a strain, checked by [`check_amplitude`]) for at most
+/// `max_cycles` cycles. The lattice must be at ε = 0 (its current state is T_0). On return it sits
+/// at the last T-state, which is on the limit cycle when one was found.
 pub fn train<O: Observer>(
     lat: &mut Lattice,
     amp: f64,
     max_cycles: usize,
     obs: &mut O,
-) -> Result<TrainOutcome, ModelError> {
-    if !(amp.is_finite() && amp > 0.0) {
-        return Err(ModelError::InvalidParameter {
-            field: "amplitude",
-            value: amp.to_string(),
-            expected: "a positive strain",
-        });
-    }
-    let a = lat.strain_target(amp)?;
-    train_fixed(lat, a, max_cycles, obs).map(|mut o| {
-        o.amp = amp;
-        o
-    })
+) -> Result<TrainOutcome, ProtocolError> {
+    check_amplitude("amplitude", amp, lat.scale())?;
+    let a = lat.scale().strain_to_fixed(amp);
+    let mut o = train_fixed(lat, a, max_cycles, obs)?;
+    o.amp = amp;
+    Ok(o)
 }
 
-/// [`train`] with the amplitude in engine units.
+/// [`train`] with the amplitude in engine units, run to the end.
 pub fn train_fixed<O: Observer>(
     lat: &mut Lattice,
     amp: i64,
     max_cycles: usize,
     obs: &mut O,
 ) -> Result<TrainOutcome, ModelError> {
-    if lat.strain_fixed() != 0 {
-        lat.drive_to_fixed(0, obs)?;
-    }
-    let mut det = CycleDetector::new(lat.cells());
-    let mut cycle_slips = Vec::new();
-    let mut limit = None;
-    det.record(lat.configuration(), lat.hash());
-    for _ in 0..max_cycles {
-        let c = full_cycle(lat, amp, Phase::In, obs)?;
-        cycle_slips.push(c.slips());
-        det.cycle_done(c.slips());
-        if let Some(lc) = det.record(lat.configuration(), lat.hash()) {
-            limit = Some(lc);
-            break;
-        }
-    }
-    let cycles_run = cycle_slips.len();
-    Ok(TrainOutcome {
-        amp: lat.scale().strain_of(amp),
-        cycles_run,
-        max_cycles,
-        limit: limit.unwrap_or_else(|| LimitCycle::none(cycles_run)),
-        total_slips: cycle_slips.iter().sum(),
-        cycle_slips,
-        stress_t: lat.macro_stress(),
-    })
+    let mut t = Training::new(lat, amp, max_cycles, obs)?;
+    t.run(lat, obs, &mut Meter::unlimited(), &mut ())?;
+    Ok(t.outcome(lat))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::model::{ModelParams, NoObserver, Preparation, build};
-    use crate::protocol::CycleClass;
+    use crate::protocol::{Budget, CycleClass, full_cycle};
 
     fn lattice(seed: u64) -> Lattice {
         build(ModelParams::with_size(8), seed, Preparation::POORLY_AGED)
@@ -140,5 +220,31 @@ mod tests {
         let mut lat = lattice(1);
         assert!(train(&mut lat, -0.1, 10, &mut NoObserver).is_err());
         assert!(train(&mut lat, f64::NAN, 10, &mut NoObserver).is_err());
+    }
+
+    #[test]
+    fn training_sliced_into_frames_equals_one_run() {
+        for (seed, eps) in [(2, 0.04), (6, 0.06), (8, 0.09)] {
+            let mut a = lattice(seed);
+            let mut b = a.clone();
+            let amp = a.strain_target(eps).unwrap();
+            let whole = train_fixed(&mut a, amp, 300, &mut NoObserver).unwrap();
+            let mut t = Training::new(&mut b, amp, 300, &mut NoObserver).unwrap();
+            let mut seen = Vec::new();
+            let mut slices = 0;
+            loop {
+                slices += 1;
+                let mut m = Meter::new(Budget::Ticks(7));
+                let mut report = |c: usize, n: usize| seen.push((c, n));
+                if t.run(&mut b, &mut NoObserver, &mut m, &mut report).unwrap() == Status::Done {
+                    break;
+                }
+            }
+            assert!(slices > 1);
+            assert_eq!(t.outcome(&b), whole, "seed {seed}");
+            assert_eq!(a.configuration(), b.configuration());
+            let want: Vec<(usize, usize)> = (1..=whole.cycles_run).map(|c| (c, 300)).collect();
+            assert_eq!(seen, want, "progress after every cycle");
+        }
     }
 }

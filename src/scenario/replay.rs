@@ -25,7 +25,7 @@ pub struct ReplayReport {
 /// Replays `sc` from scratch. Stops at the first diverging checkpoint. A step that cannot start
 /// (for example a read-out mid-cycle) is an error naming the step.
 pub fn replay(sc: &Scenario) -> Result<ReplayReport, String> {
-    let mut s = Session::new(sc.setup())?;
+    let mut s = Session::new(sc.setup()).map_err(|e| e.to_string())?;
     let mut rep = ReplayReport {
         steps: 0,
         matched: 0,

@@ -3,10 +3,12 @@
 //! Only these mutate a [`super::Session`]; the explorer turns keys into them and a replay feeds
 //! them back, so both follow one code path.
 
+use std::fmt;
+
 use serde::{Deserialize, Serialize};
 
 use crate::model::fixed::Scale;
-use crate::protocol::check_amplitude;
+use crate::protocol::{AmplitudeError, check_amplitude};
 
 /// One recordable simulation command.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -87,6 +89,51 @@ fn sign(p: i8) -> &'static str {
     if p < 0 { "−" } else { "+" }
 }
 
+/// A protocol setting out of range.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SettingsError {
+    /// An amplitude that is not a driving amplitude.
+    Amplitude(AmplitudeError),
+    /// A phase other than +1 or −1.
+    Phase {
+        /// The field, as the file names it.
+        field: String,
+        /// The value given.
+        value: i8,
+    },
+    /// A count outside 1 to `max`.
+    Count {
+        /// The field, as the file names it.
+        field: String,
+        /// The value given.
+        value: u32,
+        /// The largest allowed.
+        max: u32,
+    },
+}
+
+impl fmt::Display for SettingsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SettingsError::Amplitude(e) => e.fmt(f),
+            SettingsError::Phase { field, value } => {
+                write!(f, "{field} = {value}: expected 1 or -1")
+            }
+            SettingsError::Count { field, value, max } => {
+                write!(f, "{field} = {value}: expected 1 to {max}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for SettingsError {}
+
+impl From<AmplitudeError> for SettingsError {
+    fn from(e: AmplitudeError) -> Self {
+        SettingsError::Amplitude(e)
+    }
+}
+
 /// The driving protocol: what the cycle and read-out commands do.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -119,34 +166,34 @@ impl Default for Protocol {
 }
 
 impl Protocol {
-    /// Checks every field; the message names the field (as `{prefix}amplitude`, …) and what
-    /// is allowed. Amplitudes follow the one amplitude rule ([`check_amplitude`]) at the
-    /// threshold scale `scale`.
-    pub fn validate(&self, prefix: &str, scale: Scale) -> Result<(), String> {
-        check_amplitude(&format!("{prefix}amplitude"), self.amplitude, scale)
-            .map_err(|e| e.to_string())?;
-        if self.phase != 1 && self.phase != -1 {
-            return Err(format!("{prefix}phase = {}: expected 1 or -1", self.phase));
+    /// Checks every field; the error names the field (as `{prefix}amplitude`, …) and what is
+    /// allowed. Amplitudes follow the one amplitude rule ([`check_amplitude`]) at the threshold
+    /// scale `scale`.
+    pub fn validate(&self, prefix: &str, scale: Scale) -> Result<(), SettingsError> {
+        let field = |name: &str| format!("{prefix}{name}");
+        check_amplitude(&field("amplitude"), self.amplitude, scale)?;
+        for (name, v) in [("phase", self.phase), ("readout_phase", self.readout_phase)] {
+            if v != 1 && v != -1 {
+                return Err(SettingsError::Phase {
+                    field: field(name),
+                    value: v,
+                });
+            }
         }
-        if self.readout_phase != 1 && self.readout_phase != -1 {
-            return Err(format!(
-                "{prefix}readout_phase = {}: expected 1 or -1",
-                self.readout_phase
-            ));
-        }
-        check_amplitude(&format!("{prefix}readout_max"), self.readout_max, scale)
-            .map_err(|e| e.to_string())?;
+        check_amplitude(&field("readout_max"), self.readout_max, scale)?;
         if !(1..=1000).contains(&self.readout_points) {
-            return Err(format!(
-                "{prefix}readout_points = {}: expected 1 to 1000",
-                self.readout_points
-            ));
+            return Err(SettingsError::Count {
+                field: field("readout_points"),
+                value: self.readout_points,
+                max: 1000,
+            });
         }
         if !(1..=1_000_000).contains(&self.max_cycles) {
-            return Err(format!(
-                "{prefix}max_cycles = {}: expected 1 to 1000000",
-                self.max_cycles
-            ));
+            return Err(SettingsError::Count {
+                field: field("max_cycles"),
+                value: self.max_cycles,
+                max: 1_000_000,
+            });
         }
         Ok(())
     }

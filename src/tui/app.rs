@@ -226,7 +226,7 @@ impl App {
 
     /// An explorer on a scenario: the glass is prepared and its steps wait as a tour.
     pub fn with_scenario(scenario: Scenario, keymap: Keymap, theme: Theme) -> Result<App, String> {
-        let session = Session::new(scenario.setup())?;
+        let session = Session::new(scenario.setup()).map_err(|e| e.to_string())?;
         let mut app = App::new(session, keymap, theme);
         app.title = if scenario.name.is_empty() {
             "scenario".into()
@@ -516,7 +516,7 @@ impl App {
                     self.status = format!("set {}", step.label());
                 }
             }
-            Err(e) => self.status = e,
+            Err(e) => self.status = e.to_string(),
         }
     }
 
@@ -624,7 +624,7 @@ impl App {
             Some(t) if !t.finished() => self.start_tour_step(),
             _ => {
                 if let Err(e) = self.session.start(Step::Avalanche) {
-                    self.status = e;
+                    self.status = e.to_string();
                     self.playing = false;
                 }
             }

@@ -1,0 +1,177 @@
+//! The part of a session that a checkpoint copies: the lattice, the protocol settings, the cycle
+//! driver and the limit-cycle search of the current training epoch, and the per-cell counters the
+//! explorer maps. A tick here is one tick of the one cycle driver ([`CycleDriver`]); what it did
+//! is written into the [`History`].
+
+use std::sync::Arc;
+
+use super::history::{AvalancheRecord, History, LoopPoint, Strobe};
+use crate::model::{Lattice, ModelError, Observer, SlipEvent};
+use crate::protocol::{CycleClass, CycleDriver, LimitSearch, Phase, Tick};
+use crate::scenario::Protocol;
+
+/// Where training stands.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CycleState {
+    /// No repeat yet, after this many cycles of the current epoch.
+    Training(u64),
+    /// The stroboscopic state repeats: first reached after `transient` cycles of the epoch, with
+    /// this period (in cycles).
+    Limit {
+        /// Cycles of the epoch before the cycle was entered.
+        transient: u64,
+        /// Period in driving cycles (1: monoperiodic).
+        period: u64,
+        /// Elastic, plastic monoperiodic or multiperiodic.
+        class: CycleClass,
+    },
+    /// "Until limit cycle" ran out of budget.
+    NoLimit(u64),
+}
+
+/// The phase of a protocol's ±1.
+pub(super) fn phase_of(sign: i8) -> Phase {
+    if sign < 0 { Phase::Out } else { Phase::In }
+}
+
+/// The state a checkpoint clones.
+#[derive(Debug, Clone)]
+pub(super) struct Core {
+    pub(super) lat: Lattice,
+    pub(super) proto: Protocol,
+    pub(super) driver: CycleDriver,
+    search: LimitSearch,
+    pub(super) state: CycleState,
+    pub(super) slips_per_cell: Vec<u32>,
+    pub(super) footprint: Vec<u32>,
+    pub(super) visited: Vec<(i32, i32)>,
+    pub(super) reference: Option<Arc<Vec<i32>>>,
+}
+
+/// Counts every slip per cell; the first slip of a new avalanche clears the footprint.
+struct Counter<'a> {
+    per_cell: &'a mut [u32],
+    footprint: &'a mut [u32],
+    visited: &'a mut [(i32, i32)],
+    new_avalanche: bool,
+}
+
+impl Observer for Counter<'_> {
+    fn slip(&mut self, e: &SlipEvent) {
+        if self.new_avalanche {
+            self.footprint.fill(0);
+            self.new_avalanche = false;
+        }
+        let v = &mut self.visited[e.cell];
+        *v = (v.0.min(e.ell_after), v.1.max(e.ell_after));
+        self.per_cell[e.cell] = self.per_cell[e.cell].saturating_add(1);
+        self.footprint[e.cell] = self.footprint[e.cell].saturating_add(1);
+    }
+}
+
+impl Core {
+    /// The state of a prepared glass under `proto`, at the start of a cycle and of an epoch.
+    pub(super) fn new(lat: Lattice, proto: Protocol) -> Core {
+        let n2 = lat.cells();
+        let amp = lat.scale().strain_to_fixed(proto.amplitude);
+        let driver = CycleDriver::new(&lat, amp, phase_of(proto.phase));
+        let mut c = Core {
+            search: LimitSearch::pending(n2),
+            lat,
+            proto,
+            driver,
+            state: CycleState::Training(0),
+            slips_per_cell: vec![0; n2],
+            footprint: vec![0; n2],
+            visited: vec![(0, 0); n2],
+            reference: None,
+        };
+        c.new_epoch();
+        c
+    }
+
+    /// Sets the training amplitude and phase from the protocol and starts a new training epoch.
+    pub(super) fn retune(&mut self) {
+        let amp = self.lat.scale().strain_to_fixed(self.proto.amplitude);
+        self.driver.set_amplitude(amp);
+        self.driver.set_phase(phase_of(self.proto.phase));
+        self.new_epoch();
+    }
+
+    /// A new training epoch (new amplitude or phase): the limit-cycle search starts over, with
+    /// the current state as T_0 when it is at a cycle boundary, else with the next cycle end.
+    fn new_epoch(&mut self) {
+        self.state = CycleState::Training(0);
+        self.search = if self.driver.at_cycle_start() && self.lat.strain_fixed() == 0 {
+            LimitSearch::start(&self.lat)
+        } else {
+            LimitSearch::pending(self.lat.cells())
+        };
+    }
+
+    /// One tick of the driver on the lattice; what it did goes into `h`.
+    pub(super) fn tick(&mut self, h: &mut History) -> Result<Tick, ModelError> {
+        let cycle = self.driver.cycles();
+        let mut counter = Counter {
+            per_cell: &mut self.slips_per_cell,
+            footprint: &mut self.footprint,
+            visited: &mut self.visited,
+            new_avalanche: !self.driver.mid_avalanche(),
+        };
+        let t = self.driver.tick(&mut self.lat, &mut counter)?;
+        if let Tick::Triggered { start, .. } = t {
+            h.curve.push(LoopPoint {
+                strain: start.strain,
+                stress: start.stress_before,
+                cycle,
+            });
+        }
+        if let Some(a) = t.settled() {
+            h.curve.push(LoopPoint {
+                strain: a.start.strain,
+                stress: a.stress_after,
+                cycle,
+            });
+            h.avalanches.push(AvalancheRecord {
+                cycle,
+                strain: a.start.strain,
+                size: a.slips,
+                trigger: a.start.trigger,
+                stress_before: a.start.stress_before,
+                stress_after: a.stress_after,
+                tick: self.driver.ticks(),
+            });
+        }
+        if let Tick::LegEnd { quarter } = t {
+            h.curve.push(LoopPoint {
+                strain: self.lat.strain(),
+                stress: self.lat.macro_stress(),
+                cycle,
+            });
+            if quarter == 3 {
+                self.end_cycle(h);
+            }
+        }
+        Ok(t)
+    }
+
+    /// A cycle ended: the stroboscopic state is recorded and the limit-cycle search goes on
+    /// (once a cycle is found it has done its job: the state is periodic).
+    fn end_cycle(&mut self, h: &mut History) {
+        let conf = Arc::new(self.lat.configuration().to_vec());
+        if !matches!(self.state, CycleState::Limit { .. }) {
+            self.state = match self.search.cycle_end(&self.lat) {
+                Some(lc) => CycleState::Limit {
+                    transient: lc.transient as u64,
+                    period: lc.period as u64,
+                    class: lc.class,
+                },
+                None => CycleState::Training(self.search.cycles() as u64),
+            };
+        }
+        h.strobo.push(Strobe {
+            conf,
+            tick: self.driver.ticks(),
+        });
+    }
+}

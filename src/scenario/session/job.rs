@@ -1,0 +1,215 @@
+//! What a command does: the settings a [`Step`] changes at once, and for a driving step or a
+//! read-out, the job that runs it tick by tick and knows when it is complete.
+
+use super::core::{Core, CycleState, phase_of};
+use super::history::History;
+use super::readout::Sweep;
+use crate::model::ModelError;
+use crate::protocol::{Meter, Tick};
+use crate::scenario::Step;
+
+/// A driving command or read-out in progress.
+#[derive(Debug, Clone)]
+pub(super) struct Job {
+    pub(super) step: Step,
+    /// Units done: ticks of the main lattice, or finished points of a read-out.
+    pub(super) units: u64,
+    /// Stop after this many units (a recorded partial step).
+    pub(super) limit: Option<u64>,
+    /// The units to record instead of the job's own count (a replayed step keeps the count it
+    /// was recorded with).
+    pub(super) record: Option<Option<u64>>,
+    pub(super) start_ticks: u64,
+    start_events: usize,
+    segments: u64,
+    cycles: u64,
+    slipped: bool,
+    sweep: Sweep,
+}
+
+/// How a stretch of work on a job ended.
+pub(super) enum Outcome {
+    /// The job is complete.
+    Done,
+    /// The meter ran out; the job waits to be resumed.
+    Paused,
+    /// Its unit limit is reached (a recorded partial step).
+    Limited,
+}
+
+impl Job {
+    pub(super) fn new(step: Step, limit: Option<u64>, core: &Core, h: &History) -> Job {
+        Job {
+            step,
+            units: 0,
+            limit,
+            record: None,
+            start_ticks: core.driver.ticks(),
+            start_events: h.avalanches.len(),
+            segments: 0,
+            cycles: 0,
+            slipped: false,
+            sweep: Sweep::default(),
+        }
+    }
+
+    /// Works on the job within `meter`. The note of a completed job goes to `message`.
+    pub(super) fn work(
+        &mut self,
+        core: &mut Core,
+        h: &mut History,
+        meter: &mut Meter,
+        message: &mut Option<String>,
+    ) -> Result<Outcome, ModelError> {
+        loop {
+            if self.limit.is_some_and(|l| self.units >= l) {
+                return Ok(Outcome::Limited);
+            }
+            let done = if self.step == Step::Readout {
+                match self.readout_point(core, h, meter, message)? {
+                    Some(done) => done,
+                    None => return Ok(Outcome::Paused),
+                }
+            } else {
+                if !meter.allow() {
+                    return Ok(Outcome::Paused);
+                }
+                let t = core.tick(h)?;
+                self.after_tick(&t, core, h, message)
+            };
+            if done {
+                return Ok(Outcome::Done);
+            }
+        }
+    }
+
+    /// Books one tick; whether the command is complete.
+    fn after_tick(
+        &mut self,
+        t: &Tick,
+        core: &mut Core,
+        h: &History,
+        message: &mut Option<String>,
+    ) -> bool {
+        self.units += 1;
+        let seg_end = matches!(t, Tick::LegEnd { .. });
+        let settled = t.settled().is_some();
+        if seg_end {
+            self.segments += 1;
+            if core.driver.quarter() == 0 {
+                self.cycles += 1;
+            }
+        } else {
+            self.slipped = true;
+        }
+        let q = core.driver.quarter();
+        let finished = match self.step {
+            Step::Slip => self.slipped,
+            Step::Avalanche => settled,
+            Step::Quarter => seg_end,
+            Step::Half => seg_end && q.is_multiple_of(2),
+            Step::Cycle => seg_end && q == 0,
+            Step::Cycles(n) => seg_end && q == 0 && self.cycles >= n as u64,
+            Step::UntilLimitCycle => {
+                if seg_end && q == 0 {
+                    match core.state {
+                        CycleState::Limit { .. } => true,
+                        CycleState::Training(c) if c >= core.proto.max_cycles as u64 => {
+                            core.state = CycleState::NoLimit(c);
+                            true
+                        }
+                        _ => false,
+                    }
+                } else {
+                    false
+                }
+            }
+            _ => true,
+        };
+        let single = matches!(self.step, Step::Slip | Step::Avalanche);
+        if !finished && single && self.segments >= 4 && !self.slipped {
+            *message = Some("no plastic event in a whole cycle: the response is elastic".into());
+            return true;
+        }
+        if finished
+            && single
+            && h.avalanches.len() > self.start_events
+            && let Some(a) = h.avalanches.last()
+        {
+            *message = Some(format!(
+                "avalanche of {} slips at ε = {:.5}",
+                a.size, a.strain
+            ));
+        }
+        if finished && self.step == Step::UntilLimitCycle {
+            *message = Some(match core.state {
+                CycleState::Limit {
+                    transient,
+                    period,
+                    class,
+                } => format!(
+                    "limit cycle ({}) of period {period} after {transient} transient cycles",
+                    class.name()
+                ),
+                CycleState::NoLimit(c) => format!("no limit cycle within {c} cycles"),
+                CycleState::Training(c) => format!("{c} cycles"),
+            });
+        }
+        finished
+    }
+
+    /// Works on the next read-out point; `Some(done)` when a point was finished (`done`: it was
+    /// the last), `None` when the meter ran out first.
+    fn readout_point(
+        &mut self,
+        core: &Core,
+        h: &mut History,
+        meter: &mut Meter,
+        message: &mut Option<String>,
+    ) -> Result<Option<bool>, ModelError> {
+        let amps = core.proto.readout_amplitudes();
+        let k = self.units as usize;
+        if k >= amps.len() {
+            return Ok(Some(true));
+        }
+        let phase = phase_of(core.proto.readout_phase);
+        let Some(p) = self.sweep.point(&core.lat, &amps, k, phase, meter)? else {
+            return Ok(None);
+        };
+        if let Some(r) = h.readouts.last_mut() {
+            r.points.push(p);
+        }
+        self.units += 1;
+        let finished = self.units as usize >= amps.len();
+        if finished && let Some(r) = h.readouts.last() {
+            *message = Some(match r.best() {
+                Some((e, d)) => format!("read-out done: smallest d_st = {d:.4} at ε_R = {e:.4}"),
+                None => "read-out done".into(),
+            });
+        }
+        Ok(Some(finished))
+    }
+
+    /// What the job has done, for a progress display: (units done, units in all when known).
+    pub(super) fn progress(&self, core: &Core) -> (u64, Option<u64>) {
+        match self.step {
+            Step::Readout => (self.units, Some(core.proto.readout_points as u64)),
+            Step::UntilLimitCycle => (
+                match core.state {
+                    CycleState::Training(c) | CycleState::NoLimit(c) => c,
+                    CycleState::Limit {
+                        transient, period, ..
+                    } => transient + period,
+                },
+                Some(core.proto.max_cycles as u64),
+            ),
+            Step::Cycles(n) => (self.cycles, Some(n as u64)),
+            _ => (self.units, None),
+        }
+    }
+
+    /// Ticks done on the replica of the read-out point in progress.
+    pub(super) fn replica_ticks(&self) -> u64 {
+        self.sweep.ticks()
+    }
+}
