@@ -231,7 +231,8 @@ fn preparation_reproduces_sigma_ini() {
     // A stable glass with Σ = 0 at ε = 0.
     let (lat, rep) = prepare(&phys, 1, Preparation::POORLY_AGED).unwrap();
     assert!(lat.is_stable());
-    assert!(lat.macro_stress().abs() < 1e-12);
+    // Zero up to the remainder of the integer mean: below one stress unit (λ·2⁻²⁰).
+    assert!(lat.macro_stress().abs() < lat.scale().stress_of(1));
     assert!(rep.residual_std > 0.01);
 }
 

@@ -142,7 +142,7 @@ pub fn pass_ns(size: usize, isa: Isa, reps: usize) -> f64 {
     use crate::model::kernel::{Kernel, KernelParams};
     use crate::model::pass::KernelLayout;
     let k = Kernel::new(size, &KernelParams::default());
-    let layout = KernelLayout::for_isa(size, k.fixed(), isa);
+    let layout = KernelLayout::for_isa(size, k.table32(), isa);
     let n2 = size * size;
     let mut a: Vec<i64> = (0..n2)
         .map(|i| (i as i64 * 7919) % 1000 + (1 << 40))
@@ -156,7 +156,13 @@ pub fn pass_ns(size: usize, isa: Isa, reps: usize) -> f64 {
         for r in 0..reps {
             // Each pass depends on the last through the chosen cell, as in the engine.
             let j = (sink + r * 31) % n2;
-            let m = layout.apply(isa, &mut a, &w, j, if r % 2 == 0 { 1000 } else { -1000 });
+            let m = layout.apply(
+                isa,
+                &mut a,
+                &w,
+                j,
+                if r % 2 == 0 { 1000.0 } else { -1000.0 },
+            );
             sink = m.a_idx ^ m.b_idx;
         }
         best = best.min(t.elapsed().as_secs_f64() * 1e9 / reps as f64);

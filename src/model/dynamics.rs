@@ -150,13 +150,15 @@ impl Lattice {
         let isa = self.phys.isa();
         if let Some(local) = self.phys.local() {
             self.min = local.apply(&mut self.lead, &self.w, &mut self.row_min, j, d);
-            self.shift = self
-                .shift
-                .wrapping_add(d.wrapping_mul(local.uniform() as i64));
+            self.shift = self.shift.wrapping_add(local.uniform_term(d));
         } else if lazy {
-            // a −= d·G, so a lead b = w − a gets +d·G: the pass subtracts −d.
+            // a −= term(G, d), so a lead b = w − a gets +term(G, d) = −term(G, −d): the pass
+            // subtracts the terms of −d.
             let dl = if self.flipped { d.wrapping_neg() } else { d };
-            let need = self.trail.loosen(layout.reach(j), dl.unsigned_abs(), cut);
+            let limit = layout.limit() as u64;
+            let need = self
+                .trail
+                .loosen(layout.reach(j), dl.unsigned_abs(), limit, cut);
             let (lead, lead_idx, tmin, tidx) = layout.apply_lazy(
                 isa,
                 &mut self.lead,
@@ -174,7 +176,7 @@ impl Lattice {
         } else {
             self.min = layout.apply_wide(isa, &mut self.lead, &self.w, j, d);
         }
-        self.sum_s += d as i128 * self.phys.kernel_sum() as i128;
+        self.sum_sp += (new.sp - old.sp) as i128;
         self.slips += 1;
         self.forward_slips += (dir > 0) as u64;
         if O::ACTIVE {
@@ -191,7 +193,7 @@ impl Lattice {
                 macro_stress_drop: 2.0 * de / self.cells() as f64,
             });
         }
-        Ok(())
+        self.check_excursion(self.min)
     }
 
     /// The most unstable cell and its slip direction, or None when stable. The most negative
@@ -392,7 +394,8 @@ impl Lattice {
         target_fixed: i64,
         obs: &mut O,
     ) -> Result<Option<Avalanche>, ModelError> {
-        let sum_before = self.sum_s;
+        // The field before the trigger slips (only when someone listens: it is an O(N²) sum).
+        let sum_before = if O::ACTIVE { self.field_sum() } else { 0 };
         let dir = if target_fixed >= self.e { 1 } else { -1 };
         let f0 = self.forward_slips;
         match self.advance(target_fixed, obs)? {

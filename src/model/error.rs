@@ -51,7 +51,8 @@ pub enum ModelError {
         /// The cell whose stack was growing.
         cell: usize,
     },
-    /// A stress left the fixed-point range (a runaway excursion).
+    /// A cell went more than 256 λ beyond one of its thresholds (a runaway excursion), the
+    /// limit of the engine's 32-bit stress passes.
     StressOutOfRange {
         /// The cell.
         cell: usize,
@@ -107,7 +108,8 @@ impl fmt::Display for ModelError {
             ),
             ModelError::StressOutOfRange { cell } => write!(
                 f,
-                "stress of cell {cell} left the fixed-point range (runaway excursion)"
+                "cell {cell} went more than 256 λ beyond its threshold (a runaway excursion, \
+                 outside the engine's fixed-point range); weaken the kernel or η"
             ),
             ModelError::Unstable => write!(
                 f,

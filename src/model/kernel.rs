@@ -9,7 +9,7 @@ use rustfft::FftPlannerScalar;
 use rustfft::num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 
-use super::fixed::kernel_to_fixed;
+use super::fixed::kernel_to_f32;
 
 /// How the continuum wave vector is put on the lattice (spec §3.2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -62,16 +62,16 @@ pub struct KernelParams {
     pub cutoff: Option<f64>,
 }
 
-/// The propagator of one lattice, in real space, as floats and as engine integers.
+/// The propagator of one lattice, in real space, in `f64` and as the `f32` values the engine
+/// applies (see `fixed::term`).
 #[derive(Debug, Clone)]
 pub struct Kernel {
     n: usize,
     factor: f64,
     /// G(dx, dy) at index dy·N + dx, μ = 1, q = 0 term included.
     real: Vec<f64>,
-    /// The same table in engine units (see `fixed`).
-    fixed: Vec<i32>,
-    fixed_sum: i64,
+    /// The same table as the engine applies it (see `fixed`).
+    table32: Vec<f32>,
 }
 
 impl Kernel {
@@ -97,14 +97,12 @@ impl Kernel {
         fft_2d(&mut spec, n, true);
         let norm = 1.0 / (n * n) as f64;
         let real: Vec<f64> = spec.iter().map(|c| c.re * norm).collect();
-        let fixed: Vec<i32> = real.iter().map(|&g| kernel_to_fixed(g)).collect();
-        let fixed_sum = fixed.iter().map(|&g| g as i64).sum();
+        let table32: Vec<f32> = real.iter().map(|&g| kernel_to_f32(g)).collect();
         Kernel {
             n,
             factor,
             real,
-            fixed,
-            fixed_sum,
+            table32,
         }
     }
 
@@ -134,9 +132,9 @@ impl Kernel {
         &self.real
     }
 
-    /// The table in engine units.
-    pub fn fixed(&self) -> &[i32] {
-        &self.fixed
+    /// The table as the engine applies it (`f32`, index dy·N + dx).
+    pub fn table32(&self) -> &[f32] {
+        &self.table32
     }
 
     /// Whether separation (dx, dy) lies within radius `rc` (minimal periodic image).
@@ -151,14 +149,14 @@ impl Kernel {
     }
 
     /// The truncated table of a cutoff `rc`: entries outside the radius set to 0, and the
-    /// uniform term (engine units, rounded) that restores the sum rule.
+    /// uniform term that restores the sum rule, both as the engine applies them (`f32`).
     ///
     /// A sharp cutoff gives the kernel positive Fourier modes (up to +0.2 at r_c = 4, largest
     /// near the lines q_x = 0 and q_y = 0 where the exact Ĝ vanishes): plastic strain in such a
     /// mode would raise the stress that drives it, and avalanches run away. The truncation is
     /// therefore stabilized: the self term is lowered by the largest positive mode, so that no
     /// q ≠ 0 mode amplifies itself, and the uniform term absorbs the change.
-    pub fn truncated(&self, rc: f64) -> (Vec<i32>, i32) {
+    pub fn truncated(&self, rc: f64) -> (Vec<f32>, f32) {
         let n = self.n;
         let mut win = vec![0.0f64; n * n];
         for dy in 0..n {
@@ -173,13 +171,13 @@ impl Kernel {
         let worst = spec[1..].iter().map(|c| c.re).fold(0.0f64, f64::max);
         win[0] -= worst;
         let kept: f64 = win.iter().sum();
-        let uniform = kernel_to_fixed((-2.0 - kept) / (n * n) as f64);
-        (win.iter().map(|&g| kernel_to_fixed(g)).collect(), uniform)
+        let uniform = kernel_to_f32((-2.0 - kept) / (n * n) as f64);
+        (win.iter().map(|&g| kernel_to_f32(g)).collect(), uniform)
     }
 
-    /// Σ_r of the integer table (≈ −2·2²⁸): the exact mean-stress drop per unit slip × N².
-    pub fn fixed_sum(&self) -> i64 {
-        self.fixed_sum
+    /// The largest |value| of the applied table (it sets the piece limit, `fixed::piece_limit`).
+    pub fn max_abs(&self) -> f32 {
+        self.table32.iter().fold(0.0f32, |m, g| m.max(g.abs()))
     }
 }
 
@@ -287,9 +285,9 @@ mod tests {
             let k = cont(n);
             let s: f64 = k.table().iter().sum();
             assert!((s + 2.0).abs() < 1e-10, "N={n} ΣG={s}");
-            // The integer table keeps the rule up to rounding of each entry.
-            let fs = k.fixed_sum() as f64 / 2f64.powi(28);
-            assert!((fs + 2.0).abs() <= (n * n) as f64 * 2f64.powi(-29) + 1e-12);
+            // The f32 table keeps the rule up to the rounding of each entry.
+            let fs: f64 = k.table32().iter().map(|&g| g as f64).sum();
+            assert!((fs + 2.0).abs() <= (n * n) as f64 * 2f64.powi(-24) * k.max_abs() as f64);
         }
     }
 
@@ -369,16 +367,16 @@ mod tests {
         // No q ≠ 0 mode of the truncated kernel (uniform term included) is positive.
         let mut spec: Vec<Complex64> = win
             .iter()
-            .map(|&g| Complex64::new(crate::model::fixed::kernel_of(g + uniform), 0.0))
+            .map(|&g| Complex64::new(g as f64 + uniform as f64, 0.0))
             .collect();
         fft_2d(&mut spec, 32, false);
         let worst = spec[1..].iter().map(|c| c.re).fold(f64::MIN, f64::max);
         assert!(worst < 1e-6, "largest mode {worst}");
         // The self term got stronger, the neighbours are the exact ones, the sum rule holds.
-        assert!(crate::model::fixed::kernel_of(win[0]) < k.self_term() - 0.1);
-        assert_eq!(win[1], k.fixed()[1]);
-        let total: i64 = win.iter().map(|&g| g as i64).sum::<i64>() + 1024 * uniform as i64;
-        assert!((total - k.fixed_sum()).abs() <= 1024);
+        assert!((win[0] as f64) < k.self_term() - 0.1);
+        assert_eq!(win[1], k.table32()[1]);
+        let total: f64 = win.iter().map(|&g| g as f64).sum::<f64>() + 1024.0 * uniform as f64;
+        assert!((total + 2.0).abs() < 1e-5, "sum {total}");
     }
 
     #[test]

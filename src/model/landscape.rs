@@ -1,7 +1,8 @@
 //! The quenched landscape: for every cell a bi-infinite stack of elastic branches ℓ ∈ ℤ.
 //!
 //! Branches are drawn lazily, and each is a pure function of (seed, cell, ℓ): branch ℓ ≥ 0 of cell
-//! i comes from ChaCha8 stream 2i at word 6ℓ, branch ℓ < 0 from stream 2i+1 at word 6(−ℓ−1).
+//! i comes from ChaCha8 stream 2i at 32-bit word 3ℓ, branch ℓ < 0 from stream 2i+1 at word
+//! 3(−ℓ−1); the three words give σ⁺, σ⁻ and the uniform behind Δε (see `rng::open01_u32`).
 //! So replicas, rewinds and transition graphs see the same disorder whatever order they visit
 //! branches in, and memory grows only with the branches actually visited (in chunks of
 //! [`CHUNK`]).
@@ -14,13 +15,16 @@
 use std::sync::Arc;
 
 use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::Rng;
 
 use super::error::ModelError;
-use super::fixed::{KERNEL_BITS, STRESS_BITS};
-use super::rng::{Domain, Draw, keyed_rng, weibull_unit};
+use super::rng::{Domain, keyed_rng, open01_u32, threshold_units};
 
 /// How many branches are drawn at once when a stack grows.
 pub const CHUNK: i32 = 16;
+
+/// The longest run drawn at once: the first visit of a cell draws ℓ − CHUNK ..= ℓ + CHUNK.
+const MAX_RUN: i32 = 2 * CHUNK + 1;
 
 /// One elastic branch of one cell, in engine units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -117,14 +121,22 @@ impl Landscape {
             (2 * cell as u64 + 1, (-(first as i64) - 1) as u64)
         };
         self.rng.set_stream(stream);
-        self.rng.set_word_pos(m0 as u128 * 6);
-        let scale = (STRESS_BITS as f64).exp2();
+        self.rng.set_word_pos(m0 as u128 * 3);
+        // All words of the run in one read, then the samplers over a plain array.
+        assert!(count <= MAX_RUN);
+        let mut words = [0u32; 3 * MAX_RUN as usize];
+        let words = &mut words[..3 * count as usize];
+        let mut bytes = [0u8; 12 * MAX_RUN as usize];
+        let bytes = &mut bytes[..12 * count as usize];
+        self.rng.fill_bytes(bytes);
+        for (w, b) in words.iter_mut().zip(bytes.chunks_exact(4)) {
+            *w = u32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+        }
         let mut out = Vec::with_capacity(count as usize);
-        for _ in 0..count {
-            // Positive values: adding ½ and truncating rounds to nearest without a libm call.
-            let sp = (weibull_unit(self.rng.open01(), self.kappa) * scale + 0.5) as i64;
-            let sm = (weibull_unit(self.rng.open01(), self.kappa) * scale + 0.5) as i64;
-            let u = self.rng.open01();
+        for t in words.chunks_exact(3) {
+            let sp = threshold_units(open01_u32(t[0]), self.kappa);
+            let sm = threshold_units(open01_u32(t[1]), self.kappa);
+            let u = open01_u32(t[2]);
             out.push(Branch { sp, sm, de: 0, u });
         }
         if first < 0 {
@@ -146,8 +158,9 @@ impl Landscape {
 
     #[inline]
     fn increment(&self, u: f64, sp_here: i64, sm_above: i64) -> i64 {
+        // Thresholds and increments share the stress unit (see `fixed`).
         let half = 0.5 * self.eta * (sp_here as f64 + sm_above as f64);
-        (u * half * (-(KERNEL_BITS as f64)).exp2() + 0.5) as i64
+        (u * half + 0.5) as i64
     }
 
     /// Makes sure branches ℓ−1..=ℓ+1 of `cell` are drawn (so both increments touching ℓ are known).
@@ -324,7 +337,7 @@ mod tests {
         for l in -20..20 {
             let here = a.get(3, l).unwrap();
             let above = a.get(3, l + 1).unwrap();
-            let max = 0.5 * (here.sp + above.sm) as f64 * 2f64.powi(-28);
+            let max = 0.5 * (here.sp + above.sm) as f64;
             assert!(here.de >= 0 && (here.de as f64) <= max + 1.0, "ℓ={l}");
         }
     }

@@ -14,7 +14,7 @@
 use std::sync::Arc;
 
 use super::error::ModelError;
-use super::fixed::Scale;
+use super::fixed::{MAX_EXCURSION, Scale, pieces, term};
 use super::kernel::Kernel;
 use super::landscape::{Branch, Landscape};
 use super::local::LocalLayout;
@@ -59,7 +59,7 @@ impl Physics {
         params.validate()?;
         let isa = if isa.supported() { isa } else { Isa::Portable };
         let kernel = Kernel::new(params.size, &params.kernel);
-        let layout = KernelLayout::for_isa(params.size, kernel.fixed(), isa);
+        let layout = KernelLayout::for_isa(params.size, kernel.table32(), isa);
         // A cutoff that covers the whole lattice is no approximation.
         let local = params
             .kernel
@@ -101,19 +101,19 @@ impl Physics {
         self.local.as_ref()
     }
 
-    /// Σ_r of the kernel the dynamics uses, in engine units.
-    pub fn kernel_sum(&self) -> i64 {
+    /// The table the dynamics convolves with (the windowed one under the cutoff).
+    fn dynamics_table(&self) -> &[f32] {
         match &self.local {
-            Some(l) => l.sum(),
-            None => self.kernel.fixed_sum(),
+            Some(l) => l.table(),
+            None => self.kernel.table32(),
         }
     }
 
-    /// The table the dynamics convolves with (the windowed one under the cutoff).
-    fn dynamics_table(&self) -> &[i32] {
+    /// The largest increment one piece of a slip carries (see `fixed::pieces`).
+    pub(crate) fn piece_limit(&self) -> i64 {
         match &self.local {
-            Some(l) => l.table(),
-            None => self.kernel.fixed(),
+            Some(l) => l.limit(),
+            None => self.layout.limit(),
         }
     }
 }
@@ -153,7 +153,9 @@ pub struct Lattice {
     pub(crate) trail_exact: bool,
     /// Per-block lower bounds on the trailing distance (empty when the pass is not lazy).
     pub(crate) trail: TrailBounds,
-    pub(crate) sum_s: i128,
+    /// Σ_i σ⁺_i over the current branches, kept up to date in O(1) per slip, so that the
+    /// macroscopic stress (the exact mean of the local stresses) costs one sum over a.
+    pub(crate) sum_sp: i128,
     pub(crate) hash: u64,
     pub(crate) slips: u64,
     pub(crate) forward_slips: u64,
@@ -186,7 +188,7 @@ impl Lattice {
             min: scan(&[], &[]),
             trail_exact: true,
             trail: TrailBounds::default(),
-            sum_s: 0,
+            sum_sp: 0,
             hash: 0,
             slips: 0,
             forward_slips: 0,
@@ -204,19 +206,22 @@ impl Lattice {
         assert_eq!(ell.len(), n2, "configuration has the wrong number of cells");
         self.ell.copy_from_slice(ell);
         let (s, shift) = self.stored_stress_from_scratch()?;
+        let mut sum_sp = 0i128;
         for (i, &si) in s.iter().enumerate() {
             let br = *self.land.branch(i, self.ell[i]);
             self.lead[i] = br.sp.wrapping_sub(si);
             self.w[i] = br.sp.wrapping_add(br.sm);
+            sum_sp += br.sp as i128;
         }
         self.flipped = false;
         self.shift = shift;
-        self.sum_s = s.iter().map(|&v| v as i128).sum::<i128>() + n2 as i128 * shift as i128;
+        self.sum_sp = sum_sp;
         self.hash = config_hash(&self.ell);
         self.min = match self.phys.local() {
             Some(l) => l.rebuild(&self.lead, &self.w, &mut self.row_min),
             None => scan(&self.lead, &self.w),
         };
+        self.check_excursion(self.min)?;
         self.trail_exact = true;
         if self.lazy() {
             self.trail = TrailBounds::new(n2);
@@ -372,38 +377,65 @@ impl Lattice {
         Ok(s)
     }
 
-    /// The stored part of the stress at zero strain and the uniform shift, from scratch.
+    /// The stored part of the stress at zero strain and the uniform shift, from scratch: for
+    /// every cell off ℓ = 0, the terms of every branch it crossed from ℓ = 0, piece by piece,
+    /// exactly as its slips added them (O(N²) per crossed branch, scalar code independent of
+    /// the slip pass).
     fn stored_stress_from_scratch(&mut self) -> Result<(Vec<i64>, i64), ModelError> {
         let n = self.size();
         let n2 = n * n;
-        let mut eps = vec![0i64; n2];
-        for (j, e) in eps.iter_mut().enumerate() {
-            *e = self.land.plastic_strain(j, self.ell[j])?;
-            self.land.ensure(j, self.ell[j])?;
-        }
-        let g = self.phys.dynamics_table();
-        let shift = match self.phys.local() {
-            Some(l) => eps.iter().fold(0i64, |acc, &e| {
-                acc.wrapping_add(e.wrapping_mul(l.uniform() as i64))
-            }),
-            None => 0,
-        };
+        let limit = self.phys.piece_limit();
         let mut s: Vec<i64> = self.s0.as_ref().clone();
-        for (j, &ep) in eps.iter().enumerate() {
-            if ep == 0 {
+        let mut shift = 0i64;
+        let mut incs: Vec<i64> = Vec::new();
+        for j in 0..n2 {
+            let l = self.ell[j];
+            self.land.ensure(j, l)?;
+            self.land.ensure(j, 0)?;
+            // The signed increments of the slips that lead from ℓ = 0 to ℓ.
+            incs.clear();
+            if l > 0 {
+                incs.extend((0..l).map(|k| self.land.branch(j, k).de));
+            } else {
+                incs.extend((l..0).map(|k| -self.land.branch(j, k).de));
+            }
+            if incs.is_empty() {
                 continue;
             }
+            let g = self.phys.dynamics_table();
             let (jx, jy) = (j % n, j / n);
-            for iy in 0..n {
-                let row = &g[((iy + n - jy) % n) * n..][..n];
-                let out = &mut s[iy * n..iy * n + n];
-                for (ix, o) in out.iter_mut().enumerate() {
-                    let gv = row[(ix + n - jx) % n] as i64;
-                    *o = o.wrapping_add(gv.wrapping_mul(ep));
+            for &d in &incs {
+                if let Some(l) = self.phys.local() {
+                    shift = shift.wrapping_add(l.uniform_term(d));
+                }
+                for p in pieces(d, limit) {
+                    for iy in 0..n {
+                        let row = &g[((iy + n - jy) % n) * n..][..n];
+                        let out = &mut s[iy * n..iy * n + n];
+                        for (ix, o) in out.iter_mut().enumerate() {
+                            *o = o.wrapping_add(term(row[(ix + n - jx) % n], p) as i64);
+                        }
+                    }
                 }
             }
         }
         Ok((s, shift))
+    }
+
+    /// Refuses a state whose most unstable plastic strength is a runaway excursion (below
+    /// −`fixed::MAX_EXCURSION`, 256 λ beyond threshold): the bound that keeps every value a
+    /// slip pass touches within 32 bits of the applied stress. `m` holds the minima as `min`
+    /// does (a trailing bound is at or above its cut, hence never an excursion).
+    #[inline]
+    pub(crate) fn check_excursion(&self, m: Minima) -> Result<(), ModelError> {
+        let u = self.uniform_stress();
+        let xp = m.a.saturating_sub(u);
+        let xm = m.b.saturating_add(u);
+        if xp < -MAX_EXCURSION || xm < -MAX_EXCURSION {
+            let cell = if xp < xm { m.a_idx } else { m.b_idx };
+            return Err(ModelError::StressOutOfRange { cell });
+        }
+        Ok(())
     }
 
     /// Rebuilds (a, b, Σs, hash) from (ℓ, ε) and reports whether they equal the maintained ones
@@ -427,7 +459,13 @@ impl Lattice {
             }
             && (!self.lazy() || self.trail.valid(&self.lead, &self.w));
         let exact = to_minima(m.a, m.a_idx, trail, self.flipped);
-        let before = (a_values(self), self.w.clone(), self.sum_s, self.hash, exact);
+        let before = (
+            a_values(self),
+            self.w.clone(),
+            self.sum_sp,
+            self.hash,
+            exact,
+        );
         let ell = self.ell.clone();
         self.set_configuration(&ell)?;
         Ok(sound
@@ -435,7 +473,7 @@ impl Lattice {
                 == (
                     a_values(self),
                     self.w.clone(),
-                    self.sum_s,
+                    self.sum_sp,
                     self.hash,
                     self.min,
                 ))
@@ -508,12 +546,24 @@ impl Lattice {
         self.e.wrapping_add(self.shift)
     }
 
-    /// The macroscopic stress Σ = ⟨σ_i⟩.
+    /// The macroscopic stress Σ = ⟨σ_i⟩, exactly the mean of the local stresses (one O(N²)
+    /// sum).
     pub fn macro_stress(&self) -> f64 {
         let n2 = self.cells() as i128;
         self.scale()
-            .stress_of_wide(self.e as i128 * n2 + self.sum_s)
+            .stress_of_wide(self.e as i128 * n2 + self.field_sum())
             / n2 as f64
+    }
+
+    /// Σ_i (σ_i − 2μ ε): the sum of the local stresses at zero applied strain, shift included.
+    pub(crate) fn field_sum(&self) -> i128 {
+        let lead: i128 = self.lead.iter().map(|&v| v as i128).sum();
+        let sum_a = if self.flipped {
+            self.w.iter().map(|&v| v as i128).sum::<i128>() - lead
+        } else {
+            lead
+        };
+        self.sum_sp - sum_a + self.cells() as i128 * self.shift as i128
     }
 
     /// The current branch of cell i (thresholds and increment to the branch above).

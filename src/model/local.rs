@@ -7,6 +7,7 @@
 //! self term is stabilized (see `Kernel::truncated`), or a sharp cutoff would let avalanches
 //! run away.
 
+use super::fixed::{piece_limit, pieces, term};
 use super::kernel::Kernel;
 use super::pass::Minima;
 
@@ -15,13 +16,13 @@ use super::pass::Minima;
 pub struct LocalLayout {
     n: usize,
     /// Per row offset dy, the (dx, G) entries inside the cutoff.
-    rows: Vec<(usize, Vec<(usize, i32)>)>,
-    /// Uniform term per unit slip, engine kernel units.
-    uniform: i32,
+    rows: Vec<(usize, Vec<(usize, f32)>)>,
+    /// Uniform term per unit slip.
+    uniform: f32,
     /// The full windowed table (zeros outside), for from-scratch evaluation.
-    table: Vec<i32>,
-    /// Σ_r of the approximate kernel (window + N²·uniform), engine units.
-    sum: i64,
+    table: Vec<f32>,
+    /// The largest increment one piece of a slip carries (`fixed::piece_limit`).
+    limit: i64,
 }
 
 impl LocalLayout {
@@ -31,7 +32,7 @@ impl LocalLayout {
         let (table, uniform) = kernel.truncated(rc);
         let mut rows = Vec::new();
         for dy in 0..n {
-            let entries: Vec<(usize, i32)> = (0..n)
+            let entries: Vec<(usize, f32)> = (0..n)
                 .filter(|&dx| kernel.within(dx, dy, rc))
                 .map(|dx| (dx, table[dy * n + dx]))
                 .collect();
@@ -39,29 +40,37 @@ impl LocalLayout {
                 rows.push((dy, entries));
             }
         }
-        let sum = table.iter().map(|&g| g as i64).sum::<i64>() + (n * n) as i64 * uniform as i64;
+        let max = table.iter().fold(uniform.abs(), |m, g| m.max(g.abs()));
         LocalLayout {
             n,
             rows,
             uniform,
             table,
-            sum,
+            limit: piece_limit(max),
         }
     }
 
     /// The uniform term per unit slip.
-    pub fn uniform(&self) -> i32 {
+    pub fn uniform(&self) -> f32 {
         self.uniform
     }
 
     /// The windowed table (index dy·N + dx), zeros outside the cutoff.
-    pub fn table(&self) -> &[i32] {
+    pub fn table(&self) -> &[f32] {
         &self.table
     }
 
-    /// Σ_r of the approximate kernel in engine units.
-    pub fn sum(&self) -> i64 {
-        self.sum
+    /// The largest increment one piece of a slip carries.
+    pub fn limit(&self) -> i64 {
+        self.limit
+    }
+
+    /// The uniform stress a slip of amplitude `d` adds to every cell: the sum of the rounded
+    /// uniform terms of its pieces.
+    pub fn uniform_term(&self, d: i64) -> i64 {
+        pieces(d, self.limit)
+            .map(|p| term(self.uniform, p) as i64)
+            .sum()
     }
 
     /// Entries applied per slip.
@@ -70,7 +79,8 @@ impl LocalLayout {
     }
 
     /// Applies the local part of a slip of amplitude `d` at cell `j` (the uniform part is the
-    /// caller's shift), refreshes the touched rows' minima and returns the global minima.
+    /// caller's shift, [`LocalLayout::uniform_term`]), piece by piece as the full pass does,
+    /// refreshes the touched rows' minima and returns the global minima.
     pub fn apply(
         &self,
         a: &mut [i64],
@@ -92,8 +102,9 @@ impl LocalLayout {
                 if ix >= n {
                     ix -= n;
                 }
-                let p = (g as i64).wrapping_mul(d);
-                a[base + ix] = a[base + ix].wrapping_sub(p);
+                for p in pieces(d, self.limit) {
+                    a[base + ix] = a[base + ix].wrapping_sub(term(g, p) as i64);
+                }
             }
             row_min[iy] = row_minima(&a[base..base + n], &w[base..base + n], base);
         }
@@ -143,17 +154,12 @@ mod tests {
     fn keeps_the_sum_rule_and_the_near_field() {
         let k = Kernel::new(32, &KernelParams::default());
         let l = LocalLayout::new(&k, 4.0);
-        let exact: i64 = k.fixed_sum();
-        assert!(
-            (l.sum() - exact).abs() <= 32 * 32,
-            "sum {} vs {}",
-            l.sum(),
-            exact
-        );
+        let sum = l.table().iter().map(|&g| g as f64).sum::<f64>() + 1024.0 * l.uniform() as f64;
+        assert!((sum + 2.0).abs() < 1e-5, "sum {sum}");
         // Entries inside the radius are the exact ones (the self term is stabilized).
-        assert!(l.table()[0] < k.fixed()[0]);
-        assert_eq!(l.table()[4], k.fixed()[4]);
-        assert_eq!(l.table()[5], 0);
+        assert!(l.table()[0] < k.table32()[0]);
+        assert_eq!(l.table()[4], k.table32()[4]);
+        assert_eq!(l.table()[5], 0.0);
         // A disc of radius 4 holds 49 cells.
         assert_eq!(l.entries(), 49);
     }

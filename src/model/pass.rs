@@ -12,17 +12,23 @@
 //! N = 64 the state no longer fits in L1 and the write-back of the second array cost about a
 //! third of the pass.
 //!
-//! Speed (see guide/performance.md): the kernel row for cell j is one contiguous slice (tables
-//! pre-shifted by column), the minimum is taken lane-wise over blocks of 64 cells so LLVM can
-//! vectorize it, and the argmin is recovered by rescanning only the winning block. AVX2 and
-//! AVX-512 have explicit versions that keep lane-wise (value, index) minima instead; the
-//! variant is picked at run time. All are integer code, so they agree bit for bit (tested
-//! against the portable reference).
+//! Each cell receives the term `fixed::term(G(r_i − r_j), d)`: the kernel value times the
+//! amplitude in `f32`, rounded half to even to an integer. IEEE 754 makes the product the same
+//! on every machine and every variant rounds it the same way (the explicit ones with
+//! `vcvtps2dq` in the default rounding mode, the portable one with `fixed::round_half_even`),
+//! so all agree bit for bit (tested against the portable reference).
+//!
+//! Speed (measured with `qmep bench pass`): the kernel row for cell j is one contiguous slice
+//! (tables pre-shifted by column), the minimum is taken lane-wise over blocks of 64 cells so
+//! LLVM can vectorize it, and the argmin is recovered by rescanning only the winning block.
+//! AVX2 and AVX-512 have explicit versions that keep lane-wise (value, index) minima instead;
+//! the variant is picked at run time.
 //!
 //! The lazy pass ([`KernelLayout::apply_lazy`]) is the same update with the minimum of b taken
 //! only over flagged blocks of cells; `trail` decides which blocks need it and why the result
 //! stays exact.
 
+use super::fixed::{piece_limit, pieces, term};
 use super::trail::{LAZY_BLOCK, blocks_of, reach_table};
 
 /// The weakest cell in each direction after a pass: min over i of a_i and of b_i, with the
@@ -65,9 +71,9 @@ const BLOCK: usize = 64;
 const LANES: usize = 8;
 
 #[inline(always)]
-fn update_block(a: &mut [i64; BLOCK], w: &[i64; BLOCK], g: &[i32; BLOCK], d: i32) -> (i64, i64) {
+fn update_block(a: &mut [i64; BLOCK], w: &[i64; BLOCK], g: &[f32; BLOCK], d: f32) -> (i64, i64) {
     for k in 0..BLOCK {
-        a[k] = a[k].wrapping_sub((g[k] as i64).wrapping_mul(d as i64));
+        a[k] = a[k].wrapping_sub(term(g[k], d) as i64);
     }
     // Lane-wise running minima over the fixed-size block, re-read from L1: this form
     // vectorizes (a fused update-and-reduce loop did not).
@@ -104,7 +110,7 @@ fn first_index_of_b(a: &[i64], w: &[i64], v: i64) -> usize {
 }
 
 #[inline(always)]
-fn segment_body(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
+fn segment_body(a: &mut [i64], w: &[i64], g: &[f32], d: f32) -> Minima {
     let len = a.len();
     let w = &w[..len];
     let g = &g[..len];
@@ -115,7 +121,7 @@ fn segment_body(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
     while start < full {
         let ab: &mut [i64; BLOCK] = (&mut a[start..start + BLOCK]).try_into().unwrap();
         let wb: &[i64; BLOCK] = (&w[start..start + BLOCK]).try_into().unwrap();
-        let gb: &[i32; BLOCK] = (&g[start..start + BLOCK]).try_into().unwrap();
+        let gb: &[f32; BLOCK] = (&g[start..start + BLOCK]).try_into().unwrap();
         let (ma, mb) = update_block(ab, wb, gb, d);
         if ma < best_a.0 {
             best_a = (ma, start);
@@ -130,7 +136,7 @@ fn segment_body(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
         let mut ma = i64::MAX;
         let mut mb = i64::MAX;
         for k in full..len {
-            a[k] = a[k].wrapping_sub((g[k] as i64).wrapping_mul(d as i64));
+            a[k] = a[k].wrapping_sub(term(g[k], d) as i64);
             ma = ma.min(a[k]);
             mb = mb.min(w[k].wrapping_sub(a[k]));
         }
@@ -151,7 +157,7 @@ fn segment_body(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
     }
 }
 
-fn segment_portable(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
+fn segment_portable(a: &mut [i64], w: &[i64], g: &[f32], d: f32) -> Minima {
     segment_body(a, w, g, d)
 }
 
@@ -169,14 +175,14 @@ fn reduce_lanes(vals: &[i64], idxs: &[i64], best: &mut (i64, usize)) {
 fn scalar_tail(
     a: &mut [i64],
     w: &[i64],
-    g: &[i32],
-    d: i32,
+    g: &[f32],
+    d: f32,
     from: usize,
     ba: &mut (i64, usize),
     bb: &mut (i64, usize),
 ) {
     for k in from..a.len() {
-        a[k] = a[k].wrapping_sub((g[k] as i64).wrapping_mul(d as i64));
+        a[k] = a[k].wrapping_sub(term(g[k], d) as i64);
         let b = w[k].wrapping_sub(a[k]);
         if a[k] < ba.0 {
             *ba = (a[k], k);
@@ -189,12 +195,12 @@ fn scalar_tail(
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn segment_avx2(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
+fn segment_avx2(a: &mut [i64], w: &[i64], g: &[f32], d: f32) -> Minima {
     use std::arch::x86_64::*;
     let len = a.len();
     assert!(w.len() >= len && g.len() >= len);
     let full = len / 8 * 8;
-    let dv = _mm256_set1_epi64x(d as i64);
+    let dv = _mm256_set1_ps(d);
     let max = _mm256_set1_epi64x(i64::MAX);
     let (mut ma0, mut ma1, mut mb0, mut mb1) = (max, max, max, max);
     let zero = _mm256_setzero_si256();
@@ -206,10 +212,10 @@ fn segment_avx2(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
     let mut i = 0;
     while i < full {
         unsafe {
-            let g0 = _mm256_cvtepi32_epi64(_mm_loadu_si128(pg.add(i) as *const __m128i));
-            let g1 = _mm256_cvtepi32_epi64(_mm_loadu_si128(pg.add(i + 4) as *const __m128i));
-            let p0 = _mm256_mul_epi32(g0, dv);
-            let p1 = _mm256_mul_epi32(g1, dv);
+            // The terms: g·d in f32, rounded half to even (the default MXCSR mode).
+            let t = _mm256_cvtps_epi32(_mm256_mul_ps(_mm256_loadu_ps(pg.add(i)), dv));
+            let p0 = _mm256_cvtepi32_epi64(_mm256_castsi256_si128(t));
+            let p1 = _mm256_cvtepi32_epi64(_mm256_extracti128_si256::<1>(t));
             let a0 = _mm256_sub_epi64(_mm256_loadu_si256(pa.add(i) as *const __m256i), p0);
             let a1 = _mm256_sub_epi64(_mm256_loadu_si256(pa.add(i + 4) as *const __m256i), p1);
             _mm256_storeu_si256(pa.add(i) as *mut __m256i, a0);
@@ -260,14 +266,26 @@ fn segment_avx2(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
     }
 }
 
+/// The 16 terms `fixed::term(g, d)` of cells i..i+16 as i32 lanes: g·d in f32, rounded half to
+/// even (explicitly, whatever the MXCSR mode). A macro so that it compiles inside the caller's
+/// `target_feature`.
+#[cfg(target_arch = "x86_64")]
+macro_rules! term16 {
+    ($pg:expr, $dv:expr, $i:expr) => {
+        _mm512_cvt_roundps_epi32::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(
+            _mm512_mul_ps(_mm512_loadu_ps($pg.add($i)), $dv),
+        )
+    };
+}
+
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn segment_avx512(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
+fn segment_avx512(a: &mut [i64], w: &[i64], g: &[f32], d: f32) -> Minima {
     use std::arch::x86_64::*;
     let len = a.len();
     assert!(w.len() >= len && g.len() >= len);
     let full = len / 16 * 16;
-    let dv = _mm512_set1_epi64(d as i64);
+    let dv = _mm512_set1_ps(d);
     let max = _mm512_set1_epi64(i64::MAX);
     let (mut ma0, mut ma1, mut mb0, mut mb1) = (max, max, max, max);
     let zero = _mm512_setzero_si512();
@@ -279,10 +297,9 @@ fn segment_avx512(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
     let mut i = 0;
     while i < full {
         unsafe {
-            let g0 = _mm512_cvtepi32_epi64(_mm256_loadu_si256(pg.add(i) as *const __m256i));
-            let g1 = _mm512_cvtepi32_epi64(_mm256_loadu_si256(pg.add(i + 8) as *const __m256i));
-            let p0 = _mm512_mul_epi32(g0, dv);
-            let p1 = _mm512_mul_epi32(g1, dv);
+            let t = term16!(pg, dv, i);
+            let p0 = _mm512_cvtepi32_epi64(_mm512_castsi512_si256(t));
+            let p1 = _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64::<1>(t));
             let a0 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i) as *const _), p0);
             let a1 = _mm512_sub_epi64(_mm512_loadu_si512(pa.add(i + 8) as *const _), p1);
             _mm512_storeu_si512(pa.add(i) as *mut _, a0);
@@ -333,7 +350,7 @@ fn segment_avx512(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
     }
 }
 
-/// Cells per group of the paired kernel order (one 512-bit load of i32).
+/// Cells per group of the paired kernel order (one 512-bit load of f32).
 const PAIR_GROUP: usize = 16;
 /// Cells per block of the paired AVX-512 pass: the unit whose lane minima are kept.
 const PAIR_BLOCK: usize = 256;
@@ -341,8 +358,9 @@ const PAIR_BLOCK: usize = 256;
 const PAIR_MAX_BLOCKS: usize = SHIFTED_MAX * SHIFTED_MAX / PAIR_BLOCK;
 
 /// Where natural position `k` (0..16) of a group sits in the paired order: cells 0..8 in the
-/// low halves of the eight 64-bit lanes, cells 8..16 in the high halves, so one 512-bit load
-/// of i32 kernel values feeds two 8-lane i64 multiplies without a widening conversion.
+/// low halves of the eight 64-bit lanes, cells 8..16 in the high halves, so the 16 i32 terms
+/// of one 512-bit load become two 8-lane i64 vectors with shifts instead of lane-crossing
+/// conversions.
 #[inline(always)]
 fn paired_pos(k: usize) -> usize {
     if k < 8 { 2 * k } else { 2 * (k - 8) + 1 }
@@ -350,14 +368,13 @@ fn paired_pos(k: usize) -> usize {
 
 /// The pass over a kernel slice in the paired order, for any ISA (the reference for the AVX-512
 /// version and the fallback when a paired layout meets another ISA).
-fn segment_paired_portable(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
+fn segment_paired_portable(a: &mut [i64], w: &[i64], g: &[f32], d: f32) -> Minima {
     let len = a.len();
     assert!(len.is_multiple_of(PAIR_GROUP) && w.len() >= len && g.len() >= len);
     let mut m = Minima::NONE;
     for i in 0..len {
         let grp = i / PAIR_GROUP * PAIR_GROUP;
-        let p = (g[grp + paired_pos(i - grp)] as i64).wrapping_mul(d as i64);
-        a[i] = a[i].wrapping_sub(p);
+        a[i] = a[i].wrapping_sub(term(g[grp + paired_pos(i - grp)], d) as i64);
         let b = w[i].wrapping_sub(a[i]);
         if a[i] < m.a {
             m.a = a[i];
@@ -378,7 +395,7 @@ fn segment_paired_portable(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minim
 /// and index updates of a lane-wise argmin: 11 vector ops per 16 cells instead of 22.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn segment_avx512_paired(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
+fn segment_avx512_paired(a: &mut [i64], w: &[i64], g: &[f32], d: f32) -> Minima {
     let all = u64::MAX >> (64 - a.len() / PAIR_BLOCK);
     let (lead, lead_idx, trail, trail_idx) = segment_avx512_paired_lazy(a, w, g, d, all, None);
     Minima {
@@ -389,15 +406,16 @@ fn segment_avx512_paired(a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima 
     }
 }
 
-/// One group of 16 cells of the paired AVX-512 pass: a −= d·g for cells i..i+16 (one 512-bit load
-/// of i32 kernel values feeds both 8-lane multiplies), stored back and returned as two vectors.
+/// One group of 16 cells of the paired AVX-512 pass: a −= term(g, d) for cells i..i+16 (one
+/// 512-bit vector of i32 terms, cells 0..8 in the low halves of the 64-bit lanes and 8..16 in
+/// the high halves, sign-extended by shifts), stored back and returned as two vectors.
 /// A macro rather than a function so that it compiles inside the caller's `target_feature`.
 #[cfg(target_arch = "x86_64")]
 macro_rules! paired_group {
     ($pa:expr, $pg:expr, $dv:expr, $i:expr) => {{
-        let gv = _mm512_loadu_si512($pg.add($i) as *const _);
-        let p0 = _mm512_mul_epi32(gv, $dv);
-        let p1 = _mm512_mul_epi32(_mm512_srli_epi64::<32>(gv), $dv);
+        let t = term16!($pg, $dv, $i);
+        let p0 = _mm512_srai_epi64::<32>(_mm512_slli_epi64::<32>(t));
+        let p1 = _mm512_srai_epi64::<32>(t);
         let a0 = _mm512_sub_epi64(_mm512_loadu_si512($pa.add($i) as *const _), p0);
         let a1 = _mm512_sub_epi64(_mm512_loadu_si512($pa.add($i + 8) as *const _), p1);
         _mm512_storeu_si512($pa.add($i) as *mut _, a0);
@@ -416,8 +434,8 @@ macro_rules! paired_group {
 fn segment_avx512_paired_lazy(
     a: &mut [i64],
     w: &[i64],
-    g: &[i32],
-    d: i32,
+    g: &[f32],
+    d: f32,
     need: u64,
     mut block_min: Option<&mut [i64]>,
 ) -> (i64, usize, i64, usize) {
@@ -426,7 +444,7 @@ fn segment_avx512_paired_lazy(
     assert!(len.is_multiple_of(PAIR_BLOCK) && w.len() >= len && g.len() >= len);
     let blocks = len / PAIR_BLOCK;
     assert!(blocks <= PAIR_MAX_BLOCKS);
-    let dv = _mm512_set1_epi64(d as i64);
+    let dv = _mm512_set1_ps(d);
     let max = _mm512_set1_epi64(i64::MAX);
     // Lane minima of each block; only the first `blocks` are written and read, so they are
     // not initialized (at N = 16 clearing both arrays cost more than the skipped work).
@@ -497,7 +515,7 @@ fn segment_avx512_paired_lazy(
 
 /// a −= d·g over one block and the minimum of a with its lowest index, without reading w (the
 /// portable counterpart of the skipped blocks of [`segment_avx512_paired_lazy`]).
-fn lead_only(a: &mut [i64], g: &[i32], d: i32, paired: bool) -> (i64, usize) {
+fn lead_only(a: &mut [i64], g: &[f32], d: f32, paired: bool) -> (i64, usize) {
     let mut best = (i64::MAX, usize::MAX);
     for (i, x) in a.iter_mut().enumerate() {
         let k = if paired {
@@ -506,7 +524,7 @@ fn lead_only(a: &mut [i64], g: &[i32], d: i32, paired: bool) -> (i64, usize) {
         } else {
             i
         };
-        *x = x.wrapping_sub((g[k] as i64).wrapping_mul(d as i64));
+        *x = x.wrapping_sub(term(g[k], d) as i64);
         if *x < best.0 {
             best = (*x, i);
         }
@@ -595,10 +613,10 @@ impl Isa {
         }
     }
 
-    /// One segment: a −= d·g over equal-length slices, returning the minima of a and of
+    /// One segment: a −= term(g, d) over equal-length slices, returning the minima of a and of
     /// b = w − a.
     #[inline]
-    pub fn segment(self, a: &mut [i64], w: &[i64], g: &[i32], d: i32) -> Minima {
+    pub fn segment(self, a: &mut [i64], w: &[i64], g: &[f32], d: f32) -> Minima {
         match self {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Isa::Avx512` is only constructed after run-time detection.
@@ -622,13 +640,15 @@ pub struct KernelLayout {
     shifted: bool,
     /// Kernel slices stored in the paired order of [`segment_avx512_paired`].
     paired: bool,
-    data: Vec<i32>,
+    data: Vec<f32>,
+    /// The largest increment one piece of a slip carries (`fixed::piece_limit`).
+    limit: i64,
     /// Start of the contiguous run for each source cell (shifted layout): saves two divisions
     /// per slip.
     base: Vec<u32>,
     /// The reach table of `trail` (shifted layout only): how far a slip can lower each
     /// block's trailing minimum.
-    reach: Vec<i32>,
+    reach: Vec<f32>,
 }
 
 // The fused lazy pass flags the same blocks as `trail` does.
@@ -641,12 +661,12 @@ impl KernelLayout {
     /// The layout that suits `isa` best: with AVX-512 and N a multiple of 16 (up to 64) the
     /// kernel slices are stored in the paired order of the fastest pass; otherwise as
     /// [`KernelLayout::new`]. Any layout works with any ISA (bit for bit the same results).
-    pub fn for_isa(n: usize, g: &[i32], isa: Isa) -> KernelLayout {
+    pub fn for_isa(n: usize, g: &[f32], isa: Isa) -> KernelLayout {
         let mut l = KernelLayout::new(n, g);
         if isa == Isa::Avx512 && l.shifted && (n * n).is_multiple_of(PAIR_BLOCK) {
             // Slices start at multiples of N, so the groups of 16 are aligned in every slice.
             for grp in l.data.chunks_exact_mut(PAIR_GROUP) {
-                let natural: [i32; PAIR_GROUP] = (&*grp).try_into().expect("a full group");
+                let natural: [f32; PAIR_GROUP] = (&*grp).try_into().expect("a full group");
                 for (k, v) in natural.into_iter().enumerate() {
                     grp[paired_pos(k)] = v;
                 }
@@ -656,9 +676,10 @@ impl KernelLayout {
         l
     }
 
-    /// Lays out an N×N integer kernel table (index dy·N + dx).
-    pub fn new(n: usize, g: &[i32]) -> KernelLayout {
+    /// Lays out an N×N kernel table (index dy·N + dx).
+    pub fn new(n: usize, g: &[f32]) -> KernelLayout {
         assert_eq!(g.len(), n * n);
+        let limit = piece_limit(g.iter().fold(0.0f32, |m, v| m.max(v.abs())));
         if n <= SHIFTED_MAX {
             // Copy jx: rows r = 0..2N, entry (r, x) = G((x − jx) mod N, r mod N).
             let mut data = Vec::with_capacity(2 * n * n * n);
@@ -678,6 +699,7 @@ impl KernelLayout {
                 shifted: true,
                 paired: false,
                 data,
+                limit,
                 base,
                 reach: reach_table(n, g),
             }
@@ -693,16 +715,18 @@ impl KernelLayout {
                 shifted: false,
                 paired: false,
                 data,
+                limit,
                 base: Vec::new(),
                 reach: Vec::new(),
             }
         }
     }
 
-    /// Applies a slip of amplitude `d` (increment units) at cell `j` to a (b = w − a follows)
-    /// and returns the minima of a and b over all cells.
+    /// Applies one piece of a slip, amplitude `d` (increment units, at most
+    /// [`KernelLayout::limit`] in magnitude), at cell `j` to a (b = w − a follows) and returns
+    /// the minima of a and b over all cells.
     #[inline]
-    pub fn apply(&self, isa: Isa, a: &mut [i64], w: &[i64], j: usize, d: i32) -> Minima {
+    pub fn apply(&self, isa: Isa, a: &mut [i64], w: &[i64], j: usize, d: f32) -> Minima {
         let n = self.n;
         if self.shifted {
             // Row iy of the target needs kernel row (iy − jy) mod N = row iy + N − jy of copy jx.
@@ -735,22 +759,25 @@ impl KernelLayout {
         }
     }
 
-    /// As [`KernelLayout::apply`] for any 64-bit amplitude: increments beyond ±2³¹ units (over
-    /// 512 λ) go in exact i32 pieces, the common case in one pass.
+    /// As [`KernelLayout::apply`] for any 64-bit amplitude: increments beyond the piece limit
+    /// (16 λ with the physical kernel) go in the pieces of `fixed::pieces`, the common case in
+    /// one pass. An amplitude of 0 still returns the minima.
     #[inline]
     pub fn apply_wide(&self, isa: Isa, a: &mut [i64], w: &[i64], j: usize, d: i64) -> Minima {
-        if d == d as i32 as i64 {
-            return self.apply(isa, a, w, j, d as i32);
+        if d.abs() <= self.limit {
+            return self.apply(isa, a, w, j, d as f32);
         }
-        let mut rest = d;
-        loop {
-            let piece = rest.clamp(-(i32::MAX as i64), i32::MAX as i64);
-            let m = self.apply(isa, a, w, j, piece as i32);
-            rest -= piece;
-            if rest == 0 {
-                return m;
-            }
+        let mut m = Minima::NONE;
+        for p in pieces(d, self.limit) {
+            m = self.apply(isa, a, w, j, p);
         }
+        m
+    }
+
+    /// The largest increment one pass applies (`fixed::piece_limit` of this kernel).
+    #[inline]
+    pub fn limit(&self) -> i64 {
+        self.limit
     }
 
     /// Number of blocks of the lazy trailing minimum (see `trail`), or 0 when this layout has
@@ -775,7 +802,7 @@ impl KernelLayout {
 
     /// The row of the reach table for source cell `j` (one entry per lazy block).
     #[inline]
-    pub fn reach(&self, j: usize) -> &[i32] {
+    pub fn reach(&self, j: usize) -> &[f32] {
         let b = self.lazy_blocks();
         &self.reach[j * b..(j + 1) * b]
     }
@@ -798,15 +825,14 @@ impl KernelLayout {
     ) -> (i64, usize, i64, usize) {
         assert!(self.shifted, "lazy passes need the shifted layout");
         assert!(block_min.len() >= self.lazy_blocks());
-        let mut rest = d;
-        loop {
-            let piece = rest.clamp(-(i32::MAX as i64), i32::MAX as i64);
-            rest -= piece;
-            let r = self.lazy_piece(isa, a, w, j, piece as i32, need, block_min);
-            if rest == 0 {
-                return r;
-            }
+        if d.abs() <= self.limit {
+            return self.lazy_piece(isa, a, w, j, d as f32, need, block_min);
         }
+        let mut r = (i64::MAX, usize::MAX, i64::MAX, usize::MAX);
+        for p in pieces(d, self.limit) {
+            r = self.lazy_piece(isa, a, w, j, p, need, block_min);
+        }
+        r
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -817,7 +843,7 @@ impl KernelLayout {
         a: &mut [i64],
         w: &[i64],
         j: usize,
-        d: i32,
+        d: f32,
         need: u64,
         block_min: &mut [i64],
     ) -> (i64, usize, i64, usize) {
@@ -885,13 +911,14 @@ pub fn scan(a: &[i64], w: &[i64]) -> Minima {
 mod tests {
     use super::*;
 
-    fn reference(n: usize, g: &[i32], a: &mut [i64], b: &mut [i64], j: usize, d: i32) -> Minima {
+    fn reference(n: usize, g: &[f32], a: &mut [i64], b: &mut [i64], j: usize, d: f32) -> Minima {
         let (jx, jy) = (j % n, j / n);
         for iy in 0..n {
             for ix in 0..n {
                 let dx = (ix + n - jx) % n;
                 let dy = (iy + n - jy) % n;
-                let p = g[dy * n + dx] as i64 * d as i64;
+                // Rounded with the standard library's rule, independently of `fixed::term`.
+                let p = (g[dy * n + dx] * d).round_ties_even() as i64;
                 a[iy * n + ix] -= p;
                 b[iy * n + ix] += p;
             }
@@ -918,13 +945,35 @@ mod tests {
         *s >> 17
     }
 
+    /// A kernel-like table: half the entries multiples of 1/8 (so that products with small
+    /// amplitudes hit exact halves and the ties-to-even rule is exercised), half full-mantissa
+    /// values in (−1.5, 1.5).
+    fn table(n: usize, s: &mut u64) -> Vec<f32> {
+        (0..n * n)
+            .map(|k| {
+                if k % 2 == 0 {
+                    ((lcg(s) % 2001) as f32 - 1000.0) / 8.0
+                } else {
+                    ((lcg(s) % (1 << 24)) as f32 / (1 << 24) as f32 - 0.5) * 3.0
+                }
+            })
+            .collect()
+    }
+
+    /// Amplitudes: 0, small ones (ties), and large ones up to the piece limit.
+    fn amplitude(step: usize, s: &mut u64) -> i64 {
+        match step % 4 {
+            0 => 0,
+            1 | 2 => (lcg(s) % 15) as i64 - 7,
+            _ => (lcg(s) % (1 << 22)) as i64 - (1 << 21),
+        }
+    }
+
     #[test]
     fn every_variant_and_layout_matches_the_reference() {
         for n in [4, 5, 16, 17, 32, 48, 64, 65, 80] {
             let mut s = 1u64;
-            let g: Vec<i32> = (0..n * n)
-                .map(|_| (lcg(&mut s) % 2001) as i32 - 1000)
-                .collect();
+            let g = table(n, &mut s);
             let layouts = [
                 KernelLayout::new(n, &g),
                 KernelLayout::for_isa(n, &g, Isa::Avx512),
@@ -945,11 +994,7 @@ mod tests {
                 let (mut ra, mut rb) = (a.clone(), b.clone());
                 for step in 0..40 {
                     let j = (lcg(&mut s) as usize) % (n * n);
-                    let d = if step % 3 == 0 {
-                        0
-                    } else {
-                        (lcg(&mut s) % 7) as i32 - 3
-                    };
+                    let d = amplitude(step, &mut s) as f32;
                     let m = layout.apply(isa, &mut a, &w, j, d);
                     let r = reference(n, &g, &mut ra, &mut rb, j, d);
                     assert_eq!(a, ra, "N={n} {isa:?}");
@@ -963,9 +1008,7 @@ mod tests {
     fn the_lazy_pass_matches_the_reference_on_every_mask() {
         for n in [16, 17, 20, 32, 48, 64] {
             let mut s = 5u64;
-            let g: Vec<i32> = (0..n * n)
-                .map(|_| (lcg(&mut s) % 2001) as i32 - 1000)
-                .collect();
+            let g = table(n, &mut s);
             let blocks = blocks_of(n * n);
             for layout in [
                 KernelLayout::new(n, &g),
@@ -983,7 +1026,7 @@ mod tests {
                     let mut block_min = vec![i64::MIN; blocks];
                     for step in 0..30 {
                         let j = (lcg(&mut s) as usize) % (n * n);
-                        let d = (lcg(&mut s) % 7) as i64 - 3;
+                        let d = amplitude(step, &mut s);
                         // Masks: none, all, and random subsets.
                         let need = match step % 3 {
                             0 => 0,
@@ -992,7 +1035,7 @@ mod tests {
                         };
                         let (lead, lead_idx, tmin, tidx) =
                             layout.apply_lazy(isa, &mut a, &w, j, d, need, &mut block_min);
-                        let r = reference(n, &g, &mut ra, &mut rb, j, d as i32);
+                        let r = reference(n, &g, &mut ra, &mut rb, j, d as f32);
                         let what = format!("N={n} {isa:?} step {step} need {need:b}");
                         assert_eq!(a, ra, "{what}");
                         assert_eq!((lead, lead_idx), (r.a, r.a_idx), "{what}");

@@ -16,11 +16,11 @@ use serde::{Deserialize, Serialize};
 
 use super::dynamics::NoObserver;
 use super::error::ModelError;
-use super::fixed::{KERNEL_BITS, STRESS_BITS};
+use super::fixed::KERNEL_BITS;
 use super::landscape::Landscape;
 use super::lattice::{Lattice, Physics};
 use super::pass::scan;
-use super::rng::{Domain, Draw, keyed_rng, weibull_unit};
+use super::rng::{Domain, Draw, keyed_rng, threshold_units};
 
 /// How the untrained glass is made.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -165,8 +165,7 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64) -> Result<Aged, ModelError> 
     let p = *phys.params();
     let n2 = p.cells();
     let mut rng = keyed_rng(seed, Domain::Preparation);
-    let scale = (STRESS_BITS as f64).exp2();
-    let draw = |rng: &mut ChaCha8Rng| (weibull_unit(rng.open01(), p.kappa) * scale).round() as i64;
+    let draw = |rng: &mut ChaCha8Rng| threshold_units(rng.open01(), p.kappa);
     let mut thr: Vec<(i64, i64)> = (0..n2).map(|_| (draw(&mut rng), draw(&mut rng))).collect();
     // At ε = 0 and s = 0: a = σ⁺, and w = σ⁺ + σ⁻ (b = w − a = σ⁻).
     let mut a: Vec<i64> = thr.iter().map(|t| t.0).collect();

@@ -1,8 +1,9 @@
 //! Portable random numbers: seeded ChaCha8 streams and our own samplers.
 //!
 //! `rand`'s distribution code is allowed to change values between releases, so every draw that
-//! ends up in a result goes through the samplers here, built on `next_u64` alone. The maths uses
-//! the pure-Rust `libm` crate so that a threshold has the same bits on every machine.
+//! ends up in a result goes through the samplers here, built on the raw words alone. The maths
+//! is our own logarithm ([`ln`]), IEEE `sqrt` and, for shapes other than κ = 1, 2, the pure-Rust
+//! `libm` crate, so that a threshold has the same bits on every machine.
 
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
@@ -60,13 +61,45 @@ pub fn open01(w: u64) -> f64 {
     ((w >> 12) as f64 + 0.5) * (1.0 / (1u64 << 52) as f64)
 }
 
+/// Maps a raw 32-bit word to (0, 1): the midpoint of one of 2³² equal bins (exact in f64).
+/// A branch of the landscape takes three such words; 32 bits resolve the Weibull law down to a
+/// tail probability of 10⁻¹⁰ (κ = 2: thresholds up to 4.8 λ), far beyond what any run visits.
+#[inline]
+pub fn open01_u32(w: u32) -> f64 {
+    (w as f64 + 0.5) * (1.0 / (1u64 << 32) as f64)
+}
+
+/// The natural logarithm of a positive normal `f64`, by our own fixed recipe, so that it gives
+/// the same bits everywhere and is cheap: x = m·2^k with m in [√½, √2), then
+/// ln m = 2 atanh(s), s = (m − 1)/(m + 1), as an odd series to s¹⁷ (|s| ≤ 0.172, so the first
+/// omitted term is below 10⁻¹⁵ of ln m). Plain IEEE operations in a fixed order, no fused
+/// multiply-add (Rust never contracts), so every machine computes the same value.
+#[inline(always)]
+pub fn ln(x: f64) -> f64 {
+    const SQRT2: f64 = std::f64::consts::SQRT_2;
+    let bits = x.to_bits();
+    let mut k = ((bits >> 52) & 0x7FF) as i64 - 1023;
+    let mut m = f64::from_bits((bits & 0x000F_FFFF_FFFF_FFFF) | 0x3FF0_0000_0000_0000);
+    if m > SQRT2 {
+        m *= 0.5;
+        k += 1;
+    }
+    let f = m - 1.0;
+    let s = f / (2.0 + f);
+    let z = s * s;
+    let tail = 1.0 / 11.0 + z * (1.0 / 13.0 + z * (1.0 / 15.0 + z * (1.0 / 17.0)));
+    let poly =
+        1.0 + z * (1.0 / 3.0 + z * (1.0 / 5.0 + z * (1.0 / 7.0 + z * (1.0 / 9.0 + z * tail))));
+    k as f64 * std::f64::consts::LN_2 + 2.0 * s * poly
+}
+
 /// A Weibull(κ, 1) variate from a uniform u in (0,1), by inversion: (−ln u)^{1/κ}.
 ///
-/// κ = 2 (the paper's value) uses `sqrt`, which IEEE 754 rounds correctly; other shapes use
-/// `libm::pow`, which is portable because it is plain Rust.
+/// The logarithm is [`ln`]; κ = 2 (the paper's value) then uses `sqrt`, which IEEE 754 rounds
+/// correctly; other shapes use `libm::pow`, which is portable because it is plain Rust.
 #[inline]
 pub fn weibull_unit(u: f64, kappa: f64) -> f64 {
-    let t = -libm::log(u);
+    let t = -ln(u);
     if kappa == 2.0 {
         t.sqrt()
     } else if kappa == 1.0 {
@@ -74,6 +107,15 @@ pub fn weibull_unit(u: f64, kappa: f64) -> f64 {
     } else {
         libm::pow(t, 1.0 / kappa)
     }
+}
+
+/// A threshold in engine stress units from a uniform u: Weibull(κ, λ) rounded to nearest,
+/// clamped at [`MAX_THRESHOLD`](super::fixed::MAX_THRESHOLD).
+#[inline]
+pub fn threshold_units(u: f64, kappa: f64) -> i64 {
+    let scale = (super::fixed::STRESS_BITS as f64).exp2();
+    // Positive values: adding ½ and truncating rounds to nearest without a libm call.
+    ((weibull_unit(u, kappa) * scale + 0.5) as i64).min(super::fixed::MAX_THRESHOLD)
 }
 
 #[cfg(test)]
@@ -102,6 +144,22 @@ mod tests {
     fn open01_is_open() {
         assert!(open01(0) > 0.0);
         assert!(open01(u64::MAX) < 1.0);
+    }
+
+    #[test]
+    fn ln_is_accurate_over_the_unit_interval() {
+        let mut worst = 0.0f64;
+        for k in 0..100_000u64 {
+            let w = (k.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 32) as u32;
+            for x in [open01_u32(w), open01(k.wrapping_mul(0xD1B5_4A32_D192_ED03))] {
+                let err = (ln(x) - libm::log(x)).abs() / libm::log(x).abs().max(1e-300);
+                worst = worst.max(err);
+            }
+        }
+        assert!(worst < 1e-13, "relative error {worst}");
+        assert_eq!(ln(1.0), 0.0);
+        assert!((ln(2.0) - std::f64::consts::LN_2).abs() < 1e-16);
+        assert!((ln(1e-300) - libm::log(1e-300)).abs() < 1e-12);
     }
 
     #[test]

@@ -7,8 +7,9 @@
 //! the branch width w (the trailing distance is T = w − L), and keeps for each block of
 //! [`LAZY_BLOCK`] cells a lower bound on min T instead of the exact minimum.
 //!
-//! A slip of amplitude d at cell j changes T_i by d·G(r_i − r_j), so a block's minimum drops by
-//! at most |d| · max_{i in block, i ≠ j} |G(r_i − r_j)| (the [`reach_table`]); the slipping cell
+//! A slip of amplitude d at cell j changes T_i by the term of d and G(r_i − r_j) (see
+//! `fixed::term`), so a block's minimum drops by at most about |d| · max_{i in block, i ≠ j}
+//! |G(r_i − r_j)| (the [`reach_table`]; [`drop_bound`] adds the rounding); the slipping cell
 //! itself gets a new branch and its T is known exactly. A pass computes the exact minimum only
 //! for blocks whose bound has fallen below a cut, the value below which the exact minimum could
 //! matter (a cell unstable in the trailing direction at the current strain); elsewhere it reads
@@ -31,12 +32,12 @@ pub fn blocks_of(cells: usize) -> usize {
 }
 
 /// For every source cell j, for every block B: max over cells i of B other than j of
-/// |G(r_i − r_j)| (kernel units), laid out `[j * blocks + B]`. `g` is the N×N kernel table
+/// |G(r_i − r_j)|, laid out `[j * blocks + B]`. `g` is the N×N kernel table as applied
 /// (index dy·N + dx).
-pub fn reach_table(n: usize, g: &[i32]) -> Vec<i32> {
+pub fn reach_table(n: usize, g: &[f32]) -> Vec<f32> {
     let cells = n * n;
     let blocks = blocks_of(cells);
-    let mut t = vec![0i32; cells * blocks];
+    let mut t = vec![0f32; cells * blocks];
     for j in 0..cells {
         let (jx, jy) = (j % n, j / n);
         let row = &mut t[j * blocks..(j + 1) * blocks];
@@ -48,13 +49,26 @@ pub fn reach_table(n: usize, g: &[i32]) -> Vec<i32> {
                 if i == j {
                     continue;
                 }
-                let v = grow[(ix + n - jx) % n].unsigned_abs().min(i32::MAX as u32) as i32;
+                let v = grow[(ix + n - jx) % n].abs();
                 let r = &mut row[i / LAZY_BLOCK];
                 *r = (*r).max(v);
             }
         }
     }
     t
+}
+
+/// An upper bound on how far a slip of amplitude `abs_d` (applied in pieces of at most
+/// `limit`) lowers any value whose kernel entry is at most `reach` in magnitude: each piece p
+/// adds a term of at most |g·p|·(1 + 2⁻²⁴) + ½ (an `f32` product, then rounding), so
+/// |d|·reach·(1 + 2⁻²⁰) + 2 per piece covers it with room for the `f64` arithmetic here.
+#[inline]
+pub fn drop_bound(reach: f32, abs_d: u64, limit: u64) -> i64 {
+    const SLACK: f64 = 1.0 + 1.0 / (1u64 << 20) as f64;
+    let pieces = abs_d / limit + 1;
+    let v = reach as f64 * SLACK * abs_d as f64 + 2.0 * pieces as f64;
+    // Saturates (`as` does) far beyond any stress the engine accepts.
+    v.ceil() as i64
 }
 
 /// The trailing minimum after a pass: its value, and whether the value is exact (then `idx` is
@@ -125,17 +139,14 @@ impl TrailBounds {
         self.lb.copy_from_slice(&self.scratch);
     }
 
-    /// Loosens every bound for a slip of amplitude `abs_d` at a cell whose row of the reach
-    /// table is `reach`, and returns the mask of blocks whose bound is now below `cut`: the
-    /// blocks the pass must compute exactly.
+    /// Loosens every bound for a slip of amplitude `abs_d` (pieces of at most `limit`) at a
+    /// cell whose row of the reach table is `reach`, and returns the mask of blocks whose bound
+    /// is now below `cut`: the blocks the pass must compute exactly.
     #[inline]
-    pub fn loosen(&mut self, reach: &[i32], abs_d: u64, cut: i64) -> u64 {
+    pub fn loosen(&mut self, reach: &[f32], abs_d: u64, limit: u64, cut: i64) -> u64 {
         let mut need = 0u64;
-        let d = abs_d.min(i64::MAX as u64) as i64;
         for (b, (lb, &r)) in self.lb.iter_mut().zip(reach).enumerate() {
-            // |d| < 2⁶³ and r < 2³¹: the product is exact in i128, then saturates.
-            let drop = (d as i128 * r as i128).min(i64::MAX as i128) as i64;
-            *lb = lb.saturating_sub(drop);
+            *lb = lb.saturating_sub(drop_bound(r, abs_d, limit));
             need |= ((*lb < cut) as u64) << b;
         }
         need
@@ -266,7 +277,9 @@ mod tests {
     #[test]
     fn the_reach_table_bounds_every_kernel_entry_but_the_source() {
         let n = 20; // 400 cells: one full block and a partial one
-        let g: Vec<i32> = (0..n * n).map(|k| (k as i32 * 37 % 101) - 50).collect();
+        let g: Vec<f32> = (0..n * n)
+            .map(|k| ((k as i32 * 37 % 101) - 50) as f32)
+            .collect();
         let t = reach_table(n, &g);
         let blocks = blocks_of(n * n);
         assert_eq!(blocks, 2);
@@ -279,8 +292,7 @@ mod tests {
                         let dy = (i / n + n - j / n) % n;
                         g[dy * n + dx].abs()
                     })
-                    .max()
-                    .unwrap();
+                    .fold(0f32, f32::max);
                 assert_eq!(t[j * blocks + b], want, "j={j} b={b}");
             }
         }
@@ -293,15 +305,20 @@ mod tests {
         let mut tb = TrailBounds::new(600);
         let t = tb.reset_exact(&lead, &w);
         assert_eq!((t.value, t.idx, t.exact), (1000, 0, true));
-        // Block minima 1000, 1256, 1512; a slip of 10 with reaches 30, 0, 10.
-        let need = tb.loosen(&[30, 0, 10], 10, 1300);
+        // Block minima 1000, 1256, 1512; a slip of 10 with reaches 30, 0, 10: drops of
+        // 300, 0, 100 plus the rounding allowance (see `drop_bound`).
+        let limit = 1 << 24;
+        assert_eq!(drop_bound(30.0, 10, limit), 303);
+        assert_eq!(drop_bound(0.0, 10, limit), 2);
+        let need = tb.loosen(&[30.0, 0.0, 10.0], 10, limit, 1300);
         assert_eq!(need, 0b011);
-        assert_eq!(tb.lb, vec![700, 1256, 1412]);
+        assert_eq!(tb.lb, vec![697, 1254, 1409]);
         // Saturation instead of overflow.
-        let need = tb.loosen(&[i32::MAX, 0, 0], u64::MAX, i64::MIN + 1000);
+        let big = [f32::MAX, 0.0, 0.0];
+        let need = tb.loosen(&big, u64::MAX, limit, i64::MIN + 1000);
         assert_eq!(need, 0b001);
-        assert_eq!(tb.lb[0], 700 - i64::MAX);
-        tb.loosen(&[i32::MAX, 0, 0], u64::MAX, 0);
+        assert_eq!(tb.lb[0], 697 - i64::MAX);
+        tb.loosen(&big, u64::MAX, limit, 0);
         assert_eq!(tb.lb[0], i64::MIN);
     }
 

@@ -117,7 +117,8 @@ mod tests {
         let s = sequential_readout(&lat, &amps, Phase::In).unwrap();
         assert_eq!(p[0], s[0]);
         assert_eq!(p.len(), 3);
-        assert!((p[2].amp - 0.04).abs() < 1e-9);
+        // Amplitudes go through the engine's strain unit, λ·2⁻²¹ (5·10⁻⁸ at λ = 0.1).
+        assert!((p[2].amp - 0.04).abs() < 1e-7);
     }
 
     #[test]
