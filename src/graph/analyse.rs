@@ -1,5 +1,6 @@
 //! Reading protocols off a transition graph: monotone drives, the training cycle at amplitude
-//! ε_T, its check against direct simulation, and return-point-memory tests (spec §7, §9).
+//! ε_T, its check against direct simulation, and return-point-memory tests (docs/model.md §8,
+//! §11).
 //!
 //! A drive to strain t from a node follows U edges while ε⁺ < t (or D edges while ε⁻ > t),
 //! exactly as [`Lattice::drive_to`] triggers an avalanche only strictly before its target.
@@ -189,13 +190,7 @@ pub fn training_cycle_on<W: Walk + ?Sized>(
 }
 
 fn check_amplitude(g: &Graph, amp: f64) -> Result<(), GraphError> {
-    if !(amp.is_finite() && amp > 0.0 && g.scale().strain_in_range(amp)) {
-        return Err(GraphError::Invalid {
-            what: "amplitude",
-            value: amp.to_string(),
-            expected: "a positive, representable strain",
-        });
-    }
+    crate::protocol::check_amplitude("amplitude", amp, g.scale())?;
     Ok(())
 }
 

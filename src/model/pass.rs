@@ -18,7 +18,7 @@
 //! `vcvtps2dq` in the default rounding mode, the portable one with `fixed::round_half_even`),
 //! so all agree bit for bit (tested against the portable reference).
 //!
-//! Speed (measured with `qmep bench pass`): the kernel row for cell j is one contiguous slice
+//! Speed (measured in README, "Speed"): the kernel row for cell j is one contiguous slice
 //! (tables pre-shifted by column), the minimum is taken lane-wise over blocks of 64 cells so
 //! LLVM can vectorize it, and the argmin is recovered by rescanning only the winning block.
 //! AVX2 and AVX-512 have explicit versions that keep lane-wise (value, index) minima instead;
