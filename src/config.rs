@@ -6,7 +6,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::model::Preparation;
+use crate::model::{Preparation, Preset};
 use crate::scenario::{Protocol, Setup};
 use crate::tui::keymap::Keymap;
 use crate::tui::theme::{ColorMode, Palette};
@@ -53,9 +53,11 @@ pub struct Defaults {
     pub size: usize,
     /// Landscape seed.
     pub seed: u64,
-    /// "pa" (poorly aged, default), "fresh", "aged:SWEEPS" or "aged:SWEEPS:RELAX" (RELAX: the
-    /// fraction of aging steps without slip).
-    pub preparation: String,
+    /// Model preset, "paper" or "physical" (docs/model.md §13); absent: the default preset.
+    pub preset: Option<String>,
+    /// "pa" (the preset's poorly aged glass, the default), "fresh", "aged:SWEEPS" or
+    /// "aged:SWEEPS:RELAX" (RELAX: the fraction of aging steps without slip).
+    pub preparation: Option<String>,
     /// Training amplitude ε_T.
     pub amplitude: f64,
     /// Largest read-out amplitude.
@@ -72,7 +74,8 @@ impl Default for Defaults {
         Defaults {
             size: 32,
             seed: 1,
-            preparation: "pa".into(),
+            preset: None,
+            preparation: None,
             amplitude: p.amplitude,
             readout_max: p.readout_max,
             readout_points: p.readout_points,
@@ -197,17 +200,32 @@ impl Config {
     /// The default session setup.
     pub fn setup(&self) -> Result<Setup, String> {
         let d = &self.defaults;
-        let preparation = Preparation::parse(&d.preparation).ok_or_else(|| {
-            format!(
-                "defaults.preparation = \"{}\": expected \"pa\", \"fresh\", \"aged:SWEEPS\" \
-                 or \"aged:SWEEPS:RELAX\"",
-                d.preparation
-            )
-        })?;
-        preparation
-            .validate()
-            .map_err(|e| format!("defaults.preparation = \"{}\": {e}", d.preparation))?;
-        let params = crate::model::ModelParams::with_size(d.size);
+        let preset = match d.preset.as_deref() {
+            None => Preset::default(),
+            Some(name) => Preset::parse(name).ok_or_else(|| {
+                let names: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
+                format!(
+                    "defaults.preset = \"{name}\": unknown preset{}",
+                    did_you_mean(name, &names)
+                )
+            })?,
+        };
+        let preparation = match d.preparation.as_deref().map(str::trim) {
+            // "pa" names the poorly aged glass of the preset in force.
+            None | Some("pa") => preset.preparation(),
+            Some(text) => {
+                let p = Preparation::parse(text).ok_or_else(|| {
+                    format!(
+                        "defaults.preparation = \"{text}\": expected \"pa\", \"fresh\", \
+                         \"aged:SWEEPS\" or \"aged:SWEEPS:RELAX\""
+                    )
+                })?;
+                p.validate()
+                    .map_err(|e| format!("defaults.preparation = \"{text}\": {e}"))?;
+                p
+            }
+        };
+        let params = preset.params(d.size);
         params.validate().map_err(|e| format!("defaults: {e}"))?;
         let protocol = Protocol {
             amplitude: d.amplitude,
@@ -250,5 +268,23 @@ mod tests {
         assert!(e.contains("size"), "{e}");
         let e = Config::parse("[ui]\nfps = \"fast\"\n", "c.toml").unwrap_err();
         assert!(e.contains("c.toml:2:7"), "{e}");
+    }
+
+    #[test]
+    fn the_preset_sets_the_model_and_pa_follows_it() {
+        for preset in Preset::ALL {
+            for prep in ["", "preparation = \"pa\"\n"] {
+                let text = format!("[defaults]\npreset = \"{}\"\n{prep}", preset.name());
+                let s = Config::parse(&text, "c.toml").unwrap().setup().unwrap();
+                assert_eq!(s.params, preset.params(32), "{text}");
+                assert_eq!(s.preparation, preset.preparation(), "{text}");
+            }
+        }
+        let s = Config::default().setup().unwrap();
+        assert_eq!(s.params, Preset::default().params(32));
+        assert_eq!(s.preparation, Preset::default().preparation());
+        let text = "[defaults]\npreset = \"paper\"\npreparation = \"aged:2:0.25\"\n";
+        let s = Config::parse(text, "c.toml").unwrap().setup().unwrap();
+        assert_eq!(s.preparation, Preparation::aged(2.0, 0.25));
     }
 }

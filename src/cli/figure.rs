@@ -53,7 +53,7 @@ pub struct FigureArgs {
     #[arg(long)]
     pub shard: Option<String>,
     /// Calibration variants, ';'-separated, each a ','-separated list of key=value with keys
-    /// strength, rule, prep, discretization, bulk, eta (e.g. "strength=1.3;strength=1.5,prep=aged:1.5").
+    /// preset, strength, rule, prep, discretization, bulk, eta (e.g. "strength=1.3;strength=1.5,prep=aged:1.5").
     #[arg(long)]
     pub variants: Option<String>,
     /// Hide the progress bar.
@@ -290,7 +290,8 @@ fn parse_variant(base: &ModelArgs, spec: &str) -> Result<ModelArgs, CliError> {
         match k {
             "strength" => m.strength = Some(v),
             "rule" => m.rule = Some(v),
-            "prep" => m.prep = v,
+            "prep" => m.prep = Some(v),
+            "preset" => m.preset = Some(v),
             "discretization" => m.discretization = Some(v),
             "bulk" => m.bulk = Some(v),
             "eta" => {
@@ -300,7 +301,7 @@ fn parse_variant(base: &ModelArgs, spec: &str) -> Result<ModelArgs, CliError> {
             }
             _ => {
                 return Err(CliError::input(format!(
-                    "--variants: unknown key {k:?} (strength, rule, prep, discretization, bulk, eta)"
+                    "--variants: unknown key {k:?} (preset, strength, rule, prep, discretization, bulk, eta)"
                 )));
             }
         }

@@ -124,7 +124,9 @@ pub fn run(args: GraphArgs) -> Result<(), CliError> {
     let mut training = serde_json::Value::Null;
     let mut head = format!(
         "graph of N={} seed={} prep={}",
-        params.size, args.seed, args.model.prep
+        params.size,
+        args.seed,
+        args.model.prep_label()
     );
     if let Some(a) = args.amp {
         let t0 = Instant::now();
@@ -210,7 +212,7 @@ pub fn run(args: GraphArgs) -> Result<(), CliError> {
         "cycle": analysis,
     });
     let meta = json!({
-        "size": params.size, "seed": args.seed, "prep": args.model.prep,
+        "size": params.size, "seed": args.seed, "prep": args.model.prep_label(),
         "params": params, "training": training,
     });
     let write = |w: &mut dyn Write| -> std::io::Result<()> {

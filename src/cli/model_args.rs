@@ -1,7 +1,8 @@
 //! The model flags, one set for every subcommand that builds a lattice (`state`, `train`,
 //! `figure`, `graph`): lattice size, threshold distribution, interaction, kernel, avalanche rule,
-//! engine caps and preparation. Every failure is a [`CliError::input`] (exit code 2) that names
-//! the flag, the value and what is allowed.
+//! engine caps and preparation, on top of a named preset (`--preset`, docs/model.md §13) that
+//! sets the kernel strength and the preparation together. Every failure is a
+//! [`CliError::input`] (exit code 2) that names the flag, the value and what is allowed.
 
 use clap::Args;
 
@@ -9,12 +10,16 @@ use super::CliError;
 use crate::io::did_you_mean;
 use crate::model::params::MAX_SIZE;
 use crate::model::{
-    AvalancheRule, Bulk, Discretization, ModelError, ModelParams, Preparation, Strength,
+    AvalancheRule, Bulk, Discretization, ModelError, ModelParams, Preparation, Preset, Strength,
 };
 
 /// The model and preparation flags.
 #[derive(Debug, Clone, Args)]
 pub struct ModelArgs {
+    /// Model preset: paper or physical (docs/model.md §13). It sets the kernel strength and the
+    /// preparation; --strength and --prep override them.
+    #[arg(long)]
+    pub preset: Option<String>,
     /// Lattice side N (N×N cells), 4 to 1024.
     #[arg(long, short = 'n', default_value_t = 16, allow_hyphen_values = true)]
     pub size: i64,
@@ -27,7 +32,8 @@ pub struct ModelArgs {
     /// Interaction strength η.
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub eta: f64,
-    /// Kernel strength: physical (default), full-release, or a factor a on the q ≠ 0 part.
+    /// Kernel strength: physical, full-release, or a factor a on the q ≠ 0 part (default: the
+    /// preset's).
     #[arg(long)]
     pub strength: Option<String>,
     /// Kernel discretization: cont (default) or sin.
@@ -45,16 +51,18 @@ pub struct ModelArgs {
     /// Stop when the landscape holds this many branches (0: the default, 5·10⁷ ≈ 1.2 GB).
     #[arg(long, default_value_t = 0)]
     pub branch_cap: u64,
-    /// Preparation: pa (poorly aged, default), fresh, aged:SWEEPS or aged:SWEEPS:RELAX (RELAX: the
-    /// fraction of aging steps that renew the weakest cell without a slip).
-    #[arg(long, default_value = "pa")]
-    pub prep: String,
+    /// Preparation: fresh, pa (the preset's poorly aged glass, the default), aged:SWEEPS or
+    /// aged:SWEEPS:RELAX (RELAX: the fraction of aging steps that renew the weakest cell without
+    /// a slip).
+    #[arg(long)]
+    pub prep: Option<String>,
 }
 
 impl Default for ModelArgs {
     fn default() -> Self {
         let p = ModelParams::default();
         ModelArgs {
+            preset: None,
             size: p.size as i64,
             kappa: p.kappa,
             lambda: p.lambda,
@@ -65,7 +73,7 @@ impl Default for ModelArgs {
             rule: None,
             avalanche_cap: 0,
             branch_cap: 0,
-            prep: "pa".into(),
+            prep: None,
         }
     }
 }
@@ -129,7 +137,35 @@ fn parse_bulk(b: &str) -> Result<Bulk, CliError> {
     }
 }
 
+/// Parses a preset name, suggesting the nearest one.
+pub fn parse_preset(s: &str) -> Result<Preset, CliError> {
+    Preset::parse(s.trim()).ok_or_else(|| {
+        let names: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
+        let hint = did_you_mean(s, &names)
+            .map(|m| format!("; did you mean `{m}`?"))
+            .unwrap_or_default();
+        invalid("--preset", s, &format!("{}{hint}", names.join(" or ")))
+    })
+}
+
 impl ModelArgs {
+    /// The preset in force (the default one unless --preset names another).
+    pub fn preset(&self) -> Result<Preset, CliError> {
+        self.preset
+            .as_deref()
+            .map(parse_preset)
+            .unwrap_or(Ok(Preset::default()))
+    }
+
+    /// The preparation as a user would write it: the flag, or the preset's.
+    pub fn prep_label(&self) -> String {
+        match (&self.prep, self.preset()) {
+            (Some(p), _) => p.clone(),
+            (None, Ok(ps)) => ps.preparation().label().unwrap_or_else(|| ps.name().into()),
+            (None, Err(_)) => String::new(),
+        }
+    }
+
     /// The validated parameters.
     pub fn params(&self) -> Result<ModelParams, CliError> {
         if !(4..=MAX_SIZE as i64).contains(&self.size) {
@@ -146,7 +182,7 @@ impl ModelArgs {
             eta: self.eta,
             avalanche_cap: self.avalanche_cap,
             branch_cap: self.branch_cap,
-            ..ModelParams::default()
+            ..self.preset()?.params(16)
         };
         if let Some(s) = &self.strength {
             p.kernel.strength = parse_strength(s)?;
@@ -171,9 +207,13 @@ impl ModelArgs {
         Ok(p)
     }
 
-    /// The validated preparation.
+    /// The validated preparation: --prep, else the preset's.
     pub fn preparation(&self) -> Result<Preparation, CliError> {
-        parse_preparation(&self.prep)
+        match self.prep.as_deref().map(str::trim) {
+            // "pa" names the poorly aged glass of the preset in force.
+            None | Some("pa") => Ok(self.preset()?.preparation()),
+            Some(s) => parse_preparation(s),
+        }
     }
 }
 
@@ -336,10 +376,47 @@ mod tests {
     #[test]
     fn preparations() {
         assert_eq!(parse_preparation("fresh").unwrap(), Preparation::Fresh);
-        assert_eq!(parse_preparation("pa").unwrap(), Preparation::POORLY_AGED);
+        assert_eq!(parse_preparation("pa").unwrap(), Preparation::default());
         let m = msg(parse_preparation("frsh"));
         assert!(m.contains("did you mean `fresh`"), "{m}");
         msg(parse_preparation("aged:-1"));
         msg(parse_preparation("aged:1e9"));
+    }
+
+    #[test]
+    fn a_preset_sets_strength_and_preparation_and_flags_override_it() {
+        for preset in Preset::ALL {
+            let m = ModelArgs {
+                preset: Some(preset.name().into()),
+                ..ModelArgs::default()
+            };
+            assert_eq!(m.params().unwrap(), preset.params(16));
+            assert_eq!(m.preparation().unwrap(), preset.preparation());
+            // "pa" is the poorly aged glass of the preset in force.
+            let pa = ModelArgs {
+                prep: Some("pa".into()),
+                ..m.clone()
+            };
+            assert_eq!(pa.preparation().unwrap(), preset.preparation());
+            let own = ModelArgs {
+                strength: Some("1.3".into()),
+                prep: Some("aged:2".into()),
+                ..m
+            };
+            assert_eq!(own.params().unwrap().kernel.strength, Strength::Factor(1.3));
+            assert_eq!(own.preparation().unwrap(), Preparation::aged(2.0, 0.0));
+        }
+        let d = ModelArgs::default();
+        assert_eq!(d.params().unwrap(), Preset::default().params(16));
+        assert_eq!(d.preparation().unwrap(), Preset::default().preparation());
+        let m = msg(ModelArgs {
+            preset: Some("papr".into()),
+            ..ModelArgs::default()
+        }
+        .params());
+        assert!(
+            m.contains("--preset papr") && m.contains("did you mean `paper`"),
+            "{m}"
+        );
     }
 }

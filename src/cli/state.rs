@@ -108,7 +108,7 @@ fn build(args: &StateArgs) -> Result<StateFile, CliError> {
     let (mut lat, report) = prepare(&phys, seed, prep).map_err(|e| {
         with_context(
             e,
-            format!("preparing the glass (--prep {})", args.model.prep),
+            format!("preparing the glass (--prep {})", args.model.prep_label()),
         )
     })?;
     let mut visited = Visited::new(&lat);

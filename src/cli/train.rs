@@ -89,7 +89,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     let s = TrainSummary {
         size: params.size,
         seed: args.seed,
-        prep: args.model.prep.clone(),
+        prep: args.model.prep_label(),
         preparation: rep,
         amp: args.amp,
         max_cycles: args.cycles,

@@ -34,16 +34,23 @@ pub enum Bulk {
 }
 
 /// The factor on the q ≠ 0 part of the kernel (docs/model.md §3.4).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Strength {
-    /// a = 1: the physical lattice kernel, self term ≈ −1.14 (default).
-    #[default]
+    /// a = 1: the physical lattice kernel, self term ≈ −1.14.
     Physical,
     /// a chosen so that G(0,0) = −2μ exactly: a slipping cell releases its own plastic stress.
     FullRelease,
     /// Any factor a > 0.
     Factor(f64),
+}
+
+/// The default preset's strength (docs/model.md §13), so that a file that leaves the strength
+/// out gets the same model as every other entry point.
+impl Default for Strength {
+    fn default() -> Self {
+        super::preset::Preset::default().strength()
+    }
 }
 
 /// Everything that determines the propagator of an N×N lattice.

@@ -11,6 +11,7 @@ pub mod local;
 pub mod params;
 pub mod pass;
 pub mod prepare;
+pub mod preset;
 pub mod rng;
 pub mod trail;
 
@@ -20,6 +21,7 @@ pub use kernel::{Bulk, Discretization, Kernel, KernelParams, Strength};
 pub use lattice::{Lattice, Physics, config_hash};
 pub use params::{AvalancheRule, ModelParams};
 pub use prepare::{PrepReport, Preparation, prepare};
+pub use preset::Preset;
 
 /// The stroboscopic (Hamming) distance between two configurations: the fraction of cells on
 /// different branches (the paper's Eq. 1).

@@ -64,7 +64,8 @@ fn is_zero(v: &f64) -> bool {
 }
 
 impl Preparation {
-    /// The paper's poorly aged (PA) glass, as calibrated in docs/model.md §5.3.
+    /// 1.2 aging sweeps, all of them slips: the preparation of the `physical` preset
+    /// (docs/model.md §13), σ_ini ≈ 0.111.
     pub const POORLY_AGED: Preparation = Preparation::Aged {
         sweeps: 1.2,
         zero_mean: true,
@@ -81,12 +82,13 @@ impl Preparation {
         }
     }
 
-    /// Parses "fresh", "pa", "aged:SWEEPS" or "aged:SWEEPS:RELAX" (RELAX the fraction of aging
-    /// steps without slip). Range checks are [`Preparation::validate`]'s.
+    /// Parses "fresh", "pa" (the poorly aged glass of the default preset), "aged:SWEEPS" or
+    /// "aged:SWEEPS:RELAX" (RELAX the fraction of aging steps without slip). Range checks are
+    /// [`Preparation::validate`]'s.
     pub fn parse(s: &str) -> Option<Preparation> {
         match s {
             "fresh" => Some(Preparation::Fresh),
-            "pa" | "aged" => Some(Preparation::POORLY_AGED),
+            "pa" | "aged" => Some(super::preset::Preset::default().preparation()),
             _ => {
                 let rest = s.strip_prefix("aged:")?;
                 let (sweeps, relax) = match rest.split_once(':') {
@@ -135,9 +137,10 @@ impl Preparation {
     }
 }
 
+/// The default preset's preparation (docs/model.md §13).
 impl Default for Preparation {
     fn default() -> Self {
-        Preparation::POORLY_AGED
+        super::preset::Preset::default().preparation()
     }
 }
 
@@ -329,6 +332,7 @@ mod tests {
             Preparation::parse("aged:1.2"),
             Some(Preparation::POORLY_AGED)
         );
+        assert_eq!(Preparation::parse("pa"), Some(Preparation::default()));
         for bad in ["aged:", "aged:1.5:", "aged:x", "aged:1.5:y", "aged:1:2:3"] {
             assert_eq!(Preparation::parse(bad), None, "{bad}");
         }

@@ -193,6 +193,7 @@ pub fn headline(o: &Outcome) -> Value {
         "seed": o.config.seed,
         "params": p,
         "preparation": o.config.prep,
+        "preset": crate::model::Preset::matching(p, &o.config.prep).map(|p| p.name()),
         "amps": o.config.amps,
         "eps_hys": crossing_json(&hys),
         "eps_irr": crossing_json(&irr),
