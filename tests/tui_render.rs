@@ -133,7 +133,7 @@ fn no_color_legends_tell_series_apart_by_marker() {
     a.view = View::Distances;
     let s = screen(&a, 120, 40);
     insta::assert_snapshot!("distances_mono", s);
-    // Every series in the legend, each with its own marker, also in the plot.
+    // Every series in the legend, each with its own marker.
     for (m, name) in [
         ('●', "d_st #1 T+"),
         ('○', "d_m #1 T+"),
@@ -141,6 +141,10 @@ fn no_color_legends_tell_series_apart_by_marker() {
         ('□', "d_m #2 T′+"),
     ] {
         assert!(s.contains(&format!("{m} {name}")), "{m} {name}:\n{s}");
+    }
+    // On the plot too (here d_st of #2 lies within a cell of #1's at every ε_R, and where
+    // points coincide the legend's first series is drawn on top).
+    for m in ['●', '○', '□'] {
         assert!(s.matches(m).count() >= 2, "{m} is drawn on the plot too");
     }
     assert!(

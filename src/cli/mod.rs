@@ -6,6 +6,7 @@ pub mod bench;
 pub mod figure;
 pub mod graph;
 pub mod merge;
+pub mod model_args;
 pub mod replay;
 pub mod state;
 pub mod train;
@@ -77,6 +78,15 @@ impl From<crate::model::ModelError> for CliError {
             crate::model::ModelError::InvalidParameter { .. }
             | crate::model::ModelError::StrainOutOfRange { .. } => CliError::input(e.to_string()),
             _ => CliError::run(e.to_string()),
+        }
+    }
+}
+
+impl From<crate::protocol::ProtocolError> for CliError {
+    fn from(e: crate::protocol::ProtocolError) -> Self {
+        match e {
+            crate::protocol::ProtocolError::Model(m) => m.into(),
+            crate::protocol::ProtocolError::Amplitude(a) => CliError::input(a.to_string()),
         }
     }
 }

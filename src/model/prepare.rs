@@ -30,11 +30,11 @@ use serde::{Deserialize, Serialize};
 
 use super::dynamics::NoObserver;
 use super::error::ModelError;
-use super::fixed::{KERNEL_BITS, STRESS_BITS};
+use super::fixed::KERNEL_BITS;
 use super::landscape::Landscape;
 use super::lattice::{Lattice, Physics};
 use super::pass::scan;
-use super::rng::{Domain, Draw, keyed_rng, weibull_unit};
+use super::rng::{Domain, Draw, keyed_rng, threshold_units};
 
 /// How the untrained glass is made.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -64,7 +64,8 @@ fn is_zero(v: &f64) -> bool {
 }
 
 impl Preparation {
-    /// The paper's poorly aged (PA) glass, as calibrated in docs/model.md §5.3.
+    /// 1.2 aging sweeps, all of them slips: the preparation of the `physical` preset
+    /// (docs/model.md §13), σ_ini ≈ 0.111.
     pub const POORLY_AGED: Preparation = Preparation::Aged {
         sweeps: 1.2,
         zero_mean: true,
@@ -81,12 +82,13 @@ impl Preparation {
         }
     }
 
-    /// Parses "fresh", "pa", "aged:SWEEPS" or "aged:SWEEPS:RELAX" (RELAX the fraction of aging
-    /// steps without slip). Range checks are [`Preparation::validate`]'s.
+    /// Parses "fresh", "pa" (the poorly aged glass of the default preset), "aged:SWEEPS" or
+    /// "aged:SWEEPS:RELAX" (RELAX the fraction of aging steps without slip). Range checks are
+    /// [`Preparation::validate`]'s.
     pub fn parse(s: &str) -> Option<Preparation> {
         match s {
             "fresh" => Some(Preparation::Fresh),
-            "pa" | "aged" => Some(Preparation::POORLY_AGED),
+            "pa" | "aged" => Some(super::preset::Preset::default().preparation()),
             _ => {
                 let rest = s.strip_prefix("aged:")?;
                 let (sweeps, relax) = match rest.split_once(':') {
@@ -135,9 +137,10 @@ impl Preparation {
     }
 }
 
+/// The default preset's preparation (docs/model.md §13).
 impl Default for Preparation {
     fn default() -> Self {
-        Preparation::POORLY_AGED
+        super::preset::Preset::default().preparation()
     }
 }
 
@@ -233,8 +236,7 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64, relax: f64) -> Result<Aged, 
     // neither shift the threshold draws of stream 0 nor depend on them.
     let mut coins = keyed_rng(seed, Domain::Preparation);
     coins.set_stream(1);
-    let scale = (STRESS_BITS as f64).exp2();
-    let draw = |rng: &mut ChaCha8Rng| (weibull_unit(rng.open01(), p.kappa) * scale).round() as i64;
+    let draw = |rng: &mut ChaCha8Rng| threshold_units(rng.open01(), p.kappa);
     let mut thr: Vec<(i64, i64)> = (0..n2).map(|_| (draw(&mut rng), draw(&mut rng))).collect();
     // At ε = 0 and s = 0: a = σ⁺, and w = σ⁺ + σ⁻ (b = w − a = σ⁻).
     let mut a: Vec<i64> = thr.iter().map(|t| t.0).collect();
@@ -329,6 +331,7 @@ mod tests {
             Preparation::parse("aged:1.2"),
             Some(Preparation::POORLY_AGED)
         );
+        assert_eq!(Preparation::parse("pa"), Some(Preparation::default()));
         for bad in ["aged:", "aged:1.5:", "aged:x", "aged:1.5:y", "aged:1:2:3"] {
             assert_eq!(Preparation::parse(bad), None, "{bad}");
         }

@@ -127,6 +127,15 @@ impl View {
     pub const ALL: [View; 4] = [View::Histograms, View::Distances, View::Log, View::Graph];
 }
 
+/// What a rewind in progress is for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Goal {
+    /// Said when it arrives, e.g. "back to the end of cycle 12".
+    pub what: String,
+    /// The tour position it returns to, for tour navigation.
+    pub tour_pos: Option<usize>,
+}
+
 /// Play speeds: avalanches per second (0 = as fast as possible).
 pub const SPEEDS: [u32; 8] = [1, 2, 5, 10, 20, 50, 100, 0];
 
@@ -192,8 +201,10 @@ pub struct App {
     pub stress_mark: Vec<f64>,
     /// Counts own changes of the session (steps, rewinds): a tour compares it with its own.
     pub edits: u64,
-    /// A tour state being rebuilt in time slices.
+    /// A tour state being rebuilt from scratch in time slices.
     pub rebuild: Option<Rebuild>,
+    /// A rewind the session is working on (in slices): what it is for.
+    pub rewinding: Option<Goal>,
     /// An export being written on its thread.
     pub export: Option<super::export::ExportJob>,
     rebuild_note: String,
@@ -238,6 +249,7 @@ impl App {
             stress_mark,
             edits: 0,
             rebuild: None,
+            rewinding: None,
             export: None,
             rebuild_note: String::new(),
             before: None,
@@ -247,7 +259,7 @@ impl App {
 
     /// An explorer on a scenario: the glass is prepared and its steps wait as a tour.
     pub fn with_scenario(scenario: Scenario, keymap: Keymap, theme: Theme) -> Result<App, String> {
-        let session = Session::new(scenario.setup())?;
+        let session = Session::new(scenario.setup()).map_err(|e| e.to_string())?;
         let mut app = App::new(session, keymap, theme);
         app.set_tour(scenario);
         Ok(app)
@@ -287,6 +299,7 @@ impl App {
     fn stop_everything(&mut self) {
         self.playing = false;
         self.rebuild = None;
+        self.rewinding = None;
         self.before = None;
         if self.session.busy() {
             self.session.cancel();
@@ -523,6 +536,18 @@ impl App {
         } else if self.rebuild.is_some() {
             self.rebuild = None;
             self.status = "stopped returning to the tour; the screen shows where you were".into();
+        } else if let Some(g) = self.rewinding.take() {
+            // The session stops re-simulating where it is: a state of its own, so a detour.
+            self.session.cancel();
+            let _ = self.session.take_message();
+            self.edits += 1;
+            self.stress_mark = self.session.lattice().stresses();
+            self.status = format!(
+                "rewind stopped on the way ({}), at cycle {}, ε = {:+.4}",
+                g.what,
+                self.session.cycle(),
+                self.session.lattice().strain()
+            );
         } else if self.session.busy() {
             self.playing = false;
             self.session.cancel();
@@ -634,11 +659,6 @@ impl App {
         }
     }
 
-    /// The cycle count when the running step started (for progress).
-    pub fn running_from_cycle(&self) -> Option<u64> {
-        self.before.map(|b| b.cycle)
-    }
-
     fn open_prompt(&mut self, kind: PromptKind) {
         self.prompt = Some(Prompt {
             kind,
@@ -656,8 +676,8 @@ impl App {
     }
 
     fn refuse_while_busy(&mut self) -> bool {
-        if self.rebuild.is_some() {
-            self.status = "returning to the tour (esc stops it)".into();
+        if self.rebuild.is_some() || self.rewinding.is_some() {
+            self.status = "rewinding (esc stops it)".into();
             true
         } else if self.session.busy() {
             self.status = "a step is running: esc stops it first".into();
@@ -683,7 +703,7 @@ impl App {
         }
         let mark = step.drives().then(|| self.session.lattice().stresses());
         let before = Before::of(step, &self.session);
-        self.session.start(step)?;
+        self.session.start(step).map_err(|e| e.to_string())?;
         let was_on_tour = self.on_tour();
         self.edits += 1;
         if let Some(m) = mark {
@@ -705,15 +725,31 @@ impl App {
         Ok(())
     }
 
+    /// Starts a rewind to tick `tick`; the session re-simulates in slices under [`App::tick`].
     fn rewind(&mut self, tick: u64, what: &str) {
         self.playing = false;
-        match self.session.rewind_to_tick(tick) {
-            Ok(()) => {
-                self.edits += 1;
-                self.stress_mark = self.session.lattice().stresses();
-                self.status = format!("{what} (cycle {})", self.session.cycle())
-            }
-            Err(e) => self.status = format!("rewind failed: {e}"),
+        self.session.start_rewind_to_tick(tick);
+        self.edits += 1;
+        self.rewinding = Some(Goal {
+            what: what.into(),
+            tour_pos: None,
+        });
+        self.status = format!("{what}…");
+        if !self.session.busy() {
+            self.finish_rewind();
+        }
+    }
+
+    /// A rewind has arrived: say where, and move the tour if it was tour navigation.
+    fn finish_rewind(&mut self) {
+        let Some(g) = self.rewinding.take() else {
+            return;
+        };
+        let _ = self.session.take_message();
+        self.stress_mark = self.session.lattice().stresses();
+        self.status = format!("{} (cycle {})", g.what, self.session.cycle());
+        if let Some(pos) = g.tour_pos {
+            self.arrive_on_tour(pos, &g.what);
         }
     }
 
@@ -751,7 +787,11 @@ impl App {
         }
         if self.session.busy() {
             if self.session.work(Budget::Time(budget)) {
-                self.after_step();
+                if self.rewinding.is_some() {
+                    self.finish_rewind();
+                } else {
+                    self.after_step();
+                }
             }
             return;
         }

@@ -21,7 +21,7 @@ impl Rebuild {
     /// Prepares the glass of `setup`; the steps run under [`Rebuild::work`].
     pub fn new(setup: Setup, steps: Vec<Done>, tour_pos: usize) -> Result<Rebuild, String> {
         Ok(Rebuild {
-            session: Session::new(setup)?,
+            session: Session::new(setup).map_err(|e| e.to_string())?,
             steps,
             next: 0,
             tour_pos,
@@ -92,7 +92,7 @@ mod tests {
             s.run(st).unwrap();
         }
         s.start(Step::Cycle).unwrap();
-        s.work(Budget::Units(7));
+        s.work(Budget::Ticks(7));
         s.cancel();
         let mut r = Rebuild::new(setup, s.log().to_vec(), 4).unwrap();
         let mut slices = 0;

@@ -21,6 +21,9 @@ pub struct Tour {
     /// The explorer's edit count when the session last matched the tour; any own step since
     /// makes the session a detour.
     pub edits_at: u64,
+    /// The session's state hash after each tour step done: a rewind within the session can
+    /// return to step k only while its history still starts with these.
+    pub hashes: Vec<u64>,
 }
 
 impl Tour {
@@ -32,6 +35,7 @@ impl Tour {
             inflight: false,
             diverged: None,
             edits_at: edits,
+            hashes: Vec::new(),
         }
     }
 
@@ -81,8 +85,8 @@ impl App {
             );
             return;
         };
-        if self.rebuild.is_some() {
-            self.status = "returning to the tour already (esc stops it)".into();
+        if self.rebuild.is_some() || self.rewinding.is_some() {
+            self.status = "rewinding already (esc stops it)".into();
             return;
         }
         if self.detoured() {
@@ -138,6 +142,7 @@ impl App {
     /// Stops playback and any running step, without a message.
     fn stop_running(&mut self) {
         self.playing = false;
+        self.rewinding = None;
         if self.session.busy() {
             self.session.cancel();
             let _ = self.session.take_message();
@@ -149,9 +154,25 @@ impl App {
         self.before = None;
     }
 
-    /// Rebuilds the state after `pos` tour steps beside the current one.
+    /// Goes to the state after `pos` tour steps: by a rewind of the session when its history
+    /// still starts with the tour's first `pos` steps, else by rebuilding it from the scenario
+    /// beside the current one. Both run in time slices.
     fn start_rebuild(&mut self, pos: usize, what: &str) {
         let Some(t) = &self.tour else { return };
+        let h = self.session.hashes();
+        let intact = h.len() >= pos && t.hashes.len() >= pos && h[..pos] == t.hashes[..pos];
+        if intact {
+            self.session.start_rewind_to_log(pos);
+            self.rewinding = Some(super::Goal {
+                what: what.to_string(),
+                tour_pos: Some(pos),
+            });
+            self.status = format!("{what}…");
+            if !self.session.busy() {
+                self.finish_rewind();
+            }
+            return;
+        }
         let steps = t.scenario.actions[..pos].to_vec();
         match Rebuild::new(t.scenario.setup(), steps, pos) {
             Ok(r) => {
@@ -162,6 +183,19 @@ impl App {
                 self.work_rebuild(std::time::Duration::ZERO);
             }
             Err(e) => self.status = format!("cannot rebuild the tour: {e}"),
+        }
+    }
+
+    /// The session now holds the state after `pos` tour steps.
+    pub(super) fn arrive_on_tour(&mut self, pos: usize, what: &str) {
+        let edits = self.edits;
+        let hashes = self.session.hashes().to_vec();
+        if let Some(t) = &mut self.tour {
+            t.pos = pos;
+            t.inflight = false;
+            t.edits_at = edits;
+            t.hashes = hashes[..pos.min(hashes.len())].to_vec();
+            self.status = format!("{what}: at tour step {pos} of {}", t.len());
         }
     }
 
@@ -223,6 +257,8 @@ impl App {
         t.inflight = false;
         t.pos += 1;
         t.edits_at = edits;
+        t.hashes.truncate(t.pos - 1);
+        t.hashes.extend(hash);
         let want = t.scenario.checkpoints.iter().find(|c| c.after == t.pos);
         if let (Some(w), Some(h)) = (want, hash)
             && !w.hash.eq_ignore_ascii_case(&format!("{h:016x}"))

@@ -90,7 +90,7 @@ fn state(app: &App) -> String {
         return String::new();
     };
     let k = |n: &str| app.keymap.key_of(n);
-    let s = if app.rebuild.is_some() {
+    let s = if app.rebuild.is_some() || app.rewinding.is_some() {
         "rewinding…".to_string()
     } else if app.detoured() {
         format!("detour · {} goes back to the tour", k("tour-next"))

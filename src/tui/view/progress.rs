@@ -6,7 +6,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
-use crate::scenario::{CycleState, Step};
+use crate::scenario::Step;
 use crate::tui::app::App;
 
 /// (label, fraction done) of what is running, if anything.
@@ -14,46 +14,33 @@ pub fn progress(app: &App) -> Option<(String, Option<f64>)> {
     if let Some(r) = &app.rebuild {
         let (k, n) = r.progress();
         return Some((
-            format!("rewinding: tour step {k} of {n}"),
+            format!("rewinding: tour step {k} of {n} replayed"),
             Some(if n == 0 { 1.0 } else { k as f64 / n as f64 }),
         ));
     }
     let s = &app.session;
+    if let (Some(g), Some((k, n))) = (&app.rewinding, s.rewind_progress()) {
+        return Some((
+            format!("{}: re-simulating", g.what),
+            Some(if n == 0 { 1.0 } else { k as f64 / n as f64 }),
+        ));
+    }
     let step = s.current()?;
-    Some(match step {
-        Step::UntilLimitCycle => {
-            let c = match s.cycle_state() {
-                CycleState::Training(c) | CycleState::NoLimit(c) => c,
-                CycleState::Limit { .. } => s.protocol().max_cycles as u64,
-            };
-            let b = s.protocol().max_cycles as u64;
-            (
-                format!("training: cycle {c} of at most {b}"),
-                Some(c as f64 / b.max(1) as f64),
-            )
-        }
-        Step::Readout => {
-            let (k, n) = s
-                .readouts()
-                .last()
-                .map(|r| (r.points.len(), r.preisach.len()))
-                .unwrap_or((0, 0));
-            (
-                format!("read-out: point {k} of {n}"),
-                Some(k as f64 / n.max(1) as f64),
-            )
-        }
-        Step::Cycles(n) => match app.running_from_cycle() {
-            Some(c0) => {
-                let k = s.cycle() - c0;
-                (
-                    format!("cycle {k} of {n}"),
-                    Some(k as f64 / n.max(1) as f64),
-                )
-            }
-            None => (format!("{n} cycles"), None),
-        },
-        other => (
+    let (k, total) = s.progress()?;
+    Some(match (step, total) {
+        (Step::UntilLimitCycle, Some(b)) => (
+            format!("training: cycle {k} of at most {b}"),
+            Some(k as f64 / b.max(1) as f64),
+        ),
+        (Step::Readout, Some(n)) => (
+            format!("read-out: point {} of {n}", (k + 1).min(n)),
+            Some(k as f64 / n.max(1) as f64),
+        ),
+        (Step::Cycles(_), Some(n)) => (
+            format!("cycle {} of {n}", (k + 1).min(n)),
+            Some(k as f64 / n.max(1) as f64),
+        ),
+        (other, _) => (
             format!("{} · ε = {:+.4}", other.label(), s.lattice().strain()),
             None,
         ),
