@@ -46,7 +46,7 @@ pub fn run(args: ReplayArgs) -> Result<(), CliError> {
             }
             let rec = Scenario::record(&s, &sc.name, &sc.description, sc.captions.clone());
             sc.checkpoints = rec.checkpoints;
-            sc.save(f).map_err(CliError::run)?;
+            sc.save(f).map_err(|e| CliError::run(e.to_string()))?;
             println!(
                 "{}: wrote {} checkpoint hashes",
                 f.display(),

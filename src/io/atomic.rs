@@ -21,6 +21,14 @@ pub struct WriteError {
 
 impl fmt::Display for WriteError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.stage == "creating the directory" {
+            return write!(
+                f,
+                "could not create the directory {}: {}",
+                self.path.display(),
+                self.source
+            );
+        }
         write!(
             f,
             "could not save {}: {} failed: {}; the previous file, if any, is unchanged",
@@ -41,14 +49,57 @@ impl std::error::Error for WriteError {
 static COUNTER: AtomicU64 = AtomicU64::new(0);
 
 /// The temporary file used while saving `path`: hidden, in the same directory (so the rename
-/// stays on one file system), unique per process and call.
+/// stays on one file system), unique per process and call, and with the target's extension (for
+/// writers that choose the format by it, like plotters' PNG encoder).
 fn temp_path(path: &Path) -> PathBuf {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "qmep".into());
+    let ext = path
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    path.with_file_name(format!(".{name}.tmp.{}.{n}", std::process::id()))
+    path.with_file_name(format!(".{name}.tmp.{}.{n}{ext}", std::process::id()))
+}
+
+/// The error of one stage of a save.
+fn stage_error(path: &Path, stage: &'static str) -> impl FnOnce(std::io::Error) -> WriteError {
+    let path = path.to_path_buf();
+    move |source| WriteError {
+        path,
+        stage,
+        source,
+    }
+}
+
+/// Refuses targets that cannot be a file.
+fn check_target(path: &Path) -> Result<(), WriteError> {
+    let why = if path.file_name().is_none() {
+        "the path names no file"
+    } else if path.is_dir() {
+        "it is a directory"
+    } else {
+        return Ok(());
+    };
+    Err(stage_error(path, "checking the file name")(
+        std::io::Error::new(std::io::ErrorKind::InvalidInput, why),
+    ))
+}
+
+/// Puts the finished temporary file in place: rename over the target, then make the rename
+/// durable. On failure the temporary file is removed and the target is untouched.
+fn put_in_place(tmp: &Path, path: &Path, result: Result<(), WriteError>) -> Result<(), WriteError> {
+    let result = result.and_then(|()| {
+        fs::rename(tmp, path).map_err(stage_error(path, "renaming the temporary file"))
+    });
+    if result.is_err() {
+        let _ = fs::remove_file(tmp);
+        return result;
+    }
+    sync_parent(path);
+    Ok(())
 }
 
 /// Writes `bytes` to `path` atomically (temporary file, fsync, rename, fsync of the directory).
@@ -63,47 +114,44 @@ pub fn write_atomic_with<F>(path: &Path, fill: F) -> Result<(), WriteError>
 where
     F: FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
 {
-    let err = |stage: &'static str| {
-        let path = path.to_path_buf();
-        move |source: std::io::Error| WriteError {
-            path,
-            stage,
-            source,
-        }
-    };
-    if path.file_name().is_none() {
-        return Err(err("checking the file name")(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "the path names no file",
-        )));
-    }
-    if path.is_dir() {
-        return Err(err("checking the file name")(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "it is a directory",
-        )));
-    }
+    check_target(path)?;
     let tmp = temp_path(path);
     let file = OpenOptions::new()
         .write(true)
         .create_new(true)
         .open(&tmp)
-        .map_err(err("creating the temporary file"))?;
+        .map_err(stage_error(path, "creating the temporary file"))?;
     let result = (|| {
         let mut w = BufWriter::new(file);
-        fill(&mut w).map_err(err("writing"))?;
-        w.flush().map_err(err("writing"))?;
-        let file = w.into_inner().map_err(|e| err("writing")(e.into_error()))?;
-        file.sync_all().map_err(err("flushing to disk"))?;
-        drop(file);
-        fs::rename(&tmp, path).map_err(err("renaming the temporary file"))
+        fill(&mut w).map_err(stage_error(path, "writing"))?;
+        w.flush().map_err(stage_error(path, "writing"))?;
+        let file = w
+            .into_inner()
+            .map_err(|e| stage_error(path, "writing")(e.into_error()))?;
+        file.sync_all()
+            .map_err(stage_error(path, "flushing to disk"))
     })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-        return result;
-    }
-    sync_parent(path);
-    Ok(())
+    put_in_place(&tmp, path, result)
+}
+
+/// Lets `produce` write the file itself at a temporary path (same directory, same extension),
+/// then flushes it to disk and puts it in place atomically: for writers that want a path rather
+/// than a stream (plotters' bitmap backend). If `produce` fails, the temporary file is removed
+/// and the target is not touched.
+pub fn write_atomic_file<F>(path: &Path, produce: F) -> Result<(), WriteError>
+where
+    F: FnOnce(&Path) -> std::io::Result<()>,
+{
+    check_target(path)?;
+    let tmp = temp_path(path);
+    let result = produce(&tmp)
+        .map_err(stage_error(path, "writing"))
+        .and_then(|()| {
+            File::open(&tmp)
+                .and_then(|f| f.sync_all())
+                .map_err(stage_error(path, "flushing to disk"))
+        });
+    put_in_place(&tmp, path, result)
 }
 
 /// Makes the rename itself durable (best effort: not every platform can open a directory).
@@ -165,5 +213,26 @@ mod tests {
         let e = write_atomic(dir.path(), b"x").unwrap_err();
         assert!(e.to_string().contains("directory"), "{e}");
         assert!(dir.path().is_dir());
+    }
+
+    #[test]
+    fn a_file_written_by_path_is_put_in_place_or_not_at_all() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("plot.png");
+        write_atomic_file(&p, |tmp| {
+            assert_eq!(tmp.extension().unwrap(), "png", "same extension");
+            assert_eq!(tmp.parent(), p.parent(), "same directory");
+            fs::write(tmp, b"new")
+        })
+        .unwrap();
+        assert_eq!(fs::read(&p).unwrap(), b"new");
+        let e = write_atomic_file(&p, |tmp| {
+            fs::write(tmp, b"half")?;
+            Err(std::io::Error::other("encoder failed"))
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("encoder failed"), "{e}");
+        assert_eq!(fs::read(&p).unwrap(), b"new");
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 }

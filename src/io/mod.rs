@@ -7,6 +7,6 @@ pub mod interrupt;
 pub mod state;
 pub mod terminal;
 
-pub use atomic::{WriteError, write_atomic, write_atomic_with};
+pub use atomic::{WriteError, write_atomic, write_atomic_file, write_atomic_with};
 pub use diag::{Diagnostic, Format, did_you_mean};
 pub use interrupt::{Interrupt, Interrupted};

@@ -1,20 +1,34 @@
 //! The terminal is given back on every exit path: normal quit, error, panic, SIGTERM, SIGHUP
-//! (and SIGINT/SIGQUIT sent from outside; in raw mode Ctrl-C is a key, not a signal).
+//! (and SIGINT/SIGQUIT sent from outside; in raw mode Ctrl-C is a key, not a signal). This is the
+//! one terminal guard: the explorer's event loop runs under it.
 //!
 //! Use: `let _guard = terminal::enter()?;` before drawing. It switches to raw mode, the
 //! alternate screen, mouse capture and a hidden cursor, and installs (once per process) a panic
 //! hook and a signal thread that undo all of it. Dropping the guard restores the terminal too.
 //! [`restore`] is idempotent and does nothing when the terminal was not entered, so every path
 //! may call it.
+//!
+//! On a signal the event loop is asked to stop first ([`stop_requested`]), so it can finish its
+//! frame and drop the guard itself; the signal thread restores the terminal and ends the process
+//! (exit status 128 + the signal) once the guard is gone, or after [`SIGNAL_GRACE`] if the loop
+//! does not come round (a hung-up terminal can keep crossterm's reader spinning on end-of-file
+//! inside `poll`).
 
 use std::io::Write;
 use std::sync::Once;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
+use std::time::{Duration, Instant};
 
 use ratatui::crossterm::{cursor, event, execute, queue, terminal};
 
 /// Whether the terminal is currently in explorer mode.
 static ACTIVE: AtomicBool = AtomicBool::new(false);
+/// Set by the signal thread to the signal received: the event loop should stop.
+static SIGNAL: AtomicI32 = AtomicI32::new(0);
+
+/// How long a signal waits for the event loop to stop and drop the guard before the terminal is
+/// restored from the signal thread.
+pub const SIGNAL_GRACE: Duration = Duration::from_millis(300);
 /// The hooks are installed once.
 static HOOKS: Once = Once::new();
 
@@ -56,6 +70,25 @@ pub fn is_active() -> bool {
     ACTIVE.load(Ordering::SeqCst)
 }
 
+/// Whether a signal asked the program to end: an event loop checks it every frame and returns.
+pub fn stop_requested() -> bool {
+    signal_received().is_some()
+}
+
+/// The signal that asked the program to end, if one did.
+pub fn signal_received() -> Option<i32> {
+    Some(SIGNAL.load(Ordering::SeqCst)).filter(|&s| s != 0)
+}
+
+/// After an event loop stopped on a signal and its guard is dropped: ends the process with exit
+/// status 128 + the signal (143 for SIGTERM), as the signal would have. Returns otherwise.
+pub fn exit_if_signalled() {
+    if let Some(sig) = signal_received() {
+        restore();
+        std::process::exit(128 + sig);
+    }
+}
+
 /// Queues the escape sequences that leave explorer mode (alternate screen, mouse capture,
 /// hidden cursor) on `w`; raw mode is separate (see [`restore`]).
 pub fn write_restore_sequence<W: Write>(w: &mut W) -> std::io::Result<()> {
@@ -79,8 +112,8 @@ pub fn restore() {
 }
 
 /// Installs, once, the panic hook (restore, then the previous hook prints the message on the
-/// normal screen) and a thread that restores the terminal on SIGTERM, SIGHUP, SIGINT and
-/// SIGQUIT and then lets the signal end the process as it would have.
+/// normal screen) and a thread that, on SIGTERM, SIGHUP, SIGINT and SIGQUIT, asks the event loop
+/// to stop, restores the terminal and ends the process with exit status 128 + the signal.
 pub fn install_hooks() -> std::io::Result<()> {
     use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM};
     let mut result = Ok(());
@@ -96,8 +129,12 @@ pub fn install_hooks() -> std::io::Result<()> {
                     .name("qmep-terminal-signals".into())
                     .spawn(move || {
                         if let Some(sig) = signals.forever().next() {
+                            SIGNAL.store(sig, Ordering::SeqCst);
+                            let t0 = Instant::now();
+                            while is_active() && t0.elapsed() < SIGNAL_GRACE {
+                                std::thread::sleep(Duration::from_millis(5));
+                            }
                             restore();
-                            let _ = signal_hook::low_level::emulate_default_handler(sig);
                             std::process::exit(128 + sig);
                         }
                     });

@@ -90,12 +90,21 @@ impl Histogram {
         Histogram::new(0.0, 0.002, 200)
     }
 
-    /// Adds one value.
+    /// `bins` equal bins spanning [lo, hi), holding `values`.
+    pub fn of(values: &[f64], lo: f64, hi: f64, bins: usize) -> Histogram {
+        let mut h = Histogram::new(lo, (hi - lo) / bins as f64, bins);
+        for &x in values {
+            h.add(x);
+        }
+        h
+    }
+
+    /// Adds one value (NaN counts with the values above the last edge: it is in no bin).
     pub fn add(&mut self, x: f64) {
         let k = ((x - self.lo) / self.width).floor();
         if k < 0.0 {
             self.below += 1;
-        } else if k as usize >= self.counts.len() {
+        } else if k.is_nan() || k as usize >= self.counts.len() {
             self.above += 1;
         } else {
             self.counts[k as usize] += 1;
@@ -131,6 +140,16 @@ impl Histogram {
             .iter()
             .map(|&c| c as f64 / (t * self.width))
             .collect()
+    }
+
+    /// The density as a step line: each bin's density at both of its edges.
+    pub fn density_steps(&self) -> Vec<(f64, f64)> {
+        let mut out = Vec::with_capacity(2 * self.counts.len());
+        for (k, d) in self.density().into_iter().enumerate() {
+            out.push((self.lo + k as f64 * self.width, d));
+            out.push((self.lo + (k + 1) as f64 * self.width, d));
+        }
+        out
     }
 
     /// P(X ≤ x), exact at bin edges and linear inside a bin.
@@ -304,6 +323,22 @@ mod tests {
         let mut g = h.clone();
         g.merge(&h);
         assert_eq!(g.total(), 12);
+    }
+
+    #[test]
+    fn density_steps_integrate_to_the_fraction_in_range() {
+        let v = [0.05, 0.15, 0.15, 0.35, 0.4, f64::NAN, -0.2, 7.0];
+        let h = Histogram::of(&v, 0.0, 0.4, 4);
+        assert_eq!(h.counts, vec![1, 2, 0, 1]);
+        assert_eq!((h.below, h.above), (1, 3), "0.4 and 7 above, NaN in no bin");
+        let steps = h.density_steps();
+        assert_eq!(steps.len(), 8);
+        assert_eq!(
+            (steps[2].0, steps[3].0),
+            (h.lo + h.width, h.lo + 2.0 * h.width)
+        );
+        let area: f64 = steps.chunks(2).map(|p| p[0].1 * (p[1].0 - p[0].0)).sum();
+        assert!((area - 4.0 / 8.0).abs() < 1e-12, "{area}");
     }
 
     #[test]

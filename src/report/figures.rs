@@ -342,7 +342,11 @@ pub fn write_figure(name: &str, o: &Outcome, dir: &Path) -> Result<Value, WriteE
         _ => {
             return Err(WriteError {
                 path: dir.to_path_buf(),
-                message: format!("unknown figure {name}"),
+                stage: "choosing the figure",
+                source: std::io::Error::new(
+                    std::io::ErrorKind::InvalidInput,
+                    format!("unknown figure {name}"),
+                ),
             });
         }
     };

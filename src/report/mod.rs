@@ -1,90 +1,52 @@
-//! Writers for results: atomic files, long-format CSV panels with a PNG plot each, JSON
-//! summaries, and the figure definitions of the paper ([`figures`]).
+//! Writers for results: long-format CSV panels with a PNG plot each and JSON summaries, all saved
+//! atomically through [`crate::io::atomic`], and the figure definitions of the paper
+//! ([`figures`]).
 
 pub mod figures;
 pub mod plot;
 
 use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::Serialize;
 
 pub use plot::{Panel, Series};
 
-/// An error while writing output, with the path involved.
-#[derive(Debug)]
-pub struct WriteError {
-    /// The file.
-    pub path: PathBuf,
-    /// What went wrong.
-    pub message: String,
-}
+pub use crate::io::{WriteError, write_atomic};
 
-impl std::fmt::Display for WriteError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "could not write {}: {}",
-            self.path.display(),
-            self.message
-        )
-    }
-}
-
-impl std::error::Error for WriteError {}
-
-fn werr(path: &Path, e: impl std::fmt::Display) -> WriteError {
+/// An encoding failure of `path`'s contents, as a save error.
+fn encoding(path: &Path, e: impl std::fmt::Display) -> WriteError {
     WriteError {
         path: path.to_path_buf(),
-        message: e.to_string(),
+        stage: "encoding",
+        source: std::io::Error::other(e.to_string()),
     }
-}
-
-/// A temporary sibling of `path` (same directory, same extension, hidden name).
-pub fn temp_sibling(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let ext = path
-        .extension()
-        .map(|e| format!(".{}", e.to_string_lossy()))
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.{}.tmp{ext}", std::process::id()))
-}
-
-/// Writes `bytes` to `path` through a temporary file and a rename, so a reader never sees a
-/// half-written file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
-    let tmp = temp_sibling(path);
-    let mut f = fs::File::create(&tmp).map_err(|e| werr(&tmp, e))?;
-    f.write_all(bytes).map_err(|e| werr(&tmp, e))?;
-    f.sync_all().map_err(|e| werr(&tmp, e))?;
-    drop(f);
-    fs::rename(&tmp, path).map_err(|e| werr(path, e))
 }
 
 /// Writes a value as pretty JSON, atomically.
 pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), WriteError> {
-    let txt = serde_json::to_string_pretty(value).map_err(|e| werr(path, e))?;
+    let txt = serde_json::to_string_pretty(value).map_err(|e| encoding(path, e))?;
     write_atomic(path, txt.as_bytes())
 }
 
 /// Writes a CSV with a header and rows of numbers/strings, atomically.
 pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> Result<(), WriteError> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(header).map_err(|e| werr(path, e))?;
+    w.write_record(header).map_err(|e| encoding(path, e))?;
     for r in rows {
-        w.write_record(r).map_err(|e| werr(path, e))?;
+        w.write_record(r).map_err(|e| encoding(path, e))?;
     }
-    let bytes = w.into_inner().map_err(|e| werr(path, e))?;
+    let bytes = w.into_inner().map_err(|e| encoding(path, e))?;
     write_atomic(path, &bytes)
 }
 
 /// Creates `dir` (and parents) if needed.
 pub fn ensure_dir(dir: &Path) -> Result<(), WriteError> {
-    fs::create_dir_all(dir).map_err(|e| werr(dir, e))
+    fs::create_dir_all(dir).map_err(|source| WriteError {
+        path: dir.to_path_buf(),
+        stage: "creating the directory",
+        source,
+    })
 }
 
 /// Writes a panel as `NAME.csv` (long format: series, x, y, err) and `NAME.png`.

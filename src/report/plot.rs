@@ -5,7 +5,7 @@ use std::sync::Once;
 
 use plotters::prelude::*;
 
-use super::{WriteError, temp_sibling};
+use super::WriteError;
 
 /// One curve.
 #[derive(Debug, Clone, PartialEq)]
@@ -104,23 +104,10 @@ fn colour(k: usize, n: usize) -> RGBColor {
     RGBColor(c.r, c.g, c.b)
 }
 
-/// Draws `panel` to a PNG at `path` (through a temporary file).
+/// Draws `panel` to a PNG at `path`, saved atomically.
 pub fn draw_png(path: &Path, panel: &Panel) -> Result<(), WriteError> {
     register_font();
-    let tmp = temp_sibling(path);
-    let r = draw(&tmp, panel);
-    let e = |m: String| WriteError {
-        path: path.to_path_buf(),
-        message: m,
-    };
-    r.map_err(e)?;
-    std::fs::rename(&tmp, path).map_err(|x| {
-        let _ = std::fs::remove_file(&tmp);
-        WriteError {
-            path: path.to_path_buf(),
-            message: x.to_string(),
-        }
-    })
+    crate::io::write_atomic_file(path, |tmp| draw(tmp, panel).map_err(std::io::Error::other))
 }
 
 fn finite_range(v: impl Iterator<Item = f64>) -> Option<(f64, f64)> {

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::session::{Done, Session, Setup};
 use super::step::Protocol;
+use crate::io::{WriteError, write_atomic};
 use crate::model::{ModelParams, Preparation};
 
 /// The format version this build writes and reads.
@@ -184,7 +185,7 @@ impl Scenario {
     }
 
     /// Writes the scenario to `path` atomically (temp file, then rename).
-    pub fn save(&self, path: &Path) -> Result<(), String> {
+    pub fn save(&self, path: &Path) -> Result<(), WriteError> {
         write_atomic(path, self.to_ron().as_bytes())
     }
 
@@ -214,11 +215,6 @@ impl Scenario {
             .collect();
         sc
     }
-}
-
-/// Writes bytes to `path` atomically (temp file, then rename), with a readable error.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    crate::io::write_atomic(path, bytes).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]

@@ -30,23 +30,10 @@ pub fn field_data(app: &App, field: Field) -> FieldData {
     FieldData::new(n, v, field.signed())
 }
 
-/// Normalised histogram (density) as a step line: points at bin edges.
+/// Normalised histogram (density) as a step line: points at bin edges (the one histogram,
+/// [`crate::observe::Histogram`]).
 pub fn histogram(v: &[f64], lo: f64, hi: f64, bins: usize) -> Vec<(f64, f64)> {
-    let mut c = vec![0usize; bins];
-    let w = (hi - lo) / bins as f64;
-    for &x in v {
-        if x.is_finite() && x >= lo && x < hi {
-            c[((x - lo) / w) as usize % bins] += 1;
-        }
-    }
-    let total = v.len().max(1) as f64;
-    let mut out = Vec::with_capacity(2 * bins);
-    for (k, &n) in c.iter().enumerate() {
-        let d = n as f64 / total / w;
-        out.push((lo + k as f64 * w, d));
-        out.push((lo + (k + 1) as f64 * w, d));
-    }
-    out
+    crate::observe::Histogram::of(v, lo, hi, bins).density_steps()
 }
 
 /// Keeps at most about `max` points, evenly strided, always including the last.

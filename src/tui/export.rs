@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use super::app::{App, Field, View};
 use super::data::{field_data, histogram};
-use crate::scenario::file::write_atomic;
+use crate::io::write_atomic;
 
 /// Writes `export-NNN/` under the output folder and returns its path.
 pub fn export(app: &App) -> Result<PathBuf, String> {
@@ -15,7 +15,9 @@ pub fn export(app: &App) -> Result<PathBuf, String> {
         .find(|p| !p.exists())
         .ok_or("no free export-NNN folder name")?;
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let put = |name: &str, text: &str| write_atomic(&dir.join(name), text.as_bytes());
+    let put = |name: &str, text: &str| {
+        write_atomic(&dir.join(name), text.as_bytes()).map_err(|e| e.to_string())
+    };
 
     // The lattice: every field, so the map can be redrawn in any tool.
     let n = app.session.lattice().size();

@@ -1,18 +1,18 @@
-//! The terminal side: set-up and guaranteed restore (normal exit, error, panic, SIGTERM), and the
-//! synchronous event loop (≈30 fps cap, time-sliced work, blocking poll while idle).
+//! The terminal side: the synchronous event loop (≈30 fps cap, time-sliced work, blocking poll
+//! while idle) under the one terminal guard, [`crate::io::terminal`] (set-up and guaranteed
+//! restore on normal exit, error, panic, SIGTERM and SIGHUP).
 
-use std::io::{IsTerminal, Write};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
-use ratatui::DefaultTerminal;
+use ratatui::backend::CrosstermBackend;
 use ratatui::buffer::Buffer;
 use ratatui::crossterm::event::{
     self, DisableMouseCapture, EnableMouseCapture, Event, KeyCode, KeyEvent, KeyEventKind,
     KeyModifiers, MouseButton, MouseEventKind,
 };
 use ratatui::crossterm::execute;
+use ratatui::{DefaultTerminal, Terminal};
 
 use super::action::Action;
 use super::app::App;
@@ -20,21 +20,6 @@ use super::app::App;
 /// Whether both stdin and stdout are terminals.
 pub fn have_terminal() -> bool {
     std::io::stdin().is_terminal() && std::io::stdout().is_terminal()
-}
-
-/// Restores the terminal when dropped (mouse capture off, then raw mode and alternate screen).
-struct Guard;
-
-impl Drop for Guard {
-    fn drop(&mut self) {
-        restore();
-    }
-}
-
-fn restore() {
-    let _ = execute!(std::io::stdout(), DisableMouseCapture);
-    ratatui::restore();
-    let _ = std::io::stdout().flush();
 }
 
 /// Text of a buffer, one line per row, trailing blanks trimmed.
@@ -60,51 +45,27 @@ pub fn run(app: &mut App, fps: u32) -> Result<(), String> {
                 .into(),
         );
     }
-    // ratatui::init installs a panic hook that restores raw mode and the screen; ours, chained
-    // after it, also turns mouse capture off.
-    let terminal = ratatui::try_init().map_err(|e| format!("cannot set up the terminal: {e}"))?;
-    let prev = std::panic::take_hook();
-    std::panic::set_hook(Box::new(move |info| {
-        let _ = execute!(std::io::stdout(), DisableMouseCapture);
-        prev(info);
-    }));
-    let _guard = Guard;
-    let stop = Arc::new(AtomicBool::new(false));
-    for sig in [signal_hook::consts::SIGTERM, signal_hook::consts::SIGHUP] {
-        let _ = signal_hook::flag::register(sig, stop.clone());
-    }
-    // The flag lets the loop finish its frame, but a hung-up terminal can keep crossterm's
-    // reader spinning on end-of-file inside `poll`, so the loop never looks at it (seen: a
-    // killed tmux session left the explorer at 25 % CPU). A watchdog ends the process shortly
-    // after the signal either way, with the terminal restored.
-    if let Ok(mut signals) = signal_hook::iterator::Signals::new([
-        signal_hook::consts::SIGTERM,
-        signal_hook::consts::SIGHUP,
-    ]) {
-        std::thread::spawn(move || {
-            if let Some(sig) = signals.forever().next() {
-                std::thread::sleep(Duration::from_millis(300));
-                restore();
-                std::process::exit(128 + sig);
-            }
-        });
-    }
-    event_loop(terminal, app, fps, &stop)
+    // The one terminal guard (io::terminal): raw mode, alternate screen, mouse capture, and the
+    // panic and signal hooks that give the terminal back on every way out.
+    let guard =
+        crate::io::terminal::enter().map_err(|e| format!("cannot set up the terminal: {e}"))?;
+    let terminal = Terminal::new(CrosstermBackend::new(std::io::stdout()))
+        .map_err(|e| format!("cannot set up the terminal: {e}"))?;
+    let r = event_loop(terminal, app, fps);
+    drop(guard);
+    crate::io::terminal::exit_if_signalled();
+    r
 }
 
-fn event_loop(
-    mut terminal: DefaultTerminal,
-    app: &mut App,
-    fps: u32,
-    stop: &AtomicBool,
-) -> Result<(), String> {
+fn event_loop(mut terminal: DefaultTerminal, app: &mut App, fps: u32) -> Result<(), String> {
     let frame = Duration::from_millis(1000 / fps.clamp(1, 60) as u64);
     let slice = frame.mul_f64(0.6);
     let io = |e: std::io::Error| format!("terminal error: {e}");
-    let mut mouse_on = false;
+    // io::terminal::enter turned mouse capture on.
+    let mut mouse_on = true;
     let mut dirty = true;
     let mut last_draw = Instant::now() - frame;
-    while !app.quit && !stop.load(Ordering::Relaxed) {
+    while !app.quit && !crate::io::terminal::stop_requested() {
         if app.mouse != mouse_on {
             if app.mouse {
                 execute!(std::io::stdout(), EnableMouseCapture).map_err(io)?;
