@@ -222,7 +222,7 @@ fn a_tour_in_tmux_at_80x24_survives_stray_keys() {
         return;
     };
     let s = e.wait("tour step 0/5", 20);
-    let hints = s.lines().filter(|l| !l.trim().is_empty()).last().unwrap();
+    let hints = s.lines().rfind(|l| !l.trim().is_empty()).unwrap();
     assert!(
         hints.starts_with("n next step") && hints.ends_with("q quit"),
         "{hints}"

@@ -92,19 +92,5 @@ pub fn run(args: TuiArgs) -> Result<(), CliError> {
              or use `qmep replay FILE.ron` to re-run a scenario headless (`qmep --help` lists all commands)",
         ));
     }
-    match crate::tui::run(&mut app, fps).map_err(CliError::run)? {
-        None => Ok(()),
-        // The shell convention: killed by signal s exits with 128 + s (SIGTERM: 143).
-        Some(sig) => Err(CliError {
-            message: format!(
-                "stopped by {} (the terminal is restored)",
-                if sig == signal_hook::consts::SIGTERM {
-                    "SIGTERM"
-                } else {
-                    "SIGHUP"
-                }
-            ),
-            code: 128 + sig,
-        }),
-    }
+    crate::tui::run(&mut app, fps).map_err(CliError::run)
 }

@@ -33,19 +33,11 @@ fn series(k: usize) -> RGBColor {
     RGBColor(c.r, c.g, c.b)
 }
 
-/// Draws the picture into `path` (through a temporary file, renamed when complete).
+/// Draws the picture into `path`, saved atomically (the one atomic writer, [`crate::io`]).
 pub fn draw(s: &Snapshot, path: &Path) -> Result<(), String> {
     crate::report::plot::register_font();
-    // The encoder picks the format by extension, so the temporary name ends in .png too.
-    let tmp = path.with_extension("tmp.png");
-    let r = draw_to(s, &tmp);
-    match r.and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string())) {
-        Ok(()) => Ok(()),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(format!("cannot write {}: {e}", path.display()))
-        }
-    }
+    crate::io::write_atomic_file(path, |tmp| draw_to(s, tmp).map_err(std::io::Error::other))
+        .map_err(|e| e.to_string())
 }
 
 fn draw_to(s: &Snapshot, path: &Path) -> Result<(), String> {
