@@ -103,7 +103,8 @@ impl Snapshot {
         std::fs::create_dir_all(&self.dir)
             .map_err(|e| format!("cannot create {}: {e}", self.dir.display()))?;
         let put = |name: &str, text: &str| {
-            crate::io::write_atomic(&self.dir.join(name), text.as_bytes()).map_err(|e| e.to_string())
+            crate::io::write_atomic(&self.dir.join(name), text.as_bytes())
+                .map_err(|e| e.to_string())
         };
         put("lattice.csv", &csv::lattice(self))?;
         put("loop.csv", &csv::curve(self))?;
