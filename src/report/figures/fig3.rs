@@ -1,0 +1,75 @@
+//! Fig. 3: the variance V(ε_R) of d_st over the realizations, parallel in-phase read-out from T,
+//! one curve per ε_T, and where it peaks.
+
+use std::path::Path;
+
+use serde_json::{Value, json};
+
+use super::readouts::{PAR_T_IN, readout_stats};
+use super::summary::amp_label;
+use super::{Figure, Outcome, WriteError, full_range};
+use crate::ensemble::experiment::Needs;
+use crate::report::{Panel, Series, write_panel};
+
+/// The figure.
+pub(super) const FIGURE: Figure = Figure {
+    name: "fig3",
+    needs,
+    amps: full_range,
+    write,
+};
+
+fn needs() -> Needs {
+    Needs {
+        readouts: vec![PAR_T_IN],
+        ..Default::default()
+    }
+}
+
+fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
+    let v = variance(o);
+    let series = v
+        .iter()
+        .enumerate()
+        .map(|(a, y)| {
+            Series::line(
+                amp_label(o.config.amps[a]),
+                o.config.readout_amps.clone(),
+                y.clone(),
+            )
+            .colour(a)
+        })
+        .collect();
+    write_panel(
+        dir,
+        &Panel {
+            name: "fig3_variance".into(),
+            title: "Variance of d_st(R,T), parallel in-phase read-out".into(),
+            xlabel: "eps_R".into(),
+            ylabel: "V".into(),
+            series,
+            log_y: false,
+        },
+    )?;
+    let (mut best, mut at) = (f64::NEG_INFINITY, (0.0, 0.0));
+    for (a, y) in v.iter().enumerate() {
+        for (j, &val) in y.iter().enumerate() {
+            if val > best {
+                best = val;
+                at = (o.config.amps[a], o.config.readout_amps[j]);
+            }
+        }
+    }
+    Ok(json!({"global_max_variance": best, "at_eps_T": at.0, "at_eps_R": at.1}))
+}
+
+/// The variance of d_st per ε_T (rows) and ε_R (columns), parallel in-phase read-out from T.
+pub(super) fn variance(o: &Outcome) -> Vec<Vec<f64>> {
+    readout_stats(o, &PAR_T_IN)
+        .map(|st| {
+            st.iter()
+                .map(|(d, _)| d.iter().map(|m| m.var).collect())
+                .collect()
+        })
+        .unwrap_or_default()
+}

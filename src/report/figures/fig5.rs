@@ -1,0 +1,114 @@
+//! Fig. 5: directional memory. Parallel read-outs in and out of phase from T (B) and from T′ (C),
+//! the return-point-memory distances between the named states (D), and the mid-cycle distance
+//! d_m of the out-of-phase read-out (E).
+
+use std::path::Path;
+
+use serde_json::{Value, json};
+
+use super::readouts::{
+    PAR_T_IN, PAR_T_OUT, PAR_TP_IN, PAR_TP_OUT, dm_below, minima_json, readout_panel,
+};
+use super::{Figure, Outcome, WriteError, directional};
+use crate::ensemble::experiment::Needs;
+use crate::ensemble::stats::Moments;
+use crate::report::{Panel, Series, write_panel};
+
+/// The figure.
+pub(super) const FIGURE: Figure = Figure {
+    name: "fig5",
+    needs,
+    amps: directional,
+    write,
+};
+
+fn needs() -> Needs {
+    Needs {
+        readouts: vec![PAR_T_IN, PAR_T_OUT, PAR_TP_IN, PAR_TP_OUT],
+        rpm: true,
+        ..Default::default()
+    }
+}
+
+fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
+    write_panel(
+        dir,
+        &readout_panel(
+            o,
+            "fig5B_from_T",
+            "B: parallel read-outs from T (in: solid, out: dashed)",
+            &[(PAR_T_IN, false), (PAR_T_OUT, true)],
+            false,
+        ),
+    )?;
+    write_panel(
+        dir,
+        &readout_panel(
+            o,
+            "fig5C_from_Tprime",
+            "C: parallel read-outs from T' (in: solid, out: dashed)",
+            &[(PAR_TP_IN, false), (PAR_TP_OUT, true)],
+            false,
+        ),
+    )?;
+    write_panel(
+        dir,
+        &readout_panel(
+            o,
+            "fig5E_d_m",
+            "E: out-of-phase read-out from T, mid-cycle distance d_m(T,M)",
+            &[(PAR_T_OUT, false)],
+            true,
+        ),
+    )?;
+    let x = o.config.amps.clone();
+    let na = x.len();
+    type Get = fn(&crate::protocol::RpmDistances) -> f64;
+    let getters: [(&str, Get); 6] = [
+        ("d(T,T')", |d| d.t_tp),
+        ("d(X,Y)", |d| d.x_y),
+        ("d(X,X')", |d| d.x_xp),
+        ("d(Y,Y')", |d| d.y_yp),
+        ("d(X,T'')", |d| d.x_tpp),
+        ("d(Y,T')", |d| d.y_tp),
+    ];
+    let mut series = Vec::new();
+    let mut js = serde_json::Map::new();
+    for (k, (name, g)) in getters.iter().enumerate() {
+        let m: Vec<Moments> = (0..na)
+            .map(|a| {
+                Moments::of(
+                    &o.records
+                        .iter()
+                        .filter_map(|r| r.amps[a].rpm.as_ref().map(g))
+                        .collect::<Vec<_>>(),
+                )
+            })
+            .collect();
+        js.insert(
+            (*name).into(),
+            json!(m.iter().map(|m| m.mean).collect::<Vec<_>>()),
+        );
+        series.push(
+            Series::line(*name, x.clone(), m.iter().map(|m| m.mean).collect())
+                .with_err(m.iter().map(|m| m.sem).collect())
+                .points()
+                .colour(k),
+        );
+    }
+    write_panel(
+        dir,
+        &Panel {
+            name: "fig5D_rpm".into(),
+            title: "D: cycle widths, heights and return-point memory".into(),
+            xlabel: "eps_T".into(),
+            ylabel: "distance".into(),
+            series,
+            log_y: false,
+        },
+    )?;
+    Ok(
+        json!({"rpm": js, "eps_T": x, "d_m_below_eps_T": dm_below(o, &PAR_T_OUT),
+              "readout_minima": minima_json(o, &[PAR_T_IN, PAR_T_OUT, PAR_TP_IN, PAR_TP_OUT])}),
+    )
+}

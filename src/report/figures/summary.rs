@@ -1,0 +1,129 @@
+//! What every figure's summary carries (the headline numbers: ε_hys and ε_irr with bootstrap
+//! intervals, σ_ini, the experiment), and the class fractions per ε_T that the regime panels and
+//! the calibration tables use.
+
+use serde_json::{Value, json};
+
+use crate::ensemble::experiment::Outcome;
+use crate::ensemble::stats::{Crossing, Moments, crossing_with_ci};
+use crate::protocol::CycleClass;
+
+/// The legend label of training amplitude `e`.
+pub(super) fn amp_label(e: f64) -> String {
+    format!("εT={e}")
+}
+
+/// Fractions of realizations per class at each amplitude.
+pub(super) struct Regimes {
+    pub(super) elastic: Vec<f64>,
+    pub(super) period1: Vec<f64>,
+    pub(super) multi: Vec<f64>,
+    pub(super) cycle: Vec<f64>,
+    pub(super) none: Vec<f64>,
+    pub(super) transient: Vec<Moments>,
+    pub(super) max_period: Vec<usize>,
+}
+
+/// The class fractions, transients and longest periods per ε_T.
+pub(super) fn regimes(o: &Outcome) -> Regimes {
+    let na = o.config.amps.len();
+    let n = o.records.len().max(1) as f64;
+    let mut r = Regimes {
+        elastic: vec![0.0; na],
+        period1: vec![0.0; na],
+        multi: vec![0.0; na],
+        cycle: vec![0.0; na],
+        none: vec![0.0; na],
+        transient: Vec::new(),
+        max_period: vec![0; na],
+    };
+    for a in 0..na {
+        let mut tr = Vec::new();
+        for rec in &o.records {
+            let x = &rec.amps[a];
+            match x.class {
+                CycleClass::Elastic => {
+                    r.elastic[a] += 1.0;
+                    r.period1[a] += 1.0;
+                }
+                CycleClass::Plastic1 => r.period1[a] += 1.0,
+                CycleClass::Multi(_) => r.multi[a] += 1.0,
+                CycleClass::None => r.none[a] += 1.0,
+            }
+            if x.class.is_cycle() {
+                r.cycle[a] += 1.0;
+                tr.push(x.transient as f64);
+                r.max_period[a] = r.max_period[a].max(x.period);
+            }
+        }
+        for v in [
+            &mut r.elastic,
+            &mut r.period1,
+            &mut r.multi,
+            &mut r.cycle,
+            &mut r.none,
+        ] {
+            v[a] /= n;
+        }
+        r.transient.push(Moments::of(&tr));
+    }
+    r
+}
+
+/// Binomial standard errors of fractions `p` of `n`.
+pub(super) fn binom_err(p: &[f64], n: usize) -> Vec<f64> {
+    p.iter()
+        .map(|&p| (p * (1.0 - p) / n.max(1) as f64).sqrt())
+        .collect()
+}
+
+fn crossing_json(c: &Crossing) -> Value {
+    json!({"value": c.value, "ci95": [c.lo, c.hi], "resamples": c.resamples,
+           "resamples_without_crossing": c.no_crossing})
+}
+
+/// ε_hys and ε_irr with bootstrap intervals.
+pub fn transitions(o: &Outcome) -> (Crossing, Crossing) {
+    let x = &o.config.amps;
+    let hit = |f: fn(CycleClass) -> bool| -> Vec<Vec<bool>> {
+        o.records
+            .iter()
+            .map(|r| r.amps.iter().map(|a| f(a.class)).collect())
+            .collect()
+    };
+    let seed = o.config.seed;
+    (
+        crossing_with_ci(x, &hit(|c| c == CycleClass::Elastic), 2000, seed ^ 1),
+        crossing_with_ci(x, &hit(|c| c.is_cycle()), 2000, seed ^ 2),
+    )
+}
+
+/// The headline numbers every summary carries.
+pub fn headline(o: &Outcome) -> Value {
+    let (hys, irr) = transitions(o);
+    let s: Vec<f64> = o.records.iter().map(|r| r.sigma_ini).collect();
+    let m = Moments::of(&s);
+    let p = &o.config.params;
+    json!({
+        "size": p.size,
+        "realizations": o.records.len(),
+        "cycles": o.config.cycles,
+        "seed": o.config.seed,
+        "params": p,
+        "preparation": o.config.prep,
+        "preset": crate::model::Preset::matching(p, &o.config.prep).map(|p| p.name()),
+        "amps": o.config.amps,
+        "eps_hys": crossing_json(&hys),
+        "eps_irr": crossing_json(&irr),
+        "sigma_ini": {"mean": m.mean, "sem": m.sem, "ci95": [m.mean - 1.96 * m.sem, m.mean + 1.96 * m.sem]},
+        "wall_seconds": o.seconds,
+    })
+}
+
+/// Class fractions per amplitude (for tables): elastic, period 1, multiperiodic, any cycle, none.
+pub fn class_fractions(o: &Outcome) -> Value {
+    let r = regimes(o);
+    json!({"eps_T": o.config.amps, "elastic": r.elastic, "period1": r.period1, "multi": r.multi,
+           "limit_cycle": r.cycle, "none": r.none,
+           "mean_transient": r.transient.iter().map(|m| m.mean).collect::<Vec<_>>()})
+}
