@@ -39,7 +39,7 @@ fn refusal(p: &Path) -> String {
     } else if n.starts_with("scenario-") {
         match qmep::scenario::Scenario::load(p) {
             Ok(_) => panic!("{n}: accepted, but it is in tests/invalid"),
-            Err(e) => e,
+            Err(e) => e.to_string(),
         }
     } else if n.starts_with("config-") {
         match qmep::config::Config::load(p) {

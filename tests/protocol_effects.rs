@@ -27,7 +27,7 @@ fn experiment(amps: Vec<f64>, realizations: usize, cycles: usize, needs: Needs) 
         readout_amps: (1..=16).map(|k| k as f64 * 0.005).collect(),
         needs,
     };
-    run_experiment(&cfg, Shard::WHOLE, false).unwrap()
+    run_experiment(&cfg, Shard::WHOLE, &()).unwrap()
 }
 
 /// Mean d_st (or d_m) curve of read-out `idx` at amplitude index `a`.

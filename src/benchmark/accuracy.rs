@@ -12,10 +12,13 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::ensemble::Progress;
 use crate::ensemble::Shard;
-use crate::ensemble::experiment::{Config, Needs, Outcome, ReadoutSpec, Start, run_experiment};
+use crate::ensemble::experiment::{
+    Config, Needs, Outcome, ReadoutSpec, RunError, Start, run_experiment,
+};
 use crate::ensemble::stats::{Crossing, crossing_with_ci};
-use crate::model::{ModelError, ModelParams, Preparation};
+use crate::model::{ModelParams, Preparation};
 use crate::preisach::Preisach;
 use crate::protocol::{CycleClass, Phase, ReadoutKind};
 
@@ -212,8 +215,8 @@ fn shift(v: &Crossing, reference: &Crossing) -> Shift {
 pub fn run(
     spec: &AccuracySpec,
     variants: &[Variant],
-    progress: bool,
-) -> Result<AccuracyReport, ModelError> {
+    progress: &dyn Progress,
+) -> Result<AccuracyReport, RunError> {
     let base = ModelParams::with_size(spec.size);
     let t = Instant::now();
     let reference = run_experiment(

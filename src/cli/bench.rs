@@ -210,7 +210,11 @@ fn accuracy(a: AccuracyArgs) -> Result<(), CliError> {
     variants.push(Variant::Cycles(a.cycles / 10));
     variants.push(Variant::Preisach);
     let show = !a.json && std::io::IsTerminal::is_terminal(&std::io::stderr());
-    let rep = run(&spec, &variants, show)?;
+    let rep = run(
+        &spec,
+        &variants,
+        &super::progress::Bar::new("realizations", show),
+    )?;
     let series: Vec<Series> = rep
         .rows
         .iter()

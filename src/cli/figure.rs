@@ -158,15 +158,15 @@ pub fn config_for(args: &FigureArgs, names: &[&str]) -> Result<Config, CliError>
 /// Writes the figures `names` from a complete outcome into `out` (a subdirectory per figure
 /// when there are several).
 pub fn write_figures(names: &[&str], o: &Outcome, out: &Path) -> Result<(), CliError> {
-    ensure_dir(out).map_err(|e| CliError::run(e.to_string()))?;
+    ensure_dir(out).map_err(CliError::run)?;
     for n in names {
         let dir = if names.len() > 1 {
             out.join(n)
         } else {
             out.to_path_buf()
         };
-        ensure_dir(&dir).map_err(|e| CliError::run(e.to_string()))?;
-        let s = figures::write_figure(n, o, &dir).map_err(|e| CliError::run(e.to_string()))?;
+        ensure_dir(&dir).map_err(CliError::run)?;
+        let s = figures::write_figure(n, o, &dir).map_err(CliError::run)?;
         eprintln!(
             "{n}: wrote {} (eps_hys {}, eps_irr {})",
             dir.display(),
@@ -188,7 +188,7 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
         Some(s) => Shard::parse(s).map_err(CliError::input)?,
         None => Shard::WHOLE,
     };
-    ensure_dir(&args.out).map_err(|e| CliError::input(e.to_string()))?;
+    ensure_dir(&args.out).map_err(CliError::input)?;
     let (o, journal) = run_journaled(&args, &args.name, &cfg, shard)?;
     if args.shard.is_some() {
         let path = args
@@ -199,7 +199,7 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
             shard,
             outcome: o,
         };
-        write_json(&path, &f).map_err(|e| CliError::run(e.to_string()))?;
+        write_json(&path, &f).map_err(CliError::run)?;
         eprintln!("wrote {}", path.display());
         return finish(journal);
     }
@@ -231,8 +231,7 @@ fn run_journaled(
         }
     }
     note_other_journals(&args.out, &path);
-    let (journal, done) =
-        Journal::open(&path, label, cfg, shard).map_err(|e| CliError::run(e.to_string()))?;
+    let (journal, done) = Journal::open(&path, label, cfg, shard).map_err(CliError::run)?;
     let total = shard.range(cfg.realizations).len();
     if !done.is_empty() {
         eprintln!(
@@ -243,7 +242,8 @@ fn run_journaled(
     }
     let stop = Interrupt::install()
         .map_err(|e| CliError::run(format!("cannot install the Ctrl-C handler: {e}")))?;
-    match run_resumable(cfg, shard, !args.no_progress, Some((&journal, done)), &stop) {
+    let bar = super::progress::Bar::new("realizations", !args.no_progress);
+    match run_resumable(cfg, shard, &bar, Some((&journal, done)), &stop) {
         Ok(o) => Ok((o, journal)),
         Err(RunError::Interrupted { done, total }) => Err(CliError {
             message: format!(
@@ -254,7 +254,8 @@ fn run_journaled(
             code: EXIT_INTERRUPTED,
         }),
         Err(RunError::Model(e)) => Err(e.into()),
-        Err(RunError::Journal(e)) => Err(CliError::run(e.to_string())),
+        Err(RunError::Amplitude(e)) => Err(CliError::input(e)),
+        Err(RunError::Journal(e)) => Err(CliError::run(e)),
     }
 }
 
@@ -276,7 +277,7 @@ fn note_other_journals(dir: &Path, mine: &Path) {
 
 /// Removes the journal of a run whose results are written.
 fn finish(journal: Journal) -> Result<(), CliError> {
-    journal.remove().map_err(|e| CliError::run(e.to_string()))
+    journal.remove().map_err(CliError::run)
 }
 
 /// One calibration variant: a label and the flags it overrides.
@@ -319,7 +320,7 @@ fn calibration(args: &FigureArgs) -> Result<(), CliError> {
         0.0175, 0.02, 0.0225, 0.025, 0.0275, 0.03, 0.055, 0.06, 0.0625, 0.065, 0.0675, 0.07,
         0.0725, 0.075, 0.08, 0.09, 0.1, 0.11,
     ];
-    ensure_dir(&args.out).map_err(|e| CliError::input(e.to_string()))?;
+    ensure_dir(&args.out).map_err(CliError::input)?;
     let mut rows = Vec::new();
     let mut table = Vec::new();
     let mut md = String::from(

@@ -224,8 +224,7 @@ pub fn run(args: GraphArgs) -> Result<(), CliError> {
     let text = lines.join("\n");
     match &args.out {
         Some(path) => {
-            crate::io::write_atomic_with(path, |w| write(w))
-                .map_err(|e| CliError::run(e.to_string()))?;
+            crate::io::write_atomic_with(path, |w| write(w)).map_err(CliError::run)?;
             println!("{text}\n  written to {}", path.display());
         }
         None => {

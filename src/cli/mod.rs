@@ -7,6 +7,7 @@ pub mod figure;
 pub mod graph;
 pub mod merge;
 pub mod model_args;
+pub mod progress;
 pub mod replay;
 pub mod state;
 pub mod train;
@@ -55,18 +56,18 @@ pub struct CliError {
 }
 
 impl CliError {
-    /// Bad input from the user (exit code 2).
-    pub fn input(msg: impl Into<String>) -> Self {
+    /// Bad input from the user (exit code 2): a message or an error.
+    pub fn input(msg: impl std::fmt::Display) -> Self {
         CliError {
-            message: msg.into(),
+            message: msg.to_string(),
             code: 2,
         }
     }
 
-    /// A run that failed (exit code 1).
-    pub fn run(msg: impl Into<String>) -> Self {
+    /// A run that failed (exit code 1): a message or an error.
+    pub fn run(msg: impl std::fmt::Display) -> Self {
         CliError {
-            message: msg.into(),
+            message: msg.to_string(),
             code: 1,
         }
     }
@@ -87,6 +88,17 @@ impl From<crate::protocol::ProtocolError> for CliError {
         match e {
             crate::protocol::ProtocolError::Model(m) => m.into(),
             crate::protocol::ProtocolError::Amplitude(a) => CliError::input(a.to_string()),
+        }
+    }
+}
+
+impl From<crate::ensemble::experiment::RunError> for CliError {
+    fn from(e: crate::ensemble::experiment::RunError) -> Self {
+        use crate::ensemble::experiment::RunError;
+        match e {
+            RunError::Model(m) => m.into(),
+            RunError::Amplitude(a) => CliError::input(a.to_string()),
+            other => CliError::run(other.to_string()),
         }
     }
 }

@@ -163,8 +163,7 @@ fn emit(
     out: Option<&PathBuf>,
 ) -> Result<(), CliError> {
     if let Some(path) = out {
-        return state::save_with(path, st, format, pretty)
-            .map_err(|e| CliError::run(e.to_string()));
+        return state::save_with(path, st, format, pretty).map_err(CliError::run);
     }
     let stdout = std::io::stdout();
     let mut w = PipeAware {

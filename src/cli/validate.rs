@@ -9,7 +9,7 @@ use crate::protocol::check_amplitude;
 /// Checks a driving amplitude flag with the one amplitude rule
 /// ([`crate::protocol::check_amplitude`]).
 pub fn amplitude(flag: &str, a: f64, params: &ModelParams) -> Result<f64, CliError> {
-    check_amplitude(flag, a, params.scale()).map_err(|e| CliError::input(e.to_string()))
+    check_amplitude(flag, a, params.scale()).map_err(CliError::input)
 }
 
 /// Checks a cycle count: at least one.

@@ -1,227 +1,47 @@
-//! One ensemble experiment: prepare each realization, train it at every amplitude, and measure
-//! at the trained state only what the figures asked for ([`Needs`]). Per-realization records
-//! are kept in realization order; integer histograms are pooled per amplitude. Shards of an
-//! experiment merge into exactly the unsharded result.
+//! Running an ensemble experiment ([`Config`]): prepare each realization, train it at every
+//! amplitude, and measure at the trained state only what the figures asked for ([`Needs`]).
+//! Per-realization records are kept in realization order; integer histograms are pooled per
+//! amplitude. Shards of an experiment merge into exactly the unsharded result.
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use serde::{Deserialize, Serialize};
-
 use super::journal::{Entry, Journal, JournalError};
-use super::{Shard, progress, realization_seed, run_until};
+use super::{Progress, Shard, realization_seed, run_until};
 use crate::io::Interrupt;
-use crate::model::{Lattice, ModelError, ModelParams, NoObserver, Physics, Preparation, prepare};
+use crate::model::{Lattice, ModelError, NoObserver, Physics, prepare};
 use crate::observe::{AvalancheSizes, BranchMeans, LoopTrace, StateHistograms};
 use crate::protocol::{
-    CycleClass, Phase, ReadoutKind, ReadoutPoint, RpmDistances, full_cycle, half_cycle,
-    named_states, readout::readout, train_fixed,
+    AmplitudeError, Phase, check_amplitude, full_cycle, half_cycle, named_states, readout::readout,
+    train_fixed,
 };
 
-/// Where a read-out starts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Start {
-    /// The trained state T.
-    T,
-    /// T′: T after an in-phase half cycle.
-    TPrime,
-    /// T̃: T after an out-of-phase half cycle.
-    TTilde,
-}
-
-impl Start {
-    /// Short name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Start::T => "T",
-            Start::TPrime => "T'",
-            Start::TTilde => "T~",
-        }
-    }
-}
-
-/// One read-out protocol.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub struct ReadoutSpec {
-    /// Starting state.
-    pub from: Start,
-    /// Sequential or parallel.
-    pub kind: ReadoutKind,
-    /// Phase of the read-out cycles.
-    pub phase: Phase,
-}
-
-/// What to measure at each trained state.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-pub struct Needs {
-    /// Read-outs, in this order in the records.
-    pub readouts: Vec<ReadoutSpec>,
-    /// The named states and their RPM distances.
-    pub rpm: bool,
-    /// Cell averages at T and T′.
-    pub means: bool,
-    /// Pooled histograms of σ±, x± at T and T′.
-    pub histograms: bool,
-    /// Pooled avalanche sizes over one cycle at T.
-    pub avalanches: bool,
-    /// The stress–strain loop of realization 0 (one cycle from T).
-    pub loop_trace: bool,
-}
-
-impl Needs {
-    /// The union of two sets of needs (read-outs deduplicated, order kept).
-    pub fn union(&self, o: &Needs) -> Needs {
-        let mut r = self.readouts.clone();
-        for s in &o.readouts {
-            if !r.contains(s) {
-                r.push(*s);
-            }
-        }
-        Needs {
-            readouts: r,
-            rpm: self.rpm || o.rpm,
-            means: self.means || o.means,
-            histograms: self.histograms || o.histograms,
-            avalanches: self.avalanches || o.avalanches,
-            loop_trace: self.loop_trace || o.loop_trace,
-        }
-    }
-
-    /// Index of a read-out in the records.
-    pub fn readout_index(&self, s: &ReadoutSpec) -> Option<usize> {
-        self.readouts.iter().position(|x| x == s)
-    }
-}
-
-/// Everything that determines an experiment's result.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Config {
-    /// Model parameters.
-    pub params: ModelParams,
-    /// Preparation.
-    pub prep: Preparation,
-    /// Master seed; realization k uses [`realization_seed`]`(seed, k)`.
-    pub seed: u64,
-    /// Realizations in the whole ensemble.
-    pub realizations: usize,
-    /// Training budget 𝒩_T.
-    pub cycles: usize,
-    /// Training amplitudes ε_T, increasing.
-    pub amps: Vec<f64>,
-    /// Read-out amplitudes ε_R, increasing.
-    pub readout_amps: Vec<f64>,
-    /// Measurements.
-    pub needs: Needs,
-}
-
-/// The result of one realization at one amplitude.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct AmpRecord {
-    /// Limit-cycle class.
-    pub class: CycleClass,
-    /// Transient (cycles).
-    pub transient: usize,
-    /// Period (0 if none).
-    pub period: usize,
-    /// Slips per cycle on the limit cycle.
-    pub slips_per_cycle: f64,
-    /// Cycles run.
-    pub cycles_run: usize,
-    /// Read-out curves, in the order of `Needs::readouts`.
-    pub readouts: Vec<Vec<ReadoutPoint>>,
-    /// RPM distances.
-    pub rpm: Option<RpmDistances>,
-    /// Averages at T.
-    pub means_t: Option<BranchMeans>,
-    /// Averages at T′.
-    pub means_tp: Option<BranchMeans>,
-}
-
-/// One realization.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Record {
-    /// Realization index.
-    pub index: usize,
-    /// Its landscape seed.
-    pub seed: u64,
-    /// σ_ini of the prepared glass.
-    pub sigma_ini: f64,
-    /// Per training amplitude.
-    pub amps: Vec<AmpRecord>,
-    /// Stress–strain loops (one per amplitude; realization 0 only, when asked).
-    pub loops: Option<Vec<LoopTrace>>,
-}
-
-/// Pooled integer counts per amplitude.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-pub struct Pool {
-    /// Histograms at T.
-    pub hist_t: Option<StateHistograms>,
-    /// Histograms at T′.
-    pub hist_tp: Option<StateHistograms>,
-    /// Avalanche sizes over one cycle at T.
-    pub avalanches: Option<AvalancheSizes>,
-}
-
-impl Pool {
-    fn merge(&mut self, o: &Pool) {
-        fn m<T: Clone>(a: &mut Option<T>, b: &Option<T>, f: impl Fn(&mut T, &T)) {
-            match (a.as_mut(), b) {
-                (Some(x), Some(y)) => f(x, y),
-                (None, Some(y)) => *a = Some(y.clone()),
-                _ => {}
-            }
-        }
-        m(&mut self.hist_t, &o.hist_t, |x, y| x.merge(y));
-        m(&mut self.hist_tp, &o.hist_tp, |x, y| x.merge(y));
-        m(&mut self.avalanches, &o.avalanches, |x, y| x.merge(y));
-    }
-}
-
-/// The result of an experiment or of one shard of it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Outcome {
-    /// The experiment.
-    pub config: Config,
-    /// Records, in realization order.
-    pub records: Vec<Record>,
-    /// Pooled counts per amplitude.
-    pub pools: Vec<Pool>,
-    /// Wall time in seconds (summed over shards; not part of the comparison in tests).
-    pub seconds: f64,
-}
-
-impl Outcome {
-    /// Whether every realization is present.
-    pub fn is_complete(&self) -> bool {
-        self.records.len() == self.config.realizations
-            && self.records.iter().enumerate().all(|(k, r)| r.index == k)
-    }
-}
+pub use super::record::{AmpRecord, Outcome, Pool, Record};
+pub use super::spec::{Config, Needs, ReadoutSpec, Start};
 
 /// Runs the realizations of `shard` of the experiment in parallel.
 pub fn run_experiment(
     cfg: &Config,
     shard: Shard,
-    show_progress: bool,
-) -> Result<Outcome, ModelError> {
-    run_resumable(cfg, shard, show_progress, None, &Interrupt::detached()).map_err(|e| match e {
-        RunError::Model(m) => m,
-        RunError::Journal(_) | RunError::Interrupted { .. } => {
-            unreachable!("no journal and no interrupt")
-        }
-    })
+    progress: &dyn Progress,
+) -> Result<Outcome, RunError> {
+    run_resumable(cfg, shard, progress, None, &Interrupt::detached())
 }
 
-/// Why a resumable run stopped without a result.
-#[derive(Debug)]
+/// Why a run stopped without a result.
+#[derive(Debug, thiserror::Error)]
 pub enum RunError {
     /// A realization failed.
-    Model(ModelError),
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// An amplitude of the experiment is not a driving amplitude.
+    #[error(transparent)]
+    Amplitude(#[from] AmplitudeError),
     /// The journal could not be written.
+    #[error(transparent)]
     Journal(JournalError),
     /// Stopped by the interrupt; `done` of `total` realizations are in the journal.
+    #[error("interrupted with {done} of {total} realizations finished")]
     Interrupted {
         /// Realizations finished (in this run and earlier ones).
         done: usize,
@@ -230,28 +50,19 @@ pub enum RunError {
     },
 }
 
-impl From<ModelError> for RunError {
-    fn from(e: ModelError) -> Self {
-        RunError::Model(e)
-    }
+/// Why shard outcomes do not merge.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum MergeError {
+    /// Nothing to merge.
+    #[error("no shards to merge")]
+    Empty,
+    /// The shards come from different experiments.
+    #[error("the shards come from different experiments (their configs differ)")]
+    DifferentExperiments,
+    /// A realization is in two shards.
+    #[error("realization {0} appears in two shards")]
+    Duplicate(usize),
 }
-
-impl std::fmt::Display for RunError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            RunError::Model(e) => e.fmt(f),
-            RunError::Journal(e) => e.fmt(f),
-            RunError::Interrupted { done, total } => {
-                write!(
-                    f,
-                    "interrupted with {done} of {total} realizations finished"
-                )
-            }
-        }
-    }
-}
-
-impl std::error::Error for RunError {}
 
 /// Runs the realizations of `shard` that `journal` does not hold yet, appending each one to it
 /// as it finishes, and stops starting new ones once `stop` is set. `done` holds what the journal
@@ -260,13 +71,16 @@ impl std::error::Error for RunError {}
 pub fn run_resumable(
     cfg: &Config,
     shard: Shard,
-    show_progress: bool,
+    progress: &dyn Progress,
     journal: Option<(&Journal, BTreeMap<usize, Entry>)>,
     stop: &Interrupt,
 ) -> Result<Outcome, RunError> {
     let phys = Physics::new(cfg.params)?;
-    for &a in cfg.amps.iter().chain(&cfg.readout_amps) {
-        cfg.params.check_strain("amplitude", a)?;
+    for &a in &cfg.amps {
+        check_amplitude("training amplitude", a, cfg.params.scale())?;
+    }
+    for &a in &cfg.readout_amps {
+        check_amplitude("read-out amplitude", a, cfg.params.scale())?;
     }
     let range = shard.range(cfg.realizations);
     let (journal, mut done) = match journal {
@@ -275,8 +89,7 @@ pub fn run_resumable(
     };
     done.retain(|k, _| range.contains(k));
     let todo: Vec<usize> = range.clone().filter(|k| !done.contains_key(k)).collect();
-    let bar = progress(range.len() as u64, "realizations", show_progress);
-    bar.set_position(done.len() as u64);
+    progress.start(range.len() as u64, done.len() as u64);
     let t0 = std::time::Instant::now();
     let job = |k: usize| -> Result<Entry, RunError> {
         let (record, pools) = realization(cfg, &phys, k)?;
@@ -286,8 +99,9 @@ pub fn run_resumable(
         }
         Ok(e)
     };
-    let fresh = run_until(&todo, job, &bar, stop)?;
-    bar.finish_and_clear();
+    let fresh = run_until(&todo, job, progress, stop);
+    progress.end();
+    let fresh = fresh?;
     done.extend(fresh);
     if done.len() < range.len() {
         return Err(RunError::Interrupted {
@@ -312,12 +126,10 @@ pub fn run_resumable(
 }
 
 /// Merges shard outcomes of the same experiment (in any order) into one.
-pub fn merge(mut parts: Vec<Outcome>) -> Result<Outcome, String> {
-    let first = parts.first().ok_or("no shards to merge")?.config.clone();
-    for p in &parts {
-        if p.config != first {
-            return Err("the shards come from different experiments (their configs differ)".into());
-        }
+pub fn merge(mut parts: Vec<Outcome>) -> Result<Outcome, MergeError> {
+    let first = parts.first().ok_or(MergeError::Empty)?.config.clone();
+    if parts.iter().any(|p| p.config != first) {
+        return Err(MergeError::DifferentExperiments);
     }
     parts.sort_by_key(|p| p.records.first().map(|r| r.index).unwrap_or(usize::MAX));
     let mut pools = vec![Pool::default(); first.amps.len()];
@@ -332,7 +144,7 @@ pub fn merge(mut parts: Vec<Outcome>) -> Result<Outcome, String> {
     }
     for w in records.windows(2) {
         if w[1].index <= w[0].index {
-            return Err(format!("realization {} appears in two shards", w[1].index));
+            return Err(MergeError::Duplicate(w[1].index));
         }
     }
     Ok(Outcome {
@@ -470,6 +282,8 @@ fn measure(
 mod tests {
     use super::super::journal;
     use super::*;
+    use crate::model::{ModelParams, Preparation};
+    use crate::protocol::ReadoutKind;
 
     pub(crate) fn small(needs: Needs) -> Config {
         Config {
@@ -514,11 +328,11 @@ mod tests {
     #[test]
     fn shards_merge_into_the_unsharded_result() {
         let cfg = small(all_needs());
-        let whole = run_experiment(&cfg, Shard::WHOLE, false).unwrap();
+        let whole = run_experiment(&cfg, Shard::WHOLE, &()).unwrap();
         assert!(whole.is_complete());
         let parts: Vec<Outcome> = (1..=3)
             .rev()
-            .map(|k| run_experiment(&cfg, Shard { index: k, count: 3 }, false).unwrap())
+            .map(|k| run_experiment(&cfg, Shard { index: k, count: 3 }, &()).unwrap())
             .collect();
         let mut merged = merge(parts).unwrap();
         merged.seconds = whole.seconds;
@@ -532,7 +346,7 @@ mod tests {
     #[test]
     fn an_interrupted_run_resumes_from_its_journal_without_recomputing() {
         let cfg = small(all_needs());
-        let whole = run_experiment(&cfg, Shard::WHOLE, false).unwrap();
+        let whole = run_experiment(&cfg, Shard::WHOLE, &()).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("j.jsonl");
         // Stopped before anything ran: nothing is computed, nothing but the header written.
@@ -540,14 +354,14 @@ mod tests {
         stop.trigger();
         let (j, done) = Journal::open(&path, "t", &cfg, Shard::WHOLE).unwrap();
         assert!(done.is_empty());
-        let e = run_resumable(&cfg, Shard::WHOLE, false, Some((&j, done)), &stop).unwrap_err();
+        let e = run_resumable(&cfg, Shard::WHOLE, &(), Some((&j, done)), &stop).unwrap_err();
         assert!(
             matches!(e, RunError::Interrupted { done: 0, total: 6 }),
             "{e}"
         );
         // A full run through the journal.
         let go = Interrupt::detached();
-        let full = run_resumable(&cfg, Shard::WHOLE, false, Some((&j, BTreeMap::new())), &go);
+        let full = run_resumable(&cfg, Shard::WHOLE, &(), Some((&j, BTreeMap::new())), &go);
         assert_eq!(full.unwrap().records, whole.records);
         drop(j);
         // Keep the header and three realizations, plus half of a fourth line, as a kill during
@@ -561,7 +375,7 @@ mod tests {
         std::fs::write(&path, &cut).unwrap();
         let (j, done) = Journal::open(&path, "t", &cfg, Shard::WHOLE).unwrap();
         assert_eq!(done.len(), 3);
-        let mut resumed = run_resumable(&cfg, Shard::WHOLE, false, Some((&j, done)), &go).unwrap();
+        let mut resumed = run_resumable(&cfg, Shard::WHOLE, &(), Some((&j, done)), &go).unwrap();
         resumed.seconds = whole.seconds;
         assert_eq!(resumed, whole);
         drop(j);
@@ -605,7 +419,7 @@ mod tests {
     #[test]
     fn only_what_is_needed_is_measured() {
         let cfg = small(Needs::default());
-        let o = run_experiment(&cfg, Shard { index: 1, count: 3 }, false).unwrap();
+        let o = run_experiment(&cfg, Shard { index: 1, count: 3 }, &()).unwrap();
         let a = &o.records[0].amps[0];
         assert!(a.readouts.is_empty() && a.rpm.is_none() && a.means_t.is_none());
         assert!(o.pools[0].hist_t.is_none());
@@ -614,15 +428,11 @@ mod tests {
 
     #[test]
     fn merging_different_experiments_fails() {
-        let a = run_experiment(
-            &small(Needs::default()),
-            Shard { index: 1, count: 3 },
-            false,
-        )
-        .unwrap();
+        let a =
+            run_experiment(&small(Needs::default()), Shard { index: 1, count: 3 }, &()).unwrap();
         let mut c = small(Needs::default());
         c.seed = 12;
-        let b = run_experiment(&c, Shard { index: 2, count: 3 }, false).unwrap();
+        let b = run_experiment(&c, Shard { index: 2, count: 3 }, &()).unwrap();
         assert!(merge(vec![a.clone(), b]).is_err());
         assert!(merge(vec![a.clone(), a]).is_err(), "a shard twice");
     }

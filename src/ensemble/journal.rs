@@ -22,7 +22,8 @@ use std::sync::Mutex;
 use serde::{Deserialize, Serialize};
 
 use super::Shard;
-use super::experiment::{Config, Pool, Record};
+use super::record::{Pool, Record};
+use super::spec::Config;
 
 /// Version of the journal format.
 pub const JOURNAL_VERSION: u32 = 1;

@@ -5,11 +5,12 @@
 
 pub mod experiment;
 pub mod journal;
+pub mod record;
+pub mod spec;
 pub mod stats;
 
 use std::ops::Range;
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -22,6 +23,11 @@ pub fn realization_seed(master: u64, index: usize) -> u64 {
         mix64(master ^ 0x5171_6d65_7065_6e73) ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15),
     )
 }
+
+/// A shard that is not "K/N" with 1 ≤ K ≤ N.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("shard {0:?}: expected K/N with 1 ≤ K ≤ N, e.g. 3/8")]
+pub struct ShardError(pub String);
 
 /// Shard K of N (1-based): a contiguous block of the realizations.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -37,8 +43,8 @@ impl Shard {
     pub const WHOLE: Shard = Shard { index: 1, count: 1 };
 
     /// Parses "K/N" with 1 ≤ K ≤ N.
-    pub fn parse(s: &str) -> Result<Shard, String> {
-        let bad = || format!("shard {s:?}: expected K/N with 1 ≤ K ≤ N, e.g. 3/8");
+    pub fn parse(s: &str) -> Result<Shard, ShardError> {
+        let bad = || ShardError(s.to_string());
         let (k, n) = s.split_once('/').ok_or_else(bad)?;
         let k: usize = k.trim().parse().map_err(|_| bad())?;
         let n: usize = n.trim().parse().map_err(|_| bad())?;
@@ -56,23 +62,20 @@ impl Shard {
     }
 }
 
-/// A progress bar on stderr with a time estimate; hidden when stderr is not a terminal or
-/// `show` is false.
-pub fn progress(len: u64, label: &str, show: bool) -> ProgressBar {
-    let target = if show {
-        ProgressDrawTarget::stderr()
-    } else {
-        ProgressDrawTarget::hidden()
-    };
-    let pb = ProgressBar::with_draw_target(Some(len), target);
-    if let Ok(style) = ProgressStyle::with_template(
-        "{msg} [{elapsed_precise}] {wide_bar} {pos}/{len} (ETA {eta_precise})",
-    ) {
-        pb.set_style(style);
-    }
-    pb.set_message(label.to_string());
-    pb
+/// Receives an ensemble run's progress. Called from the worker threads, so it takes `&self`: the
+/// CLI implements it with a progress bar, a test or a headless caller with `()`.
+pub trait Progress: Sync {
+    /// The run covers `total` realizations, of which `done` were finished before it started (read
+    /// back from a journal).
+    fn start(&self, _total: u64, _done: u64) {}
+    /// One more realization finished.
+    fn finished_one(&self) {}
+    /// The run is over, complete or interrupted.
+    fn end(&self) {}
 }
+
+/// No progress report.
+impl Progress for () {}
 
 /// Runs `job(k)` for every realization k of `indices`, in parallel, until `stop` is set: from
 /// then on no new realization starts (the running ones finish). Returns the finished ones as
@@ -80,7 +83,7 @@ pub fn progress(len: u64, label: &str, show: bool) -> ProgressBar {
 pub fn run_until<T, E, F>(
     indices: &[usize],
     job: F,
-    bar: &ProgressBar,
+    progress: &dyn Progress,
     stop: &Interrupt,
 ) -> Result<Vec<(usize, T)>, E>
 where
@@ -95,7 +98,7 @@ where
                 return None;
             }
             let r = job(k);
-            bar.inc(1);
+            progress.finished_one();
             Some(r)
         })
         .collect();
@@ -151,7 +154,6 @@ mod tests {
             let o = crate::protocol::train(&mut lat, 0.05, 300, &mut crate::model::NoObserver)?;
             Ok(lat.hash() ^ o.total_slips)
         };
-        let bar = ProgressBar::hidden();
         let one = rayon::ThreadPoolBuilder::new()
             .num_threads(1)
             .build()
@@ -162,8 +164,8 @@ mod tests {
             .unwrap();
         let all: Vec<usize> = (0..12).collect();
         let go = Interrupt::detached();
-        let a = one.install(|| run_until(&all, job, &bar, &go)).unwrap();
-        let b = three.install(|| run_until(&all, job, &bar, &go)).unwrap();
+        let a = one.install(|| run_until(&all, job, &(), &go)).unwrap();
+        let b = three.install(|| run_until(&all, job, &(), &go)).unwrap();
         assert_eq!(a, b);
     }
 }

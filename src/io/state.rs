@@ -317,7 +317,7 @@ pub fn parse_state(
     }
     let st: StateFile = parse(format, src, file)?;
     check_header(Some(&st.format), Some(st.version), file)?;
-    validate(&st).map_err(|m| Diagnostic::new(m).in_file(file))?;
+    validate(&st).map_err(|e| Diagnostic::new(e.to_string()).in_file(file))?;
     Ok(st)
 }
 
@@ -362,41 +362,240 @@ fn check_header(
     }
 }
 
+/// Why the contents of a state file cannot be used: a schema check ([`validate`]) or the
+/// rebuilt lattice disagreeing with the file ([`restore`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StateError {
+    /// Invalid model parameters.
+    #[error("params: {0}")]
+    Params(ModelError),
+    /// An invalid preparation.
+    #[error("preparation: {0}")]
+    Preparation(ModelError),
+    /// Units of another engine.
+    #[error(
+        "units {found:?} differ from this build's {expected:?}: the file was written by an \
+         incompatible engine"
+    )]
+    Units {
+        /// The file's.
+        found: Units,
+        /// This build's.
+        expected: Units,
+    },
+    /// A training amplitude that is not a finite number ≥ 0.
+    #[error("training.amplitude = {0}: expected a finite number ≥ 0")]
+    TrainingAmplitude(f64),
+    /// A per-cell list of the wrong length.
+    #[error("`{field}` has {got} entries, expected {want} (size² for size = {size})")]
+    Length {
+        /// The list.
+        field: &'static str,
+        /// Its length.
+        got: usize,
+        /// size².
+        want: usize,
+        /// The lattice side.
+        size: usize,
+    },
+    /// A strain the engine cannot represent.
+    #[error(
+        "`strain` = {} is outside the range the engine represents at λ = {}: |ε| < {}",
+        num(*.strain),
+        num(*.lambda),
+        num(*.max)
+    )]
+    StrainRange {
+        /// The strain.
+        strain: f64,
+        /// The threshold scale.
+        lambda: f64,
+        /// The largest representable strain.
+        max: f64,
+    },
+    /// A float that is not the value of its exact integer.
+    #[error(
+        "`{name}` = {} disagrees with its exact value in `{fixed_name}` ({}): the file was \
+         edited or damaged",
+        num(*.float),
+        num(*.from_fixed)
+    )]
+    Disagrees {
+        /// The float's field.
+        name: String,
+        /// Its value.
+        float: f64,
+        /// The integer's field.
+        fixed_name: &'static str,
+        /// The integer's value as a float.
+        from_fixed: f64,
+    },
+    /// A hash that is not the configuration's.
+    #[error("`hash` = {found} does not match the configuration `ell` (its hash is {computed})")]
+    Hash {
+        /// The file's.
+        found: u64,
+        /// The configuration's.
+        computed: u64,
+    },
+    /// The lists of one cell's landscape differ in length.
+    #[error(
+        "`{field}` has {got} entries but `sigma_plus` has {want}: every list of a cell covers \
+         the same branches"
+    )]
+    BranchLists {
+        /// The list.
+        field: String,
+        /// Its length.
+        got: usize,
+        /// The length of `sigma_plus`.
+        want: usize,
+    },
+    /// A cell listing no branch or absurdly many.
+    #[error("`{field}` lists {count} branches: expected from 1 to {MAX_BRANCHES_PER_CELL}")]
+    BranchCount {
+        /// The list.
+        field: String,
+        /// Its length.
+        count: usize,
+    },
+    /// Branch indices out of range.
+    #[error("`{field}` = {first}: the branches {first}..={last} are out of range")]
+    BranchRange {
+        /// The field.
+        field: String,
+        /// First branch listed.
+        first: i64,
+        /// Last branch listed.
+        last: i64,
+    },
+    /// Listed branches that miss ℓ = 0 or the current branch.
+    #[error(
+        "`{field}` covers branches {first}..={last}, which must include ℓ = 0 and the current \
+         branch ell[{cell}] = {ell}"
+    )]
+    BranchCover {
+        /// The field.
+        field: String,
+        /// First branch listed.
+        first: i64,
+        /// Last branch listed.
+        last: i64,
+        /// The cell.
+        cell: usize,
+        /// Its current branch.
+        ell: i64,
+    },
+    /// More branches than the cap.
+    #[error(
+        "the landscape lists {total} branches, over the branch cap of {cap}; raise \
+         params.branch_cap"
+    )]
+    BranchCap {
+        /// Branches listed.
+        total: i64,
+        /// The cap.
+        cap: u64,
+    },
+    /// The glass could not be prepared.
+    #[error("cannot prepare the glass: {0}")]
+    Prepare(ModelError),
+    /// The prepared glass is not the file's.
+    #[error(
+        "the residual stress of cell {cell} differs from the glass prepared from (params, seed \
+         = {seed}, preparation): the seed or parameters were edited, or the file was written by \
+         an incompatible engine"
+    )]
+    ResidualStress {
+        /// The first differing cell.
+        cell: usize,
+        /// The seed.
+        seed: u64,
+    },
+    /// The preparation report is not the file's.
+    #[error(
+        "`prep_report` differs from the glass prepared from (params, seed = {0}, preparation): \
+         the seed or parameters were edited, or the file was written by an incompatible engine"
+    )]
+    PrepReport(u64),
+    /// A listed branch could not be drawn.
+    #[error("drawing branch {branch} of cell {cell}: {error}")]
+    Draw {
+        /// The cell.
+        cell: usize,
+        /// The branch.
+        branch: i32,
+        /// Why.
+        error: ModelError,
+    },
+    /// A listed branch is not the landscape's.
+    #[error(
+        "branch ℓ = {branch} of cell {cell} in the file differs from the landscape of seed \
+         {seed}: the file was edited or written by an incompatible engine"
+    )]
+    Branch {
+        /// The cell.
+        cell: usize,
+        /// The branch.
+        branch: i32,
+        /// The seed.
+        seed: u64,
+    },
+    /// The configuration could not be set.
+    #[error("cannot set the configuration: {0}")]
+    Configuration(ModelError),
+    /// The strain could not be set.
+    #[error(transparent)]
+    Strain(ModelError),
+    /// A local stress is not the one the configuration gives.
+    #[error(
+        "the stress of cell {0} in the file differs from the one the configuration gives: the \
+         file was edited or written by an incompatible engine"
+    )]
+    Stress(usize),
+    /// The macroscopic stress is not the configuration's.
+    #[error("`macro_stress` = {file} differs from the configuration's {rebuilt}")]
+    MacroStress {
+        /// The file's.
+        file: f64,
+        /// The rebuilt lattice's.
+        rebuilt: f64,
+    },
+    /// The rebuilt configuration's hash is not the file's.
+    #[error("`hash` differs from the rebuilt configuration's")]
+    RebuiltHash,
+}
+
 /// Largest number of visited branches a single cell may list (a bound against absurd files).
 const MAX_BRANCHES_PER_CELL: i64 = 1 << 24;
 
 /// Schema checks that need no lattice: parameter ranges, array lengths, value ranges and the
 /// agreement of every float with its exact integer.
-pub fn validate(st: &StateFile) -> Result<(), String> {
-    st.params.validate().map_err(|e| format!("params: {e}"))?;
-    st.preparation
-        .validate()
-        .map_err(|e| format!("preparation: {e}"))?;
+pub fn validate(st: &StateFile) -> Result<(), StateError> {
+    st.params.validate().map_err(StateError::Params)?;
+    st.preparation.validate().map_err(StateError::Preparation)?;
     if st.units != Units::CURRENT {
-        return Err(format!(
-            "units {:?} differ from this build's {:?}: the file was written by an \
-             incompatible engine",
-            st.units,
-            Units::CURRENT
-        ));
+        return Err(StateError::Units {
+            found: st.units,
+            expected: Units::CURRENT,
+        });
     }
     let t = st.training;
     if !(t.amplitude.is_finite() && t.amplitude >= 0.0) {
-        return Err(format!(
-            "training.amplitude = {}: expected a finite number ≥ 0",
-            t.amplitude
-        ));
+        return Err(StateError::TrainingAmplitude(t.amplitude));
     }
     let n2 = st.params.cells();
     let sc = st.params.scale();
-    let len = |name: &str, got: usize| {
+    let len = |field: &'static str, got: usize| {
         if got == n2 {
             Ok(())
         } else {
-            Err(format!(
-                "`{name}` has {got} entries, expected {n2} (size² for size = {})",
-                st.params.size
-            ))
+            Err(StateError::Length {
+                field,
+                got,
+                want: n2,
+                size: st.params.size,
+            })
         }
     };
     len("ell", st.ell.len())?;
@@ -406,12 +605,11 @@ pub fn validate(st: &StateFile) -> Result<(), String> {
     len("residual_stress_fixed", st.residual_stress_fixed.len())?;
     len("landscape", st.landscape.len())?;
     if st.params.check_strain("strain", st.strain).is_err() {
-        return Err(format!(
-            "`strain` = {} is outside the range the engine represents at λ = {}: |ε| < {}",
-            num(st.strain),
-            num(st.params.lambda),
-            num(sc.max_strain())
-        ));
+        return Err(StateError::StrainRange {
+            strain: st.strain,
+            lambda: st.params.lambda,
+            max: sc.max_strain(),
+        });
     }
     same(
         "strain",
@@ -420,11 +618,10 @@ pub fn validate(st: &StateFile) -> Result<(), String> {
         "strain_fixed",
     )?;
     if config_hash(&st.ell) != st.hash {
-        return Err(format!(
-            "`hash` = {} does not match the configuration `ell` (its hash is {})",
-            st.hash,
-            config_hash(&st.ell)
-        ));
+        return Err(StateError::Hash {
+            found: st.hash,
+            computed: config_hash(&st.ell),
+        });
     }
     for i in 0..n2 {
         same(
@@ -452,34 +649,37 @@ pub fn validate(st: &StateFile) -> Result<(), String> {
             ("increment_fixed", cb.increment_fixed.len()),
         ] {
             if got != k {
-                return Err(format!(
-                    "`{}` has {got} entries but `sigma_plus` has {k}: every list of a cell \
-                     covers the same branches",
-                    where_(name)
-                ));
+                return Err(StateError::BranchLists {
+                    field: where_(name),
+                    got,
+                    want: k,
+                });
             }
         }
         if k == 0 || k as i64 > MAX_BRANCHES_PER_CELL {
-            return Err(format!(
-                "`{}` lists {k} branches: expected from 1 to {MAX_BRANCHES_PER_CELL}",
-                where_("sigma_plus")
-            ));
+            return Err(StateError::BranchCount {
+                field: where_("sigma_plus"),
+                count: k,
+            });
         }
         let first = cb.first as i64;
         let last = first + k as i64 - 1;
         if last > i32::MAX as i64 - 2 || first < i32::MIN as i64 + 2 {
-            return Err(format!(
-                "`{}` = {first}: the branches {first}..={last} are out of range",
-                where_("first")
-            ));
+            return Err(StateError::BranchRange {
+                field: where_("first"),
+                first,
+                last,
+            });
         }
         let ell = st.ell[i] as i64;
         if !(first <= ell && ell <= last && first <= 0 && 0 <= last) {
-            return Err(format!(
-                "`{}` covers branches {first}..={last}, which must include ℓ = 0 and the \
-                 current branch ell[{i}] = {ell}",
-                where_("first")
-            ));
+            return Err(StateError::BranchCover {
+                field: where_("first"),
+                first,
+                last,
+                cell: i,
+                ell,
+            });
         }
         total += k as i64;
         for j in 0..k {
@@ -505,25 +705,27 @@ pub fn validate(st: &StateFile) -> Result<(), String> {
     }
     let cap = st.params.effective_branch_cap();
     if total as u64 > cap {
-        return Err(format!(
-            "the landscape lists {total} branches, over the branch cap of {cap}; raise \
-             params.branch_cap"
-        ));
+        return Err(StateError::BranchCap { total, cap });
     }
     Ok(())
 }
 
 /// Checks a float against the value of its exact integer, bit for bit.
-fn same(name: &str, float: f64, from_fixed: f64, fixed_name: &str) -> Result<(), String> {
+fn same(
+    name: &str,
+    float: f64,
+    from_fixed: f64,
+    fixed_name: &'static str,
+) -> Result<(), StateError> {
     if float.to_bits() == from_fixed.to_bits() {
         Ok(())
     } else {
-        Err(format!(
-            "`{name}` = {} disagrees with its exact value in `{fixed_name}` ({}): the file was \
-             edited or damaged",
-            num(float),
-            num(from_fixed)
-        ))
+        Err(StateError::Disagrees {
+            name: name.to_string(),
+            float,
+            fixed_name,
+            from_fixed,
+        })
     }
 }
 
@@ -531,29 +733,21 @@ fn same(name: &str, float: f64, from_fixed: f64, fixed_name: &str) -> Result<(),
 /// preparation), draws the listed branches, moves to ℓ and the strain, and checks that the
 /// branches, stresses, residual stress, macroscopic stress and hash all equal the file's, bit
 /// for bit.
-pub fn restore(st: &StateFile) -> Result<Lattice, String> {
-    let phys = Physics::new(st.params).map_err(|e| format!("params: {e}"))?;
-    let (mut lat, report) = prepare(&phys, st.seed, st.preparation)
-        .map_err(|e| format!("cannot prepare the glass: {e}"))?;
+pub fn restore(st: &StateFile) -> Result<Lattice, StateError> {
+    let phys = Physics::new(st.params).map_err(StateError::Params)?;
+    let (mut lat, report) = prepare(&phys, st.seed, st.preparation).map_err(StateError::Prepare)?;
     let n2 = lat.cells();
     if lat.residual_stress_fixed() != st.residual_stress_fixed.as_slice() {
         let i = (0..n2)
             .find(|&i| lat.residual_stress_fixed()[i] != st.residual_stress_fixed[i])
             .unwrap_or(0);
-        return Err(format!(
-            "the residual stress of cell {i} differs from the glass prepared from (params, seed = \
-             {}, preparation): the seed or parameters were edited, or the file was written by \
-             an incompatible engine",
-            st.seed
-        ));
+        return Err(StateError::ResidualStress {
+            cell: i,
+            seed: st.seed,
+        });
     }
     if report != st.prep_report {
-        return Err(format!(
-            "`prep_report` differs from the glass prepared from (params, seed = {}, \
-             preparation): the seed or parameters were edited, or the file was written by an \
-             incompatible engine",
-            st.seed
-        ));
+        return Err(StateError::PrepReport(st.seed));
     }
     for (i, cb) in st.landscape.iter().enumerate() {
         for j in 0..cb.sigma_plus.len() {
@@ -561,7 +755,11 @@ pub fn restore(st: &StateFile) -> Result<Lattice, String> {
             let b = lat
                 .landscape_mut()
                 .get(i, l)
-                .map_err(|e| format!("drawing branch {l} of cell {i}: {e}"))?;
+                .map_err(|error| StateError::Draw {
+                    cell: i,
+                    branch: l,
+                    error,
+                })?;
             if (b.sp, b.sm, b.de)
                 != (
                     cb.sigma_plus_fixed[j],
@@ -569,33 +767,29 @@ pub fn restore(st: &StateFile) -> Result<Lattice, String> {
                     cb.increment_fixed[j],
                 )
             {
-                return Err(format!(
-                    "branch ℓ = {l} of cell {i} in the file differs from the landscape of seed \
-                     {}: the file was edited or written by an incompatible engine",
-                    st.seed
-                ));
+                return Err(StateError::Branch {
+                    cell: i,
+                    branch: l,
+                    seed: st.seed,
+                });
             }
         }
     }
     lat.set_configuration(&st.ell)
-        .map_err(|e| format!("cannot set the configuration: {e}"))?;
+        .map_err(StateError::Configuration)?;
     lat.set_strain_fixed(st.strain_fixed)
-        .map_err(|e| e.to_string())?;
+        .map_err(StateError::Strain)?;
     if let Some(i) = (0..n2).find(|&i| lat.stress_fixed(i) != st.stress_fixed[i]) {
-        return Err(format!(
-            "the stress of cell {i} in the file differs from the one the configuration gives: \
-             the file was edited or written by an incompatible engine"
-        ));
+        return Err(StateError::Stress(i));
     }
     if lat.macro_stress().to_bits() != st.macro_stress.to_bits() {
-        return Err(format!(
-            "`macro_stress` = {} differs from the configuration's {}",
-            st.macro_stress,
-            lat.macro_stress()
-        ));
+        return Err(StateError::MacroStress {
+            file: st.macro_stress,
+            rebuilt: lat.macro_stress(),
+        });
     }
     if lat.hash() != st.hash {
-        return Err("`hash` differs from the rebuilt configuration's".into());
+        return Err(StateError::RebuiltHash);
     }
     Ok(lat)
 }
@@ -612,7 +806,7 @@ pub struct Loaded {
 /// Loads a state from text: parse, validate, rebuild.
 pub fn load_str(src: &str, format: Format, file: Option<&Path>) -> Result<Loaded, Diagnostic> {
     let state = parse_state(src, format, file)?;
-    let lattice = restore(&state).map_err(|m| Diagnostic::new(m).in_file(file))?;
+    let lattice = restore(&state).map_err(|e| Diagnostic::new(e.to_string()).in_file(file))?;
     Ok(Loaded { state, lattice })
 }
 
@@ -701,16 +895,21 @@ mod tests {
         let st = small(Preparation::Fresh, 0.08, 1);
         let mut bad = st.clone();
         bad.ell[3] += 1;
-        assert!(validate(&bad).unwrap_err().contains("hash"));
+        assert!(validate(&bad).unwrap_err().to_string().contains("hash"));
         let mut bad = st.clone();
         bad.stress[2] += 1e-3;
-        assert!(validate(&bad).unwrap_err().contains("stress[2]"));
+        assert!(
+            validate(&bad)
+                .unwrap_err()
+                .to_string()
+                .contains("stress[2]")
+        );
         let mut bad = st.clone();
         bad.seed += 1;
         assert!(restore(&bad).is_err());
         let mut bad = st.clone();
         bad.ell.pop();
-        assert!(validate(&bad).unwrap_err().contains("64"));
+        assert!(validate(&bad).unwrap_err().to_string().contains("64"));
     }
 
     #[test]

@@ -3,14 +3,13 @@
 //! caller names the value the way its user wrote it (`--amp`, `protocol.amplitude`, `ε_T`), and
 //! the message is the same.
 
-use std::fmt;
-
 use crate::model::fixed::Scale;
 
 /// Why an amplitude is refused.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AmplitudeError {
     /// NaN, infinite, zero or negative.
+    #[error("invalid {what} {value}: expected a positive strain amplitude, e.g. 0.05")]
     NotPositive {
         /// How the caller's user named the value (`--amp`, `protocol.amplitude`, …).
         what: String,
@@ -18,6 +17,10 @@ pub enum AmplitudeError {
         value: f64,
     },
     /// Larger than the fixed-point strain range of the engine at this λ.
+    #[error(
+        "invalid {what} {value}: the largest strain the engine represents at λ = {lambda} is \
+         {max:e} (a few thousand λ); lower the amplitude or raise λ"
+    )]
     TooLarge {
         /// How the caller's user named the value.
         what: String,
@@ -29,29 +32,6 @@ pub enum AmplitudeError {
         max: f64,
     },
 }
-
-impl fmt::Display for AmplitudeError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            AmplitudeError::NotPositive { what, value } => write!(
-                f,
-                "invalid {what} {value}: expected a positive strain amplitude, e.g. 0.05"
-            ),
-            AmplitudeError::TooLarge {
-                what,
-                value,
-                lambda,
-                max,
-            } => write!(
-                f,
-                "invalid {what} {value}: the largest strain the engine represents at λ = {lambda} \
-                 is {max:e} (a few thousand λ); lower the amplitude or raise λ"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for AmplitudeError {}
 
 /// Checks a driving amplitude: a finite, positive strain the engine can represent at the threshold
 /// scale of `scale` (`params.scale()`, `lattice.scale()`). Returns the amplitude unchanged.

@@ -5,9 +5,9 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::session::{Done, Session, Setup};
-use super::step::Protocol;
-use crate::io::{WriteError, write_atomic};
-use crate::model::{ModelParams, Preparation};
+use super::step::{Protocol, SettingsError};
+use crate::io::{Diagnostic, WriteError, write_atomic};
+use crate::model::{ModelError, ModelParams, Preparation};
 
 /// The format version this build writes and reads.
 pub const FORMAT_VERSION: u32 = 1;
@@ -20,6 +20,71 @@ pub const MAX_SCENARIO_BYTES: u64 = 64 << 20;
 struct VersionOnly {
     #[serde(default)]
     format_version: u32,
+}
+
+/// A scenario file that cannot be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read as text.
+    #[error("cannot read scenario: {0}")]
+    Read(Diagnostic),
+    /// The text is not a scenario (syntax, unknown field, wrong type), with its position.
+    #[error("{0}\n  (see scenarios/*.ron for the format)")]
+    Syntax(Diagnostic),
+    /// A well-formed scenario with a value that cannot be used.
+    #[error("{origin}: {problem}")]
+    Invalid {
+        /// The file.
+        origin: String,
+        /// What is wrong.
+        problem: Problem,
+    },
+}
+
+/// What is wrong with a well-formed scenario.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Problem {
+    /// Written by a newer qmep.
+    #[error(
+        "format_version {0} is newer than this qmep reads (version {FORMAT_VERSION}); upgrade qmep"
+    )]
+    Newer(u32),
+    /// Not the version this build reads.
+    #[error("format_version {0} is not supported; this qmep reads version {FORMAT_VERSION}")]
+    Version(u32),
+    /// Invalid model parameters.
+    #[error("params: {0}")]
+    Params(ModelError),
+    /// An invalid preparation.
+    #[error("preparation: {0}")]
+    Preparation(ModelError),
+    /// Invalid protocol settings.
+    #[error(transparent)]
+    Protocol(SettingsError),
+    /// A caption past the last step.
+    #[error("a caption is at step {at}, but there are only {actions} actions")]
+    Caption {
+        /// Its step.
+        at: usize,
+        /// Steps in the scenario.
+        actions: usize,
+    },
+    /// A checkpoint outside the steps.
+    #[error("checkpoint after step {after} is outside 1..={actions}")]
+    CheckpointStep {
+        /// Its step.
+        after: usize,
+        /// Steps in the scenario.
+        actions: usize,
+    },
+    /// A checkpoint hash that is not 16 hex digits.
+    #[error("checkpoint after step {after}: hash {hash:?} is not 16 hex digits")]
+    CheckpointHash {
+        /// Its step.
+        after: usize,
+        /// The hash as written.
+        hash: String,
+    },
 }
 
 /// A caption of a guided tour, shown when the replay reaches a step.
@@ -113,66 +178,55 @@ impl Scenario {
     }
 
     /// Parses RON text; `origin` names the file in messages.
-    pub fn parse(text: &str, origin: &str) -> Result<Scenario, String> {
+    pub fn parse(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        let at = |problem| ScenarioError::Invalid {
+            origin: origin.to_string(),
+            problem,
+        };
         // A newer file may have fields this build does not know: name the version, not a field.
         if let Ok(h) = crate::io::diag::parse_ron::<VersionOnly>(text, None)
             && h.format_version > FORMAT_VERSION
         {
-            return Err(format!(
-                "{origin}: format_version {} is newer than this qmep reads (version \
-                 {FORMAT_VERSION}); upgrade qmep",
-                h.format_version
-            ));
+            return Err(at(Problem::Newer(h.format_version)));
         }
         let sc: Scenario = crate::io::diag::parse_ron(text, Some(Path::new(origin)))
-            .map_err(|d| format!("{d}\n  (see scenarios/*.ron for the format)"))?;
+            .map_err(ScenarioError::Syntax)?;
         if sc.format_version != FORMAT_VERSION {
-            return Err(format!(
-                "{origin}: format_version {} is not supported; this qmep reads version {FORMAT_VERSION}",
-                sc.format_version
-            ));
+            return Err(at(Problem::Version(sc.format_version)));
         }
-        sc.params
-            .validate()
-            .map_err(|e| format!("{origin}: params: {e}"))?;
+        sc.params.validate().map_err(|e| at(Problem::Params(e)))?;
         sc.preparation
             .validate()
-            .map_err(|e| format!("{origin}: preparation: {e}"))?;
+            .map_err(|e| at(Problem::Preparation(e)))?;
         sc.protocol
             .validate("protocol.", sc.params.scale())
-            .map_err(|e| format!("{origin}: {e}"))?;
-        for c in &sc.captions {
-            if c.at > sc.actions.len() {
-                return Err(format!(
-                    "{origin}: a caption is at step {}, but there are only {} actions",
-                    c.at,
-                    sc.actions.len()
-                ));
-            }
+            .map_err(|e| at(Problem::Protocol(e)))?;
+        let actions = sc.actions.len();
+        if let Some(c) = sc.captions.iter().find(|c| c.at > actions) {
+            return Err(at(Problem::Caption { at: c.at, actions }));
         }
         for c in &sc.checkpoints {
-            if c.after == 0 || c.after > sc.actions.len() {
-                return Err(format!(
-                    "{origin}: checkpoint after step {} is outside 1..={}",
-                    c.after,
-                    sc.actions.len()
-                ));
+            if c.after == 0 || c.after > actions {
+                return Err(at(Problem::CheckpointStep {
+                    after: c.after,
+                    actions,
+                }));
             }
             if u64::from_str_radix(&c.hash, 16).is_err() || c.hash.len() != 16 {
-                return Err(format!(
-                    "{origin}: checkpoint after step {}: hash {:?} is not 16 hex digits",
-                    c.after, c.hash
-                ));
+                return Err(at(Problem::CheckpointHash {
+                    after: c.after,
+                    hash: c.hash.clone(),
+                }));
             }
         }
         Ok(sc)
     }
 
     /// Reads a scenario file.
-    pub fn load(path: &Path) -> Result<Scenario, String> {
+    pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         // Refuses binary junk and oversized files with a position, not a panic or a hang.
-        let text = crate::io::diag::read_text(path, MAX_SCENARIO_BYTES)
-            .map_err(|d| format!("cannot read scenario: {d}"))?;
+        let text =
+            crate::io::diag::read_text(path, MAX_SCENARIO_BYTES).map_err(ScenarioError::Read)?;
         Scenario::parse(&text, &path.display().to_string())
     }
 
@@ -240,10 +294,14 @@ mod tests {
         });
         let back = Scenario::parse(&sc.to_ron(), "x.ron").unwrap();
         assert_eq!(back, sc);
-        let err = Scenario::parse("(format_version: 1, sed: 3)", "bad.ron").unwrap_err();
+        let err = Scenario::parse("(format_version: 1, sed: 3)", "bad.ron")
+            .unwrap_err()
+            .to_string();
         assert!(err.starts_with("bad.ron:1:"), "{err}");
         assert!(err.contains("sed"), "{err}");
-        let err = Scenario::parse("(format_version: 9)", "v.ron").unwrap_err();
+        let err = Scenario::parse("(format_version: 9)", "v.ron")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("format_version 9"), "{err}");
     }
 }

@@ -3,8 +3,6 @@
 //! Only these mutate a [`super::Session`]; the explorer turns keys into them and a replay feeds
 //! them back, so both follow one code path.
 
-use std::fmt;
-
 use serde::{Deserialize, Serialize};
 
 use crate::model::fixed::Scale;
@@ -90,11 +88,13 @@ fn sign(p: i8) -> &'static str {
 }
 
 /// A protocol setting out of range.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SettingsError {
     /// An amplitude that is not a driving amplitude.
-    Amplitude(AmplitudeError),
+    #[error(transparent)]
+    Amplitude(#[from] AmplitudeError),
     /// A phase other than +1 or −1.
+    #[error("{field} = {value}: expected 1 or -1")]
     Phase {
         /// The field, as the file names it.
         field: String,
@@ -102,6 +102,7 @@ pub enum SettingsError {
         value: i8,
     },
     /// A count outside 1 to `max`.
+    #[error("{field} = {value}: expected 1 to {max}")]
     Count {
         /// The field, as the file names it.
         field: String,
@@ -110,28 +111,6 @@ pub enum SettingsError {
         /// The largest allowed.
         max: u32,
     },
-}
-
-impl fmt::Display for SettingsError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            SettingsError::Amplitude(e) => e.fmt(f),
-            SettingsError::Phase { field, value } => {
-                write!(f, "{field} = {value}: expected 1 or -1")
-            }
-            SettingsError::Count { field, value, max } => {
-                write!(f, "{field} = {value}: expected 1 to {max}")
-            }
-        }
-    }
-}
-
-impl std::error::Error for SettingsError {}
-
-impl From<AmplitudeError> for SettingsError {
-    fn from(e: AmplitudeError) -> Self {
-        SettingsError::Amplitude(e)
-    }
 }
 
 /// The driving protocol: what the cycle and read-out commands do.

@@ -145,7 +145,7 @@ mod tests {
             readout_amps: vec![0.01, 0.02, 0.03, 0.04, 0.05],
             needs,
         };
-        let o = run_experiment(&cfg, Shard::WHOLE, false).unwrap();
+        let o = run_experiment(&cfg, Shard::WHOLE, &()).unwrap();
         let d = tempfile::tempdir().unwrap();
         for n in NAMES {
             let dir = d.path().join(n);

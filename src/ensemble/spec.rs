@@ -1,0 +1,105 @@
+//! What an ensemble experiment is: the model, the preparation, the seeds, the training budget and
+//! amplitudes, and what to measure at each trained state ([`Needs`]). Everything that determines
+//! its result is in [`Config`], which the journal keys its file by.
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::{ModelParams, Preparation};
+use crate::protocol::{Phase, ReadoutKind};
+
+/// Where a read-out starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Start {
+    /// The trained state T.
+    T,
+    /// T′: T after an in-phase half cycle.
+    TPrime,
+    /// T̃: T after an out-of-phase half cycle.
+    TTilde,
+}
+
+impl Start {
+    /// Short name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Start::T => "T",
+            Start::TPrime => "T'",
+            Start::TTilde => "T~",
+        }
+    }
+}
+
+/// One read-out protocol.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ReadoutSpec {
+    /// Starting state.
+    pub from: Start,
+    /// Sequential or parallel.
+    pub kind: ReadoutKind,
+    /// Phase of the read-out cycles.
+    pub phase: Phase,
+}
+
+/// What to measure at each trained state.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Needs {
+    /// Read-outs, in this order in the records.
+    pub readouts: Vec<ReadoutSpec>,
+    /// The named states and their RPM distances.
+    pub rpm: bool,
+    /// Cell averages at T and T′.
+    pub means: bool,
+    /// Pooled histograms of σ±, x± at T and T′.
+    pub histograms: bool,
+    /// Pooled avalanche sizes over one cycle at T.
+    pub avalanches: bool,
+    /// The stress–strain loop of realization 0 (one cycle from T).
+    pub loop_trace: bool,
+}
+
+impl Needs {
+    /// The union of two sets of needs (read-outs deduplicated, order kept).
+    pub fn union(&self, o: &Needs) -> Needs {
+        let mut r = self.readouts.clone();
+        for s in &o.readouts {
+            if !r.contains(s) {
+                r.push(*s);
+            }
+        }
+        Needs {
+            readouts: r,
+            rpm: self.rpm || o.rpm,
+            means: self.means || o.means,
+            histograms: self.histograms || o.histograms,
+            avalanches: self.avalanches || o.avalanches,
+            loop_trace: self.loop_trace || o.loop_trace,
+        }
+    }
+
+    /// Index of a read-out in the records.
+    pub fn readout_index(&self, s: &ReadoutSpec) -> Option<usize> {
+        self.readouts.iter().position(|x| x == s)
+    }
+}
+
+/// Everything that determines an experiment's result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Config {
+    /// Model parameters.
+    pub params: ModelParams,
+    /// Preparation.
+    pub prep: Preparation,
+    /// Master seed; realization k uses [`super::realization_seed`]`(seed, k)`.
+    pub seed: u64,
+    /// Realizations in the whole ensemble.
+    pub realizations: usize,
+    /// Training budget 𝒩_T.
+    pub cycles: usize,
+    /// Training amplitudes ε_T, increasing.
+    pub amps: Vec<f64>,
+    /// Read-out amplitudes ε_R, increasing.
+    pub readout_amps: Vec<f64>,
+    /// Measurements.
+    pub needs: Needs,
+}
