@@ -1,15 +1,20 @@
 //! Settings from TOML: key bindings, theme and defaults for new sessions. Every field is
 //! optional; unknown keys are errors that name the key (and suggest the closest one).
+//!
+//! This module reads the file and checks what needs no explorer (the defaults of a new session,
+//! the frame cap); the explorer turns `[keys]` and `[theme]` into its keymap and theme and checks
+//! them (`src/tui/settings.rs`), so the arrow points one way: the explorer uses the settings,
+//! the settings know nothing of the explorer.
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::model::{Preparation, Preset};
+use crate::io::Diagnostic;
+use crate::model::{ModelError, Preparation, Preset};
+use crate::scenario::step::SettingsError;
 use crate::scenario::{Protocol, Setup};
-use crate::tui::keymap::Keymap;
-use crate::tui::theme::{ColorMode, Palette};
 
 /// The whole config file.
 #[derive(Debug, Clone, Default, Deserialize, PartialEq)]
@@ -120,113 +125,146 @@ pub fn did_you_mean(word: &str, candidates: &[&str]) -> String {
     }
 }
 
+/// A settings file that cannot be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    /// The file could not be read as text.
+    #[error("cannot read config: {0}")]
+    Read(Diagnostic),
+    /// The text is not a settings file (TOML syntax, unknown key, wrong type), with its position.
+    #[error("{0}")]
+    Syntax(Diagnostic),
+    /// A well-formed file with a value that cannot be used.
+    #[error("{origin}: {problem}")]
+    Invalid {
+        /// The file.
+        origin: String,
+        /// What is wrong.
+        problem: ConfigProblem,
+    },
+}
+
+/// What is wrong with a well-formed settings file.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConfigProblem {
+    /// A key binding the explorer refuses (its message).
+    #[error("{0}")]
+    Keys(String),
+    /// A theme setting the explorer refuses (its message).
+    #[error("{0}")]
+    Theme(String),
+    /// An unknown model preset.
+    #[error("defaults.preset = \"{name}\": unknown preset{hint}")]
+    Preset {
+        /// As written.
+        name: String,
+        /// The nearest preset or the list of them.
+        hint: String,
+    },
+    /// A preparation that does not parse.
+    #[error(
+        "defaults.preparation = \"{0}\": expected \"pa\", \"fresh\", \"aged:SWEEPS\" or \
+         \"aged:SWEEPS:RELAX\""
+    )]
+    PreparationName(String),
+    /// A preparation out of range.
+    #[error("defaults.preparation = \"{text}\": {error}")]
+    Preparation {
+        /// As written.
+        text: String,
+        /// Why.
+        error: ModelError,
+    },
+    /// Invalid model parameters.
+    #[error("defaults: {0}")]
+    Params(ModelError),
+    /// Invalid protocol settings.
+    #[error(transparent)]
+    Protocol(#[from] SettingsError),
+    /// A frame cap outside 1 to 60.
+    #[error("ui.fps = {0}: expected 1 to 60")]
+    Fps(u32),
+    /// A step of `[` and `]` that is not a positive strain.
+    #[error("ui.amplitude_step = {0}: expected a positive strain")]
+    AmplitudeStep(f64),
+}
+
+impl ConfigProblem {
+    /// The problem, located in `origin`.
+    pub fn at(self, origin: &str) -> ConfigError {
+        ConfigError::Invalid {
+            origin: origin.to_string(),
+            problem: self,
+        }
+    }
+}
+
 impl Config {
-    /// Parses TOML text; `origin` names the file in messages.
-    pub fn parse(text: &str, origin: &str) -> Result<Config, String> {
+    /// Parses TOML text and checks the settings this module knows (defaults and ui); `origin`
+    /// names the file in messages. The explorer checks its own (key bindings and theme) in
+    /// `src/tui/settings.rs`, which is what loading a settings file for the explorer uses.
+    pub fn parse(text: &str, origin: &str) -> Result<Config, ConfigError> {
         let cfg: Config = crate::io::diag::parse_toml(text, Some(Path::new(origin)))
-            .map_err(|d| d.to_string())?;
-        cfg.keymap().map_err(|e| format!("{origin}: {e}"))?;
-        cfg.palette().map_err(|e| format!("{origin}: {e}"))?;
-        cfg.color_mode(false)
-            .map_err(|e| format!("{origin}: {e}"))?;
-        cfg.setup().map_err(|e| format!("{origin}: {e}"))?;
+            .map_err(ConfigError::Syntax)?;
+        cfg.setup().map_err(|e| e.at(origin))?;
         if !(1..=60).contains(&cfg.ui.fps) {
-            return Err(format!(
-                "{origin}: ui.fps = {}: expected 1 to 60",
-                cfg.ui.fps
-            ));
+            return Err(ConfigProblem::Fps(cfg.ui.fps).at(origin));
         }
         if !(cfg.ui.amplitude_step.is_finite() && cfg.ui.amplitude_step > 0.0) {
-            return Err(format!(
-                "{origin}: ui.amplitude_step = {}: expected a positive strain",
-                cfg.ui.amplitude_step
-            ));
+            return Err(ConfigProblem::AmplitudeStep(cfg.ui.amplitude_step).at(origin));
         }
         Ok(cfg)
     }
 
-    /// Reads a config file.
-    pub fn load(path: &Path) -> Result<Config, String> {
-        // Refuses binary junk and oversized files with a position, not a panic or a hang.
-        let text = crate::io::diag::read_text(path, 1 << 20)
-            .map_err(|d| format!("cannot read config: {d}"))?;
-        Config::parse(&text, &path.display().to_string())
+    /// Reads the text of a settings file (at most 1 MiB, refusing binary junk with a position).
+    pub fn read(path: &Path) -> Result<String, ConfigError> {
+        crate::io::diag::read_text(path, 1 << 20).map_err(ConfigError::Read)
     }
 
-    /// The keymap: defaults with the `[keys]` overrides; duplicates are errors.
-    pub fn keymap(&self) -> Result<Keymap, String> {
-        let mut km = Keymap::default();
-        for (name, keys) in &self.keys {
+    /// Reads and parses a settings file ([`Config::parse`]).
+    pub fn load(path: &Path) -> Result<Config, ConfigError> {
+        Config::parse(&Config::read(path)?, &path.display().to_string())
+    }
+
+    /// The key bindings of `[keys]`, each as a list of key names.
+    pub fn bindings(&self) -> impl Iterator<Item = (&str, Vec<String>)> {
+        self.keys.iter().map(|(name, keys)| {
             let list = match keys {
                 Keys::One(k) => vec![k.clone()],
                 Keys::Many(v) => v.clone(),
             };
-            km.rebind(name, &list)?;
-        }
-        km.check_duplicates()?;
-        Ok(km)
-    }
-
-    /// The colour map.
-    pub fn palette(&self) -> Result<Palette, String> {
-        match self.theme.palette.as_deref() {
-            None => Ok(Palette::Viridis),
-            Some(p) => Palette::parse(p).ok_or_else(|| {
-                format!(
-                    "theme.palette = \"{p}\": unknown palette{}",
-                    did_you_mean(p, &Palette::NAMES)
-                )
-            }),
-        }
-    }
-
-    /// The colour mode; "auto" looks at NO_COLOR and COLORTERM (`detect`).
-    pub fn color_mode(&self, detect: bool) -> Result<ColorMode, String> {
-        match self.theme.colors.as_deref().unwrap_or("auto") {
-            "auto" => Ok(if detect {
-                ColorMode::detect()
-            } else {
-                ColorMode::TrueColor
-            }),
-            "truecolor" | "24bit" => Ok(ColorMode::TrueColor),
-            "256" => Ok(ColorMode::Indexed),
-            "mono" | "none" => Ok(ColorMode::Mono),
-            other => Err(format!(
-                "theme.colors = \"{other}\": expected auto, truecolor, 256 or mono"
-            )),
-        }
+            (name.as_str(), list)
+        })
     }
 
     /// The default session setup.
-    pub fn setup(&self) -> Result<Setup, String> {
+    pub fn setup(&self) -> Result<Setup, ConfigProblem> {
         let d = &self.defaults;
         let preset = match d.preset.as_deref() {
             None => Preset::default(),
             Some(name) => Preset::parse(name).ok_or_else(|| {
                 let names: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
-                format!(
-                    "defaults.preset = \"{name}\": unknown preset{}",
-                    did_you_mean(name, &names)
-                )
+                ConfigProblem::Preset {
+                    name: name.to_string(),
+                    hint: did_you_mean(name, &names),
+                }
             })?,
         };
         let preparation = match d.preparation.as_deref().map(str::trim) {
             // "pa" names the poorly aged glass of the preset in force.
             None | Some("pa") => preset.preparation(),
             Some(text) => {
-                let p = Preparation::parse(text).ok_or_else(|| {
-                    format!(
-                        "defaults.preparation = \"{text}\": expected \"pa\", \"fresh\", \
-                         \"aged:SWEEPS\" or \"aged:SWEEPS:RELAX\""
-                    )
+                let p = Preparation::parse(text)
+                    .ok_or_else(|| ConfigProblem::PreparationName(text.to_string()))?;
+                p.validate().map_err(|error| ConfigProblem::Preparation {
+                    text: text.to_string(),
+                    error,
                 })?;
-                p.validate()
-                    .map_err(|e| format!("defaults.preparation = \"{text}\": {e}"))?;
                 p
             }
         };
         let params = preset.params(d.size);
-        params.validate().map_err(|e| format!("defaults: {e}"))?;
+        params.validate().map_err(ConfigProblem::Params)?;
         let protocol = Protocol {
             amplitude: d.amplitude,
             readout_max: d.readout_max,
@@ -234,9 +272,7 @@ impl Config {
             max_cycles: d.max_cycles,
             ..Protocol::default()
         };
-        protocol
-            .validate("defaults.", params.scale())
-            .map_err(|e| e.to_string())?;
+        protocol.validate("defaults.", params.scale())?;
         Ok(Setup {
             params,
             seed: d.seed,
@@ -253,23 +289,20 @@ mod tests {
     #[test]
     fn sample_parses_and_matches_defaults() {
         let c = Config::parse(SAMPLE, "qmep.sample.toml").unwrap();
-        assert_eq!(c.keymap().unwrap(), Keymap::default());
         assert_eq!(c.setup().unwrap(), Config::default().setup().unwrap());
     }
 
     #[test]
     fn errors_name_the_key() {
-        let e = Config::parse("[theme]\npalete = \"cividis\"\n", "c.toml").unwrap_err();
-        assert!(e.starts_with("c.toml:2:1"), "{e}");
-        assert!(e.contains("palete"), "{e}");
-        let e = Config::parse("[theme]\npalette = \"viridi\"\n", "c.toml").unwrap_err();
-        assert!(e.contains("did you mean \"viridis\""), "{e}");
-        let e = Config::parse("[keys]\nsave = \"a\"\n", "c.toml").unwrap_err();
-        assert!(e.contains("bound to both"), "{e}");
-        let e = Config::parse("[defaults]\nsize = 2\n", "c.toml").unwrap_err();
-        assert!(e.contains("size"), "{e}");
-        let e = Config::parse("[ui]\nfps = \"fast\"\n", "c.toml").unwrap_err();
-        assert!(e.contains("c.toml:2:7"), "{e}");
+        let e = |text: &str| Config::parse(text, "c.toml").unwrap_err().to_string();
+        let m = e("[theme]\npalete = \"cividis\"\n");
+        assert!(m.starts_with("c.toml:2:1") && m.contains("palete"), "{m}");
+        let m = e("[defaults]\nsize = 2\n");
+        assert!(m.contains("size"), "{m}");
+        let m = e("[ui]\nfps = \"fast\"\n");
+        assert!(m.contains("c.toml:2:7"), "{m}");
+        let m = e("[ui]\nfps = 0\n");
+        assert_eq!(m, "c.toml: ui.fps = 0: expected 1 to 60");
     }
 
     #[test]

@@ -6,7 +6,7 @@
 //! run.
 
 use proptest::prelude::*;
-use qmep::config::Config;
+use qmep::tui::settings;
 
 use crate::fuzz_common::{cases, corpus, edit, mutate, truncate};
 
@@ -20,15 +20,15 @@ fn seeds() -> Vec<Vec<u8>> {
     v
 }
 
-/// Parses as `Config::load` does after reading the file; never panics. An accepted config
+/// Parses as `tui::settings::load` does after reading the file; never panics. An accepted config
 /// yields its keymap, palette and default setup without error.
 fn check(bytes: Vec<u8>) {
     let Ok(text) = qmep::io::diag::text_from_bytes(bytes, None) else {
         return;
     };
-    if let Ok(c) = Config::parse(&text, "fuzz.toml") {
-        c.keymap().unwrap();
-        c.palette().unwrap();
+    if let Ok(c) = settings::parse(&text, "fuzz.toml") {
+        settings::keymap(&c).unwrap();
+        settings::palette(&c).unwrap();
         c.setup().unwrap();
     }
 }

@@ -2,7 +2,7 @@
 //! with exactly the message in its `.expected` file; every file in `tests/valid/` must load.
 //!
 //! File names choose the loader: `state-*` (state files, `io::state::load`), `scenario-*`
-//! (`Scenario::load`), `config-*` (`Config::load`), `cli-*.args` (a `qmep` command line, one
+//! (`Scenario::load`), `config-*` (`tui::settings::load`: the file as the explorer reads it), `cli-*.args` (a `qmep` command line, one
 //! argument per line; the `.expected` file starts with `exit CODE`).
 //! Run with `QMEP_BLESS=1` to rewrite the `.expected` files after reviewing a wording change.
 
@@ -42,9 +42,9 @@ fn refusal(p: &Path) -> String {
             Err(e) => e.to_string(),
         }
     } else if n.starts_with("config-") {
-        match qmep::config::Config::load(p) {
+        match qmep::tui::settings::load(p) {
             Ok(_) => panic!("{n}: accepted, but it is in tests/invalid"),
-            Err(e) => e,
+            Err(e) => e.to_string(),
         }
     } else if n.starts_with("cli-") {
         let text = std::fs::read_to_string(p).unwrap();
@@ -104,7 +104,7 @@ fn every_valid_file_loads() {
             let back = qmep::scenario::Scenario::parse(&sc.to_ron(), &n).unwrap();
             assert_eq!(back, sc, "{n}: does not round-trip");
         } else if n.starts_with("config-") {
-            qmep::config::Config::load(&p).unwrap_or_else(|e| panic!("{n}: {e}"));
+            qmep::tui::settings::load(&p).unwrap_or_else(|e| panic!("{n}: {e}"));
         } else if n.starts_with("cli-") {
             let text = std::fs::read_to_string(&p).unwrap();
             let args: Vec<&str> = text.lines().filter(|l| !l.is_empty()).collect();

@@ -8,6 +8,7 @@ use super::CliError;
 use crate::config::Config;
 use crate::scenario::{Scenario, Session};
 use crate::tui::App;
+use crate::tui::settings;
 use crate::tui::theme::Theme;
 
 /// Arguments of `qmep tui`.
@@ -32,13 +33,13 @@ pub struct TuiArgs {
 
 fn load_config(path: Option<&PathBuf>) -> Result<Config, CliError> {
     match path {
-        Some(p) => Config::load(p).map_err(CliError::input),
+        Some(p) => settings::load(p).map_err(CliError::input),
         None => {
             let home = std::env::var_os("XDG_CONFIG_HOME")
                 .map(PathBuf::from)
                 .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".config")));
             match home.map(|h| h.join("qmep").join("config.toml")) {
-                Some(p) if p.exists() => Config::load(&p).map_err(CliError::input),
+                Some(p) if p.exists() => settings::load(&p).map_err(CliError::input),
                 _ => Ok(Config::default()),
             }
         }
@@ -51,11 +52,10 @@ pub fn build_app(args: &TuiArgs) -> Result<(App, u32), CliError> {
     if let Some(c) = &args.colors {
         cfg.theme.colors = Some(c.clone());
     }
-    let keymap = cfg.keymap().map_err(CliError::input)?;
+    let keymap = settings::keymap(&cfg).map_err(CliError::input)?;
     let theme = Theme {
-        palette: cfg.palette().map_err(CliError::input)?,
-        mode: cfg
-            .color_mode(true)
+        palette: settings::palette(&cfg).map_err(CliError::input)?,
+        mode: settings::color_mode(&cfg, true)
             .map_err(|e| CliError::input(format!("--colors: {e}")))?,
     };
     let fps = args.fps.unwrap_or(cfg.ui.fps);

@@ -15,6 +15,7 @@ pub mod export;
 pub mod graph_panel;
 pub mod heatmap;
 pub mod run;
+pub mod settings;
 pub mod view;
 
 pub use app::{App, Field, View};
