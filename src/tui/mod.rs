@@ -16,6 +16,7 @@ pub mod graph_panel;
 pub mod heatmap;
 pub mod picker;
 pub mod run;
+pub mod settings;
 pub mod view;
 
 pub use app::{App, Field, View};
