@@ -87,7 +87,7 @@ impl Picker {
             .map(|(f, text)| Entry {
                 file: f.to_string(),
                 path: None,
-                scenario: Scenario::parse(text, f),
+                scenario: Scenario::parse(text, f).map_err(|e| e.to_string()),
             })
             .collect();
         let mut saved: Vec<PathBuf> = std::fs::read_dir(dir)
@@ -100,7 +100,7 @@ impl Picker {
         saved.sort();
         entries.extend(saved.into_iter().take(MAX_SAVED).map(|p| Entry {
             file: p.display().to_string(),
-            scenario: Scenario::load(&p),
+            scenario: Scenario::load(&p).map_err(|e| e.to_string()),
             path: Some(p),
         }));
         Picker {
