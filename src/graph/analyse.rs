@@ -7,8 +7,8 @@
 
 use std::collections::HashMap;
 
-use super::build::{Dir, Explorer, Graph, GraphError, Target};
 use super::scc::Components;
+use super::{Dir, Explorer, Graph, GraphError, Target};
 use crate::model::{Lattice, NoObserver};
 use crate::protocol::{Tick, Training, check_amplitude};
 

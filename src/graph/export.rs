@@ -14,8 +14,8 @@ use serde::Serialize;
 use serde::ser::Serializer;
 
 use super::analyse::component_info;
-use super::build::{Dir, Graph, Target};
 use super::scc::Components;
+use super::{Dir, Graph, Target};
 
 #[derive(Serialize)]
 struct NodeOut {

@@ -3,8 +3,8 @@
 //! strongly connected component, computed on a small budget-limited graph.
 
 use super::analyse::{component_info, rpm_check_on, training_cycle_on};
-use super::build::{BuildOptions, Dir, Explorer, GraphError, Target};
 use super::scc::components;
+use super::{BuildOptions, Dir, Explorer, GraphError, Target};
 use crate::model::Lattice;
 
 /// One transition out of the current state.

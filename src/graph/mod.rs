@@ -10,8 +10,10 @@
 pub mod analyse;
 pub mod build;
 mod cursor;
+pub mod error;
 pub mod export;
 pub mod local;
+pub mod nodes;
 pub mod preview;
 pub mod scc;
 pub mod store;
@@ -21,7 +23,9 @@ pub use analyse::{
     component_info, cycle, cycle_agrees, cycle_on, drive, drive_on, rpm_check, rpm_check_on,
     simulate_training, subloops, subloops_on, training_cycle, training_cycle_on,
 };
-pub use build::{BuildOptions, Dir, Edge, Explorer, Graph, GraphError, GraphStats, Node, Target};
+pub use build::{BuildOptions, Explorer};
+pub use error::GraphError;
 pub use local::{LocalCycle, Neighbourhood, Step, neighbourhood};
+pub use nodes::{Dir, Edge, Graph, GraphStats, Node, Target};
 pub use preview::{Preview, What, preview};
 pub use scc::{Components, components};

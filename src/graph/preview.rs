@@ -4,7 +4,7 @@
 //! A replica shares the physics and reproduces the landscape exactly (it is keyed by
 //! (seed, cell, ℓ)), so what a preview shows is exactly what the real step would do.
 
-use super::build::Dir;
+use super::Dir;
 use crate::model::{Avalanche, Lattice, ModelError, Recorder, SlipEvent};
 
 /// What to preview.

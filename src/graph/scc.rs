@@ -1,7 +1,7 @@
 //! Strongly connected components of a transition graph: Tarjan's algorithm with an explicit
 //! stack, so a path of 10⁵ nodes cannot overflow the call stack.
 
-use super::build::{Dir, Graph};
+use super::{Dir, Graph};
 
 /// The strongly connected components.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -5,6 +5,7 @@
 //! terminals or files.
 
 pub mod amplitude;
+pub mod budget;
 pub mod cycle;
 pub mod drive;
 pub mod error;
@@ -14,8 +15,9 @@ pub mod states;
 pub mod train;
 
 pub use amplitude::{AmplitudeError, check_amplitude};
+pub use budget::{Budget, Meter, Progress, Status};
 pub use cycle::{CycleStats, LegStats, Phase, full_cycle, half_cycle, quarter_cycle};
-pub use drive::{AvalancheEnd, AvalancheStart, Budget, CycleDriver, Meter, Progress, Status, Tick};
+pub use drive::{AvalancheEnd, AvalancheStart, CycleDriver, Tick};
 pub use error::ProtocolError;
 pub use limit::{CycleClass, CycleDetector, LimitCycle, LimitSearch, StateHistory};
 pub use readout::{ReadoutCycle, ReadoutKind, ReadoutPoint, parallel_readout, sequential_readout};

@@ -9,8 +9,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::budget::{Meter, Status};
 use super::cycle::Phase;
-use super::drive::{CycleDriver, Meter, Status, Tick};
+use super::drive::{CycleDriver, Tick};
 use crate::model::{Lattice, ModelError, NoObserver, distance};
 
 /// Sequential or parallel.

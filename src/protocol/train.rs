@@ -5,8 +5,9 @@ use serde::{Deserialize, Serialize};
 
 use super::ProtocolError;
 use super::amplitude::check_amplitude;
+use super::budget::{Meter, Progress, Status};
 use super::cycle::Phase;
-use super::drive::{CycleDriver, Meter, Progress, Status, Tick};
+use super::drive::{CycleDriver, Tick};
 use super::limit::{LimitCycle, LimitSearch};
 use crate::model::{Lattice, ModelError, Observer};
 
