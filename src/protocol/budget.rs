@@ -86,6 +86,20 @@ impl<'a> Meter<'a> {
         true
     }
 
+    /// Whether a costly unit of work (much more than a tick: copying a lattice for a read-out
+    /// replica) may start: like [`Meter::allow`], but the clock of a [`Budget::Time`] is read
+    /// now rather than every [`Meter::CLOCK_EVERY`] ticks.
+    pub fn allow_costly(&mut self) -> bool {
+        if !self.spent
+            && let Budget::Time(d) = self.budget
+            && self.ticks > 0
+            && self.start.elapsed() >= d
+        {
+            self.spent = true;
+        }
+        self.allow()
+    }
+
     /// Ticks allowed so far.
     pub fn ticks(&self) -> u64 {
         self.ticks
@@ -140,5 +154,11 @@ mod tests {
         assert!(f.allow());
         flag.store(true, Ordering::Relaxed);
         assert!(!f.allow() && f.stopped());
+        let mut c = Meter::new(Budget::Time(Duration::ZERO));
+        assert!(c.allow_costly(), "the first unit always runs");
+        assert!(
+            !c.allow_costly() && !c.allow(),
+            "then the clock is read at once"
+        );
     }
 }

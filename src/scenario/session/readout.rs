@@ -73,10 +73,15 @@ impl Sweep {
         phase: Phase,
         meter: &mut Meter,
     ) -> Result<Option<(f64, f64, f64)>, ModelError> {
-        let cycle = self.current.get_or_insert_with(|| {
+        if self.current.is_none() {
+            // A replica is a copy of the whole lattice: start one only within the budget.
+            if !meter.allow_costly() {
+                return Ok(None);
+            }
             let amp = lat.scale().strain_to_fixed(amps[k]);
-            ReadoutCycle::new(lat.clone(), amp, phase)
-        });
+            self.current = Some(ReadoutCycle::new(lat.clone(), amp, phase));
+        }
+        let cycle = self.current.as_mut().expect("a replica cycle is running");
         let Some(p) = cycle.run(lat.configuration(), meter)? else {
             return Ok(None);
         };
