@@ -571,3 +571,183 @@ fn export_writes_every_panel_a_png_and_the_screen() {
     let png = std::fs::read(d.join("view.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
 }
+
+#[test]
+fn a_read_out_grows_point_by_point_at_the_pace() {
+    use std::time::{Duration, Instant};
+    let mut a = app();
+    a.update(Action::Sim(Step::SetReadout {
+        max: 0.08,
+        points: 6,
+    }));
+    // 1 point per second: one tick starts the sweep and finishes its first point (8×8 is fast),
+    // then the explorer waits for the pace, however much time a slice has.
+    a.speed = 0;
+    a.update(Action::Sim(Step::Readout));
+    let t0 = Instant::now();
+    a.tick(Duration::from_secs(5), t0);
+    assert_eq!(a.session.progress(), Some((1, Some(6))));
+    a.tick(Duration::from_secs(5), t0 + Duration::from_millis(500));
+    assert_eq!(
+        a.session.progress(),
+        Some((1, Some(6))),
+        "not before its time"
+    );
+    let w = a.wait(t0 + Duration::from_millis(500)).unwrap();
+    assert!(
+        w > Duration::from_millis(400) && w <= Duration::from_millis(500),
+        "{w:?}"
+    );
+    a.tick(Duration::from_secs(5), t0 + Duration::from_millis(1001));
+    assert_eq!(a.session.progress(), Some((2, Some(6))));
+    // The progress line says the point and the pace, and how to change it.
+    let (label, frac) = qmep::tui::view::progress::progress(&a).unwrap();
+    assert!(label.contains("point 3 of 6 at 1/s (>/< pace)"), "{label}");
+    assert!(frac.is_some_and(|f| (f - 2.0 / 6.0).abs() < 1e-9));
+    // Faster: the next point comes sooner; max: no waiting at all.
+    a.update(Action::Faster);
+    assert!(a.status.starts_with("pace 2/s"), "{}", a.status);
+    a.speed = qmep::tui::app::SPEEDS.len() - 1;
+    a.tick(Duration::from_secs(5), t0 + Duration::from_millis(1002));
+    assert!(
+        !a.session.busy(),
+        "at max the sweep runs to its end within a long slice"
+    );
+    assert_eq!(a.session.readouts()[0].points.len(), 6);
+    // Paced or not, the points are the same: only when they come changes.
+    let mut b = app();
+    b.update(Action::Sim(Step::SetReadout {
+        max: 0.08,
+        points: 6,
+    }));
+    b.update(Action::Sim(Step::Readout));
+    b.settle();
+    assert_eq!(
+        b.session.readouts()[0].points,
+        a.session.readouts()[0].points
+    );
+    assert_eq!(b.session.state_hash(), a.session.state_hash());
+}
+
+#[test]
+fn a_new_sample_from_inside_is_recorded_in_the_saved_scenario() {
+    let mut a = app();
+    let dir = tempfile::tempdir().unwrap();
+    a.out_dir = dir.path().to_path_buf();
+    key(&mut a, ']');
+    key(&mut a, 'a');
+    // S: another seed. The glass is prepared beside the screen; the protocol settings stay.
+    key(&mut a, 'S');
+    assert_eq!(
+        a.prompt.as_ref().unwrap().kind,
+        qmep::tui::app::PromptKind::Seed
+    );
+    type_in(&mut a, "11");
+    a.prompt_key(None, true, false);
+    assert!(a.prompt.is_none());
+    assert!(a.rebuild.is_some(), "prepared in the background");
+    a.settle();
+    assert!(
+        a.status.starts_with("new sample: 8×8, seed 11"),
+        "{}",
+        a.status
+    );
+    assert_eq!(a.session.setup().seed, 11);
+    assert!((a.session.protocol().amplitude - 0.035).abs() < 1e-12);
+    assert!(
+        a.session.log().is_empty(),
+        "a new glass starts a new record"
+    );
+    // L: another size; a bad one is refused in the prompt, which keeps the text.
+    key(&mut a, 'L');
+    type_in(&mut a, "3");
+    a.prompt_key(None, true, false);
+    let p = a.prompt.as_ref().unwrap();
+    assert_eq!(p.text, "3");
+    assert!(
+        p.error.as_deref().unwrap().contains("from 4 to 256"),
+        "{p:?}"
+    );
+    a.prompt.as_mut().unwrap().text = "12".into();
+    a.prompt_key(None, true, false);
+    a.settle();
+    assert_eq!(a.session.lattice().size(), 12);
+    assert_eq!(a.cursor, (6, 6), "the cursor moves to the new centre");
+    // G: another preparation; nonsense is refused.
+    key(&mut a, 'G');
+    type_in(&mut a, "very old");
+    a.prompt_key(None, true, false);
+    assert!(
+        a.prompt
+            .as_ref()
+            .unwrap()
+            .error
+            .as_deref()
+            .unwrap()
+            .contains("not a preparation")
+    );
+    a.prompt.as_mut().unwrap().text = "fresh".into();
+    a.prompt_key(None, true, false);
+    a.settle();
+    assert_eq!(a.session.setup().preparation, Preparation::Fresh);
+    // Steps on the new sample, then save: the file holds the new sample and replays exactly.
+    key(&mut a, '3');
+    let hash = a.session.state_hash();
+    key(&mut a, 's');
+    let saved = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.to_string_lossy().ends_with(".run.ron"))
+        .expect("a saved scenario");
+    let sc = Scenario::load(&saved).unwrap();
+    let setup = sc.setup();
+    assert_eq!(
+        (setup.seed, setup.params.size, setup.preparation),
+        (11, 12, Preparation::Fresh)
+    );
+    let rep = qmep::scenario::replay(&sc).unwrap();
+    assert_eq!(rep.divergence, None);
+    let mut b = App::new(
+        Session::new(sc.setup()).unwrap(),
+        Keymap::default(),
+        Theme::default(),
+    );
+    for d in sc.actions.clone() {
+        b.session.apply(d).unwrap();
+    }
+    assert_eq!(b.session.state_hash(), hash);
+    // Esc while a new glass is prepared keeps the sample on screen.
+    a.update(Action::NewSample(qmep::tui::action::SampleChange::Seed(12)));
+    a.update(Action::Cancel);
+    assert!(a.rebuild.is_none());
+    assert!(a.status.contains("stopped preparing"), "{}", a.status);
+    assert_eq!(a.session.setup().seed, 11);
+}
+
+#[test]
+fn a_new_sample_in_a_tour_is_a_detour() {
+    let mut a = tour("01-first-plastic-event.ron");
+    key(&mut a, 'n');
+    let at = a.session.state_hash();
+    let seed = a.session.setup().seed;
+    a.update(Action::NewSample(qmep::tui::action::SampleChange::Seed(
+        seed + 1,
+    )));
+    a.settle();
+    assert!(a.tour.is_some() && a.detoured(), "{}", a.status);
+    assert!(a.status.contains("goes back to it"), "{}", a.status);
+    // n rebuilds the tour's own glass and steps.
+    key(&mut a, 'n');
+    assert!(!a.detoured());
+    assert_eq!(a.session.setup().seed, seed);
+    assert_eq!(a.session.state_hash(), at);
+    // Even at the tour's start: Home on another sample goes back to the tour's glass.
+    a.update(Action::NewSample(qmep::tui::action::SampleChange::Seed(
+        seed + 1,
+    )));
+    a.settle();
+    press(&mut a, KeyCode::Home);
+    a.settle();
+    assert_eq!(a.session.setup().seed, seed);
+    assert_eq!(a.tour.as_ref().unwrap().pos, 0);
+}

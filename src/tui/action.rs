@@ -2,7 +2,43 @@
 //! [`super::App::update`] acts on them. Simulation commands are wrapped [`Step`]s, which is what a
 //! scenario records.
 
-use crate::scenario::Step;
+use crate::model::Preparation;
+use crate::scenario::{Setup, Step};
+
+/// One change of the sample: the explorer prepares a new glass with it (the protocol settings
+/// carry over) and the session, and the scenario it saves, start from that glass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SampleChange {
+    /// Another landscape seed.
+    Seed(u64),
+    /// Another lattice side N (N×N cells).
+    Size(usize),
+    /// Another preparation of the glass.
+    Preparation(Preparation),
+}
+
+impl SampleChange {
+    /// In words, for the prompt and the status line.
+    pub fn label(&self) -> String {
+        match self {
+            SampleChange::Seed(s) => format!("a new sample with seed {s}"),
+            SampleChange::Size(n) => format!("a new {n}×{n} sample"),
+            SampleChange::Preparation(p) => {
+                format!("a new sample, {}", super::app::preparation_words(*p))
+            }
+        }
+    }
+
+    /// The setup with this change.
+    pub fn apply(&self, mut setup: Setup) -> Setup {
+        match *self {
+            SampleChange::Seed(s) => setup.seed = s,
+            SampleChange::Size(n) => setup.params.size = n,
+            SampleChange::Preparation(p) => setup.preparation = p,
+        }
+        setup
+    }
+}
 
 /// An explorer command.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,6 +79,14 @@ pub enum Action {
     TogglePresent,
     /// Ask for the training budget of "until limit cycle" (cycles).
     PromptBudget,
+    /// Ask for a new landscape seed.
+    PromptSeed,
+    /// Ask for a new lattice size.
+    PromptSize,
+    /// Ask for a new preparation of the glass.
+    PromptPreparation,
+    /// Prepare a new sample (in the background; Esc stops it).
+    NewSample(SampleChange),
     /// ε_T up by the amplitude increment.
     AmplitudeUp,
     /// ε_T down by the amplitude increment.

@@ -5,10 +5,20 @@
 //! the strongly connected component, and the limit cycle that training at the session's ε_T would
 //! follow from here. The what-if preview shows the avalanche that triggering the cursor cell would
 //! set off, without changing the state; the "what if" map field paints it. Both are computed on
-//! replicas by `graph::local` and `graph::preview`, and cached until the state, ε_T or the cursor
-//! change (the neighbourhood is refreshed only while nothing is running).
+//! replicas by `graph::local` and `graph::preview`.
+//!
+//! Neither runs inside a draw or the event loop: the neighbourhood takes seconds at 128×128 (it
+//! explores thousands of states and trains a replica), so each runs on a helper thread on a copy
+//! of the lattice, started by [`refresh`] when the panel (or the what-if map) is on screen and the
+//! state, ε_T or cursor changed while nothing runs; the panel says "computing…" meanwhile and
+//! keeps the last result, marked as old. The graph explorer has no stop flag, so Esc abandons a
+//! computation (its thread finishes and its answer is dropped) and at most one abandoned thread
+//! may still be finishing before a new one starts: the explorer never holds more than two
+//! helper threads per panel.
 
-use std::cell::RefCell;
+use std::sync::mpsc::{Receiver, TryRecvError, channel};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -16,25 +26,168 @@ use ratatui::style::Stylize;
 use ratatui::text::Line;
 use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 
-use super::app::App;
-use crate::graph::{Neighbourhood, Preview, Step, What, neighbourhood, preview};
+use super::app::{App, Field, View};
+use crate::graph::{GraphError, Neighbourhood, Preview, Step, What, neighbourhood, preview};
+use crate::model::{Lattice, ModelError};
 
 /// States explored around the current one, breadth first.
 pub const NEIGHBOURHOOD_NODES: usize = 3000;
 /// States the walk of the training cycle may visit first.
 pub const WALK_NODES: usize = 30_000;
 
-/// What the panel has computed, and for which state.
-#[derive(Debug, Default)]
-pub struct GraphPanelCache {
-    nb_key: Option<(u64, i64, u64)>,
-    nb: Option<Result<Neighbourhood, String>>,
-    wi_key: Option<(u64, i64, usize)>,
-    wi: Option<Result<Preview, String>>,
+/// Why the panel has no graph for the current state.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PanelError {
+    /// The state is between two stable states.
+    #[error("mid-avalanche: finish it to see the graph")]
+    MidAvalanche,
+    /// The graph explorer failed.
+    #[error(transparent)]
+    Graph(#[from] GraphError),
+    /// The preview failed.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// Esc abandoned the computation.
+    #[error("stopped (esc); it is computed again when the state changes")]
+    Stopped,
+    /// The helper thread ended without an answer (it panicked).
+    #[error("the computation failed on its thread")]
+    Lost,
 }
 
-/// The cache as the explorer holds it (rendering takes `&App`).
-pub type PanelCell = RefCell<GraphPanelCache>;
+/// Which state a neighbourhood is for: lattice hash, strain, ε_T bits.
+type NbKey = (u64, i64, u64);
+/// Which preview: lattice hash, strain, cursor cell.
+type WiKey = (u64, i64, usize);
+
+/// One computation on its helper thread.
+#[derive(Debug)]
+struct Worker<K, T> {
+    key: K,
+    rx: Receiver<Result<T, PanelError>>,
+    handle: JoinHandle<()>,
+    started: Instant,
+}
+
+/// A result kept for a key, the computation running for the newest key, and an abandoned one
+/// that may still be finishing.
+#[derive(Debug)]
+struct Slot<K, T> {
+    done: Option<(K, Result<T, PanelError>)>,
+    worker: Option<Worker<K, T>>,
+    abandoned: Option<JoinHandle<()>>,
+}
+
+impl<K, T> Default for Slot<K, T> {
+    fn default() -> Self {
+        Slot {
+            done: None,
+            worker: None,
+            abandoned: None,
+        }
+    }
+}
+
+impl<K: Copy + PartialEq + Send + 'static, T: Send + 'static> Slot<K, T> {
+    /// Takes a finished answer; true if one arrived.
+    fn poll(&mut self) -> bool {
+        let Some(w) = &self.worker else { return false };
+        let r = match w.rx.try_recv() {
+            Ok(r) => r,
+            Err(TryRecvError::Empty) => return false,
+            Err(TryRecvError::Disconnected) => Err(PanelError::Lost),
+        };
+        let w = self.worker.take().expect("checked");
+        let _ = w.handle.join();
+        self.done = Some((w.key, r));
+        true
+    }
+
+    /// The result for `key`, if it is there.
+    fn fresh(&self, key: K) -> bool {
+        self.done.as_ref().is_some_and(|(k, _)| *k == key)
+    }
+
+    /// Whether a computation for `key` should start now: not done, not running, and no other
+    /// thread of this slot still running (an older state's, or an abandoned one).
+    fn wants(&mut self, key: K) -> bool {
+        if self.fresh(key) || self.worker.is_some() {
+            return false;
+        }
+        if let Some(h) = &self.abandoned {
+            if !h.is_finished() {
+                return false;
+            }
+            let _ = self.abandoned.take().map(|h| h.join());
+        }
+        true
+    }
+
+    /// Starts computing `key` on a helper thread.
+    fn start(&mut self, key: K, job: impl FnOnce() -> Result<T, PanelError> + Send + 'static) {
+        let (tx, rx) = channel();
+        let handle = std::thread::spawn(move || {
+            let _ = tx.send(job());
+        });
+        self.worker = Some(Worker {
+            key,
+            rx,
+            handle,
+            started: Instant::now(),
+        });
+    }
+
+    /// Abandons the running computation; true if there was one.
+    fn stop(&mut self) -> bool {
+        let Some(w) = self.worker.take() else {
+            return false;
+        };
+        self.abandoned = Some(w.handle);
+        self.done = Some((w.key, Err(PanelError::Stopped)));
+        true
+    }
+
+    /// How long the running computation has run, if one does.
+    fn running_for(&self) -> Option<Duration> {
+        self.worker.as_ref().map(|w| w.started.elapsed())
+    }
+
+    /// Waits for the running computation (tests, headless use).
+    fn wait(&mut self) {
+        while self.worker.is_some() {
+            if !self.poll() {
+                std::thread::sleep(Duration::from_millis(1));
+            }
+        }
+    }
+}
+
+/// What the panel has computed and is computing.
+#[derive(Debug, Default)]
+pub struct GraphPanel {
+    nb: Slot<NbKey, Neighbourhood>,
+    wi: Slot<WiKey, Preview>,
+}
+
+impl GraphPanel {
+    /// Whether a helper thread is computing something the screen waits for.
+    pub fn pending(&self) -> bool {
+        self.nb.worker.is_some() || self.wi.worker.is_some()
+    }
+
+    /// Abandons the computations in progress (Esc); true if there were any.
+    pub fn stop(&mut self) -> bool {
+        let a = self.nb.stop();
+        let b = self.wi.stop();
+        a || b
+    }
+
+    /// Waits for the computations in progress (tests, headless use).
+    pub fn wait(&mut self) {
+        self.nb.wait();
+        self.wi.wait();
+    }
+}
 
 fn cursor_cell(app: &App) -> usize {
     let n = app.session.lattice().size();
@@ -42,23 +195,82 @@ fn cursor_cell(app: &App) -> usize {
     y * n + x
 }
 
-/// The preview of triggering the cursor cell (in its weaker direction), cached.
-pub fn what_if(app: &App) -> Result<Preview, String> {
+fn nb_key(app: &App) -> NbKey {
     let lat = app.session.lattice();
-    let cell = cursor_cell(app);
-    let key = (lat.hash(), lat.strain_fixed(), cell);
-    let mut c = app.graph_panel.borrow_mut();
-    if c.wi_key != Some(key) || c.wi.is_none() {
-        c.wi = Some(preview(lat, What::Trigger { cell, dir: 0 }).map_err(|e| e.to_string()));
-        c.wi_key = Some(key);
-    }
-    c.wi.clone().expect("just computed")
+    let amp = app.session.protocol().amplitude;
+    (lat.hash(), lat.strain_fixed(), amp.to_bits())
 }
 
-/// Slips per cell in the what-if preview (zeros if it failed): the "what if" map field.
+fn wi_key(app: &App) -> WiKey {
+    let lat = app.session.lattice();
+    (lat.hash(), lat.strain_fixed(), cursor_cell(app))
+}
+
+/// Whether the graph panel is on screen.
+fn graph_shown(app: &App) -> bool {
+    if app.present {
+        app.present_view == Some(View::Graph)
+    } else {
+        app.view == View::Graph
+    }
+}
+
+/// Collects finished computations and starts the ones the screen needs (only while nothing
+/// runs: a running step changes the state every frame). Returns whether anything changed on
+/// screen. Called by the event loop every turn; cheap when nothing is to do.
+pub fn refresh(app: &mut App) -> bool {
+    let mut changed = app.graph_panel.nb.poll();
+    changed |= app.graph_panel.wi.poll();
+    if app.session.busy() || app.playing || app.rebuild.is_some() {
+        return changed;
+    }
+    let graph = graph_shown(app);
+    let key = wi_key(app);
+    if (graph || app.field == Field::WhatIf) && app.graph_panel.wi.wants(key) {
+        // The copy is made only when a computation starts (a 128×128 lattice is not free).
+        let lat = app.session.lattice().clone();
+        let cell = key.2;
+        app.graph_panel.wi.start(key, move || {
+            Ok(preview(&lat, What::Trigger { cell, dir: 0 })?)
+        });
+        changed = true;
+    }
+    let key = nb_key(app);
+    if graph && app.graph_panel.nb.wants(key) {
+        if app.session.mid_avalanche() || !app.session.lattice().is_stable() {
+            app.graph_panel.nb.done = Some((key, Err(PanelError::MidAvalanche)));
+        } else {
+            let lat: Lattice = app.session.lattice().clone();
+            let amp = app.session.protocol().amplitude;
+            app.graph_panel.nb.start(key, move || {
+                Ok(neighbourhood(
+                    &lat,
+                    Some(amp),
+                    NEIGHBOURHOOD_NODES,
+                    WALK_NODES,
+                )?)
+            });
+        }
+        changed = true;
+    }
+    changed
+}
+
+/// The preview of triggering the cursor cell (in its weaker direction), if it has been computed
+/// for the current state and cursor.
+pub fn what_if(app: &App) -> Option<&Result<Preview, PanelError>> {
+    let key = wi_key(app);
+    match &app.graph_panel.wi.done {
+        Some((k, r)) if *k == key => Some(r),
+        _ => None,
+    }
+}
+
+/// Slips per cell in the what-if preview (zeros while it is computed or if it failed): the
+/// "what if" map field.
 pub fn what_if_field(app: &App) -> Vec<f64> {
     let mut v = vec![0.0; app.session.lattice().cells()];
-    if let Ok(p) = what_if(app) {
+    if let Some(Ok(p)) = what_if(app) {
         for s in &p.slips {
             v[s.cell] += 1.0;
         }
@@ -66,24 +278,9 @@ pub fn what_if_field(app: &App) -> Vec<f64> {
     v
 }
 
-fn neighbourhood_cached(app: &App) -> (Option<Result<Neighbourhood, String>>, bool) {
-    let lat = app.session.lattice();
-    let amp = app.session.protocol().amplitude;
-    let key = (lat.hash(), lat.strain_fixed(), amp.to_bits());
-    let mut c = app.graph_panel.borrow_mut();
-    let fresh = c.nb_key == Some(key);
-    if !fresh && !app.session.busy() && !app.playing {
-        let r = if app.session.mid_avalanche() || !lat.is_stable() {
-            Err("mid-avalanche: finish it to see the graph".to_string())
-        } else {
-            neighbourhood(lat, Some(amp), NEIGHBOURHOOD_NODES, WALK_NODES)
-                .map_err(|e| e.to_string())
-        };
-        c.nb = Some(r);
-        c.nb_key = Some(key);
-        return (c.nb.clone(), true);
-    }
-    (c.nb.clone(), fresh)
+/// Whether the what-if map is still waiting for its preview.
+pub fn what_if_pending(app: &App) -> bool {
+    what_if(app).is_none()
 }
 
 fn xy(cell: usize, n: usize) -> String {
@@ -110,63 +307,76 @@ fn step_line(name: &str, s: &Option<Step>, n: usize) -> Line<'static> {
     }
 }
 
-/// Draws the panel.
+fn neighbourhood_lines(nb: &Neighbourhood, lat: &Lattice, fresh: bool) -> Vec<Line<'static>> {
+    let n = lat.size();
+    let mut lines = vec![Line::from(format!(
+        "state [{:+.5}, {:+.5}]  ε = {:+.5}{}",
+        nb.interval.0,
+        nb.interval.1,
+        lat.strain(),
+        if fresh { "" } else { "  (of an earlier state)" }
+    ))];
+    lines.push(step_line("U", &nb.up, n));
+    lines.push(step_line("D", &nb.down, n));
+    lines.push(Line::from(format!(
+        "component: {} states, ε ∈ [{:+.5}, {:+.5}]  ({} states explored{})",
+        nb.component.0,
+        nb.component.1,
+        nb.component.2,
+        nb.nodes,
+        if nb.truncated {
+            ", cut by the budget"
+        } else {
+            ""
+        }
+    )));
+    match (&nb.cycle, &nb.cycle_note) {
+        (Some(c), _) => {
+            let rpm = c.rpm.map_or(String::new(), |(x, y)| {
+                format!("; d(X,X′) = {x:.3}, d(Y,Y′) = {y:.3}")
+            });
+            lines.push(Line::from(format!(
+                "cycle at ε_T = {}: period {}, transient {}, {} states, here {}{rpm}",
+                c.amplitude,
+                c.period,
+                c.transient,
+                c.states,
+                if c.here_on_cycle { "on it" } else { "off it" }
+            )));
+        }
+        (None, Some(note)) => lines.push(Line::from(format!("cycle: {note}")).dim()),
+        (None, None) => {}
+    }
+    lines
+}
+
+/// Draws the panel from what the helper threads have computed (nothing is computed here).
 pub fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     let lat = app.session.lattice();
     let n = lat.size();
-    let (nb, fresh) = neighbourhood_cached(app);
+    let slot = &app.graph_panel.nb;
+    let fresh = slot.fresh(nb_key(app));
     let mut lines: Vec<Line> = Vec::new();
-    match &nb {
-        None => lines.push(Line::from("the graph appears when the explorer is idle").dim()),
-        Some(Err(e)) => lines.push(Line::from(e.clone()).dim()),
-        Some(Ok(nb)) => {
-            lines.push(Line::from(format!(
-                "state [{:+.5}, {:+.5}]  ε = {:+.5}{}",
-                nb.interval.0,
-                nb.interval.1,
-                lat.strain(),
-                if fresh {
-                    ""
-                } else {
-                    "  (stale: updates when paused)"
-                }
-            )));
-            lines.push(step_line("U", &nb.up, n));
-            lines.push(step_line("D", &nb.down, n));
-            lines.push(Line::from(format!(
-                "component: {} states, ε ∈ [{:+.5}, {:+.5}]  ({} states explored{})",
-                nb.component.0,
-                nb.component.1,
-                nb.component.2,
-                nb.nodes,
-                if nb.truncated {
-                    ", cut by the budget"
-                } else {
-                    ""
-                }
-            )));
-            match (&nb.cycle, &nb.cycle_note) {
-                (Some(c), _) => {
-                    let rpm = c.rpm.map_or(String::new(), |(x, y)| {
-                        format!("; d(X,X′) = {x:.3}, d(Y,Y′) = {y:.3}")
-                    });
-                    lines.push(Line::from(format!(
-                        "cycle at ε_T = {}: period {}, transient {}, {} states, here {}{rpm}",
-                        c.amplitude,
-                        c.period,
-                        c.transient,
-                        c.states,
-                        if c.here_on_cycle { "on it" } else { "off it" }
-                    )));
-                }
-                (None, Some(note)) => lines.push(Line::from(format!("cycle: {note}")).dim()),
-                (None, None) => {}
-            }
+    if let Some(t) = slot.running_for() {
+        lines.push(
+            Line::from(format!(
+                "computing the graph around this state… {:.1} s (esc stops)",
+                t.as_secs_f64()
+            ))
+            .bold(),
+        );
+    }
+    match &slot.done {
+        Some((_, Ok(nb))) => lines.extend(neighbourhood_lines(nb, lat, fresh)),
+        Some((_, Err(e))) if fresh => lines.push(Line::from(e.to_string()).dim()),
+        _ if slot.worker.is_none() => {
+            lines.push(Line::from("the graph is computed when the explorer is idle").dim())
         }
+        _ => {}
     }
     let cell = cursor_cell(app);
     match what_if(app) {
-        Ok(p) => {
+        Some(Ok(p)) => {
             let dir = p
                 .slips
                 .first()
@@ -191,7 +401,8 @@ pub fn draw(app: &App, area: Rect, buf: &mut Buffer) {
                 .bold(),
             );
         }
-        Err(e) => lines.push(Line::from(format!("what if {}: {e}", xy(cell, n))).dim()),
+        Some(Err(e)) => lines.push(Line::from(format!("what if {}: {e}", xy(cell, n))).dim()),
+        None => lines.push(Line::from(format!("what if {}: computing…", xy(cell, n))).dim()),
     }
     Paragraph::new(lines)
         .wrap(Wrap { trim: true })
@@ -207,7 +418,6 @@ mod tests {
     use super::*;
     use crate::model::{ModelParams, Preparation};
     use crate::scenario::{Protocol, Session, Setup};
-    use crate::tui::app::{Field, View};
     use crate::tui::{Keymap, theme::Theme};
 
     fn app() -> App {
@@ -221,36 +431,75 @@ mod tests {
         App::new(session, Keymap::default(), Theme::default())
     }
 
+    fn screen(app: &App) -> String {
+        let mut term = Terminal::new(TestBackend::new(120, 40)).unwrap();
+        term.draw(|f| f.render_widget(app, f.area())).unwrap();
+        term.backend()
+            .buffer()
+            .content()
+            .iter()
+            .map(|c| c.symbol())
+            .collect()
+    }
+
     #[test]
-    fn panel_shows_the_graph_and_leaves_the_state_alone() {
+    fn panel_is_computed_off_the_draw_and_leaves_the_state_alone() {
         let mut app = app();
         app.view = View::Graph;
         let before = (
             app.session.lattice().hash(),
             app.session.lattice().strain_fixed(),
         );
-        let mut term = Terminal::new(TestBackend::new(120, 40)).unwrap();
-        term.draw(|f| f.render_widget(&app, f.area())).unwrap();
-        let text: String = term
-            .backend()
-            .buffer()
-            .content()
-            .iter()
-            .map(|c| c.symbol())
-            .collect();
+        // A draw computes nothing: before the helper threads are started there is no graph.
+        let text = screen(&app);
+        assert!(
+            text.contains("computed when the explorer is idle"),
+            "{text}"
+        );
+        assert!(refresh(&mut app), "starting the helpers changes the screen");
+        assert!(app.graph_panel.pending());
+        app.graph_panel.wait();
+        let text = screen(&app);
         assert!(text.contains("transition graph"), "{text}");
         assert!(text.contains("component:"), "{text}");
         assert!(text.contains("what if"), "{text}");
+        assert!(!text.contains("computing"), "{text}");
         let after = (
             app.session.lattice().hash(),
             app.session.lattice().strain_fixed(),
         );
         assert_eq!(before, after);
+        // Nothing new to compute for the same state.
+        assert!(!refresh(&mut app));
+        assert!(!app.graph_panel.pending());
         // The what-if map counts the preview's slips on the cursor cell and its avalanche.
         app.field = Field::WhatIf;
         let v = what_if_field(&app);
-        let p = what_if(&app).unwrap();
+        let Some(Ok(p)) = what_if(&app) else {
+            panic!("no preview")
+        };
         assert_eq!(v.iter().sum::<f64>() as usize, p.slips.len());
         assert!(v[cursor_cell(&app)] >= 1.0);
+        // A cursor move asks for a new preview only; until it is there the map waits for it.
+        app.update(crate::tui::Action::Move(1, 0));
+        assert!(what_if_pending(&app));
+        refresh(&mut app);
+        app.graph_panel.wait();
+        assert!(!what_if_pending(&app));
+    }
+
+    #[test]
+    fn esc_abandons_a_computation_and_says_so() {
+        let mut app = app();
+        app.view = View::Graph;
+        refresh(&mut app);
+        assert!(app.graph_panel.pending());
+        app.update(crate::tui::Action::Cancel);
+        assert!(!app.graph_panel.pending());
+        let text = screen(&app);
+        assert!(text.contains("stopped (esc)"), "{text}");
+        // The same state is not computed again on its own.
+        refresh(&mut app);
+        assert!(!app.graph_panel.pending());
     }
 }

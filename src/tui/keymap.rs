@@ -57,8 +57,8 @@ const DEFAULTS: &[Row] = &[
     ("tour-next",         A::TourNext,                &["n"],              "tour",     "next tour step (after a detour: back to the tour)"),
     ("tour-back",         A::TourBack,                &["N"],              "tour",     "previous tour step"),
     ("open",              A::OpenPicker,              &["O"],              "tour",     "open a scenario: the tours and your saves…"),
-    ("faster",            A::Faster,                  &[">"],              "step",     "play faster"),
-    ("slower",            A::Slower,                  &["<"],              "step",     "play slower"),
+    ("faster",            A::Faster,                  &[">"],              "step",     "faster: play, read-out points"),
+    ("slower",            A::Slower,                  &["<"],              "step",     "slower: play, read-out points"),
     ("cancel",            A::Cancel,                  &["esc"],            "step",     "cancel a running step, close popup"),
     ("step-back",         A::StepBack,                &["backspace", "u"], "time",     "step back one avalanche"),
     ("rewind",            A::RewindStart,             &["home"],           "time",     "rewind to the prepared glass (in a tour: restart it)"),
@@ -73,6 +73,9 @@ const DEFAULTS: &[Row] = &[
     ("readout-phase",     A::FlipReadoutPhase,        &["P"],              "protocol", "flip read-out phase (in/out)"),
     ("budget",            A::PromptBudget,            &["B"],              "protocol", "set the training budget of t (cycles)…"),
     ("pin",               A::Sim(S::PinReference),    &["b"],              "protocol", "pin this state as Δℓ reference"),
+    ("seed",              A::PromptSeed,              &["S"],              "sample",   "new sample: another seed…"),
+    ("size",              A::PromptSize,              &["L"],              "sample",   "new sample: another lattice size N…"),
+    ("preparation",       A::PromptPreparation,       &["G"],              "sample",   "new sample: another glass preparation…"),
     ("next-field",        A::NextField,               &["f", "tab"],       "view",     "next lattice field"),
     ("prev-field",        A::PrevField,               &["F", "backtab"],   "view",     "previous lattice field"),
     ("next-view",         A::NextView,                &["v"],              "view",     "next lower panel: histograms, distances, log, graph"),
@@ -94,7 +97,9 @@ const DEFAULTS: &[Row] = &[
 ];
 
 /// The help groups, in order.
-pub const GROUPS: [&str; 7] = ["step", "tour", "time", "protocol", "view", "file", "app"];
+pub const GROUPS: [&str; 8] = [
+    "step", "tour", "time", "protocol", "sample", "view", "file", "app",
+];
 
 /// The bindings in force.
 #[derive(Debug, Clone, PartialEq)]

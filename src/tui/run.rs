@@ -74,6 +74,7 @@ fn event_loop(mut terminal: DefaultTerminal, app: &mut App, fps: u32) -> Result<
             }
             mouse_on = app.mouse;
         }
+        dirty |= app.refresh_panels();
         if dirty && last_draw.elapsed() >= frame {
             let done = terminal
                 .draw(|f| f.render_widget(&*app, f.area()))

@@ -177,6 +177,29 @@ pub fn cancelled(b: &Before, s: &Session) -> String {
     }
 }
 
+/// The sample in words: "32×32, seed 7, poorly aged glass".
+pub fn sample_words(s: &crate::scenario::Setup) -> String {
+    let n = s.params.size;
+    format!(
+        "{n}×{n}, seed {}, {}",
+        s.seed,
+        preparation_words(s.preparation)
+    )
+}
+
+/// A preparation in words: "poorly aged glass".
+pub fn preparation_words(p: crate::model::Preparation) -> String {
+    use crate::model::Preparation;
+    match p {
+        Preparation::Fresh => "fresh glass".to_string(),
+        p if p == Preparation::POORLY_AGED => "poorly aged glass".to_string(),
+        Preparation::Aged { sweeps, relax, .. } if relax > 0.0 => {
+            format!("glass aged {sweeps} sweeps ({relax} without slip)")
+        }
+        Preparation::Aged { sweeps, .. } => format!("glass aged {sweeps} sweeps"),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -11,12 +11,15 @@ use std::time::{Duration, Instant};
 
 use ratatui::layout::Rect;
 
-pub use messages::{Before, class_text, cycle_state_short, cycle_state_text, plural};
+pub use messages::{
+    Before, class_text, cycle_state_short, cycle_state_text, plural, preparation_words,
+    sample_words,
+};
 pub use prompt::{MAX_PROMPT, Prompt, PromptKind, Request};
 pub use rebuild::Rebuild;
 pub use tour::Tour;
 
-use super::action::Action;
+use super::action::{Action, SampleChange};
 use super::keymap::{Context, Keymap};
 use super::picker::Picker;
 use super::theme::Theme;
@@ -136,8 +139,11 @@ pub struct Goal {
     pub tour_pos: Option<usize>,
 }
 
-/// Play speeds: avalanches per second (0 = as fast as possible).
+/// Play speeds: avalanches (and read-out points) per second (0 = as fast as possible).
 pub const SPEEDS: [u32; 8] = [1, 2, 5, 10, 20, 50, 100, 0];
+
+/// Ticks between looks at a paced read-out's point count: one, so no slice finishes two points.
+const READOUT_CHUNK: u64 = 1;
 
 /// The explorer.
 pub struct App {
@@ -195,8 +201,8 @@ pub struct App {
     pub amplitude_step: f64,
     /// Where the lattice was drawn last (for mouse clicks): area, zoom and origin.
     pub map_area: Cell<(Rect, i32, usize, usize)>,
-    /// The graph panel's cache (see `graph_panel`).
-    pub graph_panel: super::graph_panel::PanelCell,
+    /// The graph panel's results and helper threads (see `graph_panel`).
+    pub graph_panel: super::graph_panel::GraphPanel,
     /// Local stresses before the last step (the Δσ field).
     pub stress_mark: Vec<f64>,
     /// Counts own changes of the session (steps, rewinds): a tour compares it with its own.
@@ -207,9 +213,13 @@ pub struct App {
     pub rewinding: Option<Goal>,
     /// An export being written on its thread.
     pub export: Option<super::export::ExportJob>,
+    /// Read-outs advance at the play speed (off: as fast as the slices allow; [`App::settle`]).
+    pub pace_readouts: bool,
     rebuild_note: String,
     before: Option<Before>,
     next_play: Option<Instant>,
+    /// When a paced read-out may start its next point.
+    next_point: Option<Instant>,
 }
 
 impl App {
@@ -251,9 +261,11 @@ impl App {
             rebuild: None,
             rewinding: None,
             export: None,
+            pace_readouts: true,
             rebuild_note: String::new(),
             before: None,
             next_play: None,
+            next_point: None,
         }
     }
 
@@ -301,6 +313,7 @@ impl App {
         self.rebuild = None;
         self.rewinding = None;
         self.before = None;
+        self.next_point = None;
         if self.session.busy() {
             self.session.cancel();
         }
@@ -330,7 +343,18 @@ impl App {
 
     /// Whether work is pending: the loop then polls with a frame timeout instead of blocking.
     pub fn running(&self) -> bool {
-        self.session.busy() || self.playing || self.rebuild.is_some() || self.export.is_some()
+        self.session.busy()
+            || self.playing
+            || self.rebuild.is_some()
+            || self.export.is_some()
+            || self.graph_panel.pending()
+    }
+
+    /// Collects what the helper threads computed and starts what the screen needs (the graph
+    /// panel and the what-if map); whether the screen changed. The event loop calls it every
+    /// turn, before drawing.
+    pub fn refresh_panels(&mut self) -> bool {
+        super::graph_panel::refresh(self)
     }
 
     fn poll_export(&mut self) {
@@ -381,11 +405,17 @@ impl App {
             Action::TourBack => self.tour_back(),
             Action::Faster => {
                 self.speed = (self.speed + 1).min(SPEEDS.len() - 1);
-                self.status = format!("play speed {}", self.speed_label());
+                self.status = format!(
+                    "pace {}: avalanches played, read-out points",
+                    self.speed_label()
+                );
             }
             Action::Slower => {
                 self.speed = self.speed.saturating_sub(1);
-                self.status = format!("play speed {}", self.speed_label());
+                self.status = format!(
+                    "pace {}: avalanches played, read-out points",
+                    self.speed_label()
+                );
             }
             Action::StepBack => {
                 if self.refuse_while_busy() {
@@ -410,6 +440,14 @@ impl App {
             Action::PromptAmplitude => self.open_prompt(PromptKind::Amplitude),
             Action::PromptReadout => self.open_prompt(PromptKind::Readout),
             Action::PromptBudget => self.open_prompt(PromptKind::Budget),
+            Action::PromptSeed => self.open_prompt(PromptKind::Seed),
+            Action::PromptSize => self.open_prompt(PromptKind::Size),
+            Action::PromptPreparation => self.open_prompt(PromptKind::Preparation),
+            Action::NewSample(c) => {
+                if let Err(e) = self.new_sample(c) {
+                    self.status = e;
+                }
+            }
             Action::AmplitudeUp | Action::AmplitudeDown => {
                 let p = self.session.protocol();
                 let d = if a == Action::AmplitudeUp { 1.0 } else { -1.0 };
@@ -533,9 +571,12 @@ impl App {
             self.picker = None;
         } else if self.prompt.is_some() {
             self.prompt = None;
-        } else if self.rebuild.is_some() {
-            self.rebuild = None;
-            self.status = "stopped returning to the tour; the screen shows where you were".into();
+        } else if let Some(r) = self.rebuild.take() {
+            self.status = if r.tour_pos.is_some() {
+                "stopped returning to the tour; the screen shows where you were".into()
+            } else {
+                "stopped preparing the new sample; the screen shows the one you had".into()
+            };
         } else if let Some(g) = self.rewinding.take() {
             // The session stops re-simulating where it is: a state of its own, so a detour.
             self.session.cancel();
@@ -550,6 +591,7 @@ impl App {
             );
         } else if self.session.busy() {
             self.playing = false;
+            self.next_point = None;
             self.session.cancel();
             let _ = self.session.take_message();
             self.status = match &self.before {
@@ -572,6 +614,8 @@ impl App {
         } else if self.playing {
             self.playing = false;
             self.status = "paused".into();
+        } else if self.graph_panel.stop() {
+            self.status = "stopped computing the graph".into();
         }
     }
 
@@ -652,6 +696,7 @@ impl App {
                 }
                 // The session checks the range; a refusal stays in the prompt.
                 Request::Sim(step) => self.start_own(step).map(|()| self.prompt = None),
+                Request::Sample(c) => self.new_sample(c).map(|()| self.prompt = None),
             }
         });
         if let (Err(e), Some(p)) = (r, &mut self.prompt) {
@@ -725,6 +770,29 @@ impl App {
         Ok(())
     }
 
+    /// Starts preparing a new sample: the current setup with `c` changed and the current
+    /// protocol settings, built beside the screen (see [`Rebuild`]). Refused at once, with the
+    /// reason, when the setting is out of range.
+    fn new_sample(&mut self, c: SampleChange) -> Result<(), String> {
+        if self.rebuild.is_some() || self.rewinding.is_some() {
+            return Err("rewinding (esc stops it)".into());
+        }
+        if self.session.busy() {
+            return Err("a step is running: esc stops it first".into());
+        }
+        let mut setup = c.apply(*self.session.setup());
+        setup.protocol = *self.session.protocol();
+        setup
+            .params
+            .validate()
+            .and_then(|()| setup.preparation.validate())
+            .map_err(|e| e.to_string())?;
+        self.playing = false;
+        self.status = format!("preparing {}…", c.label());
+        self.rebuild = Some(Rebuild::new(setup, Vec::new(), None));
+        Ok(())
+    }
+
     /// Starts a rewind to tick `tick`; the session re-simulates in slices under [`App::tick`].
     fn rewind(&mut self, tick: u64, what: &str) {
         self.playing = false;
@@ -786,7 +854,17 @@ impl App {
             return;
         }
         if self.session.busy() {
-            if self.session.work(Budget::Time(budget)) {
+            let paced = self.pace_readouts
+                && self.rewinding.is_none()
+                && self.session.current() == Some(Step::Readout)
+                && SPEEDS[self.speed] != 0;
+            let done = if paced {
+                self.paced_readout(budget, now)
+            } else {
+                self.session.work(Budget::Time(budget))
+            };
+            if done {
+                self.next_point = None;
                 if self.rewinding.is_some() {
                     self.finish_rewind();
                 } else {
@@ -819,12 +897,45 @@ impl App {
         }
     }
 
+    /// Works on a read-out at the play speed: at most one point per `1/speed` seconds, so the
+    /// curve grows visibly point by point even where a point takes a millisecond (16×16). The
+    /// work goes in small tick counts, which never changes where the sweep stops, only when.
+    fn paced_readout(&mut self, budget: Duration, now: Instant) -> bool {
+        if let Some(t) = self.next_point
+            && now < t
+        {
+            return false;
+        }
+        let start = Instant::now();
+        let points = |s: &Session| s.progress().map_or(0, |p| p.0);
+        let before = points(&self.session);
+        loop {
+            if self.session.work(Budget::Ticks(READOUT_CHUNK)) {
+                return true;
+            }
+            if points(&self.session) > before {
+                let gap = Duration::from_secs_f64(1.0 / SPEEDS[self.speed] as f64);
+                self.next_point = Some(now + gap);
+                return false;
+            }
+            if start.elapsed() >= budget {
+                return false;
+            }
+        }
+    }
+
     /// How long the loop may sleep before [`App::tick`] has something to do.
     pub fn wait(&self, now: Instant) -> Option<Duration> {
+        if let Some(t) = self.next_point
+            && self.session.busy()
+            && self.rewinding.is_none()
+        {
+            return Some(t.saturating_duration_since(now));
+        }
         if self.session.busy() || self.rebuild.is_some() {
             return Some(Duration::ZERO);
         }
-        if self.export.is_some() {
+        if self.export.is_some() || self.graph_panel.pending() {
             return Some(Duration::from_millis(20));
         }
         if self.playing {
@@ -840,10 +951,14 @@ impl App {
     /// Runs everything pending to completion (tests, headless use).
     pub fn settle(&mut self) {
         let mut guard = 0;
+        let pace = std::mem::replace(&mut self.pace_readouts, false);
         while (self.session.busy() || self.rebuild.is_some()) && guard < 1_000_000 {
             self.tick(Duration::from_secs(3600), Instant::now());
             guard += 1;
         }
+        self.pace_readouts = pace;
+        self.refresh_panels();
+        self.graph_panel.wait();
         if let Some(j) = self.export.take() {
             self.status = match j.wait() {
                 Ok(dir) => format!("exported to {}", dir.display()),

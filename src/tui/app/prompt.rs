@@ -1,7 +1,13 @@
 //! One-line prompts that work like a calculator: every typed character is kept, and Enter either
 //! takes a number Rust's parser accepts (`4e-2`, `-0.03`, `.05`) or says, in the prompt, why not.
 
+use super::super::action::SampleChange;
+use crate::model::Preparation;
 use crate::scenario::Step;
+
+/// The largest lattice side the explorer prepares (the engine takes up to 1024; beyond 256 a
+/// single avalanche can outlast a frame many times over).
+pub const MAX_SIZE: u64 = 256;
 
 /// What a prompt asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -14,6 +20,12 @@ pub enum PromptKind {
     Readout,
     /// The training budget, in cycles.
     Budget,
+    /// A landscape seed.
+    Seed,
+    /// A lattice side N.
+    Size,
+    /// A preparation of the glass.
+    Preparation,
 }
 
 impl PromptKind {
@@ -24,6 +36,9 @@ impl PromptKind {
             PromptKind::Amplitude => "training amplitude ε_T",
             PromptKind::Readout => "read-out: largest ε_R and number of points",
             PromptKind::Budget => "training budget of t (cycles)",
+            PromptKind::Seed => "new sample: landscape seed",
+            PromptKind::Size => "new sample: lattice side N (N×N cells)",
+            PromptKind::Preparation => "new sample: preparation of the glass",
         }
     }
 
@@ -34,6 +49,9 @@ impl PromptKind {
             PromptKind::Amplitude => "a strain ≥ 0, e.g. 0.04 or 4e-2",
             PromptKind::Readout => "ε_R and points, e.g. 0.08 16 (points may be left out)",
             PromptKind::Budget => "a whole number of cycles, 1 to 1000000",
+            PromptKind::Seed => "a whole number ≥ 0, e.g. 8",
+            PromptKind::Size => "a whole number from 4 to 256, e.g. 32",
+            PromptKind::Preparation => "fresh, pa (poorly aged), aged:SWEEPS or aged:SWEEPS:RELAX",
         }
     }
 }
@@ -59,6 +77,8 @@ pub enum Request {
     Jump(u64),
     /// A simulation command.
     Sim(Step),
+    /// A new sample.
+    Sample(SampleChange),
 }
 
 /// Parses a number as Rust does, with a message for anything else.
@@ -121,6 +141,31 @@ pub fn parse(kind: PromptKind, text: &str, points: u32) -> Result<Request, Strin
         }
         PromptKind::Budget => whole(text, "the budget", 1, 1_000_000)
             .map(|n| Request::Sim(Step::SetMaxCycles(n as u32))),
+        PromptKind::Seed => {
+            // Every u64 is a seed; written as a decimal integer, or any way Rust parses a whole
+            // number up to 2^53 (1e3).
+            let seed = match text.trim().parse::<u64>() {
+                Ok(s) => s,
+                Err(_) => whole(text, "a seed", 0, 1 << 53)?,
+            };
+            Ok(Request::Sample(SampleChange::Seed(seed)))
+        }
+        PromptKind::Size => whole(text, "the lattice side N", 4, MAX_SIZE)
+            .map(|n| Request::Sample(SampleChange::Size(n as usize))),
+        PromptKind::Preparation => {
+            let t = text.trim();
+            if t.is_empty() {
+                return Err("type a preparation first (e.g. pa or aged:1.5:0.5)".into());
+            }
+            let p = Preparation::parse(t).ok_or_else(|| {
+                format!(
+                    "\"{t}\" is not a preparation: fresh, pa, aged:SWEEPS or aged:SWEEPS:RELAX \
+                     (SWEEPS ≥ 0, RELAX from 0 to 1)"
+                )
+            })?;
+            p.validate().map_err(|e| e.to_string())?;
+            Ok(Request::Sample(SampleChange::Preparation(p)))
+        }
     }
 }
 
@@ -173,5 +218,69 @@ mod tests {
             Ok(Request::Sim(Step::SetMaxCycles(2000)))
         );
         assert!(parse(PromptKind::Budget, "0", 16).is_err());
+    }
+
+    #[test]
+    fn sample_prompts_refuse_what_is_not_a_sample() {
+        let p = |k, t| parse(k, t, 16);
+        assert_eq!(
+            p(PromptKind::Seed, "18446744073709551615"),
+            Ok(Request::Sample(SampleChange::Seed(u64::MAX)))
+        );
+        assert_eq!(
+            p(PromptKind::Seed, "1e3"),
+            Ok(Request::Sample(SampleChange::Seed(1000)))
+        );
+        assert!(p(PromptKind::Seed, "-1").unwrap_err().contains("from 0"));
+        assert!(
+            p(PromptKind::Seed, "x")
+                .unwrap_err()
+                .contains("not a number")
+        );
+        assert_eq!(
+            p(PromptKind::Size, "32"),
+            Ok(Request::Sample(SampleChange::Size(32)))
+        );
+        assert!(
+            p(PromptKind::Size, "3")
+                .unwrap_err()
+                .contains("from 4 to 256")
+        );
+        assert!(
+            p(PromptKind::Size, "1024")
+                .unwrap_err()
+                .contains("from 4 to 256")
+        );
+        assert!(p(PromptKind::Size, "31.5").unwrap_err().contains("whole"));
+        assert_eq!(
+            p(PromptKind::Preparation, " fresh "),
+            Ok(Request::Sample(SampleChange::Preparation(
+                Preparation::Fresh
+            )))
+        );
+        // pa is the default preset's preparation.
+        assert_eq!(
+            p(PromptKind::Preparation, "pa"),
+            Ok(Request::Sample(SampleChange::Preparation(
+                crate::model::Preset::default().preparation()
+            )))
+        );
+        assert!(matches!(
+            p(PromptKind::Preparation, "aged:1.5:0.5"),
+            Ok(Request::Sample(SampleChange::Preparation(
+                Preparation::Aged { .. }
+            )))
+        ));
+        assert!(
+            p(PromptKind::Preparation, "aged:1.5:2")
+                .unwrap_err()
+                .contains('2')
+        );
+        assert!(
+            p(PromptKind::Preparation, "old")
+                .unwrap_err()
+                .contains("not a preparation")
+        );
+        assert!(p(PromptKind::Preparation, "").unwrap_err().contains("type"));
     }
 }

@@ -1,31 +1,74 @@
-//! Rebuilding a session from its setup and a list of recorded steps, in time slices, beside the
-//! session on screen: how the explorer returns to a tour's state (after a detour, one step back,
-//! a restart) without freezing the screen. The steps run through the same `start_limited` and
-//! `work` as everywhere else, so the rebuilt state is the replayed one, bit for bit.
+//! Building a session from its setup and a list of recorded steps beside the session on screen,
+//! without freezing it: how the explorer returns to a tour's state (after a detour, one step
+//! back, a restart), opens a scenario, and prepares a new sample (seed, size, preparation). The
+//! glass is prepared on a helper thread (half a second at 128×128), then the steps run in time
+//! slices through the same `start_limited` and `work` as everywhere else, so the rebuilt state
+//! is the replayed one, bit for bit.
 
+use std::sync::mpsc::{Receiver, RecvTimeoutError, channel};
 use std::time::{Duration, Instant};
 
+use crate::scenario::session::SessionError;
 use crate::scenario::{Budget, Done, Session, Setup};
+
+/// Why a rebuild stopped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RebuildError {
+    /// The glass could not be prepared (a setting out of range).
+    #[error("{0}")]
+    Prepare(SessionError),
+    /// A recorded step was refused.
+    #[error("step {index} ({label}): {source}")]
+    Step {
+        /// 1-based position in the list.
+        index: usize,
+        /// The step, in words.
+        label: String,
+        /// Why.
+        source: SessionError,
+    },
+    /// The engine stopped a step (its message).
+    #[error("{0}")]
+    Engine(String),
+    /// The preparation thread ended without an answer (it panicked).
+    #[error("the preparation failed on its thread")]
+    Lost,
+}
+
+/// The session being built: its glass still being prepared, or ready for the steps.
+#[derive(Debug)]
+enum Base {
+    Preparing(Receiver<Result<Session, SessionError>>),
+    Ready(Box<Session>),
+}
 
 /// A rebuild in progress.
 #[derive(Debug)]
 pub struct Rebuild {
-    session: Session,
+    base: Base,
     steps: Vec<Done>,
     next: usize,
-    /// The tour position the rebuilt state stands for.
-    pub tour_pos: usize,
+    /// What is built.
+    pub setup: Setup,
+    /// The tour position the rebuilt state stands for (None: a new sample, not a tour state).
+    pub tour_pos: Option<usize>,
 }
 
 impl Rebuild {
-    /// Prepares the glass of `setup`; the steps run under [`Rebuild::work`].
-    pub fn new(setup: Setup, steps: Vec<Done>, tour_pos: usize) -> Result<Rebuild, String> {
-        Ok(Rebuild {
-            session: Session::new(setup).map_err(|e| e.to_string())?,
+    /// Starts preparing the glass of `setup` on a helper thread; the steps run under
+    /// [`Rebuild::work`].
+    pub fn new(setup: Setup, steps: Vec<Done>, tour_pos: Option<usize>) -> Rebuild {
+        let (tx, rx) = channel();
+        std::thread::spawn(move || {
+            let _ = tx.send(Session::new(setup));
+        });
+        Rebuild {
+            base: Base::Preparing(rx),
             steps,
             next: 0,
+            setup,
             tour_pos,
-        })
+        }
     }
 
     /// (steps done, steps in all), for the progress bar.
@@ -33,43 +76,69 @@ impl Rebuild {
         (self.next, self.steps.len())
     }
 
-    /// Works for about `budget`; `Ok(true)` when every step has run.
-    pub fn work(&mut self, budget: Duration) -> Result<bool, String> {
+    /// Whether the glass is still being prepared.
+    pub fn preparing(&self) -> bool {
+        matches!(self.base, Base::Preparing(_))
+    }
+
+    /// Works for about `budget` (waiting at most that long for the preparation); `Ok(true)`
+    /// when every step has run.
+    pub fn work(&mut self, budget: Duration) -> Result<bool, RebuildError> {
         let t0 = Instant::now();
+        if let Base::Preparing(rx) = &self.base {
+            match rx.recv_timeout(budget) {
+                Ok(Ok(s)) => self.base = Base::Ready(Box::new(s)),
+                Ok(Err(e)) => return Err(RebuildError::Prepare(e)),
+                Err(RecvTimeoutError::Timeout) => return Ok(false),
+                Err(RecvTimeoutError::Disconnected) => return Err(RebuildError::Lost),
+            }
+        }
+        let Base::Ready(session) = &mut self.base else {
+            unreachable!("prepared just above")
+        };
         loop {
             let left = budget.saturating_sub(t0.elapsed());
-            if self.session.busy() {
-                if !self.session.work(Budget::Time(left)) {
+            if session.busy() {
+                if !session.work(Budget::Time(left)) {
                     return Ok(false);
                 }
                 // The step ended; an engine error ends the rebuild with its message.
-                if let Some(m) = self.session.take_message()
+                if let Some(m) = session.take_message()
                     && m.contains(" stopped: ")
                 {
-                    return Err(m);
+                    return Err(RebuildError::Engine(m));
                 }
                 self.next += 1;
             } else if self.next < self.steps.len() {
                 let d = self.steps[self.next];
-                self.session
+                session
                     .start_limited(d.step, d.units)
-                    .map_err(|e| format!("step {} ({}): {e}", self.next + 1, d.step.label()))?;
-                if !self.session.busy() {
+                    .map_err(|source| RebuildError::Step {
+                        index: self.next + 1,
+                        label: d.step.label(),
+                        source,
+                    })?;
+                if !session.busy() {
                     self.next += 1;
                 }
             } else {
                 return Ok(true);
             }
             if t0.elapsed() >= budget {
-                return Ok(self.next >= self.steps.len() && !self.session.busy());
+                return Ok(self.next >= self.steps.len() && !session.busy());
             }
         }
     }
 
     /// The rebuilt session (call when [`Rebuild::work`] said it is done).
-    pub fn into_session(mut self) -> Session {
-        let _ = self.session.take_message();
-        self.session
+    pub fn into_session(self) -> Option<Session> {
+        match self.base {
+            Base::Ready(mut s) => {
+                let _ = s.take_message();
+                Some(*s)
+            }
+            Base::Preparing(_) => None,
+        }
     }
 }
 
@@ -94,15 +163,30 @@ mod tests {
         s.start(Step::Cycle).unwrap();
         s.work(Budget::Ticks(7));
         s.cancel();
-        let mut r = Rebuild::new(setup, s.log().to_vec(), 4).unwrap();
+        let mut r = Rebuild::new(setup, s.log().to_vec(), Some(4));
         let mut slices = 0;
         while !r.work(Duration::ZERO).unwrap() {
             slices += 1;
         }
         assert!(slices > 1, "the rebuild ran in slices");
         assert_eq!(r.progress(), (4, 4));
-        let t = r.into_session();
+        let t = r.into_session().unwrap();
         assert_eq!(t.state_hash(), s.state_hash());
         assert_eq!(t.hashes(), s.hashes());
+    }
+
+    #[test]
+    fn a_bad_setup_is_an_error_of_the_rebuild() {
+        let mut setup = Setup {
+            params: ModelParams::with_size(8),
+            seed: 5,
+            preparation: Preparation::POORLY_AGED,
+            protocol: Protocol::default(),
+        };
+        setup.params.kappa = -1.0;
+        let mut r = Rebuild::new(setup, Vec::new(), None);
+        let e = r.work(Duration::from_secs(60)).unwrap_err();
+        assert!(matches!(e, RebuildError::Prepare(_)), "{e:?}");
+        assert!(e.to_string().contains("kappa"), "{e}");
     }
 }

@@ -160,7 +160,11 @@ impl App {
     fn start_rebuild(&mut self, pos: usize, what: &str) {
         let Some(t) = &self.tour else { return };
         let h = self.session.hashes();
-        let intact = h.len() >= pos && t.hashes.len() >= pos && h[..pos] == t.hashes[..pos];
+        // The same glass (a new sample is another one) and the same first steps.
+        let intact = *self.session.setup() == t.scenario.setup()
+            && h.len() >= pos
+            && t.hashes.len() >= pos
+            && h[..pos] == t.hashes[..pos];
         if intact {
             self.session.start_rewind_to_log(pos);
             self.rewinding = Some(super::Goal {
@@ -174,16 +178,10 @@ impl App {
             return;
         }
         let steps = t.scenario.actions[..pos].to_vec();
-        match Rebuild::new(t.scenario.setup(), steps, pos) {
-            Ok(r) => {
-                self.rebuild_note = what.to_string();
-                self.status = format!("{what}: replaying {}…", plural(pos as u64, "tour step"));
-                self.rebuild = Some(r);
-                // Nothing to replay: done at once.
-                self.work_rebuild(std::time::Duration::ZERO);
-            }
-            Err(e) => self.status = format!("cannot rebuild the tour: {e}"),
-        }
+        let r = Rebuild::new(t.scenario.setup(), steps, Some(pos));
+        self.rebuild_note = what.to_string();
+        self.status = format!("{what}: replaying {}…", plural(pos as u64, "tour step"));
+        self.rebuild = Some(r);
     }
 
     /// The session now holds the state after `pos` tour steps.
@@ -206,19 +204,46 @@ impl App {
             Ok(false) => {}
             Ok(true) => {
                 let r = self.rebuild.take().expect("a rebuild is pending");
-                let pos = r.tour_pos;
-                self.replace_session(r.into_session());
-                if let Some(t) = &mut self.tour {
-                    t.pos = pos;
-                    t.inflight = false;
-                    t.edits_at = self.edits;
-                    self.status =
-                        format!("{}: at tour step {} of {}", self.rebuild_note, pos, t.len());
+                let (pos, setup) = (r.tour_pos, r.setup);
+                let Some(session) = r.into_session() else {
+                    return;
+                };
+                let resized = session.lattice().size() != self.session.lattice().size();
+                let was_on_tour = self.on_tour();
+                self.replace_session(session);
+                if resized {
+                    self.zoom = 0;
+                }
+                match (pos, &mut self.tour) {
+                    (Some(pos), Some(t)) => {
+                        t.pos = pos;
+                        t.inflight = false;
+                        t.edits_at = self.edits;
+                        self.status =
+                            format!("{}: at tour step {} of {}", self.rebuild_note, pos, t.len());
+                    }
+                    _ => {
+                        // A new sample: a state of its own, so a detour from a tour.
+                        self.edits += 1;
+                        self.status = format!("new sample: {}", super::sample_words(&setup));
+                        if was_on_tour {
+                            self.status = format!(
+                                "{} · a detour from the tour: {} goes back to it",
+                                self.status,
+                                self.keymap.key_of("tour-next")
+                            );
+                        }
+                    }
                 }
             }
             Err(e) => {
+                let what = if r.tour_pos.is_some() {
+                    "cannot rebuild the tour"
+                } else {
+                    "cannot prepare the new sample"
+                };
                 self.rebuild = None;
-                self.status = format!("cannot rebuild the tour: {e}");
+                self.status = format!("{what}: {e}");
             }
         }
     }

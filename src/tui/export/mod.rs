@@ -17,7 +17,8 @@ use super::app::{App, Field, View};
 use super::data::field_data;
 use super::heatmap::FieldData;
 use super::theme::Theme;
-use crate::graph::Preview;
+use crate::graph::{Preview, What, preview};
+use crate::model::Lattice;
 use crate::scenario::session::{AvalancheRecord, LoopPoint, Readout};
 
 pub use ansi::ansi_text;
@@ -58,6 +59,9 @@ pub struct Snapshot {
     pub avalanches: Vec<AvalancheRecord>,
     /// The what-if preview of the cursor cell, if it could be computed.
     pub what_if: Option<Preview>,
+    /// The lattice and cursor cell of a what-if preview the panel had not computed yet: the
+    /// export thread computes it ([`Snapshot::complete`]), not the event loop.
+    pub what_if_todo: Option<(Lattice, usize)>,
     /// The last drawn screen.
     pub screen: Option<Buffer>,
 }
@@ -93,9 +97,34 @@ impl Snapshot {
             weibull: (p.kappa, p.lambda),
             readouts: s.readouts().to_vec(),
             avalanches: s.avalanches().to_vec(),
-            what_if: super::graph_panel::what_if(app).ok(),
+            what_if: super::graph_panel::what_if(app)
+                .and_then(|r| r.as_ref().ok())
+                .cloned(),
+            what_if_todo: super::graph_panel::what_if_pending(app).then(|| {
+                let (x, y) = app.cursor;
+                (lat.clone(), y * lat.size() + x)
+            }),
             screen: app.last_screen.clone(),
         }
+    }
+
+    /// Computes what the explorer left to the export thread: the what-if preview and its map.
+    pub fn complete(mut self) -> Snapshot {
+        if let Some((lat, cell)) = self.what_if_todo.take()
+            && let Ok(p) = preview(&lat, What::Trigger { cell, dir: 0 })
+        {
+            let mut v = vec![0.0; lat.cells()];
+            for s in &p.slips {
+                v[s.cell] += 1.0;
+            }
+            for (f, d) in &mut self.fields {
+                if *f == Field::WhatIf {
+                    *d = FieldData::new(self.n, std::mem::take(&mut v), f.signed());
+                }
+            }
+            self.what_if = Some(p);
+        }
+        self
     }
 
     /// Writes every file into `self.dir` (which must not exist yet); returns the folder.
@@ -149,7 +178,7 @@ impl ExportJob {
         std::thread::Builder::new()
             .name("qmep-export".into())
             .spawn(move || {
-                let _ = tx.send(snap.write());
+                let _ = tx.send(snap.complete().write());
             })
             .map_err(|e| format!("cannot start the export: {e}"))?;
         Ok(ExportJob { rx, dir })

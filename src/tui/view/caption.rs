@@ -7,22 +7,11 @@ use ratatui::style::{Modifier, Style, Stylize};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 
-use crate::model::Preparation;
 use crate::tui::app::App;
 
 /// "32×32, seed 1, poorly aged glass".
 pub fn sample_text(app: &App) -> String {
-    let s = app.session.setup();
-    let prep = match s.preparation {
-        Preparation::Fresh => "fresh glass".to_string(),
-        p if p == Preparation::POORLY_AGED => "poorly aged glass".to_string(),
-        Preparation::Aged { sweeps, relax, .. } if relax > 0.0 => {
-            format!("glass aged {sweeps} sweeps ({relax} without slip)")
-        }
-        Preparation::Aged { sweeps, .. } => format!("glass aged {sweeps} sweeps"),
-    };
-    let n = s.params.size;
-    format!("{n}×{n}, seed {}, {prep}", s.seed)
+    crate::tui::app::sample_words(app.session.setup())
 }
 
 /// The one-line header.

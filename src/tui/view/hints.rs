@@ -97,6 +97,10 @@ pub fn hints(app: &App) -> (Vec<Hint>, Vec<Hint>) {
         (k("export"), "export"),
         (k("save"), "save"),
         (k("open"), "scenarios"),
+        (
+            format!("{} {} {}", k("seed"), k("size"), k("preparation")),
+            "new sample",
+        ),
     ]);
     (v, tail)
 }

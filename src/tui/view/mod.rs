@@ -18,7 +18,7 @@ mod loop_plot;
 mod map;
 mod picker;
 pub mod plot;
-mod progress;
+pub mod progress;
 mod prompt;
 mod status;
 

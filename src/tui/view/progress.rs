@@ -12,6 +12,15 @@ use crate::tui::app::App;
 /// (label, fraction done) of what is running, if anything.
 pub fn progress(app: &App) -> Option<(String, Option<f64>)> {
     if let Some(r) = &app.rebuild {
+        if r.preparing() {
+            return Some((
+                format!(
+                    "preparing the glass: {}",
+                    crate::tui::app::sample_words(&r.setup)
+                ),
+                None,
+            ));
+        }
         let (k, n) = r.progress();
         return Some((
             format!("rewinding: tour step {k} of {n} replayed"),
@@ -33,7 +42,17 @@ pub fn progress(app: &App) -> Option<(String, Option<f64>)> {
             Some(k as f64 / b.max(1) as f64),
         ),
         (Step::Readout, Some(n)) => (
-            format!("read-out: point {} of {n}", (k + 1).min(n)),
+            format!(
+                "read-out: point {} of {n} at {} ({}/{} pace)",
+                (k + 1).min(n),
+                if app.pace_readouts {
+                    app.speed_label()
+                } else {
+                    "max".into()
+                },
+                app.keymap.key_of("faster"),
+                app.keymap.key_of("slower")
+            ),
             Some(k as f64 / n.max(1) as f64),
         ),
         (Step::Cycles(_), Some(n)) => (

@@ -23,6 +23,7 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         None => match prompt_preview(app) {
             Ok(Request::Jump(n)) => Line::from(format!("enter: go to the end of cycle {n}")).dim(),
             Ok(Request::Sim(s)) => Line::from(format!("enter: {}", s.label())).dim(),
+            Ok(Request::Sample(c)) => Line::from(format!("enter: {}", c.label())).dim(),
             Err(e) => Line::from(e).dim(),
         },
     };

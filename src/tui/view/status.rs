@@ -15,7 +15,9 @@ pub fn fields(app: &App) -> Vec<(u8, String)> {
     let s = &app.session;
     let lat = s.lattice();
     let p = s.protocol();
-    let mode = if app.rebuild.is_some() || app.rewinding.is_some() {
+    let mode = if app.rebuild.as_ref().is_some_and(|r| r.preparing()) {
+        "PREPARING".to_string()
+    } else if app.rebuild.is_some() || app.rewinding.is_some() {
         "REWINDING".to_string()
     } else if s.busy() {
         format!(
