@@ -3,6 +3,7 @@
 //! per file, which was most of the test build time.
 
 mod bench_cli;
+mod bench_explorer;
 mod engine_dynamics;
 mod engine_hard_cases;
 mod engine_lazy_trail;

@@ -25,6 +25,9 @@ pub enum BenchWhat {
     Pass(PassArgs),
     /// Time and error of every approximation against the exact method on the same work.
     Accuracy(AccuracyArgs),
+    /// Resident memory and frame time of the explorer after long runs, and its simulation rate
+    /// against the headless replay.
+    Explorer(super::bench_explorer::ExplorerArgs),
 }
 
 /// Arguments of `qmep bench accuracy`.
@@ -88,6 +91,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         BenchWhat::Engine(a) => engine(a),
         BenchWhat::Pass(a) => pass(a),
         BenchWhat::Accuracy(a) => accuracy(a),
+        BenchWhat::Explorer(a) => super::bench_explorer::run(a),
     }
 }
 

@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 
 pub mod bench;
+pub mod bench_explorer;
 pub mod figure;
 pub mod graph;
 pub mod merge;

@@ -85,6 +85,9 @@ fn event_loop(mut terminal: DefaultTerminal, app: &mut App, fps: u32) -> Result<
         // Sleep until input, the next frame or the next played step; block while idle.
         let now = Instant::now();
         let timeout = match app.wait(now) {
+            // Work is pending: do not sleep, draw when the frame is due (a sleep here would
+            // leave the simulation idle for the rest of every frame).
+            Some(w) if w.is_zero() => Duration::ZERO,
             Some(w) => {
                 let to_frame = frame.saturating_sub(last_draw.elapsed());
                 if dirty { w.max(to_frame) } else { w }.min(frame)

@@ -5,7 +5,7 @@
 
 use std::sync::Arc;
 
-use super::history::{AvalancheRecord, History, LoopPoint, Strobe};
+use super::history::{AvalancheRecord, History, LoopPoint};
 use crate::model::{Lattice, ModelError, Observer, SlipEvent};
 use crate::protocol::{CycleClass, CycleDriver, LimitSearch, Phase, Tick};
 use crate::scenario::Protocol;
@@ -119,11 +119,13 @@ impl Core {
             new_avalanche: !self.driver.mid_avalanche(),
         };
         let t = self.driver.tick(&mut self.lat, &mut counter)?;
+        let tick = self.driver.ticks();
         if let Tick::Triggered { start, .. } = t {
             h.curve.push(LoopPoint {
                 strain: start.strain,
                 stress: start.stress_before,
                 cycle,
+                tick,
             });
         }
         if let Some(a) = t.settled() {
@@ -131,15 +133,16 @@ impl Core {
                 strain: a.start.strain,
                 stress: a.stress_after,
                 cycle,
+                tick,
             });
-            h.avalanches.push(AvalancheRecord {
+            h.push_avalanche(AvalancheRecord {
                 cycle,
                 strain: a.start.strain,
                 size: a.slips,
                 trigger: a.start.trigger,
                 stress_before: a.start.stress_before,
                 stress_after: a.stress_after,
-                tick: self.driver.ticks(),
+                tick,
             });
         }
         if let Tick::LegEnd { quarter } = t {
@@ -147,6 +150,7 @@ impl Core {
                 strain: self.lat.strain(),
                 stress: self.lat.macro_stress(),
                 cycle,
+                tick,
             });
             if quarter == 3 {
                 self.end_cycle(h);
@@ -169,9 +173,6 @@ impl Core {
                 None => CycleState::Training(self.search.cycles() as u64),
             };
         }
-        h.strobo.push(Strobe {
-            conf,
-            tick: self.driver.ticks(),
-        });
+        h.end_cycle(conf, self.driver.ticks(), self.driver.cycles());
     }
 }

@@ -1,12 +1,21 @@
 //! What a session remembers: the commands done (the log a save records, with a state hash and
 //! the ticks of each), the records the explorer draws (avalanches, the stress–strain loop, the
 //! stroboscopic states, read-outs) and the checkpoints rewinds restore.
+//!
+//! Memory stays flat however long the session runs: the log grows per command (not per cycle),
+//! the loop curve keeps the last [`EXACT_CYCLES`] cycles exactly and at most
+//! 2 × [`OLD_POINTS`] decimated points of older ones, the avalanche list the most recent
+//! [`KEEP_AVALANCHES`] to 2 × that, the stroboscopic states one configuration (the last) and one
+//! tick per cycle, and at most [`MAX_CHECKPOINTS`] checkpoints, spaced out in time as the session
+//! grows. A rewind restores a checkpoint at least [`EXACT_CYCLES`] cycles before its target and
+//! re-simulates from there, so what the explorer draws at the target is exact again.
 
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
 use super::core::Core;
+use super::job::Job;
 use super::readout::Readout;
 use crate::scenario::Step;
 
@@ -47,34 +56,43 @@ pub struct LoopPoint {
     pub stress: f64,
     /// Cycle it belongs to.
     pub cycle: u64,
+    /// Session tick after which it was recorded.
+    pub tick: u64,
 }
 
-/// A stroboscopic sample: the state at the end of a cycle.
-#[derive(Debug, Clone)]
-pub(super) struct Strobe {
-    pub(super) conf: Arc<Vec<i32>>,
-    pub(super) tick: u64,
-}
+/// Cycles of the loop curve kept exactly: the current one and the ones before it (what the
+/// explorer draws).
+pub const EXACT_CYCLES: u64 = 5;
 
-/// How long each record list was at a checkpoint.
-#[derive(Debug, Clone, Copy)]
-struct Lens {
-    avalanches: usize,
-    curve: usize,
-    strobo: usize,
-    readouts: usize,
-}
+/// Points of older cycles kept: when there are twice as many, every other one is dropped.
+pub const OLD_POINTS: usize = 2048;
 
-/// The state after `log_len` commands.
+/// Avalanches kept: when there are twice as many, the older half is dropped.
+pub const KEEP_AVALANCHES: usize = 4096;
+
+/// Most checkpoints kept; past it every other one is dropped (rewinds re-simulate further).
+pub const MAX_CHECKPOINTS: usize = 96;
+
+/// Fewest ticks between two checkpoints taken inside a command.
+const MIN_GAP_TICKS: u64 = 4096;
+
+/// The state at a checkpoint: after `log_len` commands, or inside command `log_len` when `job`
+/// is its job in progress.
 #[derive(Debug, Clone)]
 pub(super) struct Checkpoint {
     pub(super) log_len: usize,
     pub(super) core: Core,
-    lens: Lens,
+    pub(super) job: Option<Job>,
+    readouts: usize,
+    avalanche_total: u64,
+    last_strobe: Arc<Vec<i32>>,
 }
 
-/// Most checkpoints kept; past it every other one is dropped (rewinds re-simulate further).
-const MAX_CHECKPOINTS: usize = 192;
+impl Checkpoint {
+    fn ticks(&self) -> u64 {
+        self.core.driver.ticks()
+    }
+}
 
 /// The history of a session.
 #[derive(Debug)]
@@ -84,9 +102,18 @@ pub(super) struct History {
     pub(super) hashes: Vec<u64>,
     /// The session ticks before and after each command.
     pub(super) log_ticks: Vec<(u64, u64)>,
+    /// The most recent avalanches (see [`KEEP_AVALANCHES`]).
     pub(super) avalanches: Vec<AvalancheRecord>,
+    /// Avalanches finished since preparation.
+    pub(super) avalanche_total: u64,
+    /// The loop curve: decimated older cycles, then the last [`EXACT_CYCLES`] exactly.
     pub(super) curve: Vec<LoopPoint>,
-    pub(super) strobo: Vec<Strobe>,
+    /// The points of cycles from this one on are exact (none older has been dropped).
+    exact_from: u64,
+    /// The tick at which each cycle ended (entry 0: the prepared glass, tick 0).
+    pub(super) strobo_ticks: Vec<u64>,
+    /// The last stroboscopic configuration.
+    pub(super) last_strobe: Arc<Vec<i32>>,
     pub(super) readouts: Vec<Readout>,
     checkpoints: Vec<Checkpoint>,
 }
@@ -100,26 +127,49 @@ impl History {
             hashes: Vec::new(),
             log_ticks: Vec::new(),
             avalanches: Vec::new(),
+            avalanche_total: 0,
             curve: vec![LoopPoint {
                 strain: 0.0,
                 stress,
                 cycle: 0,
-            }],
-            strobo: vec![Strobe {
-                conf: initial,
                 tick: 0,
             }],
+            exact_from: 0,
+            strobo_ticks: vec![0],
+            last_strobe: initial,
             readouts: Vec::new(),
             checkpoints: Vec::new(),
         }
     }
 
-    fn lens(&self) -> Lens {
-        Lens {
-            avalanches: self.avalanches.len(),
-            curve: self.curve.len(),
-            strobo: self.strobo.len(),
-            readouts: self.readouts.len(),
+    /// Records a finished avalanche, dropping the older half of the list when it is full.
+    pub(super) fn push_avalanche(&mut self, a: AvalancheRecord) {
+        if self.avalanches.len() >= 2 * KEEP_AVALANCHES {
+            self.avalanches.drain(..KEEP_AVALANCHES);
+        }
+        self.avalanches.push(a);
+        self.avalanche_total += 1;
+    }
+
+    /// Records a cycle end at tick `tick` with stroboscopic configuration `conf`; `cycles` is the
+    /// number of completed cycles. Thins the part of the loop curve that is no longer exact.
+    pub(super) fn end_cycle(&mut self, conf: Arc<Vec<i32>>, tick: u64, cycles: u64) {
+        self.strobo_ticks.push(tick);
+        self.last_strobe = conf;
+        let split = self
+            .curve
+            .partition_point(|p| p.cycle + EXACT_CYCLES <= cycles);
+        if split > 2 * OLD_POINTS {
+            // Keep every other older point (the first always): amortised O(1) per point.
+            let mut k = 0;
+            let mut kept = 0;
+            while k < split {
+                self.curve[kept] = self.curve[k];
+                kept += 1;
+                k += 2;
+            }
+            self.curve.drain(kept..split);
+            self.exact_from = self.exact_from.max(cycles + 1 - EXACT_CYCLES);
         }
     }
 
@@ -130,21 +180,46 @@ impl History {
         self.log_ticks.push(ticks);
     }
 
+    fn take(&self, core: &Core, job: Option<&Job>) -> Checkpoint {
+        Checkpoint {
+            log_len: self.log.len(),
+            core: core.clone(),
+            job: job.cloned(),
+            readouts: self.readouts.len(),
+            avalanche_total: self.avalanche_total,
+            last_strobe: self.last_strobe.clone(),
+        }
+    }
+
     /// Keeps a copy of `core` as the state after the current log (replacing one taken at the same
-    /// log length).
+    /// log length between commands).
     pub(super) fn checkpoint(&mut self, core: &Core) {
         if self
             .checkpoints
             .last()
-            .is_some_and(|c| c.log_len == self.log.len())
+            .is_some_and(|c| c.log_len == self.log.len() && c.job.is_none())
         {
             self.checkpoints.pop();
         }
-        let cp = Checkpoint {
-            log_len: self.log.len(),
-            core: core.clone(),
-            lens: self.lens(),
-        };
+        let cp = self.take(core, None);
+        self.keep(cp);
+    }
+
+    /// Whether a command running at `ticks` should leave a checkpoint now: the gap since the
+    /// last one grows with the session, so their number stays bounded as it runs.
+    pub(super) fn checkpoint_due(&self, ticks: u64) -> bool {
+        let last = self.checkpoints.last().map_or(0, Checkpoint::ticks);
+        let gap = MIN_GAP_TICKS.max(ticks / (MAX_CHECKPOINTS as u64 / 2));
+        ticks >= last + gap
+    }
+
+    /// Keeps a copy of `core` inside the command in progress, with its `job`.
+    pub(super) fn checkpoint_in(&mut self, core: &Core, job: &Job) {
+        let cp = self.take(core, Some(job));
+        self.keep(cp);
+    }
+
+    fn keep(&mut self, cp: Checkpoint) {
         self.checkpoints.push(cp);
         if self.checkpoints.len() > MAX_CHECKPOINTS {
             // Keep the first and thin the rest: rewinds stay exact, just re-simulate more.
@@ -157,24 +232,52 @@ impl History {
         }
     }
 
-    /// Goes back to the latest checkpoint taken at most `keep` commands in: drops the later
-    /// checkpoints, records and commands, and returns the checkpoint's state.
-    pub(super) fn restore(&mut self, keep: usize) -> Core {
+    /// Checkpoints kept (for tests of the bound).
+    #[cfg(test)]
+    pub(super) fn checkpoints_len(&self) -> usize {
+        self.checkpoints.len()
+    }
+
+    /// Completed cycles at tick `t` (as far as the history knows).
+    fn cycles_at(&self, t: u64) -> u64 {
+        (self.strobo_ticks.partition_point(|&x| x <= t) as u64).saturating_sub(1)
+    }
+
+    /// Goes back to a checkpoint for a rewind to tick `to` after at most `keep` commands: the
+    /// latest one at or before it from which the loop curve at `to` comes out exact (the cycles
+    /// the explorer draws are still exact in the kept curve, or the checkpoint is
+    /// [`EXACT_CYCLES`] cycles before `to` so the re-simulation redraws them), else the first. Drops the later checkpoints, records
+    /// and commands, and returns the checkpoint's state (with its job when it was taken inside a
+    /// command: command `log_len` of the old log, to be resumed).
+    pub(super) fn restore(&mut self, keep: usize, to: u64) -> (usize, Core, Option<Job>) {
+        let target_cycles = self.cycles_at(to);
         let idx = self
             .checkpoints
             .iter()
-            .rposition(|c| c.log_len <= keep)
+            .rposition(|c| {
+                let cycles = c.core.driver.cycles();
+                c.log_len <= keep
+                    && c.ticks() <= to
+                    && (cycles + EXACT_CYCLES <= target_cycles
+                        || self.exact_from + EXACT_CYCLES <= target_cycles + 1)
+            })
             .unwrap_or(0);
         self.checkpoints.truncate(idx + 1);
         let cp = &self.checkpoints[idx];
-        self.avalanches.truncate(cp.lens.avalanches);
-        self.curve.truncate(cp.lens.curve);
-        self.strobo.truncate(cp.lens.strobo);
-        self.readouts.truncate(cp.lens.readouts);
+        let t = cp.ticks();
+        let n = self.avalanches.partition_point(|a| a.tick <= t);
+        self.avalanches.truncate(n);
+        self.avalanche_total = cp.avalanche_total;
+        let n = self.curve.partition_point(|p| p.tick <= t);
+        self.curve.truncate(n.max(1));
+        self.strobo_ticks
+            .truncate(cp.core.driver.cycles() as usize + 1);
+        self.last_strobe = cp.last_strobe.clone();
+        self.readouts.truncate(cp.readouts);
         self.log.truncate(cp.log_len);
         self.hashes.truncate(cp.log_len);
         self.log_ticks.truncate(cp.log_len);
-        cp.core.clone()
+        (cp.log_len, cp.core.clone(), cp.job.clone())
     }
 
     /// How many commands had ended by tick `t`, and the command running at `t` with the ticks it

@@ -20,7 +20,7 @@ pub(super) struct Job {
     /// was recorded with).
     pub(super) record: Option<Option<u64>>,
     pub(super) start_ticks: u64,
-    start_events: usize,
+    start_events: u64,
     segments: u64,
     cycles: u64,
     slipped: bool,
@@ -35,6 +35,8 @@ pub(super) enum Outcome {
     Paused,
     /// Its unit limit is reached (a recorded partial step).
     Limited,
+    /// A cycle ended and the history wants a checkpoint here; the job goes on after it.
+    Checkpoint,
 }
 
 impl Job {
@@ -45,7 +47,7 @@ impl Job {
             limit,
             record: None,
             start_ticks: core.driver.ticks(),
-            start_events: h.avalanches.len(),
+            start_events: h.avalanche_total,
             segments: 0,
             cycles: 0,
             slipped: false,
@@ -75,7 +77,15 @@ impl Job {
                     return Ok(Outcome::Paused);
                 }
                 let t = core.tick(h)?;
-                self.after_tick(&t, core, h, message)
+                let done = self.after_tick(&t, core, h, message);
+                if !done
+                    && matches!(t, Tick::LegEnd { .. })
+                    && core.driver.quarter() == 0
+                    && h.checkpoint_due(core.driver.ticks())
+                {
+                    return Ok(Outcome::Checkpoint);
+                }
+                done
             };
             if done {
                 return Ok(Outcome::Done);
@@ -133,7 +143,7 @@ impl Job {
         }
         if finished
             && single
-            && h.avalanches.len() > self.start_events
+            && h.avalanche_total > self.start_events
             && let Some(a) = h.avalanches.last()
         {
             *message = Some(format!(

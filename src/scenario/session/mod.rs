@@ -72,7 +72,6 @@ pub struct Session {
     /// Why the last rewind stopped short, if it did.
     rewind_error: Option<SessionError>,
     message: Option<String>,
-    initial: Arc<Vec<i32>>,
     initial_hash: u64,
 }
 
@@ -85,7 +84,7 @@ impl Session {
         let phys = Physics::new(setup.params)?;
         let (lat, _) = model::prepare(&phys, setup.seed, setup.preparation)?;
         let initial = Arc::new(lat.configuration().to_vec());
-        let hist = History::new(initial.clone(), lat.macro_stress());
+        let hist = History::new(initial, lat.macro_stress());
         let mut s = Session {
             setup,
             core: Core::new(lat, setup.protocol),
@@ -94,7 +93,6 @@ impl Session {
             rewind: None,
             rewind_error: None,
             message: None,
-            initial,
             initial_hash: 0,
         };
         s.hist.checkpoint(&s.core);
@@ -157,12 +155,20 @@ impl Session {
         &self.core.visited
     }
 
-    /// Finished avalanches.
+    /// The most recent finished avalanches, oldest first (a bounded list: see
+    /// [`Session::avalanche_count`] for how many there were in all).
     pub fn avalanches(&self) -> &[AvalancheRecord] {
         &self.hist.avalanches
     }
 
-    /// The stress-strain curve.
+    /// Avalanches finished since preparation (the last of [`Session::avalanches`] is number
+    /// `avalanche_count()`).
+    pub fn avalanche_count(&self) -> u64 {
+        self.hist.avalanche_total
+    }
+
+    /// The stress-strain curve, oldest first: the last few cycles exactly (the current one and
+    /// the four before it), older ones decimated to a bounded number of points.
     pub fn curve(&self) -> &[LoopPoint] {
         &self.hist.curve
     }
@@ -231,12 +237,7 @@ impl Session {
     pub fn reference(&self) -> &[i32] {
         match &self.core.reference {
             Some(r) => r,
-            None => self
-                .hist
-                .strobo
-                .last()
-                .map(|s| s.conf.as_slice())
-                .unwrap_or(&self.initial),
+            None => &self.hist.last_strobe,
         }
     }
 
@@ -412,6 +413,11 @@ impl Session {
                     self.job = Some(job);
                     return false;
                 }
+                Ok(Outcome::Checkpoint) => {
+                    self.hist.checkpoint_in(&self.core, &job);
+                    self.job = Some(job);
+                    continue;
+                }
                 Ok(Outcome::Done) => job.limit.map(|_| job.units),
                 Ok(Outcome::Limited) => Some(job.units),
                 Err(e) => {
@@ -485,21 +491,36 @@ impl Session {
     }
 
     /// The tick of the previous event (the end of the last avalanche before now, or 0): the
-    /// target of "step back".
+    /// target of "step back". When that avalanche is older than the bounded list remembers,
+    /// the end of the last cycle before now.
     pub fn previous_event_tick(&self) -> u64 {
         let now = self.core.driver.ticks();
-        self.hist
+        let kept = self.hist.avalanches.len() as u64;
+        let all_kept = kept == self.hist.avalanche_total;
+        let avalanche = self
+            .hist
             .avalanches
             .iter()
             .rev()
             .map(|a| a.tick)
-            .find(|&t| t < now)
-            .unwrap_or(0)
+            .find(|&t| t < now);
+        let cycle = || {
+            let ticks = &self.hist.strobo_ticks;
+            ticks[..ticks.partition_point(|&t| t < now)]
+                .last()
+                .copied()
+                .unwrap_or(0)
+        };
+        match avalanche {
+            Some(t) => t,
+            None if all_kept => 0,
+            None => cycle(),
+        }
     }
 
     /// The tick at which cycle `n` ended (0: the start), if it has been run.
     pub fn cycle_tick(&self, n: u64) -> Option<u64> {
-        self.hist.strobo.get(n as usize).map(|s| s.tick)
+        self.hist.strobo_ticks.get(n as usize).copied()
     }
 
     /// Starts going back to the state right after tick `t` (a finished or cancelled command is
@@ -537,13 +558,24 @@ impl Session {
 
     fn restore(&mut self, keep: usize, partial: Option<(Step, u64)>, to: u64) {
         let old = self.hist.log.clone();
-        self.core = self.hist.restore(keep);
-        let mut queue: VecDeque<Done> = old[self.hist.log.len()..keep].iter().copied().collect();
+        let (at, core, job) = self.hist.restore(keep, to);
+        self.core = core;
+        let mut queue: VecDeque<Done> = old[at..keep].iter().copied().collect();
         if let Some((step, n)) = partial {
             queue.push_back(Done {
                 step,
                 units: Some(n),
             });
+        }
+        if let Some(mut job) = job {
+            // A checkpoint inside command `at`: resume its job where it was, to the units it was
+            // recorded with (or to where the rewind cuts it).
+            let d = queue
+                .pop_front()
+                .expect("a checkpoint inside a command has that command to resume");
+            job.limit = d.units;
+            job.record = Some(d.units);
+            self.job = Some(job);
         }
         self.message = None;
         self.rewind_error = None;
@@ -673,6 +705,49 @@ mod tests {
         let mut d = Session::new(setup(0.05)).unwrap();
         d.apply(c.log()[0]).unwrap();
         assert_eq!(d.state_hash(), c.state_hash());
+    }
+
+    #[test]
+    fn long_runs_keep_bounded_records_and_rewind_exactly() {
+        use self::history::{EXACT_CYCLES, KEEP_AVALANCHES, MAX_CHECKPOINTS, OLD_POINTS};
+        let n = 3000;
+        let mut s = Session::new(setup(0.05)).unwrap();
+        s.run(Step::Cycles(n)).unwrap();
+        let cycles = s.cycle();
+        let exact = |c: &[LoopPoint], cycles: u64| -> Vec<LoopPoint> {
+            c.iter()
+                .filter(|p| p.cycle + EXACT_CYCLES > cycles)
+                .copied()
+                .collect()
+        };
+        let recent = exact(s.curve(), cycles);
+        assert!(
+            s.avalanche_count() > 2 * KEEP_AVALANCHES as u64,
+            "long enough"
+        );
+        assert!(s.avalanches().len() <= 2 * KEEP_AVALANCHES);
+        assert!(s.curve().len() <= 2 * OLD_POINTS + 1 + recent.len());
+        assert!(s.hist.checkpoints_len() > 2 && s.hist.checkpoints_len() <= MAX_CHECKPOINTS);
+        // Rewinds land on the state a fresh run cut at the same tick has, loop included.
+        let end = s.ticks();
+        for t in [end / 3, end - 7, end / 2, 5] {
+            s.rewind_to_tick(t).unwrap();
+            let mut f = Session::new(setup(0.05)).unwrap();
+            f.apply(Done {
+                step: Step::Cycles(n),
+                units: Some(t),
+            })
+            .unwrap();
+            assert_eq!(s.ticks(), t);
+            assert_eq!(s.state_hash(), f.state_hash(), "rewind to tick {t}");
+            assert_eq!(exact(s.curve(), s.cycle()), exact(f.curve(), f.cycle()));
+            assert_eq!(s.avalanches().last(), f.avalanches().last());
+            assert_eq!(s.avalanche_count(), f.avalanche_count());
+            assert_eq!(s.log(), f.log());
+            s.rewind_to_log(0).unwrap();
+            s.run(Step::Cycles(n)).unwrap();
+        }
+        assert_eq!(exact(s.curve(), s.cycle()), recent);
     }
 
     #[test]

@@ -10,6 +10,9 @@ use crate::tui::app::App;
 
 pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     let av = app.session.avalanches();
+    // The session keeps the most recent avalanches only; number them among all.
+    let all = app.session.avalanche_count();
+    let first = all - av.len() as u64 + 1;
     let rows_fit = area.height.saturating_sub(3) as usize;
     let rows: Vec<Row> = av
         .iter()
@@ -19,7 +22,7 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         .map(|(k, a)| {
             let n = app.session.lattice().size();
             Row::new(vec![
-                Cell::from(format!("{}", k + 1)),
+                Cell::from(format!("{}", first + k as u64)),
                 Cell::from(format!("{}", a.cycle)),
                 Cell::from(format!("{:+.5}", a.strain)),
                 Cell::from(format!("{}", a.size)),
@@ -40,6 +43,6 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         ],
     )
     .header(Row::new(vec!["#", "cycle", "ε", "size", "trigger", "ΔΣ"]).bold())
-    .block(panel(app, format!(" avalanches ({}) ", av.len()), false))
+    .block(panel(app, format!(" avalanches ({all}) "), false))
     .render(area, buf);
 }
