@@ -57,6 +57,7 @@ pub fn build_app(args: &TuiArgs) -> Result<(App, u32), CliError> {
         palette: settings::palette(&cfg).map_err(CliError::input)?,
         mode: settings::color_mode(&cfg, true)
             .map_err(|e| CliError::input(format!("--colors: {e}")))?,
+        ..Theme::default()
     };
     let fps = args.fps.unwrap_or(cfg.ui.fps);
     if !(1..=60).contains(&fps) {
