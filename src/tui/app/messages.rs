@@ -69,7 +69,7 @@ pub struct Before {
     /// The step.
     pub step: Step,
     /// Finished avalanches.
-    pub avalanches: usize,
+    pub avalanches: u64,
     /// Slips since preparation.
     pub slips: u64,
     /// Completed cycles.
@@ -81,7 +81,7 @@ impl Before {
     pub fn of(step: Step, s: &Session) -> Before {
         Before {
             step,
-            avalanches: s.avalanches().len(),
+            avalanches: s.avalanche_count(),
             slips: s.lattice().slips(),
             cycle: s.cycle(),
         }
@@ -98,7 +98,7 @@ pub fn finished(b: &Before, s: &Session, note: Option<String>) -> String {
     }
     let lat = s.lattice();
     let slips = lat.slips() - b.slips;
-    let avalanches = (s.avalanches().len() - b.avalanches) as u64;
+    let avalanches = s.avalanche_count().saturating_sub(b.avalanches);
     match b.step {
         Step::Slip => {
             let more = if s.mid_avalanche() {
