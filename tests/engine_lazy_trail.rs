@@ -50,10 +50,7 @@ fn same_on_both(params: ModelParams, isa: Isa, seed: u64, script: &Script) {
 }
 
 fn isas() -> Vec<Isa> {
-    [Isa::Portable, Isa::Avx2, Isa::Avx512]
-        .into_iter()
-        .filter(|i| i.supported())
-        .collect()
+    Isa::all_supported()
 }
 
 /// Cycles between ±amp, reversing half way through some legs, then a few one-avalanche steps.
@@ -79,12 +76,17 @@ fn cycles(amp: f64, n: usize) -> impl Fn(&mut Lattice, &mut Recorder) -> Result<
 
 #[test]
 fn cycling_gives_the_same_slips_at_every_size_and_isa() {
-    // The lazy pass runs with AVX-512 at 32, 48 and 64 (4, 9 and 16 blocks); 16 and 20 (and
-    // the other ISAs) check that the switch itself changes nothing.
-    for n in [16, 20, 32, 48, 64] {
+    // The lazy pass runs with AVX2 and AVX-512 from two blocks on (32, 48, 64, 128: 4, 10, 16
+    // and 64 blocks); 16, 20 and the portable pass check that the switch itself changes
+    // nothing.
+    for n in [16, 20, 32, 48, 64, 128] {
         for isa in isas() {
             let p = ModelParams::with_size(n);
-            let cyc = if n == 64 { 3 } else { 8 };
+            let cyc = match n {
+                128 => 1,
+                64 => 3,
+                _ => 8,
+            };
             same_on_both(p, isa, 7, &cycles(0.06, cyc));
             same_on_both(p, isa, 8, &cycles(0.2, 2));
         }

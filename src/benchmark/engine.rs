@@ -142,13 +142,13 @@ pub fn pass_ns(size: usize, isa: Isa, reps: usize) -> f64 {
     use crate::model::kernel::{Kernel, KernelParams};
     use crate::model::pass::KernelLayout;
     let k = Kernel::new(size, &KernelParams::default());
-    let layout = KernelLayout::for_isa(size, k.table32(), isa);
+    let layout = KernelLayout::for_size(size, k.table32());
     let n2 = size * size;
-    let mut a: Vec<i64> = (0..n2)
-        .map(|i| (i as i64 * 7919) % 1000 + (1 << 40))
+    let mut a: Vec<i32> = (0..n2)
+        .map(|i| (i as i32 * 7919) % 1000 + (1 << 20))
         .collect();
     // Branch widths w = σ⁺ + σ⁻ (b = w − a).
-    let w: Vec<i64> = a.iter().map(|&x| 2 * x).collect();
+    let w: Vec<i32> = a.iter().map(|&x| 2 * x).collect();
     let mut best = f64::INFINITY;
     let mut sink = 0usize;
     for _ in 0..7 {

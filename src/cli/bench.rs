@@ -6,7 +6,7 @@ use clap::{Args, Subcommand};
 
 use super::CliError;
 use crate::benchmark::engine::{EngineRow, Protocol, cpu_model, measure, pass_ns};
-use crate::model::pass::Isa;
+use crate::model::pass::{Isa, IsaKind};
 
 /// Arguments of `qmep bench`.
 #[derive(Debug, Args)]
@@ -97,21 +97,20 @@ fn engine(a: EngineArgs) -> Result<(), CliError> {
     }
     let isa = match a.isa.as_deref() {
         None => Isa::detect(),
-        Some("portable") => Isa::Portable,
-        Some("avx2") => Isa::Avx2,
-        Some("avx512") => Isa::Avx512,
-        Some(o) => {
-            return Err(CliError::input(format!(
-                "unknown --isa {o}: expected portable, avx2 or avx512"
-            )));
+        Some(name) => {
+            let kind = IsaKind::from_name(name).ok_or_else(|| {
+                CliError::input(format!(
+                    "unknown --isa {name}: expected portable, avx2 or avx512"
+                ))
+            })?;
+            Isa::get(kind).ok_or_else(|| {
+                CliError::input(format!(
+                    "this processor cannot run the {} variant",
+                    kind.name()
+                ))
+            })?
         }
     };
-    if !isa.supported() {
-        return Err(CliError::input(format!(
-            "this processor cannot run the {} variant",
-            isa.name()
-        )));
-    }
     let budget = Duration::from_secs_f64(a.seconds);
     let mut rows: Vec<EngineRow> = Vec::new();
     for &n in &a.sizes {
@@ -156,18 +155,15 @@ fn pass(a: PassArgs) -> Result<(), CliError> {
             return Err(CliError::input(format!("size {n} is outside 4..=1024")));
         }
         let reps = (4_000_000 / (n * n)).max(20);
-        let cell = |isa: Isa| {
-            if isa.supported() {
-                format!("{:.1}", pass_ns(n, isa, reps))
-            } else {
-                "n/a".into()
-            }
+        let cell = |kind: IsaKind| match Isa::get(kind) {
+            Some(isa) => format!("{:.1}", pass_ns(n, isa, reps)),
+            None => "n/a".into(),
         };
         println!(
             "| {n} | {} | {} | {} |",
-            cell(Isa::Portable),
-            cell(Isa::Avx2),
-            cell(Isa::Avx512)
+            cell(IsaKind::Portable),
+            cell(IsaKind::Avx2),
+            cell(IsaKind::Avx512)
         );
     }
     Ok(())

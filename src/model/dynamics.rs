@@ -8,8 +8,10 @@
 //! compiles away.
 
 use super::error::ModelError;
-use super::lattice::{Lattice, zobrist};
+use super::lattice::{Lattice, scan64, zobrist};
 use super::params::AvalancheRule;
+use super::pass::Minima;
+use super::trail::Trail;
 
 /// One plastic slip of one cell.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,47 +136,75 @@ impl Lattice {
             (*self.land.branch(j, l), below, -below.de)
         };
         let nl = l + dir as i32;
-        let a_new = self.a(j).wrapping_add(new.sp.wrapping_sub(old.sp));
-        let w_new = new.sp.wrapping_add(new.sm);
-        self.w[j] = w_new;
-        self.lead[j] = if self.flipped {
-            w_new.wrapping_sub(a_new)
-        } else {
-            a_new
-        };
+        let a_new = self.a(j) + (new.sp - old.sp);
+        // Thresholds are clamped at 2²⁷, so a width fits 32 bits.
+        let w_new = new.sp + new.sm;
+        self.w[j] = w_new as i32;
+        let lead_new = if self.flipped { w_new - a_new } else { a_new };
+        // Within the range rules of `fixed`, the new lead is near the old one.
+        self.lead[j] = (lead_new - self.base) as i32;
         self.ell[j] = nl;
         self.hash ^= zobrist(j, l) ^ zobrist(j, nl);
         let lazy = self.lazy();
         let cut = self.trail_cut();
         let layout = self.phys.layout();
         let isa = self.phys.isa();
-        if let Some(local) = self.phys.local() {
-            self.min = local.apply(&mut self.lead, &self.w, &mut self.row_min, j, d);
+        // a −= term(G, d), so a lead b = w − a gets +term(G, d) = −term(G, −d): the pass
+        // subtracts the terms of −d.
+        let dl = if self.flipped { d.wrapping_neg() } else { d };
+        if d.unsigned_abs() > self.phys.piece_limit() as u64 {
+            self.slip_wide(j, d);
+        } else if let Some(local) = self.phys.local() {
+            let m = local.apply(&mut self.lead, &self.w, &mut self.row_min, j, d);
             self.shift = self.shift.wrapping_add(local.uniform_term(d));
-        } else if lazy {
-            // a −= term(G, d), so a lead b = w − a gets +term(G, d) = −term(G, −d): the pass
-            // subtracts the terms of −d.
-            let dl = if self.flipped { d.wrapping_neg() } else { d };
-            let limit = layout.limit() as u64;
-            let need = self
-                .trail
-                .loosen(layout.reach(j), dl.unsigned_abs(), limit, cut);
-            let (lead, lead_idx, tmin, tidx) = layout.apply_lazy(
+            let (lead, trail) = self.from_lanes(m.a, m.b);
+            self.min = Minima {
+                a: lead,
+                a_idx: m.a_idx,
+                b: trail,
+                b_idx: m.b_idx,
+            };
+            self.keep_lanes_centred(m.a);
+        } else {
+            let need = if lazy {
+                let limit = layout.limit() as u64;
+                self.trail
+                    .loosen(layout.reach(j), dl.unsigned_abs(), limit, cut)
+            } else {
+                u64::MAX
+            };
+            let r = layout.pass(
                 isa,
                 &mut self.lead,
                 &self.w,
                 j,
-                dl,
+                dl as f32,
                 need,
                 &mut self.trail.scratch,
             );
-            let t_j = self.w[j].wrapping_sub(self.lead[j]);
-            let t = self
-                .trail
-                .finish(need, tmin, tidx, j, t_j, cut, &self.lead, &self.w);
-            self.set_minima(lead, lead_idx, t);
-        } else {
-            self.min = layout.apply_wide(isa, &mut self.lead, &self.w, j, d);
+            let (lead, tmin) = self.from_lanes(r.lead, r.trail);
+            let t = if lazy {
+                let t_j = self.w[j] as i64 - self.lead_at(j);
+                self.trail.finish(
+                    need,
+                    tmin,
+                    r.trail_idx,
+                    j,
+                    t_j,
+                    cut,
+                    &self.lead,
+                    &self.w,
+                    self.base,
+                )
+            } else {
+                Trail {
+                    value: tmin,
+                    idx: r.trail_idx,
+                    exact: true,
+                }
+            };
+            self.set_minima(lead, r.lead_idx, t);
+            self.keep_lanes_centred(r.lead);
         }
         self.sum_sp += (new.sp - old.sp) as i128;
         self.slips += 1;
@@ -194,6 +224,39 @@ impl Lattice {
             });
         }
         self.check_excursion(self.min)
+    }
+
+    /// The rare slip whose increment needs more than one piece (beyond 16 λ with the physical
+    /// kernel): applied to the leads in 64 bits, then the lanes are rebuilt around the new
+    /// leading minimum, so no lane can overflow however large the increment. Same results as
+    /// the 32-bit pass, which cannot take such an increment without the risk of overflow.
+    #[cold]
+    fn slip_wide(&mut self, j: usize, d: i64) {
+        let mut lead = self.leads();
+        if let Some(local) = self.phys.local() {
+            local.apply_i64(&mut lead, j, d);
+            self.shift = self.shift.wrapping_add(local.uniform_term(d));
+        } else {
+            let dl = if self.flipped { d.wrapping_neg() } else { d };
+            self.phys.layout().apply_i64(&mut lead, j, dl);
+        }
+        let m = scan64(&lead, &self.w);
+        self.set_lanes(&lead, m.a);
+        self.set_minima(
+            m.a,
+            m.a_idx,
+            Trail {
+                value: m.b,
+                idx: m.b_idx,
+                exact: true,
+            },
+        );
+        if let Some(local) = self.phys.local() {
+            local.rebuild(&self.lead, &self.w, &mut self.row_min);
+        }
+        if self.lazy() {
+            self.trail.reset_exact(&self.lead, &self.w, self.base);
+        }
     }
 
     /// The most unstable cell and its slip direction, or None when stable. The most negative

@@ -10,6 +10,12 @@
 //! it fell) is stored as the "lead" with the branch width w = a + b; the other follows as
 //! w − lead. Its minimum is kept lazily, as per-block lower bounds (see `trail`), so a slip
 //! writes one array and reads w only where a cell could be near its trailing threshold.
+//!
+//! Lanes: the leads are 32-bit offsets from one 64-bit base (lead_i = base + lane_i) and w is
+//! 32 bits, so the slip pass works on 16 cells per 512-bit vector. The range rules of `fixed`
+//! keep every lane within ±2³⁰: the base follows the leading minimum (moved, rarely, when that
+//! leaves ±2²⁸), and a slip carrying more than one piece (an increment beyond 16 λ) is applied
+//! in 64 bits and the lanes rebuilt around it.
 
 use std::sync::Arc;
 
@@ -57,9 +63,8 @@ impl Physics {
         lazy_trail: bool,
     ) -> Result<Arc<Physics>, ModelError> {
         params.validate()?;
-        let isa = if isa.supported() { isa } else { Isa::Portable };
         let kernel = Kernel::new(params.size, &params.kernel);
-        let layout = KernelLayout::for_isa(params.size, kernel.table32(), isa);
+        let layout = KernelLayout::for_size(params.size, kernel.table32());
         // A cutoff that covers the whole lattice is no approximation.
         let local = params
             .kernel
@@ -139,10 +144,13 @@ pub struct Lattice {
     pub(crate) land: Landscape,
     pub(crate) s0: Arc<Vec<i64>>,
     pub(crate) ell: Vec<i32>,
-    /// The leading distance at zero strain: a = σ⁺ − s, or b = σ⁻ + s when `flipped`.
-    pub(crate) lead: Vec<i64>,
+    /// The leading distance at zero strain, a = σ⁺ − s or b = σ⁻ + s when `flipped`, as
+    /// lanes: lead_i = base + lead[i].
+    pub(crate) lead: Vec<i32>,
+    /// The base of the lanes.
+    pub(crate) base: i64,
     /// Width of the current branch, σ⁺ + σ⁻ = a + b: the trailing distance is w − lead.
-    pub(crate) w: Vec<i64>,
+    pub(crate) w: Vec<i32>,
     /// Whether the lead is b (the strain last moved down).
     pub(crate) flipped: bool,
     pub(crate) e: i64,
@@ -151,7 +159,8 @@ pub struct Lattice {
     pub(crate) min: Minima,
     /// Whether the trailing minimum in `min` is exact (else a lower bound, index unknown).
     pub(crate) trail_exact: bool,
-    /// Per-block lower bounds on the trailing distance (empty when the pass is not lazy).
+    /// Per-block lower bounds on the trailing distance (used only when the pass is lazy; its
+    /// scratch always holds the block minima of the last pass).
     pub(crate) trail: TrailBounds,
     /// Σ_i σ⁺_i over the current branches, kept up to date in O(1) per slip, so that the
     /// macroscopic stress (the exact mean of the local stresses) costs one sum over a.
@@ -182,10 +191,11 @@ impl Lattice {
             s0,
             ell: vec![0; n2],
             lead: vec![0; n2],
+            base: 0,
             w: vec![0; n2],
             flipped: false,
             e: 0,
-            min: scan(&[], &[]),
+            min: Minima::NONE,
             trail_exact: true,
             trail: TrailBounds::default(),
             sum_sp: 0,
@@ -207,27 +217,85 @@ impl Lattice {
         self.ell.copy_from_slice(ell);
         let (s, shift) = self.stored_stress_from_scratch()?;
         let mut sum_sp = 0i128;
+        let mut lead = Vec::with_capacity(n2);
         for (i, &si) in s.iter().enumerate() {
             let br = *self.land.branch(i, self.ell[i]);
-            self.lead[i] = br.sp.wrapping_sub(si);
-            self.w[i] = br.sp.wrapping_add(br.sm);
+            lead.push(br.sp.wrapping_sub(si));
+            // Thresholds are clamped at 2²⁷, so a width fits 32 bits.
+            self.w[i] = (br.sp + br.sm) as i32;
             sum_sp += br.sp as i128;
         }
         self.flipped = false;
         self.shift = shift;
         self.sum_sp = sum_sp;
         self.hash = config_hash(&self.ell);
-        self.min = match self.phys.local() {
-            Some(l) => l.rebuild(&self.lead, &self.w, &mut self.row_min),
-            None => scan(&self.lead, &self.w),
-        };
-        self.check_excursion(self.min)?;
         self.trail_exact = true;
+        self.trail = TrailBounds::new(self.size());
+        self.min = scan64(&lead, &self.w);
+        self.check_excursion(self.min)?;
+        self.set_lanes(&lead, self.min.a);
+        if let Some(l) = self.phys.local() {
+            l.rebuild(&self.lead, &self.w, &mut self.row_min);
+        }
         if self.lazy() {
-            self.trail = TrailBounds::new(n2);
-            self.trail.reset_exact(&self.lead, &self.w);
+            self.trail.reset_exact(&self.lead, &self.w, self.base);
         }
         Ok(())
+    }
+
+    /// Stores 64-bit leads as lanes around `base`, which must be within the range rules of
+    /// `fixed` of every lead (a lead beyond them is clamped: only a state about to be refused
+    /// can have one).
+    pub(crate) fn set_lanes(&mut self, lead: &[i64], base: i64) {
+        self.base = base;
+        for (l, &v) in self.lead.iter_mut().zip(lead) {
+            *l = v
+                .saturating_sub(base)
+                .clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+        }
+    }
+
+    /// The lead of cell `i` (engine units).
+    #[inline]
+    pub(crate) fn lead_at(&self, i: usize) -> i64 {
+        self.base + self.lead[i] as i64
+    }
+
+    /// Every lead in 64 bits.
+    pub(crate) fn leads(&self) -> Vec<i64> {
+        (0..self.cells()).map(|i| self.lead_at(i)).collect()
+    }
+
+    /// Minima of a pass or scan over the lanes (lane frame) as lead/trail values.
+    #[inline]
+    pub(crate) fn from_lanes(&self, lead: i64, trail: i64) -> (i64, i64) {
+        let t = if trail == i64::MAX {
+            i64::MAX
+        } else {
+            trail - self.base
+        };
+        (lead + self.base, t)
+    }
+
+    /// Moves the base when the leading minimum (lane frame) leaves ±2²⁸, so that every lane
+    /// stays within the range of `fixed` (rare: only after the strain travelled 128 λ).
+    #[inline]
+    pub(crate) fn keep_lanes_centred(&mut self, lead_min_lane: i64) {
+        if lead_min_lane.unsigned_abs() > 1 << 28 {
+            self.rebase(lead_min_lane as i32);
+        }
+    }
+
+    #[cold]
+    fn rebase(&mut self, delta: i32) {
+        for l in &mut self.lead {
+            *l = l.wrapping_sub(delta);
+        }
+        self.base += delta as i64;
+        for m in &mut self.row_min {
+            m.a -= delta as i64;
+            m.b += delta as i64;
+        }
     }
 
     /// Whether slips use the lazy pass (exact kernel, and a layout and ISA where it pays): only
@@ -241,9 +309,9 @@ impl Lattice {
     #[inline]
     pub(crate) fn a(&self, i: usize) -> i64 {
         if self.flipped {
-            self.w[i].wrapping_sub(self.lead[i])
+            self.w[i] as i64 - self.lead_at(i)
         } else {
-            self.lead[i]
+            self.lead_at(i)
         }
     }
 
@@ -302,7 +370,7 @@ impl Lattice {
         // `scan` reads the trailing distance as its "b" = w − lead.
         let m = scan(&self.lead, &self.w);
         let t = Trail {
-            value: m.b,
+            value: self.from_lanes(m.a, m.b).1,
             idx: m.b_idx,
             exact: true,
         };
@@ -328,7 +396,7 @@ impl Lattice {
             return;
         }
         let cut = self.trail_cut();
-        let t = self.trail.refine(&self.lead, &self.w, cut);
+        let t = self.trail.refine(&self.lead, &self.w, self.base, cut);
         let (lead, lead_idx) = self.lead_min();
         self.set_minima(lead, lead_idx, t);
     }
@@ -339,32 +407,36 @@ impl Lattice {
         if !self.lazy() || self.flipped != forward {
             return;
         }
+        // New lead w − (base + lane) = (w − lane) − base: new lanes w − lane, base −base.
         for (l, &w) in self.lead.iter_mut().zip(&self.w) {
             *l = w.wrapping_sub(*l);
         }
+        self.base = -self.base;
         self.flipped = !forward;
         // A pass of amplitude 0 with every block flagged: the exact minima, fast.
         let (layout, isa) = (self.phys.layout(), self.phys.isa());
         let all = self.trail.all_blocks();
-        let (lead, lead_idx, t, t_idx) = layout.apply_lazy(
+        let r = layout.pass(
             isa,
             &mut self.lead,
             &self.w,
             0,
-            0,
+            0.0,
             all,
             &mut self.trail.scratch,
         );
-        self.trail.adopt_scratch();
+        self.trail.adopt_scratch(self.base);
+        let (lead, t) = self.from_lanes(r.lead, r.trail);
         self.set_minima(
             lead,
-            lead_idx,
+            r.lead_idx,
             Trail {
                 value: t,
-                idx: t_idx,
+                idx: r.trail_idx,
                 exact: true,
             },
         );
+        self.keep_lanes_centred(r.lead);
     }
 
     /// s_i = s⁰_i + Σ_j G(r_i − r_j) ε^p_j, evaluated directly from ℓ (O(N²) per non-zero ε^p),
@@ -446,19 +518,20 @@ impl Lattice {
         // exact or a valid bound, every block bound below its block's minimum. `scan` of
         // (lead, w) gives both exactly, in lead/trail terms, independently of `min`.
         let m = scan(&self.lead, &self.w);
+        let (lead, t) = self.from_lanes(m.a, m.b);
         let trail = Trail {
-            value: m.b,
+            value: t,
             idx: m.b_idx,
             exact: true,
         };
-        let sound = self.lead_min() == (m.a, m.a_idx)
+        let sound = self.lead_min() == (lead, m.a_idx)
             && if self.trail_exact {
-                (self.trail_value(), self.min_trail_idx()) == (m.b, m.b_idx)
+                (self.trail_value(), self.min_trail_idx()) == (t, m.b_idx)
             } else {
-                self.trail_value() <= m.b
+                self.trail_value() <= t
             }
-            && (!self.lazy() || self.trail.valid(&self.lead, &self.w));
-        let exact = to_minima(m.a, m.a_idx, trail, self.flipped);
+            && (!self.lazy() || self.trail.valid(&self.lead, &self.w, self.base));
+        let exact = to_minima(lead, m.a_idx, trail, self.flipped);
         let before = (
             a_values(self),
             self.w.clone(),
@@ -557,9 +630,11 @@ impl Lattice {
 
     /// Σ_i (σ_i − 2μ ε): the sum of the local stresses at zero applied strain, shift included.
     pub(crate) fn field_sum(&self) -> i128 {
-        let lead: i128 = self.lead.iter().map(|&v| v as i128).sum();
+        let n2 = self.cells() as i128;
+        let lead =
+            n2 * self.base as i128 + self.lead.iter().map(|&v| v as i64).sum::<i64>() as i128;
         let sum_a = if self.flipped {
-            self.w.iter().map(|&v| v as i128).sum::<i128>() - lead
+            self.w.iter().map(|&v| v as i64).sum::<i64>() as i128 - lead
         } else {
             lead
         };
@@ -595,9 +670,9 @@ impl Lattice {
     #[inline]
     pub(crate) fn b(&self, i: usize) -> i64 {
         if self.flipped {
-            self.lead[i]
+            self.lead_at(i)
         } else {
-            self.w[i].wrapping_sub(self.lead[i])
+            self.w[i] as i64 - self.lead_at(i)
         }
     }
 
@@ -684,4 +759,21 @@ impl Lattice {
         self.e = e;
         Ok(())
     }
+}
+
+/// The minima of 64-bit leads and of w − lead (as `pass::scan`, for the rare 64-bit paths).
+pub(crate) fn scan64(lead: &[i64], w: &[i32]) -> Minima {
+    let mut m = Minima::NONE;
+    for (i, (&x, &wi)) in lead.iter().zip(w).enumerate() {
+        let y = wi as i64 - x;
+        if x < m.a {
+            m.a = x;
+            m.a_idx = i;
+        }
+        if y < m.b {
+            m.b = y;
+            m.b_idx = i;
+        }
+    }
+    m
 }

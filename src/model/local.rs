@@ -83,8 +83,8 @@ impl LocalLayout {
     /// refreshes the touched rows' minima and returns the global minima.
     pub fn apply(
         &self,
-        a: &mut [i64],
-        w: &[i64],
+        a: &mut [i32],
+        w: &[i32],
         row_min: &mut [Minima],
         j: usize,
         d: i64,
@@ -103,7 +103,7 @@ impl LocalLayout {
                     ix -= n;
                 }
                 for p in pieces(d, self.limit) {
-                    a[base + ix] = a[base + ix].wrapping_sub(term(g, p) as i64);
+                    a[base + ix] = a[base + ix].wrapping_sub(term(g, p));
                 }
             }
             row_min[iy] = row_minima(&a[base..base + n], &w[base..base + n], base);
@@ -111,8 +111,24 @@ impl LocalLayout {
         global(row_min)
     }
 
+    /// As [`LocalLayout::apply`] on 64-bit values, without minima (the engine's path for
+    /// increments of several pieces).
+    pub fn apply_i64(&self, a: &mut [i64], j: usize, d: i64) {
+        let n = self.n;
+        let (jx, jy) = (j % n, j / n);
+        for (dy, entries) in &self.rows {
+            let iy = (jy + dy) % n;
+            for &(dx, g) in entries {
+                let i = iy * n + (jx + dx) % n;
+                for p in pieces(d, self.limit) {
+                    a[i] = a[i].wrapping_sub(term(g, p) as i64);
+                }
+            }
+        }
+    }
+
     /// Rebuilds every row's minima from scratch and returns the global minima.
-    pub fn rebuild(&self, a: &[i64], w: &[i64], row_min: &mut Vec<Minima>) -> Minima {
+    pub fn rebuild(&self, a: &[i32], w: &[i32], row_min: &mut Vec<Minima>) -> Minima {
         let n = self.n;
         row_min.clear();
         for iy in 0..n {
@@ -123,7 +139,7 @@ impl LocalLayout {
     }
 }
 
-fn row_minima(a: &[i64], w: &[i64], offset: usize) -> Minima {
+fn row_minima(a: &[i32], w: &[i32], offset: usize) -> Minima {
     let mut m = super::pass::scan(a, w);
     m.a_idx += offset;
     m.b_idx += offset;
@@ -168,8 +184,8 @@ mod tests {
     fn rows_minima_agree_with_a_full_scan() {
         let k = Kernel::new(16, &KernelParams::default());
         let l = LocalLayout::new(&k, 3.0);
-        let mut a: Vec<i64> = (0..256).map(|i| (i * 7919 % 613) as i64).collect();
-        let w: Vec<i64> = (0..256).map(|i| (i * 104729 % 419) as i64).collect();
+        let mut a: Vec<i32> = (0..256).map(|i| (i * 7919 % 613) as i32).collect();
+        let w: Vec<i32> = (0..256).map(|i| (i * 104729 % 419) as i32).collect();
         let mut rows = Vec::new();
         l.rebuild(&a, &w, &mut rows);
         for step in 0..50 {

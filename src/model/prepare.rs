@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 
 use super::dynamics::NoObserver;
 use super::error::ModelError;
-use super::fixed::KERNEL_BITS;
+use super::fixed::{KERNEL_BITS, MAX_EXCURSION};
 use super::landscape::Landscape;
 use super::lattice::{Lattice, Physics};
 use super::pass::scan;
@@ -235,9 +235,10 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64, relax: f64) -> Result<Aged, 
     coins.set_stream(1);
     let draw = |rng: &mut ChaCha8Rng| threshold_units(rng.open01(), p.kappa);
     let mut thr: Vec<(i64, i64)> = (0..n2).map(|_| (draw(&mut rng), draw(&mut rng))).collect();
-    // At ε = 0 and s = 0: a = σ⁺, and w = σ⁺ + σ⁻ (b = w − a = σ⁻).
-    let mut a: Vec<i64> = thr.iter().map(|t| t.0).collect();
-    let mut w: Vec<i64> = thr.iter().map(|t| t.0 + t.1).collect();
+    // At ε = 0 and s = 0: a = σ⁺, and w = σ⁺ + σ⁻ (b = w − a = σ⁻), as the engine's 32-bit
+    // lanes with base 0 (thresholds are clamped at 2²⁷, see `fixed`).
+    let mut a: Vec<i32> = thr.iter().map(|t| t.0 as i32).collect();
+    let mut w: Vec<i32> = thr.iter().map(|t| (t.0 + t.1) as i32).collect();
     let mut min = scan(&a, &w);
     let steps = (sweeps * n2 as f64).round() as u64;
     let cap = p.effective_avalanche_cap();
@@ -247,8 +248,8 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64, relax: f64) -> Result<Aged, 
     let renew_slip = |j: usize,
                       dir: i8,
                       rng: &mut ChaCha8Rng,
-                      a: &mut Vec<i64>,
-                      w: &mut Vec<i64>,
+                      a: &mut Vec<i32>,
+                      w: &mut Vec<i32>,
                       thr: &mut Vec<(i64, i64)>| {
         let (sp, sm) = (draw(rng), draw(rng));
         let (old_sp, old_sm) = thr[j];
@@ -257,10 +258,28 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64, relax: f64) -> Result<Aged, 
         let u = rng.open01();
         let de = (u * 0.5 * p.eta * pair as f64 * (-(KERNEL_BITS as f64)).exp2()).round() as i64;
         let d = if dir > 0 { de } else { -de };
-        a[j] += sp - old_sp;
-        w[j] = sp + sm;
+        a[j] += (sp - old_sp) as i32;
+        w[j] = (sp + sm) as i32;
         thr[j] = (sp, sm);
-        layout.apply_wide(isa, a, w, j, d)
+        let min = if d.abs() <= layout.limit() {
+            layout.apply(isa, a, w, j, d as f32)
+        } else {
+            // Several pieces: in 64 bits, then back to the lanes if they fit.
+            let mut wide: Vec<i64> = a.iter().map(|&v| v as i64).collect();
+            layout.apply_i64(&mut wide, j, d);
+            if wide.iter().any(|v| v.unsigned_abs() > 1 << 30) {
+                return Err(ModelError::StressOutOfRange { cell: j });
+            }
+            for (x, v) in a.iter_mut().zip(wide) {
+                *x = v as i32;
+            }
+            scan(a, w)
+        };
+        // The range rules of `fixed`: a runaway excursion stops the aging.
+        if min.a < -MAX_EXCURSION || min.b < -MAX_EXCURSION {
+            return Err(ModelError::StressOutOfRange { cell: j });
+        }
+        Ok(min)
     };
     for _ in 0..steps {
         let (j, dir) = weakest(&min);
@@ -269,19 +288,19 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64, relax: f64) -> Result<Aged, 
             // The weakest cell relaxes in place: fresh thresholds, no slip, no stress sent. Its
             // stress s_j = σ⁺_old − a_j is kept: a_j = σ⁺_new − s_j and w_j = σ⁺_new + σ⁻_new.
             let (sp, sm) = (draw(&mut rng), draw(&mut rng));
-            a[j] += sp - thr[j].0;
-            w[j] = sp + sm;
+            a[j] += (sp - thr[j].0) as i32;
+            w[j] = (sp + sm) as i32;
             thr[j] = (sp, sm);
             min = scan(&a, &w);
         } else {
             // The weakest cell overall slips in its weak direction.
-            min = renew_slip(j, dir, &mut rng, &mut a, &mut w, &mut thr);
+            min = renew_slip(j, dir, &mut rng, &mut a, &mut w, &mut thr)?;
             slips += 1;
         }
         let mut aval = 0u64;
         while min.a < 0 || min.b < 0 {
             let (j, dir) = weakest(&min);
-            min = renew_slip(j, dir, &mut rng, &mut a, &mut w, &mut thr);
+            min = renew_slip(j, dir, &mut rng, &mut a, &mut w, &mut thr)?;
             slips += 1;
             aval += 1;
             if aval > cap {
@@ -293,7 +312,7 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64, relax: f64) -> Result<Aged, 
             }
         }
     }
-    let stress: Vec<i64> = (0..n2).map(|i| thr[i].0 - a[i]).collect();
+    let stress: Vec<i64> = (0..n2).map(|i| thr[i].0 - a[i] as i64).collect();
     Ok(Aged {
         thresholds: thr,
         stress,

@@ -4,59 +4,25 @@
 //! b = σ⁻ + s when it falls) decides where the next instability is. The trailing one matters
 //! only if some cell is close to its threshold on the other side, which after a few slips in
 //! the driving direction is rare. The engine therefore stores the leading distance, L, with
-//! the branch width w (the trailing distance is T = w − L), and keeps for each block of
-//! [`LAZY_BLOCK`] cells a lower bound on min T instead of the exact minimum.
+//! the branch width w (the trailing distance is T = w − L), and keeps for each block of rows
+//! (about 256 cells, see `pass::rows_per_block`) a lower bound on min T instead of the exact
+//! minimum.
 //!
 //! A slip of amplitude d at cell j changes T_i by the term of d and G(r_i − r_j) (see
 //! `fixed::term`), so a block's minimum drops by at most about |d| · max_{i in block, i ≠ j}
-//! |G(r_i − r_j)| (the [`reach_table`]; [`drop_bound`] adds the rounding); the slipping cell
-//! itself gets a new branch and its T is known exactly. A pass computes the exact minimum only
-//! for blocks whose bound has fallen below a cut, the value below which the exact minimum could
-//! matter (a cell unstable in the trailing direction at the current strain); elsewhere it reads
-//! neither w nor the trailing minimum. The bounds are conservative, so every decision the
-//! dynamics takes is the one the exact minima would give: results are bit for bit those of the
-//! exact pass (tested in `lattice` and `tests/engine_dynamics.rs`).
+//! |G(r_i − r_j)| (the reach table of `pass::KernelLayout`; [`drop_bound`] adds the rounding);
+//! the slipping cell itself gets a new branch and its T is known exactly. A pass computes the
+//! exact minimum only for blocks whose bound has fallen below a cut, the value below which the
+//! exact minimum could matter (a cell unstable in the trailing direction at the current
+//! strain); elsewhere it reads neither w nor the trailing minimum. The bounds are conservative,
+//! so every decision the dynamics takes is the one the exact minima would give: results are bit
+//! for bit those of the exact pass (tested in `tests/engine_lazy_trail.rs`).
+//!
+//! Frames: the lattice holds the leads as 32-bit lanes, lead = base + lane. The bounds here are
+//! physical (engine stress units); a pass reports lane-frame minima (w − lane), and the
+//! functions that read the lanes take the base.
 
-use super::pass::{Minima, scan};
-
-/// Cells per block whose trailing minimum is bounded as one unit.
-pub const LAZY_BLOCK: usize = 256;
-
-/// The largest number of blocks a lazy pass handles (a 64×64 lattice): blocks are flagged in a
-/// 64-bit mask.
-pub const MAX_LAZY_BLOCKS: usize = 64;
-
-/// Number of blocks covering `cells` cells.
-pub fn blocks_of(cells: usize) -> usize {
-    cells.div_ceil(LAZY_BLOCK)
-}
-
-/// For every source cell j, for every block B: max over cells i of B other than j of
-/// |G(r_i − r_j)|, laid out `[j * blocks + B]`. `g` is the N×N kernel table as applied
-/// (index dy·N + dx).
-pub fn reach_table(n: usize, g: &[f32]) -> Vec<f32> {
-    let cells = n * n;
-    let blocks = blocks_of(cells);
-    let mut t = vec![0f32; cells * blocks];
-    for j in 0..cells {
-        let (jx, jy) = (j % n, j / n);
-        let row = &mut t[j * blocks..(j + 1) * blocks];
-        for iy in 0..n {
-            let dy = (iy + n - jy) % n;
-            let grow = &g[dy * n..dy * n + n];
-            for ix in 0..n {
-                let i = iy * n + ix;
-                if i == j {
-                    continue;
-                }
-                let v = grow[(ix + n - jx) % n].abs();
-                let r = &mut row[i / LAZY_BLOCK];
-                *r = (*r).max(v);
-            }
-        }
-    }
-    t
-}
+use super::pass::{MAX_BLOCKS, Minima, block_cells, block_of, blocks_of, scan};
 
 /// An upper bound on how far a slip of amplitude `abs_d` (applied in pieces of at most
 /// `limit`) lowers any value whose kernel entry is at most `reach` in magnitude: each piece p
@@ -86,21 +52,24 @@ pub struct Trail {
 /// Per-block lower bounds on the trailing distance T = w − L.
 #[derive(Debug, Clone, Default)]
 pub struct TrailBounds {
-    /// Lower bound on min T for each block.
+    /// Lattice side.
+    n: usize,
+    /// Lower bound on min T for each block (physical).
     lb: Vec<i64>,
-    /// Exact block minima written by the last pass for the blocks it computed.
+    /// Exact block minima written by the last pass for the blocks it computed (lane frame).
     pub(crate) scratch: Vec<i64>,
 }
 
 impl TrailBounds {
-    /// Bounds for a lattice of `cells` cells (all unknown until [`TrailBounds::reset_exact`]).
-    pub fn new(cells: usize) -> TrailBounds {
-        let blocks = blocks_of(cells);
+    /// Bounds for an N×N lattice (all unknown until [`TrailBounds::reset_exact`]).
+    pub fn new(n: usize) -> TrailBounds {
+        let blocks = blocks_of(n);
         assert!(
-            blocks <= MAX_LAZY_BLOCKS,
-            "{cells} cells exceed the block mask"
+            blocks <= MAX_BLOCKS,
+            "{blocks} blocks exceed the block mask"
         );
         TrailBounds {
+            n,
             lb: vec![i64::MIN; blocks],
             scratch: vec![i64::MAX; blocks],
         }
@@ -112,11 +81,11 @@ impl TrailBounds {
     }
 
     /// Sets every bound to its block's exact minimum and returns the global exact minimum.
-    pub fn reset_exact(&mut self, lead: &[i64], w: &[i64]) -> Trail {
+    pub fn reset_exact(&mut self, lead: &[i32], w: &[i32], base: i64) -> Trail {
         let mut best = (i64::MAX, usize::MAX);
-        for (b, lb) in self.lb.iter_mut().enumerate() {
-            let (v, i) = block_min(lead, w, b);
-            *lb = v;
+        for b in 0..self.lb.len() {
+            let (v, i) = self.block_min(lead, w, base, b);
+            self.lb[b] = v;
             if v < best.0 {
                 best = (v, i);
             }
@@ -134,9 +103,11 @@ impl TrailBounds {
     }
 
     /// Takes the exact block minima a pass with [`TrailBounds::all_blocks`] left in `scratch`
-    /// as the bounds.
-    pub fn adopt_scratch(&mut self) {
-        self.lb.copy_from_slice(&self.scratch);
+    /// (lane frame, leads at `base`) as the bounds.
+    pub fn adopt_scratch(&mut self, base: i64) {
+        for (lb, &s) in self.lb.iter_mut().zip(&self.scratch) {
+            *lb = s - base;
+        }
     }
 
     /// Loosens every bound for a slip of amplitude `abs_d` (pieces of at most `limit`) at a
@@ -153,11 +124,11 @@ impl TrailBounds {
     }
 
     /// Completes a pass: blocks in `need` take the exact minima the pass left in `scratch`
-    /// (`exact_min` and `exact_idx` are the smallest of them), the slipping cell `j`, whose
-    /// trailing distance is now `t_j`, tightens its block, and the trailing minimum is exact
-    /// when it is below every bound of the skipped blocks. If a skipped block would still be
-    /// undecided against `cut` (only when the slipping cell itself lands below the cut), it is
-    /// computed here from `lead` and `w`.
+    /// (`exact_min` and `exact_idx`, physical, are the smallest of them), the slipping cell
+    /// `j`, whose trailing distance is now `t_j`, tightens its block, and the trailing minimum
+    /// is exact when it is below every bound of the skipped blocks. If a skipped block would
+    /// still be undecided against `cut` (only when the slipping cell itself lands below the
+    /// cut), it is computed here from the lanes.
     #[allow(clippy::too_many_arguments)]
     pub fn finish(
         &mut self,
@@ -167,22 +138,23 @@ impl TrailBounds {
         j: usize,
         t_j: i64,
         cut: i64,
-        lead: &[i64],
-        w: &[i64],
+        lead: &[i32],
+        w: &[i32],
+        base: i64,
     ) -> Trail {
-        let bj = j / LAZY_BLOCK;
+        let bj = block_of(self.n, j);
         let mut skipped_min = i64::MAX;
         let mut best = (exact_min, exact_idx);
         for b in 0..self.lb.len() {
             if need >> b & 1 == 1 {
-                self.lb[b] = self.scratch[b];
+                self.lb[b] = self.scratch[b] - base;
                 continue;
             }
             if b == bj {
                 self.lb[b] = self.lb[b].min(t_j);
                 if self.lb[b] < cut {
                     // The slip left its own cell below the cut: this block must be exact.
-                    let (v, i) = block_min(lead, w, b);
+                    let (v, i) = self.block_min(lead, w, base, b);
                     self.lb[b] = v;
                     if v < best.0 || (v == best.0 && i < best.1) {
                         best = (v, i);
@@ -196,15 +168,15 @@ impl TrailBounds {
     }
 
     /// Makes the minimum decided against `cut`: computes exactly every block whose bound is
-    /// below it (reading `lead` and `w`) and returns the trailing minimum as [`finish`] would.
+    /// below it (reading the lanes) and returns the trailing minimum as [`finish`] would.
     ///
     /// [`finish`]: TrailBounds::finish
-    pub fn refine(&mut self, lead: &[i64], w: &[i64], cut: i64) -> Trail {
+    pub fn refine(&mut self, lead: &[i32], w: &[i32], base: i64, cut: i64) -> Trail {
         let mut best = (i64::MAX, usize::MAX);
         let mut skipped_min = i64::MAX;
         for b in 0..self.lb.len() {
             if self.lb[b] < cut {
-                let (v, i) = block_min(lead, w, b);
+                let (v, i) = self.block_min(lead, w, base, b);
                 self.lb[b] = v;
                 if v < best.0 {
                     best = (v, i);
@@ -218,8 +190,17 @@ impl TrailBounds {
 
     /// Whether every bound is at most its block's exact minimum (for the self-check of
     /// `Lattice::recompute`).
-    pub fn valid(&self, lead: &[i64], w: &[i64]) -> bool {
-        (0..self.lb.len()).all(|b| self.lb[b] <= block_min(lead, w, b).0)
+    pub fn valid(&self, lead: &[i32], w: &[i32], base: i64) -> bool {
+        (0..self.lb.len()).all(|b| self.lb[b] <= self.block_min(lead, w, base, b).0)
+    }
+
+    /// The exact minimum of T = w − (base + lane) over block `b`, with its lowest index.
+    fn block_min(&self, lead: &[i32], w: &[i32], base: i64, b: usize) -> (i64, usize) {
+        let cells = block_cells(self.n, b);
+        let lo = cells.start;
+        // `scan` reads the trailing distance as its "b" = w − lane.
+        let m = scan(&lead[cells.clone()], &w[cells]);
+        (m.b - base, lo + m.b_idx)
     }
 }
 
@@ -240,15 +221,6 @@ fn decide(best: (i64, usize), skipped_min: i64) -> Trail {
             exact: false,
         }
     }
-}
-
-/// The exact minimum of T = w − L over block `b`, with its lowest index.
-fn block_min(lead: &[i64], w: &[i64], b: usize) -> (i64, usize) {
-    let lo = b * LAZY_BLOCK;
-    let hi = (lo + LAZY_BLOCK).min(lead.len());
-    // `scan` reads the trailing distance as its "b" = w − lead.
-    let m = scan(&lead[lo..hi], &w[lo..hi]);
-    (m.b, lo + m.b_idx)
 }
 
 /// Puts a (lead, trail) pair in the physical a/b slots: when `flipped` the lead is b.
@@ -274,49 +246,29 @@ pub fn to_minima(lead: i64, lead_idx: usize, trail: Trail, flipped: bool) -> Min
 mod tests {
     use super::*;
 
-    #[test]
-    fn the_reach_table_bounds_every_kernel_entry_but_the_source() {
-        let n = 20; // 400 cells: one full block and a partial one
-        let g: Vec<f32> = (0..n * n)
-            .map(|k| ((k as i32 * 37 % 101) - 50) as f32)
-            .collect();
-        let t = reach_table(n, &g);
-        let blocks = blocks_of(n * n);
-        assert_eq!(blocks, 2);
-        for j in [0, 7, 255, 256, 399] {
-            for b in 0..blocks {
-                let want = (b * LAZY_BLOCK..((b + 1) * LAZY_BLOCK).min(n * n))
-                    .filter(|&i| i != j)
-                    .map(|i| {
-                        let dx = (i % n + n - j % n) % n;
-                        let dy = (i / n + n - j / n) % n;
-                        g[dy * n + dx].abs()
-                    })
-                    .fold(0f32, f32::max);
-                assert_eq!(t[j * blocks + b], want, "j={j} b={b}");
-            }
-        }
-    }
+    /// A 32×32 lattice: four blocks of 256 cells.
+    const N: usize = 32;
 
     #[test]
     fn loosening_flags_exactly_the_blocks_below_the_cut() {
-        let lead = vec![0i64; 600];
-        let w: Vec<i64> = (0..600).map(|i| 1000 + i as i64).collect();
-        let mut tb = TrailBounds::new(600);
-        let t = tb.reset_exact(&lead, &w);
+        let lead = vec![0i32; N * N];
+        let w: Vec<i32> = (0..N * N).map(|i| 1000 + (i / 256) as i32 * 256).collect();
+        let mut tb = TrailBounds::new(N);
+        assert_eq!(tb.blocks(), 4);
+        let t = tb.reset_exact(&lead, &w, 0);
         assert_eq!((t.value, t.idx, t.exact), (1000, 0, true));
-        // Block minima 1000, 1256, 1512; a slip of 10 with reaches 30, 0, 10: drops of
-        // 300, 0, 100 plus the rounding allowance (see `drop_bound`).
+        // Block minima 1000, 1256, 1512, 1768; a slip of 10 with reaches 30, 0, 10, 0: drops
+        // of 300, 0, 100, 0 plus the rounding allowance (see `drop_bound`).
         let limit = 1 << 24;
         assert_eq!(drop_bound(30.0, 10, limit), 303);
         assert_eq!(drop_bound(0.0, 10, limit), 2);
-        let need = tb.loosen(&[30.0, 0.0, 10.0], 10, limit, 1300);
-        assert_eq!(need, 0b011);
-        assert_eq!(tb.lb, vec![697, 1254, 1409]);
+        let need = tb.loosen(&[30.0, 0.0, 10.0, 0.0], 10, limit, 1300);
+        assert_eq!(need, 0b0011);
+        assert_eq!(tb.lb, vec![697, 1254, 1409, 1766]);
         // Saturation instead of overflow.
-        let big = [f32::MAX, 0.0, 0.0];
+        let big = [f32::MAX, 0.0, 0.0, 0.0];
         let need = tb.loosen(&big, u64::MAX, limit, i64::MIN + 1000);
-        assert_eq!(need, 0b001);
+        assert_eq!(need, 0b0001);
         assert_eq!(tb.lb[0], 697 - i64::MAX);
         tb.loosen(&big, u64::MAX, limit, 0);
         assert_eq!(tb.lb[0], i64::MIN);
@@ -324,29 +276,31 @@ mod tests {
 
     #[test]
     fn a_skipped_block_below_every_exact_one_leaves_the_minimum_a_bound() {
-        let lead = vec![0i64; 512];
-        let mut w: Vec<i64> = vec![5000; 512];
+        let lead = vec![0i32; N * N];
+        let mut w: Vec<i32> = vec![5000; N * N];
         w[300] = 100;
-        let mut tb = TrailBounds::new(512);
-        tb.reset_exact(&lead, &w);
-        // Block 1 (min 100) is skipped, block 0 computed exactly at 5000.
+        let mut tb = TrailBounds::new(N);
+        // A base of 40 moves every T down by 40.
+        tb.reset_exact(&lead, &w, 40);
+        // Block 1 (min 60) is skipped, block 0 computed exactly at 4960.
         tb.scratch[0] = 5000;
-        let t = tb.finish(0b01, 5000, 0, 0, 5000, 50, &lead, &w);
-        assert_eq!((t.value, t.exact), (100, false));
+        let t = tb.finish(0b0001, 4960, 0, 0, 4960, 50, &lead, &w, 40);
+        assert_eq!((t.value, t.exact), (60, false));
         // With the cut above it, refining computes block 1 and the minimum is exact.
-        let t = tb.refine(&lead, &w, 200);
-        assert_eq!((t.value, t.idx, t.exact), (100, 300, true));
-        assert!(tb.valid(&lead, &w));
+        let t = tb.refine(&lead, &w, 40, 200);
+        assert_eq!((t.value, t.idx, t.exact), (60, 300, true));
+        assert!(tb.valid(&lead, &w, 40));
+        assert!(!tb.valid(&lead, &w, 1000));
     }
 
     #[test]
     fn the_slipping_cell_below_the_cut_makes_its_block_exact() {
-        let lead = vec![0i64; 256];
-        let mut w: Vec<i64> = vec![5000; 256];
-        let mut tb = TrailBounds::new(256);
-        tb.reset_exact(&lead, &w);
+        let lead = vec![0i32; N * N];
+        let mut w: Vec<i32> = vec![5000; N * N];
+        let mut tb = TrailBounds::new(N);
+        tb.reset_exact(&lead, &w, 0);
         w[9] = -7;
-        let t = tb.finish(0, i64::MAX, usize::MAX, 9, -7, 0, &lead, &w);
+        let t = tb.finish(0, i64::MAX, usize::MAX, 9, -7, 0, &lead, &w, 0);
         assert_eq!((t.value, t.idx, t.exact), (-7, 9, true));
     }
 }

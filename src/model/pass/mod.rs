@@ -1,0 +1,567 @@
+//! The one pass every slip needs: add the slip's stress to all N² cells and find, in the same
+//! sweep, the weakest cell in each direction.
+//!
+//! The engine keeps, per cell, the distance to the threshold in the driving direction at zero
+//! applied strain (the "lead": a_i = σ⁺_i − s_i, or b_i = σ⁻_i + s_i after the strain turned
+//! back) and the width of the elastic branch, w_i = σ⁺_i + σ⁻_i, so the other ("trailing")
+//! distance is w_i − lead_i. A slip of amplitude d at cell j adds the term
+//! `fixed::term(G(r_i − r_j), d)` to s_i (a_i −= term, b_i += term), and w changes only at the
+//! slipping cell (a new branch). The minima of both distances give the next instability in both
+//! directions. Why w and not the trailing distance: w is read-only in the pass, so a pass writes
+//! one array instead of two.
+//!
+//! Lanes: the leads are held as 32-bit offsets from a 64-bit base the lattice keeps
+//! (`Lattice::base`), w as 32 bits; `fixed` shows why every value a pass touches fits. So a
+//! 512-bit vector holds 16 cells, and a cell costs 8 bytes of state. The terms are an `f32`
+//! product rounded half to even, which every variant computes alike (the explicit ones with
+//! `vcvtps2dq` in the default rounding mode, the portable one with `fixed::round_half_even`):
+//! all agree bit for bit, tested against an independent reference below.
+//!
+//! Layout of the kernel ([`KernelLayout`]): a target row needs N consecutive kernel values of
+//! one kernel row, shifted by the source column. Up to N = [`SHIFTED_MAX`] the table holds N
+//! pre-shifted copies of the kernel (one per source column, rows doubled), so a slip reads one
+//! contiguous, aligned run of N² values; beyond, each kernel row is stored twice (2N² values,
+//! a few hundred kB at N = 128, so it stays in L2) and a slip reads N runs of N.
+//!
+//! The trailing minimum is taken only over flagged blocks of rows (the lazy pass, see `trail`
+//! for why the result stays exact); per block the pass keeps lane-wise minima only, and the
+//! lowest index is recovered afterwards from the first block that holds the minimum.
+
+mod isa;
+mod portable;
+#[cfg(target_arch = "x86_64")]
+mod x86_64;
+
+pub use isa::{Isa, IsaKind};
+
+use super::fixed::{piece_limit, pieces, term};
+
+/// The largest number of blocks of the lazy trailing minimum: blocks are flagged in a 64-bit
+/// mask.
+pub const MAX_BLOCKS: usize = 64;
+
+/// Largest N that uses the pre-shifted kernel copies (N³ values · 2, 2 MB at N = 64).
+pub const SHIFTED_MAX: usize = 64;
+
+/// The weakest cell in each direction after a pass or scan: min over i of the lead and of the
+/// trailing distance w − lead, with the lowest index among ties. Values are in the frame of the
+/// slices they were taken from (the lattice adds its base).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Minima {
+    /// min_i of the lead (a, or b when the lattice is flipped).
+    pub a: i64,
+    /// Its lowest index.
+    pub a_idx: usize,
+    /// min_i of the trailing distance.
+    pub b: i64,
+    /// Its lowest index.
+    pub b_idx: usize,
+}
+
+impl Minima {
+    /// No cell at all.
+    pub const NONE: Minima = Minima {
+        a: i64::MAX,
+        a_idx: usize::MAX,
+        b: i64::MAX,
+        b_idx: usize::MAX,
+    };
+}
+
+/// What a pass found: the exact leading minimum and the trailing minimum over the flagged
+/// blocks (`i64::MAX` and index `usize::MAX` when none was flagged).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Lazy {
+    /// min of the lead over all cells.
+    pub lead: i64,
+    /// Its lowest index.
+    pub lead_idx: usize,
+    /// min of w − lead over the flagged blocks.
+    pub trail: i64,
+    /// Its lowest index.
+    pub trail_idx: usize,
+}
+
+impl Lazy {
+    const NONE: Lazy = Lazy {
+        lead: i64::MAX,
+        lead_idx: usize::MAX,
+        trail: i64::MAX,
+        trail_idx: usize::MAX,
+    };
+}
+
+/// One pass over an N×N lattice: lead[i] −= term(g[off(iy) + ix], d) for every cell i = iy·N + ix,
+/// where off(iy) = first + ((iy + shift) mod N)·stride, with the minima (see [`Lazy`]).
+pub(crate) struct Pass<'a> {
+    pub(crate) lead: &'a mut [i32],
+    pub(crate) w: &'a [i32],
+    pub(crate) g: &'a [f32],
+    pub(crate) n: usize,
+    pub(crate) first: usize,
+    pub(crate) shift: usize,
+    pub(crate) stride: usize,
+    pub(crate) rows_per_block: usize,
+    pub(crate) d: f32,
+    pub(crate) need: u64,
+}
+
+/// Rows per block of the lazy trailing minimum for side N: about 256 cells, and at most
+/// [`MAX_BLOCKS`] blocks.
+pub fn rows_per_block(n: usize) -> usize {
+    256usize.div_ceil(n).max(n.div_ceil(MAX_BLOCKS)).max(1)
+}
+
+/// Number of blocks for side N.
+pub fn blocks_of(n: usize) -> usize {
+    n.div_ceil(rows_per_block(n))
+}
+
+/// The block of cell `i` for side N.
+#[inline]
+pub fn block_of(n: usize, i: usize) -> usize {
+    i / n / rows_per_block(n)
+}
+
+/// The cells of block `b` for side N, as a range of indices.
+#[inline]
+pub fn block_cells(n: usize, b: usize) -> std::ops::Range<usize> {
+    let r = rows_per_block(n);
+    (b * r * n).min(n * n)..((b + 1) * r * n).min(n * n)
+}
+
+/// The kernel laid out so the update for any source cell is made of contiguous runs (see the
+/// module docs), with what the lazy pass needs.
+#[derive(Debug, Clone)]
+pub struct KernelLayout {
+    n: usize,
+    shifted: bool,
+    data: Vec<f32>,
+    /// The largest increment one pass carries (`fixed::piece_limit`).
+    limit: i64,
+    rows_per_block: usize,
+    blocks: usize,
+    /// `[jy * blocks + b]`: max over the cells i of block b other than the source j (on row jy)
+    /// of |G(r_i − r_j)|, how far a slip can lower the block's trailing minimum (see `trail`).
+    reach: Vec<f32>,
+}
+
+impl KernelLayout {
+    /// The layout for an N×N kernel table (index dy·N + dx): pre-shifted copies up to
+    /// N = [`SHIFTED_MAX`], doubled rows beyond.
+    pub fn for_size(n: usize, g: &[f32]) -> KernelLayout {
+        KernelLayout::new(n, g, n <= SHIFTED_MAX)
+    }
+
+    /// Lays out an N×N kernel table (index dy·N + dx) with pre-shifted copies (`shifted`) or
+    /// doubled rows. Both give the same results.
+    pub fn new(n: usize, g: &[f32], shifted: bool) -> KernelLayout {
+        assert_eq!(g.len(), n * n);
+        let limit = piece_limit(g.iter().fold(0.0f32, |m, v| m.max(v.abs())));
+        let data = if shifted {
+            // Copy jx: rows r = 0..2N, entry (r, x) = G((x − jx) mod N, r mod N).
+            let mut data = Vec::with_capacity(2 * n * n * n);
+            for jx in 0..n {
+                for r in 0..2 * n {
+                    let row = &g[(r % n) * n..(r % n) * n + n];
+                    data.extend((0..n).map(|x| row[(x + n - jx) % n]));
+                }
+            }
+            data
+        } else {
+            let mut data = Vec::with_capacity(2 * n * n);
+            for r in 0..n {
+                let row = &g[r * n..r * n + n];
+                data.extend_from_slice(row);
+                data.extend_from_slice(row);
+            }
+            data
+        };
+        KernelLayout {
+            n,
+            shifted,
+            data,
+            limit,
+            rows_per_block: rows_per_block(n),
+            blocks: blocks_of(n),
+            reach: reach_table(n, g),
+        }
+    }
+
+    /// (first, shift, stride) of the runs for source cell `j` (see [`Pass`]).
+    #[inline]
+    fn runs(&self, j: usize) -> (usize, usize, usize) {
+        let n = self.n;
+        let (jx, jy) = (j % n, j / n);
+        if self.shifted {
+            // Row iy of the target needs kernel row (iy − jy) mod N = row iy + N − jy of copy jx.
+            (jx * 2 * n * n + (n - jy) * n, 0, n)
+        } else {
+            (n - jx, n - jy, 2 * n)
+        }
+    }
+
+    /// One piece of a slip of amplitude `d` (increment units, at most [`KernelLayout::limit`])
+    /// at cell `j`: every lead loses its term; returns the exact leading minimum and the
+    /// trailing minimum over the blocks flagged in `need`, whose exact minima go to
+    /// `block_min` (one entry per block).
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn pass(
+        &self,
+        isa: Isa,
+        lead: &mut [i32],
+        w: &[i32],
+        j: usize,
+        d: f32,
+        need: u64,
+        block_min: &mut [i64],
+    ) -> Lazy {
+        let n = self.n;
+        assert!(lead.len() == n * n && w.len() == n * n && block_min.len() >= self.blocks);
+        let (first, shift, stride) = self.runs(j);
+        let p = Pass {
+            lead,
+            w,
+            g: &self.data,
+            n,
+            first,
+            shift,
+            stride,
+            rows_per_block: self.rows_per_block,
+            d,
+            need,
+        };
+        match isa.kind() {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: an `Isa` of kind Avx512 exists only if the processor supports AVX-512 F
+            // (see `isa`).
+            IsaKind::Avx512 if n.is_multiple_of(16) => unsafe { x86_64::avx512::run(p, block_min) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: likewise for AVX2.
+            IsaKind::Avx2 if n.is_multiple_of(8) => unsafe { x86_64::avx2::run(p, block_min) },
+            _ => portable::run(p, block_min),
+        }
+    }
+
+    /// Applies one piece of a slip (amplitude `d`, at most [`KernelLayout::limit`]) at cell `j`
+    /// and returns both minima over all cells.
+    pub fn apply(&self, isa: Isa, lead: &mut [i32], w: &[i32], j: usize, d: f32) -> Minima {
+        let mut scratch = [0i64; MAX_BLOCKS];
+        let r = self.pass(isa, lead, w, j, d, u64::MAX, &mut scratch);
+        Minima {
+            a: r.lead,
+            a_idx: r.lead_idx,
+            b: r.trail,
+            b_idx: r.trail_idx,
+        }
+    }
+
+    /// As [`KernelLayout::apply`] for any 64-bit amplitude, in the pieces of `fixed::pieces`
+    /// (the common case is one). An amplitude of 0 still returns the minima. The caller keeps
+    /// the lanes in range (see `fixed`).
+    pub fn apply_wide(&self, isa: Isa, lead: &mut [i32], w: &[i32], j: usize, d: i64) -> Minima {
+        if d.abs() <= self.limit {
+            return self.apply(isa, lead, w, j, d as f32);
+        }
+        let mut m = Minima::NONE;
+        for p in pieces(d, self.limit) {
+            m = self.apply(isa, lead, w, j, p);
+        }
+        m
+    }
+
+    /// As [`KernelLayout::pass`] for any 64-bit amplitude, in pieces.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn apply_lazy(
+        &self,
+        isa: Isa,
+        lead: &mut [i32],
+        w: &[i32],
+        j: usize,
+        d: i64,
+        need: u64,
+        block_min: &mut [i64],
+    ) -> Lazy {
+        if d.abs() <= self.limit {
+            return self.pass(isa, lead, w, j, d as f32, need, block_min);
+        }
+        let mut r = Lazy::NONE;
+        for p in pieces(d, self.limit) {
+            r = self.pass(isa, lead, w, j, p, need, block_min);
+        }
+        r
+    }
+
+    /// As [`KernelLayout::apply_wide`] on 64-bit leads, without minima: the engine's path for
+    /// increments of several pieces, where 32-bit lanes could overflow (scalar code).
+    pub fn apply_i64(&self, lead: &mut [i64], j: usize, d: i64) {
+        let n = self.n;
+        assert_eq!(lead.len(), n * n);
+        let (first, shift, stride) = self.runs(j);
+        for p in pieces(d, self.limit) {
+            for iy in 0..n {
+                let off = first + ((iy + shift) % n) * stride;
+                let g = &self.data[off..off + n];
+                for (x, &gv) in lead[iy * n..iy * n + n].iter_mut().zip(g) {
+                    *x = x.wrapping_sub(term(gv, p) as i64);
+                }
+            }
+        }
+    }
+
+    /// The largest increment one pass applies (`fixed::piece_limit` of this kernel).
+    #[inline]
+    pub fn limit(&self) -> i64 {
+        self.limit
+    }
+
+    /// Number of blocks of the lazy trailing minimum.
+    pub fn lazy_blocks(&self) -> usize {
+        self.blocks
+    }
+
+    /// Whether the lazy trailing minimum is worth its bookkeeping with `isa` (measured with
+    /// `qmep bench engine --exact-trail`): with one block (N = 16) the bound loosens with
+    /// every slip and the pass is cheap, so the bookkeeping costs more than it saves.
+    pub fn lazy_pays(&self, isa: Isa) -> bool {
+        self.blocks >= 2 && isa.kind() != IsaKind::Portable
+    }
+
+    /// The row of the reach table for source cell `j` (one entry per block).
+    #[inline]
+    pub fn reach(&self, j: usize) -> &[f32] {
+        let jy = j / self.n;
+        &self.reach[jy * self.blocks..(jy + 1) * self.blocks]
+    }
+
+    /// Bytes held by the layout.
+    pub fn bytes(&self) -> usize {
+        (self.data.len() + self.reach.len()) * 4
+    }
+}
+
+/// The reach table of [`KernelLayout`]: for every source row jy and block b, the largest
+/// |G(r_i − r_j)| over the cells i ≠ j of block b. It does not depend on the source column:
+/// a block holds whole rows, so every column offset occurs in it.
+pub fn reach_table(n: usize, g: &[f32]) -> Vec<f32> {
+    let blocks = blocks_of(n);
+    let rpb = rows_per_block(n);
+    let row_max = |dy: usize, skip_self: bool| {
+        (0..n)
+            .filter(|&dx| !(skip_self && dx == 0))
+            .map(|dx| g[dy * n + dx].abs())
+            .fold(0.0f32, f32::max)
+    };
+    let mut t = vec![0f32; n * blocks];
+    for jy in 0..n {
+        for b in 0..blocks {
+            let rows = b * rpb..((b + 1) * rpb).min(n);
+            t[jy * blocks + b] = rows
+                .map(|iy| row_max((iy + n - jy) % n, iy == jy))
+                .fold(0.0f32, f32::max);
+        }
+    }
+    t
+}
+
+/// The minima of the lead and of w − lead without changing them.
+pub fn scan(lead: &[i32], w: &[i32]) -> Minima {
+    let mut m = Minima::NONE;
+    for (i, (&x, &wi)) in lead.iter().zip(w).enumerate() {
+        let (x, y) = (x as i64, wi.wrapping_sub(x) as i64);
+        if x < m.a {
+            m.a = x;
+            m.a_idx = i;
+        }
+        if y < m.b {
+            m.b = y;
+            m.b_idx = i;
+        }
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An independent reference: 2D indices with modulo, the standard library's rounding, and
+    /// both distances kept explicitly (not as w − lead).
+    fn reference(n: usize, g: &[f32], a: &mut [i32], b: &mut [i32], j: usize, d: f32) -> Minima {
+        let (jx, jy) = (j % n, j / n);
+        for iy in 0..n {
+            for ix in 0..n {
+                let dx = (ix + n - jx) % n;
+                let dy = (iy + n - jy) % n;
+                let p = (g[dy * n + dx] * d).round_ties_even() as i32;
+                a[iy * n + ix] -= p;
+                b[iy * n + ix] += p;
+            }
+        }
+        let mut m = Minima::NONE;
+        for i in 0..n * n {
+            if (a[i] as i64) < m.a {
+                m.a = a[i] as i64;
+                m.a_idx = i;
+            }
+            if (b[i] as i64) < m.b {
+                m.b = b[i] as i64;
+                m.b_idx = i;
+            }
+        }
+        m
+    }
+
+    fn lcg(s: &mut u64) -> u64 {
+        *s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        *s >> 17
+    }
+
+    /// A kernel-like table: half the entries multiples of 1/8 (so that products with small
+    /// amplitudes hit exact halves and the ties-to-even rule is exercised), half full-mantissa
+    /// values in (−1.5, 1.5).
+    fn table(n: usize, s: &mut u64) -> Vec<f32> {
+        (0..n * n)
+            .map(|k| {
+                if k % 2 == 0 {
+                    ((lcg(s) % 2001) as f32 - 1000.0) / 8.0
+                } else {
+                    ((lcg(s) % (1 << 24)) as f32 / (1 << 24) as f32 - 0.5) * 3.0
+                }
+            })
+            .collect()
+    }
+
+    /// Amplitudes: 0, small ones (ties), and large ones.
+    fn amplitude(step: usize, s: &mut u64) -> i64 {
+        match step % 4 {
+            0 => 0,
+            1 | 2 => (lcg(s) % 15) as i64 - 7,
+            _ => (lcg(s) % (1 << 16)) as i64 - (1 << 15),
+        }
+    }
+
+    /// Leads and trailing distances with few distinct values, so that ties happen.
+    fn state(n: usize, s: &mut u64) -> (Vec<i32>, Vec<i32>) {
+        let a: Vec<i32> = (0..n * n).map(|_| (lcg(s) % 50) as i32).collect();
+        let b: Vec<i32> = (0..n * n).map(|_| (lcg(s) % 50) as i32).collect();
+        (a, b)
+    }
+
+    const SIZES: [usize; 11] = [4, 5, 16, 17, 24, 32, 48, 64, 65, 80, 128];
+
+    #[test]
+    fn every_variant_and_layout_matches_the_reference() {
+        for n in SIZES {
+            let mut s = 1u64;
+            let g = table(n, &mut s);
+            for shifted in [true, false] {
+                let layout = KernelLayout::new(n, &g, shifted);
+                for isa in Isa::all_supported() {
+                    let (mut a, b) = state(n, &mut s);
+                    // The pass keeps the lead and w = a + b; the reference keeps a and b.
+                    let w: Vec<i32> = a.iter().zip(&b).map(|(x, y)| x + y).collect();
+                    let (mut ra, mut rb) = (a.clone(), b.clone());
+                    for step in 0..40 {
+                        let j = (lcg(&mut s) as usize) % (n * n);
+                        let d = amplitude(step, &mut s) as f32;
+                        let m = layout.apply(isa, &mut a, &w, j, d);
+                        let r = reference(n, &g, &mut ra, &mut rb, j, d);
+                        let what = format!("N={n} shifted={shifted} {isa:?} step {step}");
+                        assert_eq!(a, ra, "{what}");
+                        assert_eq!(m, r, "{what}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_lazy_pass_matches_the_reference_on_every_mask() {
+        for n in SIZES {
+            let mut s = 5u64;
+            let g = table(n, &mut s);
+            let blocks = blocks_of(n);
+            let all = u64::MAX >> (64 - blocks);
+            for shifted in [true, false] {
+                let layout = KernelLayout::new(n, &g, shifted);
+                assert_eq!(layout.lazy_blocks(), blocks);
+                for isa in Isa::all_supported() {
+                    let (mut a, b) = state(n, &mut s);
+                    let w: Vec<i32> = a.iter().zip(&b).map(|(x, y)| x + y).collect();
+                    let (mut ra, mut rb) = (a.clone(), b.clone());
+                    let mut block_min = vec![i64::MIN; blocks];
+                    for step in 0..30 {
+                        let j = (lcg(&mut s) as usize) % (n * n);
+                        let d = amplitude(step, &mut s);
+                        // Masks: none, all, and random subsets.
+                        let need = match step % 3 {
+                            0 => 0,
+                            1 => all,
+                            _ => lcg(&mut s) & all,
+                        };
+                        let got = layout.apply_lazy(isa, &mut a, &w, j, d, need, &mut block_min);
+                        let r = reference(n, &g, &mut ra, &mut rb, j, d as f32);
+                        let what = format!("N={n} shifted={shifted} {isa:?} step {step}");
+                        assert_eq!(a, ra, "{what}");
+                        assert_eq!((got.lead, got.lead_idx), (r.a, r.a_idx), "{what}");
+                        let mut want = (i64::MAX, usize::MAX);
+                        for blk in (0..blocks).filter(|b| need >> b & 1 == 1) {
+                            let (v, i) = block_cells(n, blk)
+                                .map(|i| (rb[i] as i64, i))
+                                .min()
+                                .unwrap();
+                            assert_eq!(block_min[blk], v, "{what} block {blk}");
+                            if v < want.0 {
+                                want = (v, i);
+                            }
+                        }
+                        assert_eq!((got.trail, got.trail_idx), want, "{what}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn blocks_cover_the_lattice_in_at_most_64_blocks_of_whole_rows() {
+        for n in [4, 16, 17, 20, 48, 64, 128, 256, 1000, 1024] {
+            let b = blocks_of(n);
+            assert!(b <= MAX_BLOCKS && b >= 1, "N={n}");
+            assert_eq!(block_cells(n, 0).start, 0);
+            assert_eq!(block_cells(n, b - 1).end, n * n);
+            for i in [0, n * n / 2, n * n - 1] {
+                assert!(block_cells(n, block_of(n, i)).contains(&i));
+            }
+        }
+        assert_eq!(blocks_of(16), 1);
+        assert_eq!(blocks_of(64), 16);
+        assert_eq!(blocks_of(128), 64);
+    }
+
+    #[test]
+    fn the_reach_table_bounds_every_kernel_entry_but_the_source() {
+        for n in [16, 20, 64] {
+            let mut s = 3u64;
+            let g = table(n, &mut s);
+            let layout = KernelLayout::for_size(n, &g);
+            for j in [0, 7, n * n / 2 + 3, n * n - 1] {
+                for (b, &r) in layout.reach(j).iter().enumerate() {
+                    let want = block_cells(n, b)
+                        .filter(|&i| i != j)
+                        .map(|i| {
+                            let dx = (i % n + n - j % n) % n;
+                            let dy = (i / n + n - j / n) % n;
+                            g[dy * n + dx].abs()
+                        })
+                        .fold(0f32, f32::max);
+                    assert_eq!(r, want, "N={n} j={j} b={b}");
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,172 @@
+//! The slip pass with AVX2: 8 cells per 256-bit vector, the same steps as the AVX-512 pass.
+//!
+//! The terms are rounded by `vcvtps2dq` in the MXCSR rounding mode, which Rust code may assume
+//! is the default (round half to even), the rule of `fixed::term`.
+
+use std::arch::x86_64::*;
+use std::mem::MaybeUninit;
+
+use super::super::{Lazy, MAX_BLOCKS, Pass};
+
+/// Cells per vector.
+const W: usize = 8;
+
+/// The 8 terms of cells at `g`.
+///
+/// # Safety
+/// 8 `f32` must be readable at `g`, and the processor must support AVX2.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn terms(g: *const f32, d: __m256) -> __m256i {
+    // SAFETY: the caller guarantees 8 readable values at `g`.
+    let gv = unsafe { _mm256_loadu_ps(g) };
+    _mm256_cvtps_epi32(_mm256_mul_ps(gv, d))
+}
+
+/// The smallest of the 8 lanes.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn reduce_min(v: __m256i) -> i32 {
+    let m = _mm_min_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256::<1>(v));
+    let m = _mm_min_epi32(m, _mm_shuffle_epi32::<0b01_00_11_10>(m));
+    let m = _mm_min_epi32(m, _mm_shuffle_epi32::<0b10_11_00_01>(m));
+    _mm_cvtsi128_si32(m)
+}
+
+/// Runs `p` (see [`Pass`]); the lattice side must be a multiple of 8.
+///
+/// # Safety
+/// The processor must support AVX2.
+#[target_feature(enable = "avx2")]
+pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
+    let n = p.n;
+    assert!(n.is_multiple_of(W));
+    let blocks = n.div_ceil(p.rows_per_block);
+    assert!(blocks <= MAX_BLOCKS && block_min.len() >= blocks);
+    assert!(p.lead.len() >= n * n && p.w.len() >= n * n);
+    // Every row offset stays inside the kernel table (checked once here, so the loads below
+    // need no bounds checks).
+    let last = p.first + (n - 1) * p.stride + n;
+    assert!(last <= p.g.len());
+    let dv = _mm256_set1_ps(p.d);
+    let max = _mm256_set1_epi32(i32::MAX);
+    // Lane minima of each block; only the first `blocks` are written and read, so they are not
+    // initialized (at N = 16 clearing them would cost more than the pass).
+    let mut lanes_a = [const { MaybeUninit::<__m256i>::uninit() }; MAX_BLOCKS];
+    let mut lanes_b = [const { MaybeUninit::<__m256i>::uninit() }; MAX_BLOCKS];
+    let (mut ga, mut gb) = (max, max);
+    let (pl, pw, pg) = (p.lead.as_mut_ptr(), p.w.as_ptr(), p.g.as_ptr());
+    let mut r = p.shift % n;
+    for b in 0..blocks {
+        let flagged = p.need >> b & 1 == 1;
+        let y0 = b * p.rows_per_block;
+        let y1 = (y0 + p.rows_per_block).min(n);
+        let (mut ma, mut mb) = (max, max);
+        for iy in y0..y1 {
+            let off = p.first + r * p.stride;
+            r += 1;
+            if r == n {
+                r = 0;
+            }
+            let row = iy * n;
+            if flagged {
+                for k in (0..n).step_by(W) {
+                    // SAFETY: row + k + 8 ≤ n² ≤ the lengths of lead and w, and
+                    // off + k + 8 ≤ off + n ≤ `last` ≤ the length of g (asserted above).
+                    unsafe {
+                        let t = terms(pg.add(off + k), dv);
+                        let l = _mm256_sub_epi32(
+                            _mm256_loadu_si256(pl.add(row + k) as *const __m256i),
+                            t,
+                        );
+                        _mm256_storeu_si256(pl.add(row + k) as *mut __m256i, l);
+                        let bw = _mm256_sub_epi32(
+                            _mm256_loadu_si256(pw.add(row + k) as *const __m256i),
+                            l,
+                        );
+                        ma = _mm256_min_epi32(ma, l);
+                        mb = _mm256_min_epi32(mb, bw);
+                    }
+                }
+            } else {
+                for k in (0..n).step_by(W) {
+                    // SAFETY: as above, without w.
+                    unsafe {
+                        let t = terms(pg.add(off + k), dv);
+                        let l = _mm256_sub_epi32(
+                            _mm256_loadu_si256(pl.add(row + k) as *const __m256i),
+                            t,
+                        );
+                        _mm256_storeu_si256(pl.add(row + k) as *mut __m256i, l);
+                        ma = _mm256_min_epi32(ma, l);
+                    }
+                }
+            }
+        }
+        lanes_a[b].write(ma);
+        lanes_b[b].write(mb);
+        ga = _mm256_min_epi32(ga, ma);
+        if flagged {
+            gb = _mm256_min_epi32(gb, mb);
+            block_min[b] = reduce_min(mb) as i64;
+        }
+    }
+    // SAFETY: the loop above wrote entries 0..blocks of both arrays.
+    let (lanes_a, lanes_b) = unsafe {
+        (
+            std::slice::from_raw_parts(lanes_a.as_ptr() as *const __m256i, blocks),
+            std::slice::from_raw_parts(lanes_b.as_ptr() as *const __m256i, blocks),
+        )
+    };
+    let mut out = Lazy::NONE;
+    let lead = reduce_min(ga);
+    out.lead = lead as i64;
+    // SAFETY: AVX2 is available (this function's contract); the slices are the lattice's.
+    out.lead_idx = unsafe { first_at(p.lead, None, lanes_a, n, p.rows_per_block, lead) };
+    if p.need & (u64::MAX >> (64 - blocks)) != 0 {
+        let trail = reduce_min(gb);
+        out.trail = trail as i64;
+        // SAFETY: as above.
+        out.trail_idx = unsafe { first_at(p.lead, Some(p.w), lanes_b, n, p.rows_per_block, trail) };
+    }
+    out
+}
+
+/// The lowest index where the lane (or, given w, w − lane) equals `v`, given the lane minima of
+/// each block: the first block whose minima hold `v`, then its first cell, 8 at a time.
+///
+/// # Safety
+/// The processor must support AVX2.
+#[target_feature(enable = "avx2")]
+unsafe fn first_at(
+    lead: &[i32],
+    w: Option<&[i32]>,
+    lanes: &[__m256i],
+    n: usize,
+    rows_per_block: usize,
+    v: i32,
+) -> usize {
+    let vv = _mm256_set1_epi32(v);
+    let b = lanes
+        .iter()
+        .position(|&l| _mm256_movemask_epi8(_mm256_cmpeq_epi32(l, vv)) != 0)
+        .unwrap_or(0);
+    let lo = b * rows_per_block * n;
+    let hi = ((b + 1) * rows_per_block * n).min(lead.len());
+    for at in (lo..hi).step_by(W) {
+        let x = &lead[at..at + W];
+        // SAFETY: `x` holds 8 values.
+        let mut y = unsafe { _mm256_loadu_si256(x.as_ptr() as *const __m256i) };
+        if let Some(w) = w {
+            let wx = &w[at..at + W];
+            // SAFETY: `wx` holds 8 values.
+            let wv = unsafe { _mm256_loadu_si256(wx.as_ptr() as *const __m256i) };
+            y = _mm256_sub_epi32(wv, y);
+        }
+        let hits = _mm256_movemask_epi8(_mm256_cmpeq_epi32(y, vv)) as u32;
+        if hits != 0 {
+            return at + hits.trailing_zeros() as usize / 4;
+        }
+    }
+    lo
+}

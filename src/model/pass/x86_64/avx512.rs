@@ -1,0 +1,161 @@
+//! The slip pass with AVX-512 F: 16 cells per 512-bit vector.
+//!
+//! Per 16 cells: one `f32` multiply and one rounding conversion give the 16 terms
+//! (`fixed::term`), one subtract updates the lanes, one minimum tracks the leading minimum; a
+//! flagged block adds a load of w, a subtract and a minimum for the trailing one. Only lane-wise
+//! minima are kept, per block; the lowest index is recovered afterwards from the first block
+//! whose minima hold the value (ties go to the lowest index, as in the portable pass).
+
+use std::arch::x86_64::*;
+use std::mem::MaybeUninit;
+
+use super::super::{Lazy, MAX_BLOCKS, Pass};
+
+/// Cells per vector.
+const W: usize = 16;
+
+/// The 16 terms of cells at `g` (rounded half to even whatever the MXCSR mode says).
+///
+/// # Safety
+/// 16 `f32` must be readable at `g`, and the processor must support AVX-512 F.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn terms(g: *const f32, d: __m512) -> __m512i {
+    // SAFETY: the caller guarantees 16 readable values at `g`.
+    let gv = unsafe { _mm512_loadu_ps(g) };
+    _mm512_cvt_roundps_epi32::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(_mm512_mul_ps(
+        gv, d,
+    ))
+}
+
+/// Runs `p` (see [`Pass`]); the lattice side must be a multiple of 16.
+///
+/// # Safety
+/// The processor must support AVX-512 F.
+#[target_feature(enable = "avx512f")]
+pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
+    let n = p.n;
+    assert!(n.is_multiple_of(W));
+    let blocks = n.div_ceil(p.rows_per_block);
+    assert!(blocks <= MAX_BLOCKS && block_min.len() >= blocks);
+    assert!(p.lead.len() >= n * n && p.w.len() >= n * n);
+    // Every row offset stays inside the kernel table (checked once here, so the loads below
+    // need no bounds checks).
+    let last = p.first + (n - 1) * p.stride + n;
+    assert!(last <= p.g.len());
+    let dv = _mm512_set1_ps(p.d);
+    let max = _mm512_set1_epi32(i32::MAX);
+    // Lane minima of each block; only the first `blocks` are written and read, so they are not
+    // initialized (at N = 16 clearing them would cost more than the pass).
+    let mut lanes_a = [const { MaybeUninit::<__m512i>::uninit() }; MAX_BLOCKS];
+    let mut lanes_b = [const { MaybeUninit::<__m512i>::uninit() }; MAX_BLOCKS];
+    let (mut ga, mut gb) = (max, max);
+    let (pl, pw, pg) = (p.lead.as_mut_ptr(), p.w.as_ptr(), p.g.as_ptr());
+    let mut r = p.shift % n;
+    for b in 0..blocks {
+        let flagged = p.need >> b & 1 == 1;
+        let y0 = b * p.rows_per_block;
+        let y1 = (y0 + p.rows_per_block).min(n);
+        let (mut ma, mut mb) = (max, max);
+        for iy in y0..y1 {
+            let off = p.first + r * p.stride;
+            r += 1;
+            if r == n {
+                r = 0;
+            }
+            let row = iy * n;
+            if flagged {
+                for k in (0..n).step_by(W) {
+                    // SAFETY: row + k + 16 ≤ n² ≤ the lengths of lead and w, and
+                    // off + k + 16 ≤ off + n ≤ `last` ≤ the length of g (asserted above).
+                    unsafe {
+                        let t = terms(pg.add(off + k), dv);
+                        let l =
+                            _mm512_sub_epi32(_mm512_loadu_si512(pl.add(row + k) as *const _), t);
+                        _mm512_storeu_si512(pl.add(row + k) as *mut _, l);
+                        let bw =
+                            _mm512_sub_epi32(_mm512_loadu_si512(pw.add(row + k) as *const _), l);
+                        ma = _mm512_min_epi32(ma, l);
+                        mb = _mm512_min_epi32(mb, bw);
+                    }
+                }
+            } else {
+                for k in (0..n).step_by(W) {
+                    // SAFETY: as above, without w.
+                    unsafe {
+                        let t = terms(pg.add(off + k), dv);
+                        let l =
+                            _mm512_sub_epi32(_mm512_loadu_si512(pl.add(row + k) as *const _), t);
+                        _mm512_storeu_si512(pl.add(row + k) as *mut _, l);
+                        ma = _mm512_min_epi32(ma, l);
+                    }
+                }
+            }
+        }
+        lanes_a[b].write(ma);
+        lanes_b[b].write(mb);
+        ga = _mm512_min_epi32(ga, ma);
+        if flagged {
+            gb = _mm512_min_epi32(gb, mb);
+            block_min[b] = _mm512_reduce_min_epi32(mb) as i64;
+        }
+    }
+    // SAFETY: the loop above wrote entries 0..blocks of both arrays.
+    let (lanes_a, lanes_b) = unsafe {
+        (
+            std::slice::from_raw_parts(lanes_a.as_ptr() as *const __m512i, blocks),
+            std::slice::from_raw_parts(lanes_b.as_ptr() as *const __m512i, blocks),
+        )
+    };
+    let mut out = Lazy::NONE;
+    let lead = _mm512_reduce_min_epi32(ga);
+    out.lead = lead as i64;
+    // SAFETY: AVX-512 F is available (this function's contract); the slices are the lattice's.
+    out.lead_idx = unsafe { first_at(p.lead, None, lanes_a, n, p.rows_per_block, lead) };
+    if p.need & (u64::MAX >> (64 - blocks)) != 0 {
+        let trail = _mm512_reduce_min_epi32(gb);
+        out.trail = trail as i64;
+        // SAFETY: as above.
+        out.trail_idx = unsafe { first_at(p.lead, Some(p.w), lanes_b, n, p.rows_per_block, trail) };
+    }
+    out
+}
+
+/// The lowest index where the lane (or, given w, w − lane) equals `v`, given the lane minima of
+/// each block: the first block whose minima hold `v`, then its first cell, 16 at a time.
+///
+/// # Safety
+/// The processor must support AVX-512 F.
+#[target_feature(enable = "avx512f")]
+unsafe fn first_at(
+    lead: &[i32],
+    w: Option<&[i32]>,
+    lanes: &[__m512i],
+    n: usize,
+    rows_per_block: usize,
+    v: i32,
+) -> usize {
+    let vv = _mm512_set1_epi32(v);
+    let b = lanes
+        .iter()
+        .position(|&l| _mm512_cmpeq_epi32_mask(l, vv) != 0)
+        .unwrap_or(0);
+    let lo = b * rows_per_block * n;
+    let hi = ((b + 1) * rows_per_block * n).min(lead.len());
+    for at in (lo..hi).step_by(W) {
+        let x = &lead[at..at + W];
+        // SAFETY: `x` holds 16 values.
+        let mut y = unsafe { _mm512_loadu_si512(x.as_ptr() as *const _) };
+        if let Some(w) = w {
+            let wx = &w[at..at + W];
+            // SAFETY: `wx` holds 16 values.
+            let wv = unsafe { _mm512_loadu_si512(wx.as_ptr() as *const _) };
+            y = _mm512_sub_epi32(wv, y);
+        }
+        let hits = _mm512_cmpeq_epi32_mask(y, vv);
+        if hits != 0 {
+            return at + hits.trailing_zeros() as usize;
+        }
+    }
+    lo
+}
