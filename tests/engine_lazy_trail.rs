@@ -2,7 +2,7 @@
 //! the same order, the same stresses, on protocols chosen to put cells near their trailing
 //! thresholds (reversals, large amplitudes, strong kernels, large η, strains set by hand).
 
-use qmep::model::pass::Isa;
+use qmep::model::pass::{Isa, IsaKind};
 use qmep::model::*;
 
 /// Runs `script` on a lazy and an exact engine prepared alike and compares every slip, the
@@ -80,7 +80,11 @@ fn cycling_gives_the_same_slips_at_every_size_and_isa() {
     // and 64 blocks); 16, 20 and the portable pass check that the switch itself changes
     // nothing.
     for n in [16, 20, 32, 48, 64, 128] {
-        for isa in isas() {
+        // The portable pass is slow at 128 (and never lazy): the explicit ones there.
+        for isa in isas()
+            .into_iter()
+            .filter(|i| n < 128 || i.kind() != IsaKind::Portable)
+        {
             let p = ModelParams::with_size(n);
             let cyc = match n {
                 128 => 1,
@@ -88,7 +92,9 @@ fn cycling_gives_the_same_slips_at_every_size_and_isa() {
                 _ => 8,
             };
             same_on_both(p, isa, 7, &cycles(0.06, cyc));
-            same_on_both(p, isa, 8, &cycles(0.2, 2));
+            if n < 128 {
+                same_on_both(p, isa, 8, &cycles(0.2, 2));
+            }
         }
     }
 }

@@ -5,6 +5,7 @@
 mod bench_cli;
 mod engine_dynamics;
 mod engine_hard_cases;
+mod engine_lanes;
 mod engine_lazy_trail;
 mod engine_stability;
 mod figure_resume;

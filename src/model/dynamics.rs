@@ -152,12 +152,12 @@ impl Lattice {
         // a −= term(G, d), so a lead b = w − a gets +term(G, d) = −term(G, −d): the pass
         // subtracts the terms of −d.
         let dl = if self.flipped { d.wrapping_neg() } else { d };
-        if d.unsigned_abs() > self.phys.piece_limit() as u64 {
+        if d.unsigned_abs() > self.phys.piece_limit() as u64 || self.phys.wide_slips {
             self.slip_wide(j, d);
         } else if let Some(local) = self.phys.local() {
             let m = local.apply(&mut self.lead, &self.w, &mut self.row_min, j, d);
             self.shift = self.shift.wrapping_add(local.uniform_term(d));
-            let (lead, trail) = self.from_lanes(m.a, m.b);
+            let (lead, trail) = self.lanes_to_leads(m.a, m.b);
             self.min = Minima {
                 a: lead,
                 a_idx: m.a_idx,
@@ -182,7 +182,7 @@ impl Lattice {
                 need,
                 &mut self.trail.scratch,
             );
-            let (lead, tmin) = self.from_lanes(r.lead, r.trail);
+            let (lead, tmin) = self.lanes_to_leads(r.lead, r.trail);
             let t = if lazy {
                 let t_j = self.w[j] as i64 - self.lead_at(j);
                 self.trail.finish(

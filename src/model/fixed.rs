@@ -128,11 +128,22 @@ pub fn round_half_even(x: f32) -> f32 {
 }
 
 /// The integer stress term of a slip of amplitude `d` (increment units, as `f32`) at a kernel
-/// value `g`: `g · d` in `f32`, rounded half to even. |g · d| must stay below 2³¹ (the engine
-/// keeps it below [`MAX_TERM`]).
+/// value `g`: `g · d` in `f32`, rounded half to even. The engine keeps |g · d| below
+/// [`MAX_TERM`]; beyond 2³¹ − 128 the term is clamped (the explicit passes give other values
+/// there, so the range rule matters).
 #[inline(always)]
+#[allow(
+    clippy::manual_clamp,
+    reason = "clamp would pass a NaN through; max/min map it into range"
+)]
 pub fn term(g: f32, d: f32) -> i32 {
-    round_half_even(g * d) as i32
+    // `max` and `min` return the other operand for a NaN, so `c` is finite, integral and in
+    // range; clamping first keeps the conversion a plain (vectorizable) truncation.
+    let c = round_half_even(g * d)
+        .max(-2_147_483_648.0)
+        .min(2_147_483_520.0);
+    // SAFETY: −2³¹ ≤ c ≤ 2³¹ − 128 and c is not NaN, so it truncates to a representable i32.
+    unsafe { c.to_int_unchecked::<i32>() }
 }
 
 /// The largest increment one piece of a slip may carry for a kernel whose largest |value| is

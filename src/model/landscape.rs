@@ -18,7 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::Rng;
 
 use super::error::ModelError;
-use super::rng::{Domain, keyed_rng, open01_u32, threshold_units};
+use super::rng::{Domain, keyed_rng, open01_u32, thresholds_u32};
 
 /// How many branches are drawn at once when a stack grows.
 pub const CHUNK: i32 = 16;
@@ -132,12 +132,24 @@ impl Landscape {
         for (w, b) in words.iter_mut().zip(bytes.chunks_exact(4)) {
             *w = u32::from_le_bytes([b[0], b[1], b[2], b[3]]);
         }
+        // The threshold words (σ⁺, σ⁻ of each branch) side by side, for the batch sampler.
+        let mut tw = [0u32; 2 * MAX_RUN as usize];
+        let tw = &mut tw[..2 * count as usize];
+        for (pair, t) in tw.chunks_exact_mut(2).zip(words.chunks_exact(3)) {
+            pair.copy_from_slice(&t[..2]);
+        }
+        let mut thr = [0i64; 2 * MAX_RUN as usize];
+        let thr = &mut thr[..2 * count as usize];
+        thresholds_u32(tw, self.kappa, thr);
         let mut out = Vec::with_capacity(count as usize);
-        for t in words.chunks_exact(3) {
-            let sp = threshold_units(open01_u32(t[0]), self.kappa);
-            let sm = threshold_units(open01_u32(t[1]), self.kappa);
+        for (pair, t) in thr.chunks_exact(2).zip(words.chunks_exact(3)) {
             let u = open01_u32(t[2]);
-            out.push(Branch { sp, sm, de: 0, u });
+            out.push(Branch {
+                sp: pair[0],
+                sm: pair[1],
+                de: 0,
+                u,
+            });
         }
         if first < 0 {
             out.reverse();

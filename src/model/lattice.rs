@@ -41,6 +41,9 @@ pub struct Physics {
     /// measure or test the exact bookkeeping against it), the exact kernel, and a layout and
     /// ISA where it pays. Decided once here rather than on every slip.
     lazy_trail: bool,
+    /// Every slip takes the 64-bit path (`Lattice::slip_wide`), for tests of the 32-bit lanes
+    /// against it.
+    pub(crate) wide_slips: bool,
 }
 
 impl Physics {
@@ -79,7 +82,23 @@ impl Physics {
             local,
             isa,
             lazy_trail,
+            wide_slips: false,
         }))
+    }
+
+    /// As [`Physics::with_pass`], with every slip applied in 64 bits and the lanes rebuilt
+    /// after it (the path of increments of several pieces): the same results as the 32-bit
+    /// pass, much slower. Exists to test the lanes against it.
+    #[doc(hidden)]
+    pub fn with_wide_slips(
+        params: ModelParams,
+        isa: Isa,
+        lazy_trail: bool,
+    ) -> Result<Arc<Physics>, ModelError> {
+        let mut p = Arc::into_inner(Self::with_pass(params, isa, lazy_trail)?)
+            .expect("a fresh Arc has one owner");
+        p.wide_slips = true;
+        Ok(Arc::new(p))
     }
 
     /// The parameters.
@@ -268,7 +287,7 @@ impl Lattice {
 
     /// Minima of a pass or scan over the lanes (lane frame) as lead/trail values.
     #[inline]
-    pub(crate) fn from_lanes(&self, lead: i64, trail: i64) -> (i64, i64) {
+    pub(crate) fn lanes_to_leads(&self, lead: i64, trail: i64) -> (i64, i64) {
         let t = if trail == i64::MAX {
             i64::MAX
         } else {
@@ -370,7 +389,7 @@ impl Lattice {
         // `scan` reads the trailing distance as its "b" = w − lead.
         let m = scan(&self.lead, &self.w);
         let t = Trail {
-            value: self.from_lanes(m.a, m.b).1,
+            value: self.lanes_to_leads(m.a, m.b).1,
             idx: m.b_idx,
             exact: true,
         };
@@ -426,7 +445,7 @@ impl Lattice {
             &mut self.trail.scratch,
         );
         self.trail.adopt_scratch(self.base);
-        let (lead, t) = self.from_lanes(r.lead, r.trail);
+        let (lead, t) = self.lanes_to_leads(r.lead, r.trail);
         self.set_minima(
             lead,
             r.lead_idx,
@@ -518,7 +537,7 @@ impl Lattice {
         // exact or a valid bound, every block bound below its block's minimum. `scan` of
         // (lead, w) gives both exactly, in lead/trail terms, independently of `min`.
         let m = scan(&self.lead, &self.w);
-        let (lead, t) = self.from_lanes(m.a, m.b);
+        let (lead, t) = self.lanes_to_leads(m.a, m.b);
         let trail = Trail {
             value: t,
             idx: m.b_idx,
@@ -776,4 +795,26 @@ pub(crate) fn scan64(lead: &[i64], w: &[i32]) -> Minima {
         }
     }
     m
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::{ModelParams, NoObserver, Preparation, build};
+
+    #[test]
+    fn the_base_moves_on_long_drives_and_the_lanes_stay_small() {
+        let p = ModelParams {
+            lambda: 1e-3,
+            ..ModelParams::with_size(16)
+        };
+        let (mut lat, _) = build(p, 5, Preparation::POORLY_AGED).unwrap();
+        let b0 = lat.base;
+        lat.drive_to(0.3, &mut NoObserver).unwrap();
+        assert!(lat.base.abs_diff(b0) > 1 << 28, "the base did not move");
+        assert!(lat.lead.iter().all(|l| l.unsigned_abs() < 1 << 30));
+        assert!(lat.recompute().unwrap());
+        lat.drive_to(-0.3, &mut NoObserver).unwrap();
+        assert!(lat.lead.iter().all(|l| l.unsigned_abs() < 1 << 30));
+        assert!(lat.recompute().unwrap());
+    }
 }

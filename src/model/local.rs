@@ -184,8 +184,8 @@ mod tests {
     fn rows_minima_agree_with_a_full_scan() {
         let k = Kernel::new(16, &KernelParams::default());
         let l = LocalLayout::new(&k, 3.0);
-        let mut a: Vec<i32> = (0..256).map(|i| (i * 7919 % 613) as i32).collect();
-        let w: Vec<i32> = (0..256).map(|i| (i * 104729 % 419) as i32).collect();
+        let mut a: Vec<i32> = (0..256).map(|i| i * 7919 % 613).collect();
+        let w: Vec<i32> = (0..256).map(|i| i * 104729 % 419).collect();
         let mut rows = Vec::new();
         l.rebuild(&a, &w, &mut rows);
         for step in 0..50 {

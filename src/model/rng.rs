@@ -78,7 +78,8 @@ pub fn open01_u32(w: u32) -> f64 {
 pub fn ln(x: f64) -> f64 {
     const SQRT2: f64 = std::f64::consts::SQRT_2;
     let bits = x.to_bits();
-    let mut k = ((bits >> 52) & 0x7FF) as i64 - 1023;
+    // The exponent as i32 (exactly the same value as f64) so that the conversion vectorizes.
+    let mut k = ((bits >> 52) & 0x7FF) as i32 - 1023;
     let mut m = f64::from_bits((bits & 0x000F_FFFF_FFFF_FFFF) | 0x3FF0_0000_0000_0000);
     if m > SQRT2 {
         m *= 0.5;
@@ -113,9 +114,75 @@ pub fn weibull_unit(u: f64, kappa: f64) -> f64 {
 /// clamped at [`MAX_THRESHOLD`](super::fixed::MAX_THRESHOLD).
 #[inline]
 pub fn threshold_units(u: f64, kappa: f64) -> i64 {
+    units_of(weibull_unit(u, kappa))
+}
+
+/// A threshold (in units of λ, ≥ 0) in engine stress units: rounded to nearest by adding ½ and
+/// truncating (no libm call), clamped at `MAX_THRESHOLD`. Clamping before the conversion gives
+/// the same integer as after it and lets the conversion go through 32 bits, which vectorizes.
+#[inline(always)]
+fn units_of(v: f64) -> i64 {
     let scale = (super::fixed::STRESS_BITS as f64).exp2();
-    // Positive values: adding ½ and truncating rounds to nearest without a libm call.
-    ((weibull_unit(u, kappa) * scale + 0.5) as i64).min(super::fixed::MAX_THRESHOLD)
+    let x = (v * scale + 0.5).min(super::fixed::MAX_THRESHOLD as f64);
+    if !(0.0..=super::fixed::MAX_THRESHOLD as f64).contains(&x) {
+        // Not reached (a Weibull variate is finite and ≥ 0); keeps the conversion below sound.
+        return 0;
+    }
+    // SAFETY: 0 ≤ x ≤ 2²⁷ (checked above), so x truncates to a representable i32.
+    unsafe { x.to_int_unchecked::<i32>() as i64 }
+}
+
+/// [`threshold_units`] of `open01_u32(w)` for every word, in a form the compiler vectorizes
+/// (the values are those of the one-at-a-time function, bit for bit: the same IEEE operations
+/// on each element, which no instruction set changes).
+pub fn thresholds_u32(words: &[u32], kappa: f64, out: &mut [i64]) {
+    assert_eq!(words.len(), out.len());
+    if kappa != 2.0 {
+        for (o, &w) in out.iter_mut().zip(words) {
+            *o = threshold_units(open01_u32(w), kappa);
+        }
+        return;
+    }
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512dq") {
+            // SAFETY: the processor has AVX-512 F and DQ (detected just above).
+            return unsafe { weibull2_avx512(words, out) };
+        }
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2 (detected just above).
+            return unsafe { weibull2_avx2(words, out) };
+        }
+    }
+    weibull2(words, out);
+}
+
+/// The κ = 2 thresholds of [`thresholds_u32`].
+#[inline(always)]
+fn weibull2(words: &[u32], out: &mut [i64]) {
+    for (o, &w) in out.iter_mut().zip(words) {
+        *o = units_of((-ln(open01_u32(w))).sqrt());
+    }
+}
+
+/// [`weibull2`] compiled for AVX2 (4 values per vector).
+///
+/// # Safety
+/// The processor must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn weibull2_avx2(words: &[u32], out: &mut [i64]) {
+    weibull2(words, out)
+}
+
+/// [`weibull2`] compiled for AVX-512 (8 values per vector).
+///
+/// # Safety
+/// The processor must support AVX-512 F and DQ.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq")]
+unsafe fn weibull2_avx512(words: &[u32], out: &mut [i64]) {
+    weibull2(words, out)
 }
 
 #[cfg(test)]
@@ -160,6 +227,25 @@ mod tests {
         assert_eq!(ln(1.0), 0.0);
         assert!((ln(2.0) - std::f64::consts::LN_2).abs() < 1e-16);
         assert!((ln(1e-300) - libm::log(1e-300)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_batch_sampler_equals_the_single_one() {
+        let words: Vec<u32> = (0..10_000u64)
+            .map(|k| (k.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 29) as u32)
+            .chain([0, 1, u32::MAX, u32::MAX - 1])
+            .collect();
+        for kappa in [2.0, 1.0, 0.5, 3.7] {
+            let mut out = vec![0i64; words.len()];
+            thresholds_u32(&words, kappa, &mut out);
+            for (&w, &o) in words.iter().zip(&out) {
+                assert_eq!(o, threshold_units(open01_u32(w), kappa), "κ={kappa} w={w}");
+            }
+        }
+        // The clamp: κ = 0.5 reaches 128 λ in the far tail.
+        let mut out = [0i64; 1];
+        thresholds_u32(&[0], 0.5, &mut out);
+        assert_eq!(out[0], crate::model::fixed::MAX_THRESHOLD);
     }
 
     #[test]

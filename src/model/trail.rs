@@ -32,9 +32,10 @@ use super::pass::{MAX_BLOCKS, Minima, block_cells, block_of, blocks_of, scan};
 pub fn drop_bound(reach: f32, abs_d: u64, limit: u64) -> i64 {
     const SLACK: f64 = 1.0 + 1.0 / (1u64 << 20) as f64;
     let pieces = abs_d / limit + 1;
-    let v = reach as f64 * SLACK * abs_d as f64 + 2.0 * pieces as f64;
-    // Saturates (`as` does) far beyond any stress the engine accepts.
-    v.ceil() as i64
+    let v = reach as f64 * SLACK * abs_d as f64;
+    // `as` truncates (and saturates far beyond any stress the engine accepts): one more unit
+    // covers the fraction, without a call to `ceil`.
+    (v as i64).saturating_add(1 + 2 * pieces as i64)
 }
 
 /// The trailing minimum after a pass: its value, and whether the value is exact (then `idx` is
@@ -261,10 +262,10 @@ mod tests {
         // of 300, 0, 100, 0 plus the rounding allowance (see `drop_bound`).
         let limit = 1 << 24;
         assert_eq!(drop_bound(30.0, 10, limit), 303);
-        assert_eq!(drop_bound(0.0, 10, limit), 2);
+        assert_eq!(drop_bound(0.0, 10, limit), 3);
         let need = tb.loosen(&[30.0, 0.0, 10.0, 0.0], 10, limit, 1300);
         assert_eq!(need, 0b0011);
-        assert_eq!(tb.lb, vec![697, 1254, 1409, 1766]);
+        assert_eq!(tb.lb, vec![697, 1253, 1409, 1765]);
         // Saturation instead of overflow.
         let big = [f32::MAX, 0.0, 0.0, 0.0];
         let need = tb.loosen(&big, u64::MAX, limit, i64::MIN + 1000);

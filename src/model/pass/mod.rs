@@ -20,8 +20,9 @@
 //! Layout of the kernel ([`KernelLayout`]): a target row needs N consecutive kernel values of
 //! one kernel row, shifted by the source column. Up to N = [`SHIFTED_MAX`] the table holds N
 //! pre-shifted copies of the kernel (one per source column, rows doubled), so a slip reads one
-//! contiguous, aligned run of N² values; beyond, each kernel row is stored twice (2N² values,
-//! a few hundred kB at N = 128, so it stays in L2) and a slip reads N runs of N.
+//! contiguous, aligned run of N² values; beyond, each kernel row is stored twice, only for
+//! dy = 0..=N/2 when the kernel is even in dy (about N² values: 16 kB at N = 64, 64 kB at
+//! N = 128, so it stays in L1 or L2), and a slip reads N runs of N.
 //!
 //! The trailing minimum is taken only over flagged blocks of rows (the lazy pass, see `trail`
 //! for why the result stays exact); per block the pass keeps lane-wise minima only, and the
@@ -40,8 +41,10 @@ use super::fixed::{piece_limit, pieces, term};
 /// mask.
 pub const MAX_BLOCKS: usize = 64;
 
-/// Largest N that uses the pre-shifted kernel copies (N³ values · 2, 2 MB at N = 64).
-pub const SHIFTED_MAX: usize = 64;
+/// Largest N that uses the pre-shifted kernel copies (2N³ values, 256 kB at N = 32). Measured
+/// side by side: at N = 32 they are faster than doubled rows, at N = 64 (2 MB, the size of L2)
+/// slower by about 15 %.
+pub const SHIFTED_MAX: usize = 32;
 
 /// The weakest cell in each direction after a pass or scan: min over i of the lead and of the
 /// trailing distance w − lead, with the lowest index among ties. Values are in the frame of the
@@ -91,16 +94,53 @@ impl Lazy {
     };
 }
 
-/// One pass over an N×N lattice: lead[i] −= term(g[off(iy) + ix], d) for every cell i = iy·N + ix,
-/// where off(iy) = first + ((iy + shift) mod N)·stride, with the minima (see [`Lazy`]).
-pub(crate) struct Pass<'a> {
-    pub(crate) lead: &'a mut [i32],
-    pub(crate) w: &'a [i32],
-    pub(crate) g: &'a [f32],
+/// Where the kernel values of each target row start: row iy reads N values from
+/// first + m((iy + shift) mod N)·stride, where m(r) = min(r, N − r) for a mirrored table (rows
+/// r and N − r of a kernel even in dy are equal, so only rows 0..=N/2 are stored) and r
+/// otherwise. A table of pre-shifted copies is contiguous (shift 0, stride N): the whole slice
+/// is one run.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Runs {
     pub(crate) n: usize,
     pub(crate) first: usize,
     pub(crate) shift: usize,
     pub(crate) stride: usize,
+    pub(crate) mirror: bool,
+}
+
+impl Runs {
+    /// Whether the rows follow each other in the table, so a block is one run.
+    #[inline(always)]
+    pub(crate) fn contiguous(&self) -> bool {
+        self.shift == 0 && self.stride == self.n && !self.mirror
+    }
+
+    /// The start of the values for table row r (0 ≤ r < N).
+    #[inline(always)]
+    pub(crate) fn offset(&self, r: usize) -> usize {
+        let m = if self.mirror && r > self.n / 2 {
+            self.n - r
+        } else {
+            r
+        };
+        self.first + m * self.stride
+    }
+
+    /// One past the last kernel value any row reads.
+    pub(crate) fn end(&self) -> usize {
+        let top = if self.mirror { self.n / 2 } else { self.n - 1 };
+        self.first + top * self.stride + self.n
+    }
+}
+
+/// One pass over an N×N lattice: lead[i] −= term(g[run(iy) + ix], d) for every cell
+/// i = iy·N + ix (see [`Runs`]), with the minima (see [`Lazy`]).
+pub(crate) struct Pass<'a> {
+    pub(crate) lead: &'a mut [i32],
+    pub(crate) w: &'a [i32],
+    pub(crate) g: &'a [f32],
+    pub(crate) runs: Runs,
+    pub(crate) n: usize,
     pub(crate) rows_per_block: usize,
     pub(crate) d: f32,
     pub(crate) need: u64,
@@ -136,6 +176,9 @@ pub fn block_cells(n: usize, b: usize) -> std::ops::Range<usize> {
 pub struct KernelLayout {
     n: usize,
     shifted: bool,
+    /// Doubled rows stored only for dy = 0..=N/2 (the kernel is even in dy, checked bit for
+    /// bit when the layout is built).
+    mirror: bool,
     data: Vec<f32>,
     /// The largest increment one pass carries (`fixed::piece_limit`).
     limit: i64,
@@ -158,6 +201,8 @@ impl KernelLayout {
     pub fn new(n: usize, g: &[f32], shifted: bool) -> KernelLayout {
         assert_eq!(g.len(), n * n);
         let limit = piece_limit(g.iter().fold(0.0f32, |m, v| m.max(v.abs())));
+        let even_in_dy = (0..n).all(|dy| g[dy * n..dy * n + n] == g[(n - dy) % n * n..][..n]);
+        let mirror = !shifted && even_in_dy;
         let data = if shifted {
             // Copy jx: rows r = 0..2N, entry (r, x) = G((x − jx) mod N, r mod N).
             let mut data = Vec::with_capacity(2 * n * n * n);
@@ -169,8 +214,9 @@ impl KernelLayout {
             }
             data
         } else {
-            let mut data = Vec::with_capacity(2 * n * n);
-            for r in 0..n {
+            let rows = if mirror { n / 2 + 1 } else { n };
+            let mut data = Vec::with_capacity(2 * n * rows);
+            for r in 0..rows {
                 let row = &g[r * n..r * n + n];
                 data.extend_from_slice(row);
                 data.extend_from_slice(row);
@@ -180,6 +226,7 @@ impl KernelLayout {
         KernelLayout {
             n,
             shifted,
+            mirror,
             data,
             limit,
             rows_per_block: rows_per_block(n),
@@ -188,16 +235,28 @@ impl KernelLayout {
         }
     }
 
-    /// (first, shift, stride) of the runs for source cell `j` (see [`Pass`]).
+    /// The runs for source cell `j` (see [`Runs`]).
     #[inline]
-    fn runs(&self, j: usize) -> (usize, usize, usize) {
+    fn runs(&self, j: usize) -> Runs {
         let n = self.n;
         let (jx, jy) = (j % n, j / n);
         if self.shifted {
             // Row iy of the target needs kernel row (iy − jy) mod N = row iy + N − jy of copy jx.
-            (jx * 2 * n * n + (n - jy) * n, 0, n)
+            Runs {
+                n,
+                first: jx * 2 * n * n + (n - jy) * n,
+                shift: 0,
+                stride: n,
+                mirror: false,
+            }
         } else {
-            (n - jx, n - jy, 2 * n)
+            Runs {
+                n,
+                first: n - jx,
+                shift: n - jy,
+                stride: 2 * n,
+                mirror: self.mirror,
+            }
         }
     }
 
@@ -219,15 +278,12 @@ impl KernelLayout {
     ) -> Lazy {
         let n = self.n;
         assert!(lead.len() == n * n && w.len() == n * n && block_min.len() >= self.blocks);
-        let (first, shift, stride) = self.runs(j);
         let p = Pass {
             lead,
             w,
             g: &self.data,
+            runs: self.runs(j),
             n,
-            first,
-            shift,
-            stride,
             rows_per_block: self.rows_per_block,
             d,
             need,
@@ -299,10 +355,10 @@ impl KernelLayout {
     pub fn apply_i64(&self, lead: &mut [i64], j: usize, d: i64) {
         let n = self.n;
         assert_eq!(lead.len(), n * n);
-        let (first, shift, stride) = self.runs(j);
+        let runs = self.runs(j);
         for p in pieces(d, self.limit) {
             for iy in 0..n {
-                let off = first + ((iy + shift) % n) * stride;
+                let off = runs.offset((iy + runs.shift) % n);
                 let g = &self.data[off..off + n];
                 for (x, &gv) in lead[iy * n..iy * n + n].iter_mut().zip(g) {
                     *x = x.wrapping_sub(term(gv, p) as i64);
@@ -531,7 +587,7 @@ mod tests {
     fn blocks_cover_the_lattice_in_at_most_64_blocks_of_whole_rows() {
         for n in [4, 16, 17, 20, 48, 64, 128, 256, 1000, 1024] {
             let b = blocks_of(n);
-            assert!(b <= MAX_BLOCKS && b >= 1, "N={n}");
+            assert!((1..=MAX_BLOCKS).contains(&b), "N={n}");
             assert_eq!(block_cells(n, 0).start, 0);
             assert_eq!(block_cells(n, b - 1).end, n * n);
             for i in [0, n * n / 2, n * n - 1] {

@@ -18,31 +18,55 @@ pub(super) fn run(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
     let n = p.n;
     let blocks = n.div_ceil(p.rows_per_block);
     let mut out = Lazy::NONE;
-    let mut r = p.shift % n;
-    for b in 0..blocks {
+    let runs = p.runs;
+    let contiguous = runs.contiguous();
+    let mut r = runs.shift % n;
+    for (b, bmin) in block_min.iter_mut().enumerate().take(blocks) {
         let flagged = p.need >> b & 1 == 1;
         let y0 = b * p.rows_per_block;
         let y1 = (y0 + p.rows_per_block).min(n);
         let (mut bl, mut bt) = (i32::MAX, i32::MAX);
-        for iy in y0..y1 {
-            let off = p.first + r * p.stride;
-            r += 1;
-            if r == n {
-                r = 0;
-            }
-            let g = &p.g[off..off + n];
-            let lead = &mut p.lead[iy * n..iy * n + n];
+        // One run: cells at..at + len against kernel values off..off + len.
+        let mut run = |at: usize, off: usize, len: usize| {
+            let g = &p.g[off..off + len];
+            let lead = &mut p.lead[at..at + len];
             for (x, &gv) in lead.iter_mut().zip(g) {
                 *x = x.wrapping_sub(term(gv, p.d));
             }
-            bl = bl.min(lead.iter().fold(i32::MAX, |m, &x| m.min(x)));
-            if flagged {
-                let w = &p.w[iy * n..iy * n + n];
-                let m = lead
-                    .iter()
-                    .zip(w)
-                    .fold(i32::MAX, |m, (&x, &wv)| m.min(wv.wrapping_sub(x)));
-                bt = bt.min(m);
+            // Lane-wise minima over fixed groups of 8, so that the reductions vectorize.
+            let mut ml = [i32::MAX; 8];
+            let mut mt = [i32::MAX; 8];
+            let (chunks, tail) = lead.split_at(len / 8 * 8);
+            let wrow = &p.w[at..at + len];
+            for (c, xs) in chunks.chunks_exact(8).enumerate() {
+                for k in 0..8 {
+                    ml[k] = ml[k].min(xs[k]);
+                }
+                if flagged {
+                    let ws = &wrow[c * 8..c * 8 + 8];
+                    for k in 0..8 {
+                        mt[k] = mt[k].min(ws[k].wrapping_sub(xs[k]));
+                    }
+                }
+            }
+            for (k, &x) in tail.iter().enumerate() {
+                ml[0] = ml[0].min(x);
+                if flagged {
+                    mt[0] = mt[0].min(wrow[chunks.len() + k].wrapping_sub(x));
+                }
+            }
+            bl = bl.min(ml.into_iter().fold(i32::MAX, i32::min));
+            bt = bt.min(mt.into_iter().fold(i32::MAX, i32::min));
+        };
+        if contiguous {
+            run(y0 * n, runs.first + y0 * n, (y1 - y0) * n);
+        } else {
+            for iy in y0..y1 {
+                run(iy * n, runs.offset(r), n);
+                r += 1;
+                if r == n {
+                    r = 0;
+                }
             }
         }
         let (lo, hi) = (y0 * n, y1 * n);
@@ -53,7 +77,7 @@ pub(super) fn run(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
         }
         if flagged {
             let v = bt as i64;
-            block_min[b] = v;
+            *bmin = v;
             if v < out.trail {
                 out.trail = v;
                 out.trail_idx = first_where(lo, hi, v, |i| p.w[i].wrapping_sub(p.lead[i]) as i64);

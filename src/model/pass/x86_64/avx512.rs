@@ -39,10 +39,10 @@ pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> 
     let blocks = n.div_ceil(p.rows_per_block);
     assert!(blocks <= MAX_BLOCKS && block_min.len() >= blocks);
     assert!(p.lead.len() >= n * n && p.w.len() >= n * n);
-    // Every row offset stays inside the kernel table (checked once here, so the loads below
-    // need no bounds checks).
-    let last = p.first + (n - 1) * p.stride + n;
-    assert!(last <= p.g.len());
+    // Every kernel run stays inside the table (checked once here, so the loads below need no
+    // bounds checks).
+    let runs = p.runs;
+    assert!(runs.end() <= p.g.len());
     let dv = _mm512_set1_ps(p.d);
     let max = _mm512_set1_epi32(i32::MAX);
     // Lane minima of each block; only the first `blocks` are written and read, so they are not
@@ -51,44 +51,49 @@ pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> 
     let mut lanes_b = [const { MaybeUninit::<__m512i>::uninit() }; MAX_BLOCKS];
     let (mut ga, mut gb) = (max, max);
     let (pl, pw, pg) = (p.lead.as_mut_ptr(), p.w.as_ptr(), p.g.as_ptr());
-    let mut r = p.shift % n;
+    let contiguous = runs.contiguous();
+    let mut r = runs.shift % n;
     for b in 0..blocks {
         let flagged = p.need >> b & 1 == 1;
         let y0 = b * p.rows_per_block;
         let y1 = (y0 + p.rows_per_block).min(n);
         let (mut ma, mut mb) = (max, max);
-        for iy in y0..y1 {
-            let off = p.first + r * p.stride;
-            r += 1;
-            if r == n {
-                r = 0;
-            }
-            let row = iy * n;
+        // One run: cells at..at + len against kernel values off..off + len.
+        let mut run = |at: usize, off: usize, len: usize| {
             if flagged {
-                for k in (0..n).step_by(W) {
-                    // SAFETY: row + k + 16 ≤ n² ≤ the lengths of lead and w, and
-                    // off + k + 16 ≤ off + n ≤ `last` ≤ the length of g (asserted above).
+                for k in (0..len).step_by(W) {
+                    // SAFETY: at + len ≤ n², the lengths of lead and w, and off + len ≤
+                    // `Runs::end` ≤ the length of g (asserted above); len is a multiple of 16.
                     unsafe {
                         let t = terms(pg.add(off + k), dv);
-                        let l =
-                            _mm512_sub_epi32(_mm512_loadu_si512(pl.add(row + k) as *const _), t);
-                        _mm512_storeu_si512(pl.add(row + k) as *mut _, l);
+                        let l = _mm512_sub_epi32(_mm512_loadu_si512(pl.add(at + k) as *const _), t);
+                        _mm512_storeu_si512(pl.add(at + k) as *mut _, l);
                         let bw =
-                            _mm512_sub_epi32(_mm512_loadu_si512(pw.add(row + k) as *const _), l);
+                            _mm512_sub_epi32(_mm512_loadu_si512(pw.add(at + k) as *const _), l);
                         ma = _mm512_min_epi32(ma, l);
                         mb = _mm512_min_epi32(mb, bw);
                     }
                 }
             } else {
-                for k in (0..n).step_by(W) {
+                for k in (0..len).step_by(W) {
                     // SAFETY: as above, without w.
                     unsafe {
                         let t = terms(pg.add(off + k), dv);
-                        let l =
-                            _mm512_sub_epi32(_mm512_loadu_si512(pl.add(row + k) as *const _), t);
-                        _mm512_storeu_si512(pl.add(row + k) as *mut _, l);
+                        let l = _mm512_sub_epi32(_mm512_loadu_si512(pl.add(at + k) as *const _), t);
+                        _mm512_storeu_si512(pl.add(at + k) as *mut _, l);
                         ma = _mm512_min_epi32(ma, l);
                     }
+                }
+            }
+        };
+        if contiguous {
+            run(y0 * n, runs.first + y0 * n, (y1 - y0) * n);
+        } else {
+            for iy in y0..y1 {
+                run(iy * n, runs.offset(r), n);
+                r += 1;
+                if r == n {
+                    r = 0;
                 }
             }
         }
