@@ -72,3 +72,71 @@ fn a_bad_budget_is_refused_with_a_message() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("--seconds must be in (0, 600]"), "{err}");
 }
+
+#[test]
+fn compare_runs_both_binaries_alternately_and_prints_ratios() {
+    // The binary against itself: every row is there, with one value per round on each side
+    // and the ratio of the medians.
+    let me = env!("CARGO_BIN_EXE_qmep");
+    let o = qmep(&[
+        "bench",
+        "engine",
+        "--sizes",
+        "16",
+        "--seconds",
+        "0.02",
+        "--rounds",
+        "3",
+        "--compare",
+        me,
+        "--json",
+    ]);
+    let rows = rows(&o);
+    let protocols: Vec<&str> = rows
+        .iter()
+        .map(|r| r["protocol"].as_str().unwrap())
+        .collect();
+    assert_eq!(protocols, ["monotonic", "cycling"]);
+    for r in &rows {
+        assert_eq!(r["size"].as_u64(), Some(16), "{r}");
+        assert_eq!(r["this_rounds"].as_array().unwrap().len(), 3, "{r}");
+        assert_eq!(r["other_rounds"].as_array().unwrap().len(), 3, "{r}");
+        let (this, other) = (r["this"].as_f64().unwrap(), r["other"].as_f64().unwrap());
+        assert!(this > 0.0 && other > 0.0, "{r}");
+        assert!(
+            (r["ratio"].as_f64().unwrap() - this / other).abs() < 1e-9,
+            "{r}"
+        );
+    }
+    // The table form names both binaries.
+    let o = qmep(&[
+        "bench",
+        "engine",
+        "--sizes",
+        "16",
+        "--seconds",
+        "0.02",
+        "--rounds",
+        "1",
+        "--compare",
+        me,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        table.contains("| N | protocol | other | this | this / other |"),
+        "{table}"
+    );
+    assert!(table.contains("| 16 | cycling |"), "{table}");
+}
+
+#[test]
+fn compare_with_a_missing_binary_is_refused_with_a_message() {
+    let o = qmep(&["bench", "engine", "--compare", "/nonexistent/qmep-old"]);
+    assert_eq!(o.status.code(), Some(2), "{o:?}");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--compare /nonexistent/qmep-old: no such file"),
+        "{err}"
+    );
+}

@@ -65,7 +65,7 @@ pub struct PassArgs {
 #[derive(Debug, Args)]
 pub struct EngineArgs {
     /// Lattice sizes, comma separated.
-    #[arg(long, value_delimiter = ',', default_values_t = [16usize, 64, 256])]
+    #[arg(long, value_delimiter = ',', default_values_t = [16usize, 32, 64, 128, 256])]
     pub sizes: Vec<usize>,
     /// Wall-time budget per measurement, seconds.
     #[arg(long, default_value_t = 1.0)]
@@ -80,6 +80,15 @@ pub struct EngineArgs {
     /// measure what the lazy bookkeeping saves).
     #[arg(long)]
     pub exact_trail: bool,
+    /// Another qmep binary to measure side by side: both run this benchmark alternately
+    /// (`--rounds` times each, the order flipping every round) and the medians and their
+    /// ratios (this / other) are printed. The other binary gets the same --sizes, --seconds
+    /// and --isa.
+    #[arg(long, value_name = "OTHER_BINARY")]
+    pub compare: Option<std::path::PathBuf>,
+    /// Rounds of the side-by-side comparison.
+    #[arg(long, default_value_t = 5)]
+    pub rounds: usize,
 }
 
 /// Runs `qmep bench`.
@@ -111,6 +120,9 @@ fn engine(a: EngineArgs) -> Result<(), CliError> {
             })?
         }
     };
+    if let Some(other) = &a.compare {
+        return compare(&a, other);
+    }
     let budget = Duration::from_secs_f64(a.seconds);
     let mut rows: Vec<EngineRow> = Vec::new();
     for &n in &a.sizes {
@@ -142,6 +154,68 @@ fn engine(a: EngineArgs) -> Result<(), CliError> {
                 if r.lazy_trail { "" } else { ", exact trail" }
             );
         }
+    }
+    Ok(())
+}
+
+/// `bench engine --compare OTHER`: alternate runs of both binaries as subprocesses.
+fn compare(a: &EngineArgs, other: &std::path::Path) -> Result<(), CliError> {
+    if !(1..=100).contains(&a.rounds) {
+        return Err(CliError::input("--rounds must be from 1 to 100"));
+    }
+    if a.exact_trail {
+        return Err(CliError::input(
+            "--exact-trail cannot be combined with --compare (older binaries may lack it)",
+        ));
+    }
+    if !other.is_file() {
+        return Err(CliError::input(format!(
+            "--compare {}: no such file; give the path of another qmep binary",
+            other.display()
+        )));
+    }
+    let this = std::env::current_exe().map_err(|e| CliError::run(e.to_string()))?;
+    let sizes: Vec<String> = a.sizes.iter().map(|n| n.to_string()).collect();
+    let mut args = vec![
+        "--sizes".to_string(),
+        sizes.join(","),
+        "--seconds".to_string(),
+        a.seconds.to_string(),
+    ];
+    if let Some(isa) = &a.isa {
+        args.extend(["--isa".to_string(), isa.clone()]);
+    }
+    let rows = crate::benchmark::compare::compare(&this, other, &args, a.rounds, |r, exe| {
+        eprintln!("round {}/{}: {}", r + 1, a.rounds, exe.display())
+    })
+    .map_err(|e| CliError::run(e.0))?;
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&rows).map_err(|e| CliError::run(e.to_string()))?
+        );
+        return Ok(());
+    }
+    println!(
+        "# {} ({} threads available), one thread; medians of {} alternating rounds of \
+         best-trial slips/s",
+        cpu_model(),
+        rayon::current_num_threads(),
+        a.rounds
+    );
+    println!("# this: {}", this.display());
+    println!("# other: {}", other.display());
+    println!("| N | protocol | other | this | this / other |");
+    println!("|---|---|---|---|---|");
+    for r in &rows {
+        println!(
+            "| {} | {} | {:.3} M | {:.3} M | {:.2} |",
+            r.size,
+            r.protocol,
+            r.other / 1e6,
+            r.this / 1e6,
+            r.ratio
+        );
     }
     Ok(())
 }
