@@ -5,15 +5,21 @@
 //! terminals or files.
 
 pub mod amplitude;
+pub mod budget;
 pub mod cycle;
+pub mod drive;
+pub mod error;
 pub mod limit;
 pub mod readout;
 pub mod states;
 pub mod train;
 
 pub use amplitude::{AmplitudeError, check_amplitude};
+pub use budget::{Budget, Meter, Progress, Status};
 pub use cycle::{CycleStats, LegStats, Phase, full_cycle, half_cycle, quarter_cycle};
-pub use limit::{CycleClass, CycleDetector, LimitCycle, StateHistory};
-pub use readout::{ReadoutKind, ReadoutPoint, parallel_readout, sequential_readout};
+pub use drive::{AvalancheEnd, AvalancheStart, CycleDriver, Tick};
+pub use error::ProtocolError;
+pub use limit::{CycleClass, CycleDetector, LimitCycle, LimitSearch, StateHistory};
+pub use readout::{ReadoutCycle, ReadoutKind, ReadoutPoint, parallel_readout, sequential_readout};
 pub use states::{NamedStates, RpmDistances, named_states};
-pub use train::{TrainOutcome, train, train_fixed};
+pub use train::{TrainOutcome, Training, train, train_fixed};
