@@ -1,0 +1,74 @@
+//! The message line: a progress bar while something runs (cycle k of the budget, read-out point
+//! k of n, tour steps replayed), then the last message.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Widget;
+
+use crate::scenario::Step;
+use crate::tui::app::App;
+
+/// (label, fraction done) of what is running, if anything.
+pub fn progress(app: &App) -> Option<(String, Option<f64>)> {
+    if let Some(r) = &app.rebuild {
+        let (k, n) = r.progress();
+        return Some((
+            format!("rewinding: tour step {k} of {n} replayed"),
+            Some(if n == 0 { 1.0 } else { k as f64 / n as f64 }),
+        ));
+    }
+    let s = &app.session;
+    if let (Some(g), Some((k, n))) = (&app.rewinding, s.rewind_progress()) {
+        return Some((
+            format!("{}: re-simulating", g.what),
+            Some(if n == 0 { 1.0 } else { k as f64 / n as f64 }),
+        ));
+    }
+    let step = s.current()?;
+    let (k, total) = s.progress()?;
+    Some(match (step, total) {
+        (Step::UntilLimitCycle, Some(b)) => (
+            format!("training: cycle {k} of at most {b}"),
+            Some(k as f64 / b.max(1) as f64),
+        ),
+        (Step::Readout, Some(n)) => (
+            format!("read-out: point {} of {n}", (k + 1).min(n)),
+            Some(k as f64 / n.max(1) as f64),
+        ),
+        (Step::Cycles(_), Some(n)) => (
+            format!("cycle {} of {n}", (k + 1).min(n)),
+            Some(k as f64 / n.max(1) as f64),
+        ),
+        (other, _) => (
+            format!("{} · ε = {:+.4}", other.label(), s.lattice().strain()),
+            None,
+        ),
+    })
+}
+
+pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
+    let mut spans = Vec::new();
+    if let Some((label, frac)) = progress(app) {
+        if let Some(f) = frac {
+            let w = 16usize;
+            let full = ((f.clamp(0.0, 1.0) * w as f64).round() as usize).min(w);
+            spans.push(Span::styled(
+                format!(" {}{} ", "█".repeat(full), "░".repeat(w - full)),
+                app.theme.key(),
+            ));
+        }
+        spans.push(Span::styled(
+            format!(" {label} · {} cancels │", app.keymap.key_of("cancel")),
+            app.theme.key(),
+        ));
+    }
+    if let Some(k) = app.tour.as_ref().and_then(|t| t.diverged) {
+        spans.push(Span::styled(
+            format!(" the tour diverged from its recording at step {k}! "),
+            app.theme.warn(),
+        ));
+    }
+    spans.push(Span::raw(format!(" {}", app.status)));
+    Line::from(spans).render(area, buf);
+}
