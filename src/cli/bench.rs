@@ -6,7 +6,7 @@ use clap::{Args, Subcommand};
 
 use super::CliError;
 use crate::benchmark::engine::{EngineRow, Protocol, cpu_model, measure, pass_ns};
-use crate::model::pass::Isa;
+use crate::model::pass::{Isa, IsaKind};
 
 /// Arguments of `qmep bench`.
 #[derive(Debug, Args)]
@@ -25,6 +25,9 @@ pub enum BenchWhat {
     Pass(PassArgs),
     /// Time and error of every approximation against the exact method on the same work.
     Accuracy(AccuracyArgs),
+    /// Resident memory and frame time of the explorer after long runs, and its simulation rate
+    /// against the headless replay.
+    Explorer(super::bench_explorer::ExplorerArgs),
 }
 
 /// Arguments of `qmep bench accuracy`.
@@ -65,7 +68,7 @@ pub struct PassArgs {
 #[derive(Debug, Args)]
 pub struct EngineArgs {
     /// Lattice sizes, comma separated.
-    #[arg(long, value_delimiter = ',', default_values_t = [16usize, 64, 256])]
+    #[arg(long, value_delimiter = ',', default_values_t = [16usize, 32, 64, 128, 256])]
     pub sizes: Vec<usize>,
     /// Wall-time budget per measurement, seconds.
     #[arg(long, default_value_t = 1.0)]
@@ -80,6 +83,15 @@ pub struct EngineArgs {
     /// measure what the lazy bookkeeping saves).
     #[arg(long)]
     pub exact_trail: bool,
+    /// Another qmep binary to measure side by side: both run this benchmark alternately
+    /// (`--rounds` times each, the order flipping every round) and the medians and their
+    /// ratios (this / other) are printed. The other binary gets the same --sizes, --seconds
+    /// and --isa.
+    #[arg(long, value_name = "OTHER_BINARY")]
+    pub compare: Option<std::path::PathBuf>,
+    /// Rounds of the side-by-side comparison.
+    #[arg(long, default_value_t = 5)]
+    pub rounds: usize,
 }
 
 /// Runs `qmep bench`.
@@ -88,6 +100,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         BenchWhat::Engine(a) => engine(a),
         BenchWhat::Pass(a) => pass(a),
         BenchWhat::Accuracy(a) => accuracy(a),
+        BenchWhat::Explorer(a) => super::bench_explorer::run(a),
     }
 }
 
@@ -97,20 +110,22 @@ fn engine(a: EngineArgs) -> Result<(), CliError> {
     }
     let isa = match a.isa.as_deref() {
         None => Isa::detect(),
-        Some("portable") => Isa::Portable,
-        Some("avx2") => Isa::Avx2,
-        Some("avx512") => Isa::Avx512,
-        Some(o) => {
-            return Err(CliError::input(format!(
-                "unknown --isa {o}: expected portable, avx2 or avx512"
-            )));
+        Some(name) => {
+            let kind = IsaKind::from_name(name).ok_or_else(|| {
+                CliError::input(format!(
+                    "unknown --isa {name}: expected portable, avx2 or avx512"
+                ))
+            })?;
+            Isa::get(kind).ok_or_else(|| {
+                CliError::input(format!(
+                    "this processor cannot run the {} variant",
+                    kind.name()
+                ))
+            })?
         }
     };
-    if !isa.supported() {
-        return Err(CliError::input(format!(
-            "this processor cannot run the {} variant",
-            isa.name()
-        )));
+    if let Some(other) = &a.compare {
+        return compare(&a, other);
     }
     let budget = Duration::from_secs_f64(a.seconds);
     let mut rows: Vec<EngineRow> = Vec::new();
@@ -147,6 +162,68 @@ fn engine(a: EngineArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// `bench engine --compare OTHER`: alternate runs of both binaries as subprocesses.
+fn compare(a: &EngineArgs, other: &std::path::Path) -> Result<(), CliError> {
+    if !(1..=100).contains(&a.rounds) {
+        return Err(CliError::input("--rounds must be from 1 to 100"));
+    }
+    if a.exact_trail {
+        return Err(CliError::input(
+            "--exact-trail cannot be combined with --compare (older binaries may lack it)",
+        ));
+    }
+    if !other.is_file() {
+        return Err(CliError::input(format!(
+            "--compare {}: no such file; give the path of another qmep binary",
+            other.display()
+        )));
+    }
+    let this = std::env::current_exe().map_err(|e| CliError::run(e.to_string()))?;
+    let sizes: Vec<String> = a.sizes.iter().map(|n| n.to_string()).collect();
+    let mut args = vec![
+        "--sizes".to_string(),
+        sizes.join(","),
+        "--seconds".to_string(),
+        a.seconds.to_string(),
+    ];
+    if let Some(isa) = &a.isa {
+        args.extend(["--isa".to_string(), isa.clone()]);
+    }
+    let rows = crate::benchmark::compare::compare(&this, other, &args, a.rounds, |r, exe| {
+        eprintln!("round {}/{}: {}", r + 1, a.rounds, exe.display())
+    })
+    .map_err(|e| CliError::run(e.0))?;
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&rows).map_err(|e| CliError::run(e.to_string()))?
+        );
+        return Ok(());
+    }
+    println!(
+        "# {} ({} threads available), one thread; medians of {} alternating rounds of \
+         best-trial slips/s",
+        cpu_model(),
+        rayon::current_num_threads(),
+        a.rounds
+    );
+    println!("# this: {}", this.display());
+    println!("# other: {}", other.display());
+    println!("| N | protocol | other | this | this / other |");
+    println!("|---|---|---|---|---|");
+    for r in &rows {
+        println!(
+            "| {} | {} | {:.3} M | {:.3} M | {:.2} |",
+            r.size,
+            r.protocol,
+            r.other / 1e6,
+            r.this / 1e6,
+            r.ratio
+        );
+    }
+    Ok(())
+}
+
 fn pass(a: PassArgs) -> Result<(), CliError> {
     println!("# {}: ns per bare pass (best of 7 repeats)", cpu_model());
     println!("| N | portable | avx2 | avx512 |");
@@ -156,18 +233,15 @@ fn pass(a: PassArgs) -> Result<(), CliError> {
             return Err(CliError::input(format!("size {n} is outside 4..=1024")));
         }
         let reps = (4_000_000 / (n * n)).max(20);
-        let cell = |isa: Isa| {
-            if isa.supported() {
-                format!("{:.1}", pass_ns(n, isa, reps))
-            } else {
-                "n/a".into()
-            }
+        let cell = |kind: IsaKind| match Isa::get(kind) {
+            Some(isa) => format!("{:.1}", pass_ns(n, isa, reps)),
+            None => "n/a".into(),
         };
         println!(
             "| {n} | {} | {} | {} |",
-            cell(Isa::Portable),
-            cell(Isa::Avx2),
-            cell(Isa::Avx512)
+            cell(IsaKind::Portable),
+            cell(IsaKind::Avx2),
+            cell(IsaKind::Avx512)
         );
     }
     Ok(())
