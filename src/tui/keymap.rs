@@ -6,6 +6,51 @@ use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use super::action::Action;
 use crate::scenario::Step;
 
+/// A key name that is not a key.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum KeyError {
+    /// f0, f13, …
+    #[error("\"{0}\": function keys go from f1 to f12")]
+    FunctionKey(String),
+    /// Neither a character, a name nor a chord.
+    #[error(
+        "\"{0}\" is not a key: write a single character, a name (enter, space, esc, tab, \
+         backspace, left, f1…) or a chord like ctrl+x"
+    )]
+    NotAKey(String),
+}
+
+/// A key binding the explorer refuses.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum KeymapError {
+    /// A key of a binding is not a key.
+    #[error("keys.{binding}: {source}")]
+    Key {
+        /// The binding.
+        binding: String,
+        /// What is wrong with the key.
+        source: KeyError,
+    },
+    /// No binding has this name.
+    #[error("keys.{name}: there is no such action{hint}")]
+    NoSuchAction {
+        /// The name given.
+        name: String,
+        /// "; did you mean …?" or nothing.
+        hint: String,
+    },
+    /// One key for two bindings.
+    #[error("keys: \"{key}\" is bound to both {first} and {second}")]
+    Duplicate {
+        /// The key, as text.
+        key: String,
+        /// The bindings.
+        first: &'static str,
+        /// The bindings.
+        second: &'static str,
+    },
+}
+
 /// Where a key is pressed: the main screen, the help popup or the scenario picker.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Context {
@@ -138,35 +183,39 @@ impl Keymap {
     }
 
     /// Replaces the keys of binding `name`. Errors name the binding or the key.
-    pub fn rebind(&mut self, name: &str, keys: &[String]) -> Result<(), String> {
+    pub fn rebind(&mut self, name: &str, keys: &[String]) -> Result<(), KeymapError> {
         let parsed = keys
             .iter()
-            .map(|k| parse_key(k).map_err(|e| format!("keys.{name}: {e}")))
+            .map(|k| {
+                parse_key(k).map_err(|source| KeymapError::Key {
+                    binding: name.to_string(),
+                    source,
+                })
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let b = self
             .bindings
             .iter_mut()
             .find(|b| b.name == name)
-            .ok_or_else(|| {
-                let hint = crate::config::did_you_mean(name, &Keymap::names());
-                format!("keys.{name}: there is no such action{hint}")
+            .ok_or_else(|| KeymapError::NoSuchAction {
+                name: name.to_string(),
+                hint: crate::config::did_you_mean(name, &Keymap::names()),
             })?;
         b.keys = parsed;
         Ok(())
     }
 
     /// Checks that no key is bound twice.
-    pub fn check_duplicates(&self) -> Result<(), String> {
+    pub fn check_duplicates(&self) -> Result<(), KeymapError> {
         for (i, a) in self.bindings.iter().enumerate() {
             for b in &self.bindings[i + 1..] {
                 for k in &a.keys {
                     if b.keys.iter().any(|x| same_key(x, k)) {
-                        return Err(format!(
-                            "keys: \"{}\" is bound to both {} and {}",
-                            key_name(k),
-                            a.name,
-                            b.name
-                        ));
+                        return Err(KeymapError::Duplicate {
+                            key: key_name(k),
+                            first: a.name,
+                            second: b.name,
+                        });
                     }
                 }
             }
@@ -261,7 +310,7 @@ fn same_key(a: &KeyEvent, b: &KeyEvent) -> bool {
 }
 
 /// Parses "a", "A", "?", "enter", "space", "ctrl+c", "f1", "left", …
-pub fn parse_key(s: &str) -> Result<KeyEvent, String> {
+pub fn parse_key(s: &str) -> Result<KeyEvent, KeyError> {
     let mut mods = KeyModifiers::NONE;
     let mut rest = s;
     loop {
@@ -296,7 +345,7 @@ pub fn parse_key(s: &str) -> Result<KeyEvent, String> {
         f if f.len() >= 2 && f.starts_with('f') && f[1..].parse::<u8>().is_ok() => {
             let n: u8 = f[1..].parse().unwrap_or(0);
             if !(1..=12).contains(&n) {
-                return Err(format!("\"{s}\": function keys go from f1 to f12"));
+                return Err(KeyError::FunctionKey(s.to_string()));
             }
             KeyCode::F(n)
         }
@@ -304,11 +353,7 @@ pub fn parse_key(s: &str) -> Result<KeyEvent, String> {
             let mut ch = rest.chars();
             match (ch.next(), ch.next()) {
                 (Some(c), None) => KeyCode::Char(c),
-                _ => {
-                    return Err(format!(
-                        "\"{s}\" is not a key: write a single character, a name (enter, space, esc, tab, backspace, left, f1…) or a chord like ctrl+x"
-                    ));
-                }
+                _ => return Err(KeyError::NotAKey(s.to_string())),
             }
         }
     };
@@ -379,12 +424,33 @@ mod tests {
             Some(Action::Sim(Step::Avalanche))
         );
         let e = km.rebind("avalanch", &["w".into()]).unwrap_err();
-        assert!(e.contains("did you mean \"avalanche\""), "{e}");
+        assert!(matches!(e, KeymapError::NoSuchAction { .. }), "{e:?}");
+        assert!(e.to_string().contains("did you mean \"avalanche\""), "{e}");
         let e = km.rebind("quit", &["ctrl+".into()]).unwrap_err();
-        assert!(e.contains("keys.quit"), "{e}");
+        assert!(
+            matches!(&e, KeymapError::Key { binding, source: KeyError::NotAKey(_) } if binding == "quit"),
+            "{e:?}"
+        );
+        assert!(
+            e.to_string()
+                .starts_with("keys.quit: \"ctrl+\" is not a key"),
+            "{e}"
+        );
+        assert_eq!(parse_key("f13"), Err(KeyError::FunctionKey("f13".into())));
         km.rebind("save", &["w".into()]).unwrap();
         let e = km.check_duplicates().unwrap_err();
-        assert!(e.contains("avalanche") && e.contains("save"), "{e}");
+        assert_eq!(
+            e,
+            KeymapError::Duplicate {
+                key: "w".into(),
+                first: "avalanche",
+                second: "save"
+            }
+        );
+        assert_eq!(
+            e.to_string(),
+            "keys: \"w\" is bound to both avalanche and save"
+        );
     }
 
     #[test]

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::scenario::Scenario;
+use crate::scenario::file::ScenarioError;
 
 /// The shipped teaching scenarios: (file name, RON text).
 pub const SHIPPED: &[(&str, &str)] = &[
@@ -48,7 +49,7 @@ pub struct Entry {
     /// Where a saved one lives (None: shipped).
     pub path: Option<PathBuf>,
     /// The parsed scenario, or why it cannot be opened.
-    pub scenario: Result<Scenario, String>,
+    pub scenario: Result<Scenario, ScenarioError>,
 }
 
 impl Entry {
@@ -87,7 +88,7 @@ impl Picker {
             .map(|(f, text)| Entry {
                 file: f.to_string(),
                 path: None,
-                scenario: Scenario::parse(text, f).map_err(|e| e.to_string()),
+                scenario: Scenario::parse(text, f),
             })
             .collect();
         let mut saved: Vec<PathBuf> = std::fs::read_dir(dir)
@@ -100,7 +101,7 @@ impl Picker {
         saved.sort();
         entries.extend(saved.into_iter().take(MAX_SAVED).map(|p| Entry {
             file: p.display().to_string(),
-            scenario: Scenario::load(&p).map_err(|e| e.to_string()),
+            scenario: Scenario::load(&p),
             path: Some(p),
         }));
         Picker {

@@ -36,31 +36,43 @@ pub fn buffer_text(b: &Buffer) -> String {
     s
 }
 
+/// Why the explorer could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// stdin or stdout is not a terminal.
+    #[error(
+        "the explorer needs a terminal (stdin and stdout are not a TTY); \
+         use `qmep replay FILE` for headless runs"
+    )]
+    NoTerminal,
+    /// The terminal could not be put into the explorer's mode.
+    #[error("cannot set up the terminal: {0}")]
+    Setup(std::io::Error),
+    /// Reading events or drawing failed.
+    #[error("terminal error: {0}")]
+    Terminal(#[from] std::io::Error),
+}
+
 /// Runs the explorer until the user quits. The terminal is restored on every way out.
-pub fn run(app: &mut App, fps: u32) -> Result<(), String> {
+pub fn run(app: &mut App, fps: u32) -> Result<(), RunError> {
     if !have_terminal() {
-        return Err(
-            "the explorer needs a terminal (stdin and stdout are not a TTY); \
-                    use `qmep replay FILE` for headless runs"
-                .into(),
-        );
+        return Err(RunError::NoTerminal);
     }
     // The one terminal guard (io::terminal): raw mode, alternate screen, mouse capture, and the
     // panic and signal hooks that give the terminal back on every way out.
-    let guard =
-        crate::io::terminal::enter().map_err(|e| format!("cannot set up the terminal: {e}"))?;
-    let terminal = Terminal::new(CrosstermBackend::new(std::io::stdout()))
-        .map_err(|e| format!("cannot set up the terminal: {e}"))?;
+    let guard = crate::io::terminal::enter().map_err(RunError::Setup)?;
+    let terminal =
+        Terminal::new(CrosstermBackend::new(std::io::stdout())).map_err(RunError::Setup)?;
     let r = event_loop(terminal, app, fps);
     drop(guard);
     crate::io::terminal::exit_if_signalled();
     r
 }
 
-fn event_loop(mut terminal: DefaultTerminal, app: &mut App, fps: u32) -> Result<(), String> {
+fn event_loop(mut terminal: DefaultTerminal, app: &mut App, fps: u32) -> Result<(), RunError> {
     let frame = Duration::from_millis(1000 / fps.clamp(1, 60) as u64);
     let slice = frame.mul_f64(0.6);
-    let io = |e: std::io::Error| format!("terminal error: {e}");
+    let io = RunError::Terminal;
     // io::terminal::enter turned mouse capture on.
     let mut mouse_on = true;
     let mut dirty = true;

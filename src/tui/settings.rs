@@ -27,9 +27,11 @@ pub fn load(path: &Path) -> Result<Config, ConfigError> {
 pub fn keymap(cfg: &Config) -> Result<Keymap, ConfigProblem> {
     let mut km = Keymap::default();
     for (name, keys) in cfg.bindings() {
-        km.rebind(name, &keys).map_err(ConfigProblem::Keys)?;
+        km.rebind(name, &keys)
+            .map_err(|e| ConfigProblem::Keys(e.to_string()))?;
     }
-    km.check_duplicates().map_err(ConfigProblem::Keys)?;
+    km.check_duplicates()
+        .map_err(|e| ConfigProblem::Keys(e.to_string()))?;
     Ok(km)
 }
 

@@ -15,7 +15,7 @@ pub use messages::{
     Before, class_text, cycle_state_short, cycle_state_text, plural, preparation_words,
     sample_words,
 };
-pub use prompt::{MAX_PROMPT, Prompt, PromptKind, Request};
+pub use prompt::{InputError, MAX_PROMPT, Prompt, PromptKind, Request};
 pub use rebuild::Rebuild;
 pub use tour::Tour;
 
@@ -23,6 +23,7 @@ use super::action::{Action, SampleChange};
 use super::keymap::{Context, Keymap};
 use super::picker::Picker;
 use super::theme::Theme;
+use crate::scenario::session::SessionError;
 use crate::scenario::{Budget, Caption, Scenario, Session, Step};
 
 /// What the lattice map shows.
@@ -270,8 +271,12 @@ impl App {
     }
 
     /// An explorer on a scenario: the glass is prepared and its steps wait as a tour.
-    pub fn with_scenario(scenario: Scenario, keymap: Keymap, theme: Theme) -> Result<App, String> {
-        let session = Session::new(scenario.setup()).map_err(|e| e.to_string())?;
+    pub fn with_scenario(
+        scenario: Scenario,
+        keymap: Keymap,
+        theme: Theme,
+    ) -> Result<App, SessionError> {
+        let session = Session::new(scenario.setup())?;
         let mut app = App::new(session, keymap, theme);
         app.set_tour(scenario);
         Ok(app)
@@ -445,7 +450,7 @@ impl App {
             Action::PromptPreparation => self.open_prompt(PromptKind::Preparation),
             Action::NewSample(c) => {
                 if let Err(e) = self.new_sample(c) {
-                    self.status = e;
+                    self.status = e.to_string();
                 }
             }
             Action::AmplitudeUp | Action::AmplitudeDown => {
@@ -686,7 +691,7 @@ impl App {
         let points = self.session.protocol().readout_points;
         let r = prompt::parse(p.kind, &p.text, points).and_then(|req| {
             if self.session.busy() || self.rebuild.is_some() {
-                return Err("a step is running: esc stops it first".into());
+                return Err(InputError::Busy);
             }
             match req {
                 Request::Jump(n) => {
@@ -700,7 +705,7 @@ impl App {
             }
         });
         if let (Err(e), Some(p)) = (r, &mut self.prompt) {
-            p.error = Some(e);
+            p.error = Some(e.to_string());
         }
     }
 
@@ -737,18 +742,18 @@ impl App {
             return;
         }
         if let Err(e) = self.start_own(step) {
-            self.status = e;
+            self.status = e.to_string();
         }
     }
 
     /// Starts an own step (not the tour's): it makes a detour from a tour.
-    fn start_own(&mut self, step: Step) -> Result<(), String> {
+    fn start_own(&mut self, step: Step) -> Result<(), InputError> {
         if self.session.busy() {
-            return Err("a step is running: esc stops it first".into());
+            return Err(InputError::Busy);
         }
         let mark = step.drives().then(|| self.session.lattice().stresses());
         let before = Before::of(step, &self.session);
-        self.session.start(step).map_err(|e| e.to_string())?;
+        self.session.start(step)?;
         let was_on_tour = self.on_tour();
         self.edits += 1;
         if let Some(m) = mark {
@@ -773,20 +778,19 @@ impl App {
     /// Starts preparing a new sample: the current setup with `c` changed and the current
     /// protocol settings, built beside the screen (see [`Rebuild`]). Refused at once, with the
     /// reason, when the setting is out of range.
-    fn new_sample(&mut self, c: SampleChange) -> Result<(), String> {
+    fn new_sample(&mut self, c: SampleChange) -> Result<(), InputError> {
         if self.rebuild.is_some() || self.rewinding.is_some() {
-            return Err("rewinding (esc stops it)".into());
+            return Err(InputError::Rewinding);
         }
         if self.session.busy() {
-            return Err("a step is running: esc stops it first".into());
+            return Err(InputError::Busy);
         }
         let mut setup = c.apply(*self.session.setup());
         setup.protocol = *self.session.protocol();
         setup
             .params
             .validate()
-            .and_then(|()| setup.preparation.validate())
-            .map_err(|e| e.to_string())?;
+            .and_then(|()| setup.preparation.validate())?;
         self.playing = false;
         self.status = format!("preparing {}…", c.label());
         self.rebuild = Some(Rebuild::new(setup, Vec::new(), None));
@@ -890,7 +894,7 @@ impl App {
             Some(t) if !t.finished() && self.on_tour() => self.start_tour_step(),
             _ => {
                 if let Err(e) = self.start_own(Step::Avalanche) {
-                    self.status = e;
+                    self.status = e.to_string();
                     self.playing = false;
                 }
             }
@@ -1047,9 +1051,9 @@ pub fn zoom_step(z: i32, d: i32) -> i32 {
 }
 
 /// What the open prompt's text would do on Enter (shown under it while typing).
-pub fn prompt_preview(app: &App) -> Result<Request, String> {
+pub fn prompt_preview(app: &App) -> Result<Request, InputError> {
     match &app.prompt {
         Some(p) => prompt::parse(p.kind, &p.text, app.session.protocol().readout_points),
-        None => Err("no prompt".into()),
+        None => Err(InputError::NoPrompt),
     }
 }

@@ -56,6 +56,73 @@ impl PromptKind {
     }
 }
 
+/// Why the explorer refuses an input: a prompt's text, or a command it cannot start now.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum InputError {
+    /// Enter on an empty prompt.
+    #[error("type a number first")]
+    Empty,
+    /// inf, NaN.
+    #[error("\"{0}\" is not a finite number")]
+    NotFinite(String),
+    /// Not a number at all.
+    #[error("\"{0}\" is not a number (numbers look like 0.04, 4e-2, .05, -1)")]
+    NotANumber(String),
+    /// A fraction where a count is asked for.
+    #[error("{what} is a whole number, not {value}")]
+    NotWhole {
+        /// What is asked for.
+        what: &'static str,
+        /// The number typed.
+        value: f64,
+    },
+    /// A number outside the range.
+    #[error("{what} goes from {lo} to {hi}, not {value}")]
+    Range {
+        /// What is asked for.
+        what: &'static str,
+        /// Smallest allowed.
+        lo: u64,
+        /// Largest allowed.
+        hi: u64,
+        /// The number typed.
+        value: f64,
+    },
+    /// A negative training amplitude.
+    #[error("ε_T is an amplitude, so ≥ 0, not {0} (p flips the cycle's direction)")]
+    NegativeAmplitude(f64),
+    /// A read-out range that is not > 0.
+    #[error("the largest ε_R must be > 0, not {0}")]
+    ReadoutMax(f64),
+    /// More than two numbers in the read-out prompt.
+    #[error("\"{0}\": type two numbers at most, ε_R and points")]
+    Extra(String),
+    /// Enter on an empty preparation prompt.
+    #[error("type a preparation first (e.g. pa or aged:1.5:0.5)")]
+    NoPreparation,
+    /// Not a preparation's spelling.
+    #[error(
+        "\"{0}\" is not a preparation: fresh, pa, aged:SWEEPS or aged:SWEEPS:RELAX \
+         (SWEEPS ≥ 0, RELAX from 0 to 1)"
+    )]
+    NotAPreparation(String),
+    /// A setting of the sample the model refuses.
+    #[error(transparent)]
+    Model(#[from] crate::model::ModelError),
+    /// The session refuses the command.
+    #[error(transparent)]
+    Session(#[from] crate::scenario::session::SessionError),
+    /// A step runs.
+    #[error("a step is running: esc stops it first")]
+    Busy,
+    /// A rewind or rebuild runs.
+    #[error("rewinding (esc stops it)")]
+    Rewinding,
+    /// No prompt is open.
+    #[error("no prompt")]
+    NoPrompt,
+}
+
 /// Longest prompt text; a longer entry is refused with a message, never cut silently.
 pub const MAX_PROMPT: usize = 40;
 
@@ -82,43 +149,44 @@ pub enum Request {
 }
 
 /// Parses a number as Rust does, with a message for anything else.
-pub fn number(t: &str) -> Result<f64, String> {
+pub fn number(t: &str) -> Result<f64, InputError> {
     let t = t.trim();
     if t.is_empty() {
-        return Err("type a number first".into());
+        return Err(InputError::Empty);
     }
     match t.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
-        Ok(_) => Err(format!("\"{t}\" is not a finite number")),
-        Err(_) => Err(format!(
-            "\"{t}\" is not a number (numbers look like 0.04, 4e-2, .05, -1)"
-        )),
+        Ok(_) => Err(InputError::NotFinite(t.to_string())),
+        Err(_) => Err(InputError::NotANumber(t.to_string())),
     }
 }
 
 /// A whole number in `lo..=hi`, written any way Rust parses a number (`1e3` is 1000).
-pub fn whole(t: &str, what: &str, lo: u64, hi: u64) -> Result<u64, String> {
+pub fn whole(t: &str, what: &'static str, lo: u64, hi: u64) -> Result<u64, InputError> {
     let v = number(t)?;
     if v.fract() != 0.0 {
-        return Err(format!("{what} is a whole number, not {v}"));
+        return Err(InputError::NotWhole { what, value: v });
     }
     if v < lo as f64 || v > hi as f64 {
-        return Err(format!("{what} goes from {lo} to {hi}, not {v}"));
+        return Err(InputError::Range {
+            what,
+            lo,
+            hi,
+            value: v,
+        });
     }
     Ok(v as u64)
 }
 
 /// Turns a prompt's text into a request, or says what is wrong with it. `points` is the current
 /// number of read-out points (kept when only ε_R is typed).
-pub fn parse(kind: PromptKind, text: &str, points: u32) -> Result<Request, String> {
+pub fn parse(kind: PromptKind, text: &str, points: u32) -> Result<Request, InputError> {
     match kind {
         PromptKind::Jump => whole(text, "a cycle number", 0, u64::MAX >> 11).map(Request::Jump),
         PromptKind::Amplitude => {
             let v = number(text)?;
             if v < 0.0 {
-                return Err(format!(
-                    "ε_T is an amplitude, so ≥ 0, not {v} (p flips the cycle's direction)"
-                ));
+                return Err(InputError::NegativeAmplitude(v));
             }
             Ok(Request::Sim(Step::SetAmplitude(v)))
         }
@@ -126,16 +194,14 @@ pub fn parse(kind: PromptKind, text: &str, points: u32) -> Result<Request, Strin
             let mut it = text.split_whitespace();
             let max = number(it.next().unwrap_or(""))?;
             if max <= 0.0 {
-                return Err(format!("the largest ε_R must be > 0, not {max}"));
+                return Err(InputError::ReadoutMax(max));
             }
             let points = match it.next() {
                 Some(p) => whole(p, "the number of points", 1, 1000)? as u32,
                 None => points,
             };
             if let Some(extra) = it.next() {
-                return Err(format!(
-                    "\"{extra}\": type two numbers at most, ε_R and points"
-                ));
+                return Err(InputError::Extra(extra.to_string()));
             }
             Ok(Request::Sim(Step::SetReadout { max, points }))
         }
@@ -155,15 +221,11 @@ pub fn parse(kind: PromptKind, text: &str, points: u32) -> Result<Request, Strin
         PromptKind::Preparation => {
             let t = text.trim();
             if t.is_empty() {
-                return Err("type a preparation first (e.g. pa or aged:1.5:0.5)".into());
+                return Err(InputError::NoPreparation);
             }
-            let p = Preparation::parse(t).ok_or_else(|| {
-                format!(
-                    "\"{t}\" is not a preparation: fresh, pa, aged:SWEEPS or aged:SWEEPS:RELAX \
-                     (SWEEPS ≥ 0, RELAX from 0 to 1)"
-                )
-            })?;
-            p.validate().map_err(|e| e.to_string())?;
+            let p =
+                Preparation::parse(t).ok_or_else(|| InputError::NotAPreparation(t.to_string()))?;
+            p.validate()?;
             Ok(Request::Sample(SampleChange::Preparation(p)))
         }
     }
@@ -179,19 +241,26 @@ mod tests {
         assert_eq!(amp("4e-2"), Ok(Request::Sim(Step::SetAmplitude(0.04))));
         assert_eq!(amp(".05"), Ok(Request::Sim(Step::SetAmplitude(0.05))));
         assert_eq!(amp(" 0.03 "), Ok(Request::Sim(Step::SetAmplitude(0.03))));
-        assert!(amp("-0.03").unwrap_err().contains("≥ 0"));
-        assert!(amp("4e-2x").unwrap_err().contains("not a number"));
-        assert!(amp("inf").unwrap_err().contains("finite"));
-        assert!(amp("").unwrap_err().contains("type a number"));
+        assert!(amp("-0.03").unwrap_err().to_string().contains("≥ 0"));
+        assert!(
+            amp("4e-2x")
+                .unwrap_err()
+                .to_string()
+                .contains("not a number")
+        );
+        assert!(amp("inf").unwrap_err().to_string().contains("finite"));
+        assert!(amp("").unwrap_err().to_string().contains("type a number"));
         assert_eq!(parse(PromptKind::Jump, "1e3", 16), Ok(Request::Jump(1000)));
         assert!(
             parse(PromptKind::Jump, "-1", 16)
                 .unwrap_err()
+                .to_string()
                 .contains("from 0")
         );
         assert!(
             parse(PromptKind::Jump, "2.5", 16)
                 .unwrap_err()
+                .to_string()
                 .contains("whole")
         );
         assert_eq!(
@@ -211,6 +280,7 @@ mod tests {
         assert!(
             parse(PromptKind::Readout, "0.06 5 7", 16)
                 .unwrap_err()
+                .to_string()
                 .contains("two numbers")
         );
         assert_eq!(
@@ -231,10 +301,16 @@ mod tests {
             p(PromptKind::Seed, "1e3"),
             Ok(Request::Sample(SampleChange::Seed(1000)))
         );
-        assert!(p(PromptKind::Seed, "-1").unwrap_err().contains("from 0"));
+        assert!(
+            p(PromptKind::Seed, "-1")
+                .unwrap_err()
+                .to_string()
+                .contains("from 0")
+        );
         assert!(
             p(PromptKind::Seed, "x")
                 .unwrap_err()
+                .to_string()
                 .contains("not a number")
         );
         assert_eq!(
@@ -244,14 +320,21 @@ mod tests {
         assert!(
             p(PromptKind::Size, "3")
                 .unwrap_err()
+                .to_string()
                 .contains("from 4 to 256")
         );
         assert!(
             p(PromptKind::Size, "1024")
                 .unwrap_err()
+                .to_string()
                 .contains("from 4 to 256")
         );
-        assert!(p(PromptKind::Size, "31.5").unwrap_err().contains("whole"));
+        assert!(
+            p(PromptKind::Size, "31.5")
+                .unwrap_err()
+                .to_string()
+                .contains("whole")
+        );
         assert_eq!(
             p(PromptKind::Preparation, " fresh "),
             Ok(Request::Sample(SampleChange::Preparation(
@@ -274,13 +357,20 @@ mod tests {
         assert!(
             p(PromptKind::Preparation, "aged:1.5:2")
                 .unwrap_err()
+                .to_string()
                 .contains('2')
         );
         assert!(
             p(PromptKind::Preparation, "old")
                 .unwrap_err()
+                .to_string()
                 .contains("not a preparation")
         );
-        assert!(p(PromptKind::Preparation, "").unwrap_err().contains("type"));
+        assert!(
+            p(PromptKind::Preparation, "")
+                .unwrap_err()
+                .to_string()
+                .contains("type")
+        );
     }
 }

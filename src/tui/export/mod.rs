@@ -24,6 +24,31 @@ use crate::scenario::session::{AvalancheRecord, LoopPoint, Readout};
 pub use ansi::ansi_text;
 pub use csv::grid;
 
+/// Why an export failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ExportError {
+    /// Its folder could not be made.
+    #[error("cannot create {}: {source}", path.display())]
+    Create {
+        /// The folder.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A file could not be written.
+    #[error(transparent)]
+    Write(#[from] crate::io::WriteError),
+    /// Every export-NNN name is taken.
+    #[error("no free export-NNN folder name in {}", .0.display())]
+    NoFreeName(PathBuf),
+    /// The writing thread could not start.
+    #[error("cannot start the export: {0}")]
+    Thread(std::io::Error),
+    /// The writing thread ended without an answer (it panicked).
+    #[error("the export thread stopped")]
+    Stopped,
+}
+
 /// Everything an export writes, copied out of the explorer.
 #[derive(Debug, Clone)]
 pub struct Snapshot {
@@ -128,13 +153,13 @@ impl Snapshot {
     }
 
     /// Writes every file into `self.dir` (which must not exist yet); returns the folder.
-    pub fn write(&self) -> Result<PathBuf, String> {
-        std::fs::create_dir_all(&self.dir)
-            .map_err(|e| format!("cannot create {}: {e}", self.dir.display()))?;
-        let put = |name: &str, text: &str| {
-            crate::io::write_atomic(&self.dir.join(name), text.as_bytes())
-                .map_err(|e| e.to_string())
-        };
+    pub fn write(&self) -> Result<PathBuf, ExportError> {
+        std::fs::create_dir_all(&self.dir).map_err(|source| ExportError::Create {
+            path: self.dir.clone(),
+            source,
+        })?;
+        let put =
+            |name: &str, text: &str| crate::io::write_atomic(&self.dir.join(name), text.as_bytes());
         put("lattice.csv", &csv::lattice(self))?;
         put("loop.csv", &csv::curve(self))?;
         put("histograms.csv", &csv::histograms(self))?;
@@ -151,28 +176,30 @@ impl Snapshot {
 }
 
 /// The next free `export-NNN` folder under `out`.
-pub fn next_dir(out: &Path) -> Result<PathBuf, String> {
+pub fn next_dir(out: &Path) -> Result<PathBuf, ExportError> {
     (1..10_000)
         .map(|k| out.join(format!("export-{k:03}")))
         .find(|p| !p.exists())
-        .ok_or_else(|| format!("no free export-NNN folder name in {}", out.display()))
+        .ok_or_else(|| ExportError::NoFreeName(out.to_path_buf()))
 }
 
 /// An export being written on a helper thread.
 #[derive(Debug)]
 pub struct ExportJob {
-    rx: Receiver<Result<PathBuf, String>>,
+    rx: Receiver<Result<PathBuf, ExportError>>,
     /// Where it writes.
     pub dir: PathBuf,
 }
 
 impl ExportJob {
     /// Takes the snapshot now and writes it on a thread.
-    pub fn start(app: &App) -> Result<ExportJob, String> {
+    pub fn start(app: &App) -> Result<ExportJob, ExportError> {
         let dir = next_dir(&app.out_dir)?;
         // Reserve the name at once, so a second export does not pick it too.
-        std::fs::create_dir_all(&dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(&dir).map_err(|source| ExportError::Create {
+            path: dir.clone(),
+            source,
+        })?;
         let snap = Snapshot::of(app, dir.clone());
         let (tx, rx) = channel();
         std::thread::Builder::new()
@@ -180,23 +207,21 @@ impl ExportJob {
             .spawn(move || {
                 let _ = tx.send(snap.complete().write());
             })
-            .map_err(|e| format!("cannot start the export: {e}"))?;
+            .map_err(ExportError::Thread)?;
         Ok(ExportJob { rx, dir })
     }
 
     /// The result, once the thread has finished.
-    pub fn poll(&self) -> Option<Result<PathBuf, String>> {
+    pub fn poll(&self) -> Option<Result<PathBuf, ExportError>> {
         match self.rx.try_recv() {
             Ok(r) => Some(r),
             Err(TryRecvError::Empty) => None,
-            Err(TryRecvError::Disconnected) => Some(Err("the export thread stopped".into())),
+            Err(TryRecvError::Disconnected) => Some(Err(ExportError::Stopped)),
         }
     }
 
     /// Waits for the result (tests, quitting).
-    pub fn wait(self) -> Result<PathBuf, String> {
-        self.rx
-            .recv()
-            .unwrap_or_else(|_| Err("the export thread stopped".into()))
+    pub fn wait(self) -> Result<PathBuf, ExportError> {
+        self.rx.recv().unwrap_or(Err(ExportError::Stopped))
     }
 }

@@ -33,15 +33,25 @@ fn series(k: usize) -> RGBColor {
     RGBColor(c.r, c.g, c.b)
 }
 
-/// Draws the picture into `path`, saved atomically (the one atomic writer, [`crate::io`]).
-pub fn draw(s: &Snapshot, path: &Path) -> Result<(), String> {
-    crate::report::plot::register_font();
-    crate::io::write_atomic_file(path, |tmp| draw_to(s, tmp).map_err(std::io::Error::other))
-        .map_err(|e| e.to_string())
+/// Why plotters could not draw (its message: the backend's errors are generic over it).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct PlotError(String);
+
+impl PlotError {
+    fn of(e: impl std::fmt::Display) -> PlotError {
+        PlotError(e.to_string())
+    }
 }
 
-fn draw_to(s: &Snapshot, path: &Path) -> Result<(), String> {
-    let e = |x: DrawingAreaErrorKind<_>| x.to_string();
+/// Draws the picture into `path`, saved atomically (the one atomic writer, [`crate::io`]).
+pub fn draw(s: &Snapshot, path: &Path) -> Result<(), crate::io::WriteError> {
+    crate::report::plot::register_font();
+    crate::io::write_atomic_file(path, |tmp| draw_to(s, tmp).map_err(std::io::Error::other))
+}
+
+fn draw_to(s: &Snapshot, path: &Path) -> Result<(), PlotError> {
+    let e = |x: DrawingAreaErrorKind<_>| PlotError::of(x);
     let root = BitMapBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
     let root = root
@@ -63,8 +73,8 @@ fn draw_to(s: &Snapshot, path: &Path) -> Result<(), String> {
     Ok(())
 }
 
-fn map(s: &Snapshot, area: &Area) -> Result<(), String> {
-    let e = |x: DrawingAreaErrorKind<_>| x.to_string();
+fn map(s: &Snapshot, area: &Area) -> Result<(), PlotError> {
+    let e = |x: DrawingAreaErrorKind<_>| PlotError::of(x);
     let Some((field, d)) = s.fields.iter().find(|(f, _)| *f == s.shown) else {
         return Ok(());
     };
@@ -134,21 +144,21 @@ fn chart<'a, 'b>(
     x: (f64, f64),
     y: (f64, f64),
     (xd, yd): (&str, &str),
-) -> Result<Chart<'a, 'b>, String> {
+) -> Result<Chart<'a, 'b>, PlotError> {
     let mut c = ChartBuilder::on(area)
         .caption(title, ("sans-serif", 22))
         .margin(15)
         .x_label_area_size(50)
         .y_label_area_size(75)
         .build_cartesian_2d(x.0..x.1, y.0..y.1)
-        .map_err(|e| e.to_string())?;
+        .map_err(PlotError::of)?;
     c.configure_mesh()
         .x_desc(xd)
         .y_desc(yd)
         .label_style(("sans-serif", 16))
         .axis_desc_style(("sans-serif", 20))
         .draw()
-        .map_err(|e| e.to_string())?;
+        .map_err(PlotError::of)?;
     Ok(c)
 }
 
@@ -165,17 +175,17 @@ fn range(v: impl Iterator<Item = f64>, min_span: f64) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn legend<'a, 'b: 'a>(c: &mut Chart<'a, 'b>) -> Result<(), String> {
+fn legend<'a, 'b: 'a>(c: &mut Chart<'a, 'b>) -> Result<(), PlotError> {
     c.configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 16))
         .position(SeriesLabelPosition::UpperLeft)
         .draw()
-        .map_err(|e| e.to_string())
+        .map_err(PlotError::of)
 }
 
-fn loop_plot(s: &Snapshot, area: &Area) -> Result<(), String> {
+fn loop_plot(s: &Snapshot, area: &Area) -> Result<(), PlotError> {
     let recent: Vec<_> = s.curve.iter().filter(|p| p.cycle + 4 >= s.cycle).collect();
     let xs = range(
         recent
@@ -205,7 +215,7 @@ fn loop_plot(s: &Snapshot, area: &Area) -> Result<(), String> {
     let grey = RGBColor(170, 170, 170);
     if !old.is_empty() {
         c.draw_series(LineSeries::new(old, grey.stroke_width(2)))
-            .map_err(|e| e.to_string())?
+            .map_err(PlotError::of)?
             .label("earlier cycles")
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(2))
@@ -213,13 +223,13 @@ fn loop_plot(s: &Snapshot, area: &Area) -> Result<(), String> {
     }
     let c0 = series(0);
     c.draw_series(LineSeries::new(cur, c0.stroke_width(3)))
-        .map_err(|e| e.to_string())?
+        .map_err(PlotError::of)?
         .label(format!("cycle {}", s.cycle))
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c0.stroke_width(3)));
     legend(&mut c)
 }
 
-fn histograms(s: &Snapshot, area: &Area) -> Result<(), String> {
+fn histograms(s: &Snapshot, area: &Area) -> Result<(), PlotError> {
     let (left, right) = area.split_horizontally(area.dim_in_pixel().0 / 2);
     let (kappa, lambda) = s.weibull;
     let (top, xtop) = hist_tops(lambda, &s.thresholds[2], &s.thresholds[3]);
@@ -249,7 +259,7 @@ fn histograms(s: &Snapshot, area: &Area) -> Result<(), String> {
         for (j, (name, _)) in pair.iter().enumerate() {
             let col = series(j);
             c.draw_series(LineSeries::new(hs[j].clone(), col.stroke_width(2)))
-                .map_err(|e| e.to_string())?
+                .map_err(PlotError::of)?
                 .label(*name)
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
@@ -268,7 +278,7 @@ fn histograms(s: &Snapshot, area: &Area) -> Result<(), String> {
                 .collect();
             let col = series(2);
             c.draw_series(DashedLineSeries::new(prior, 6, 4, col.stroke_width(2)))
-                .map_err(|e| e.to_string())?
+                .map_err(PlotError::of)?
                 .label("Weibull prior")
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
@@ -282,7 +292,7 @@ fn histograms(s: &Snapshot, area: &Area) -> Result<(), String> {
                 4,
                 col.stroke_width(2),
             ))
-            .map_err(|e| e.to_string())?
+            .map_err(PlotError::of)?
             .label("2ε_T")
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
         }
@@ -291,7 +301,7 @@ fn histograms(s: &Snapshot, area: &Area) -> Result<(), String> {
     Ok(())
 }
 
-fn distances(s: &Snapshot, area: &Area) -> Result<(), String> {
+fn distances(s: &Snapshot, area: &Area) -> Result<(), PlotError> {
     let xmax = s
         .readouts
         .iter()
@@ -326,17 +336,17 @@ fn distances(s: &Snapshot, area: &Area) -> Result<(), String> {
         let dst: Vec<(f64, f64)> = r.points.iter().map(|p| (p.0, p.1)).collect();
         let dm: Vec<(f64, f64)> = r.points.iter().map(|p| (p.0, p.2)).collect();
         c.draw_series(LineSeries::new(dst.clone(), col.stroke_width(3)))
-            .map_err(|e| e.to_string())?
+            .map_err(PlotError::of)?
             .label(format!("d_st {tag}"))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
         c.draw_series(dst.iter().map(|&p| Circle::new(p, 4, col.filled())))
-            .map_err(|e| e.to_string())?;
+            .map_err(PlotError::of)?;
         c.draw_series(DashedLineSeries::new(dm.clone(), 6, 4, col.stroke_width(2)))
-            .map_err(|e| e.to_string())?
+            .map_err(PlotError::of)?
             .label(format!("d_m {tag}"))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(1)));
         c.draw_series(dm.iter().map(|&p| Circle::new(p, 4, col.stroke_width(2))))
-            .map_err(|e| e.to_string())?;
+            .map_err(PlotError::of)?;
     }
     let grey = RGBColor(120, 120, 120);
     c.draw_series(DashedLineSeries::new(
@@ -345,13 +355,13 @@ fn distances(s: &Snapshot, area: &Area) -> Result<(), String> {
         4,
         grey.stroke_width(2),
     ))
-    .map_err(|e| e.to_string())?
+    .map_err(PlotError::of)?
     .label("ε_T")
     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(2)));
     legend(&mut c)
 }
 
-fn avalanche_sizes(s: &Snapshot, area: &Area) -> Result<(), String> {
+fn avalanche_sizes(s: &Snapshot, area: &Area) -> Result<(), PlotError> {
     let pts: Vec<(f64, f64)> = s
         .avalanches
         .iter()
@@ -371,7 +381,7 @@ fn avalanche_sizes(s: &Snapshot, area: &Area) -> Result<(), String> {
     )?;
     let col = series(0);
     c.draw_series(pts.iter().map(|&p| Circle::new(p, 3, col.filled())))
-        .map_err(|e| e.to_string())?;
+        .map_err(PlotError::of)?;
     Ok(())
 }
 

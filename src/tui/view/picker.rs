@@ -39,7 +39,7 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     let text = match p.entries.get(p.selected).map(|e| &e.scenario) {
         Some(Ok(sc)) if !sc.description.is_empty() => sc.description.clone(),
         Some(Ok(_)) => "(no description)".into(),
-        Some(Err(e)) => e.clone(),
+        Some(Err(e)) => e.to_string(),
         None => "no scenario found".into(),
     };
     Paragraph::new(text)

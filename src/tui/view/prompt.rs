@@ -24,7 +24,7 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
             Ok(Request::Jump(n)) => Line::from(format!("enter: go to the end of cycle {n}")).dim(),
             Ok(Request::Sim(s)) => Line::from(format!("enter: {}", s.label())).dim(),
             Ok(Request::Sample(c)) => Line::from(format!("enter: {}", c.label())).dim(),
-            Err(e) => Line::from(e).dim(),
+            Err(e) => Line::from(e.to_string()).dim(),
         },
     };
     Paragraph::new(vec![Line::from(format!("{}▏", p.text)), second])
