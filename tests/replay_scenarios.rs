@@ -14,9 +14,16 @@ fn every_shipped_scenario_replays_exactly() {
             "{}: teaching scenarios are narrated",
             path.display()
         );
-        assert_eq!(sc.checkpoints.len(), sc.actions.len(), "{}", path.display());
+        assert_eq!(
+            sc.checkpoints.len(),
+            sc.actions.len() + 1,
+            "{}: the prepared glass and every step",
+            path.display()
+        );
+        assert_eq!(sc.checkpoints[0].after, 0, "{}", path.display());
         let rep = replay(&sc).unwrap();
         assert_eq!(rep.divergence, None, "{}", path.display());
+        assert_eq!(rep.initial, qmep::scenario::replay::Initial::Matched);
         assert_eq!(rep.matched, sc.checkpoints.len());
         let summary = format!(
             "steps: {}\ncycles: {}\nstate: {}\nhash: {}\nnotes:\n{}",

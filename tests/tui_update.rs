@@ -339,7 +339,7 @@ fn a_tour_plays_to_its_pauses_and_saves_a_replayable_scenario() {
     let back = Scenario::load(&saved).unwrap();
     let rep = qmep::scenario::replay(&back).unwrap();
     assert_eq!(rep.divergence, None);
-    assert_eq!(rep.matched, 2);
+    assert_eq!(rep.matched, 3, "the prepared glass and two steps");
     // An own step is a detour: the tour stays, and n goes back to its exact state.
     let at_tour = a.session.state_hash();
     key(&mut a, 'a');

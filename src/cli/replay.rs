@@ -1,10 +1,13 @@
-//! `qmep replay FILE.ron`: re-run a scenario headless and check every checkpoint hash.
+//! `qmep replay FILE.ron`: re-run a scenario headless and check every checkpoint, from the
+//! prepared glass (checkpoint 0) on.
 
 use std::path::PathBuf;
 
 use clap::Args;
+use serde::Serialize;
 
 use super::CliError;
+use crate::scenario::replay::{ReplayReport, Verdict, record_checkpoints};
 use crate::scenario::{Scenario, replay};
 
 /// Arguments of `qmep replay`.
@@ -16,76 +19,98 @@ pub struct ReplayArgs {
     /// Also print the notes of every step.
     #[arg(long, short)]
     pub verbose: bool,
-    /// For scenario authors: run the steps and write the resulting checkpoint hashes into the
-    /// file (one after every step), replacing the old ones.
+    /// For scenario authors: run the steps and write the resulting checkpoints into the file
+    /// (the prepared glass and one after every step, each with its hash, strain, slips, cycles,
+    /// training state and cell digest), replacing the old ones.
     #[arg(long)]
     pub update: bool,
+    /// Print the reports as JSON (one object per file) instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Exit 0 for a file without checkpoints (its replay proves nothing; by default that is a
+    /// failure).
+    #[arg(long)]
+    pub allow_unverified: bool,
 }
 
-/// Runs `qmep replay`: exit 0 only when every hash of every file matches.
+/// One file's report, as `--json` prints it.
+#[derive(Serialize)]
+struct FileReport<'a> {
+    file: String,
+    verdict: Verdict,
+    summary: String,
+    #[serde(flatten)]
+    report: &'a ReplayReport,
+}
+
+/// Runs `qmep replay`: exit 0 only when every checkpoint of every file matches (and every file
+/// has checkpoints, unless `--allow-unverified`).
 pub fn run(args: ReplayArgs) -> Result<(), CliError> {
-    let mut failed = Vec::new();
+    let mut diverged = Vec::new();
+    let mut unverified = Vec::new();
+    let mut reports = Vec::new();
     for f in &args.files {
+        let name = f.display().to_string();
         let mut sc = Scenario::load(f).map_err(CliError::input)?;
         if args.update {
-            sc.checkpoints.clear();
-            let mut s = crate::scenario::Session::new(sc.setup())
-                .map_err(|e| CliError::input(e.to_string()))?;
-            for (i, d) in sc.actions.iter().enumerate() {
-                s.apply(*d).map_err(|e| {
-                    CliError::run(format!(
-                        "{}: step {} ({}): {e}",
-                        f.display(),
-                        i + 1,
-                        d.step.label()
-                    ))
-                })?;
-                if let Some(m) = s.take_message() {
-                    println!("  step {}: {m}", i + 1);
+            let (cps, notes) =
+                record_checkpoints(&sc).map_err(|e| CliError::run(format!("{name}: {e}")))?;
+            if !args.json {
+                for n in &notes {
+                    println!("  {n}");
                 }
             }
-            let rec = Scenario::record(&s, &sc.name, &sc.description, sc.captions.clone());
-            sc.checkpoints = rec.checkpoints;
-            sc.save(f).map_err(|e| CliError::run(e.to_string()))?;
-            println!(
-                "{}: wrote {} checkpoint hashes",
-                f.display(),
-                sc.checkpoints.len()
-            );
-        }
-        let rep = replay(&sc).map_err(|e| CliError::run(format!("{}: {e}", f.display())))?;
-        if args.verbose {
-            for n in &rep.notes {
-                println!("  {n}");
+            sc.checkpoints = cps;
+            sc.save(f).map_err(CliError::run)?;
+            if !args.json {
+                println!("{name}: wrote {} checkpoints", sc.checkpoints.len());
             }
         }
-        match &rep.divergence {
-            None => println!(
-                "{}: ok, {} steps, {} of {} checkpoints match; {} cycles, {}, state {}",
-                f.display(),
-                rep.steps,
-                rep.matched,
-                sc.checkpoints.len(),
-                rep.cycles,
-                rep.cycle_state,
-                rep.final_hash
-            ),
-            Some((step, want, got)) => {
-                println!(
-                    "{}: DIVERGED at step {step} ({}): expected state {want}, got {got}",
-                    f.display(),
-                    sc.actions[step - 1].step.label()
-                );
-                failed.push(f.display().to_string());
+        let rep = replay(&sc).map_err(|e| CliError::run(format!("{name}: {e}")))?;
+        match rep.verdict() {
+            Verdict::Diverged => diverged.push(name.clone()),
+            Verdict::Unverified if !args.allow_unverified => unverified.push(name.clone()),
+            _ => {}
+        }
+        if args.json {
+            reports.push((name, rep));
+        } else {
+            if args.verbose {
+                for n in &rep.notes {
+                    println!("  {n}");
+                }
             }
+            println!("{name}: {}", rep.summary());
         }
     }
-    if failed.is_empty() {
+    if args.json {
+        let out: Vec<FileReport> = reports
+            .iter()
+            .map(|(file, r)| FileReport {
+                file: file.clone(),
+                verdict: r.verdict(),
+                summary: r.summary(),
+                report: r,
+            })
+            .collect();
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&out).map_err(CliError::run)?
+        );
+    }
+    let mut why = Vec::new();
+    if !diverged.is_empty() {
+        why.push(format!("replay diverged for {}", diverged.join(", ")));
+    }
+    if !unverified.is_empty() {
+        why.push(format!(
+            "no checkpoints, nothing verified, in {} (write them with qmep replay --update, or pass --allow-unverified)",
+            unverified.join(", ")
+        ));
+    }
+    if why.is_empty() {
         Ok(())
     } else {
-        Err(CliError::run(format!(
-            "replay diverged for {}",
-            failed.join(", ")
-        )))
+        Err(CliError::run(why.join("; ")))
     }
 }

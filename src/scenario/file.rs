@@ -4,7 +4,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::session::{Done, Session, Setup};
+use super::session::{Done, Session, Setup, StateSummary};
 use super::step::{Protocol, SettingsError};
 use crate::io::{Diagnostic, WriteError, write_atomic};
 use crate::model::{ModelError, ModelParams, Preparation};
@@ -70,12 +70,20 @@ pub enum Problem {
         actions: usize,
     },
     /// A checkpoint outside the steps.
-    #[error("checkpoint after step {after} is outside 1..={actions}")]
+    #[error("checkpoint after step {after} is outside 0..={actions}")]
     CheckpointStep {
         /// Its step.
         after: usize,
         /// Steps in the scenario.
         actions: usize,
+    },
+    /// A cell digest of the wrong length or with a character that is not a hex digit.
+    #[error("checkpoint after step {after}: cells must be {cells} hex digits, one per cell")]
+    CheckpointCells {
+        /// Its step.
+        after: usize,
+        /// Cells of the lattice.
+        cells: usize,
     },
     /// A checkpoint hash that is not 16 hex digits.
     #[error("checkpoint after step {after}: hash {hash:?} is not 16 hex digits")]
@@ -101,14 +109,56 @@ pub struct Caption {
     pub pause: bool,
 }
 
-/// A state hash after a step.
+/// A state hash after a step, with what to compare when it differs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Checkpoint {
-    /// Number of steps done (1: after the first).
+    /// Number of steps done (0: the prepared glass, 1: after the first step).
     pub after: usize,
     /// The session's state hash, 16 hex digits.
     pub hash: String,
+    /// Applied strain ε (see [`StateSummary`]; absent in older files).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strain: Option<f64>,
+    /// Slips since preparation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slips: Option<u64>,
+    /// Completed cycles.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cycle: Option<u64>,
+    /// The training state, in words.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub state: Option<String>,
+    /// The per-cell digest, one hex digit per cell, row by row.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cells: Option<String>,
+}
+
+impl Checkpoint {
+    /// A checkpoint with the hash only.
+    pub fn hash_only(after: usize, hash: u64) -> Checkpoint {
+        Checkpoint {
+            after,
+            hash: format!("{hash:016x}"),
+            strain: None,
+            slips: None,
+            cycle: None,
+            state: None,
+            cells: None,
+        }
+    }
+
+    /// A checkpoint with the hash and everything a replay compares when it differs.
+    pub fn full(after: usize, hash: u64, s: &StateSummary) -> Checkpoint {
+        Checkpoint {
+            strain: Some(s.strain),
+            slips: Some(s.slips),
+            cycle: Some(s.cycle),
+            state: Some(s.state.clone()),
+            cells: Some(s.cells.clone()),
+            ..Checkpoint::hash_only(after, hash)
+        }
+    }
 }
 
 /// A saved scenario.
@@ -206,7 +256,7 @@ impl Scenario {
             return Err(at(Problem::Caption { at: c.at, actions }));
         }
         for c in &sc.checkpoints {
-            if c.after == 0 || c.after > actions {
+            if c.after > actions {
                 return Err(at(Problem::CheckpointStep {
                     after: c.after,
                     actions,
@@ -216,6 +266,15 @@ impl Scenario {
                 return Err(at(Problem::CheckpointHash {
                     after: c.after,
                     hash: c.hash.clone(),
+                }));
+            }
+            if let Some(cells) = &c.cells
+                && (cells.chars().count() != sc.params.cells()
+                    || !cells.chars().all(|ch| ch.is_ascii_hexdigit()))
+            {
+                return Err(at(Problem::CheckpointCells {
+                    after: c.after,
+                    cells: sc.params.cells(),
                 }));
             }
         }
@@ -243,7 +302,9 @@ impl Scenario {
         write_atomic(path, self.to_ron().as_bytes())
     }
 
-    /// A scenario recording `session`'s history, with a checkpoint hash after every step.
+    /// A scenario recording `session`'s history: checkpoint 0 (the prepared glass) and the last
+    /// with everything a replay compares, a hash after every other step (`qmep replay --update`
+    /// records everything at every step).
     pub fn record(
         session: &Session,
         name: &str,
@@ -254,15 +315,20 @@ impl Scenario {
         sc.name = name.into();
         sc.description = description.into();
         sc.actions = session.log().to_vec();
-        sc.checkpoints = session
-            .hashes()
-            .iter()
-            .enumerate()
-            .map(|(i, h)| Checkpoint {
-                after: i + 1,
-                hash: format!("{h:016x}"),
-            })
-            .collect();
+        let n = session.hashes().len();
+        sc.checkpoints = std::iter::once(Checkpoint::full(
+            0,
+            session.initial_hash(),
+            session.initial_summary(),
+        ))
+        .chain(session.hashes().iter().enumerate().map(|(i, &h)| {
+            if i + 1 == n && !session.busy() {
+                Checkpoint::full(n, h, &session.summary())
+            } else {
+                Checkpoint::hash_only(i + 1, h)
+            }
+        }))
+        .collect();
         sc.captions = captions
             .into_iter()
             .filter(|c| c.at <= sc.actions.len())

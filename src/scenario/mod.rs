@@ -9,5 +9,5 @@ pub mod step;
 
 pub use file::{Caption, Checkpoint, FORMAT_VERSION, Scenario};
 pub use replay::{ReplayReport, replay};
-pub use session::{Budget, CycleState, Done, Session, Setup};
+pub use session::{Budget, CycleState, Done, Session, SessionError, Setup, StateSummary};
 pub use step::{Protocol, Step};

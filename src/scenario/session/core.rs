@@ -29,6 +29,40 @@ pub enum CycleState {
     NoLimit(u64),
 }
 
+impl std::fmt::Display for CycleState {
+    /// Plain English, as a replay summary prints it.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let cycles = |n: u64| {
+            if n == 1 {
+                "1 cycle".to_string()
+            } else {
+                format!("{n} cycles")
+            }
+        };
+        match *self {
+            CycleState::Training(c) => write!(f, "training, no repeat in {}", cycles(c)),
+            CycleState::Limit {
+                transient,
+                period,
+                class,
+            } => {
+                let kind = match class {
+                    CycleClass::Elastic => "elastic",
+                    CycleClass::Plastic1 => "plastic",
+                    CycleClass::Multi(_) => "multiperiodic",
+                    CycleClass::None => "unclassified",
+                };
+                write!(
+                    f,
+                    "{kind} limit cycle of period {period}, reached after {} of transient",
+                    cycles(transient)
+                )
+            }
+            CycleState::NoLimit(c) => write!(f, "no limit cycle within {}", cycles(c)),
+        }
+    }
+}
+
 /// The phase of a protocol's ±1.
 pub(super) fn phase_of(sign: i8) -> Phase {
     if sign < 0 { Phase::Out } else { Phase::In }

@@ -146,8 +146,9 @@ impl Job {
             && h.avalanche_total > self.start_events
             && let Some(a) = h.avalanches.last()
         {
+            let slips = if a.size == 1 { "slip" } else { "slips" };
             *message = Some(format!(
-                "avalanche of {} slips at ε = {:.5}",
+                "avalanche of {} {slips} at ε = {:.5}",
                 a.size, a.strain
             ));
         }

@@ -52,6 +52,36 @@ pub struct Setup {
     pub protocol: Protocol,
 }
 
+/// What a replay compares besides the state hash, to say what differs when the hash does.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateSummary {
+    /// Applied strain ε.
+    pub strain: f64,
+    /// Slips since preparation.
+    pub slips: u64,
+    /// Completed cycles.
+    pub cycle: u64,
+    /// The training state, in words.
+    pub state: String,
+    /// One hexadecimal digit per cell (row by row): a digest of its branch ℓ and its two
+    /// thresholds, so differing cells can be named (two different cells share a digit once in
+    /// sixteen).
+    pub cells: String,
+}
+
+/// The per-cell digest of [`StateSummary::cells`].
+fn cell_digest(lat: &Lattice) -> String {
+    let ell = lat.configuration();
+    (0..lat.cells())
+        .map(|i| {
+            let mut h = model::rng::mix64(ell[i] as i64 as u64);
+            h = model::rng::mix64(h ^ lat.sigma_plus(i).to_bits());
+            h = model::rng::mix64(h ^ lat.sigma_minus(i).to_bits());
+            char::from_digit((h >> 60) as u32, 16).expect("a nibble is a hex digit")
+        })
+        .collect()
+}
+
 /// A rewind in progress: the commands still to re-apply and how far the re-simulation is.
 #[derive(Debug, Clone)]
 struct Rewind {
@@ -73,6 +103,7 @@ pub struct Session {
     rewind_error: Option<SessionError>,
     message: Option<String>,
     initial_hash: u64,
+    initial_summary: StateSummary,
 }
 
 impl Session {
@@ -94,9 +125,25 @@ impl Session {
             rewind_error: None,
             message: None,
             initial_hash: 0,
+            initial_summary: StateSummary {
+                strain: 0.0,
+                slips: 0,
+                cycle: 0,
+                state: String::new(),
+                cells: String::new(),
+            },
         };
         s.hist.checkpoint(&s.core);
-        s.initial_hash = s.state_hash();
+        // The state hash covers the configuration, not the landscape: at ℓ = 0 everywhere a
+        // changed seed, κ or preparation would not show. Checkpoint 0 adds every cell's
+        // thresholds (which the seed, κ and the residual stresses set).
+        let mut h = s.state_hash();
+        for i in 0..s.core.lat.cells() {
+            h = model::rng::mix64(h ^ s.core.lat.sigma_plus(i).to_bits());
+            h = model::rng::mix64(h ^ s.core.lat.sigma_minus(i).to_bits());
+        }
+        s.initial_hash = h;
+        s.initial_summary = s.summary();
         Ok(s)
     }
 
@@ -188,9 +235,28 @@ impl Session {
         &self.hist.hashes
     }
 
-    /// The state hash of the prepared glass, before any command (what a replay checks first).
+    /// The hash of the prepared glass, before any command (what a replay checks first): the
+    /// state hash with every cell's thresholds mixed in.
     pub fn initial_hash(&self) -> u64 {
         self.initial_hash
+    }
+
+    /// What the prepared glass looked like, before any command (see [`Session::summary`]).
+    pub fn initial_summary(&self) -> &StateSummary {
+        &self.initial_summary
+    }
+
+    /// Strain, slips, cycles, training state and a per-cell digest of the current state: what a
+    /// replay names when a hash differs.
+    pub fn summary(&self) -> StateSummary {
+        let lat = &self.core.lat;
+        StateSummary {
+            strain: lat.strain(),
+            slips: lat.slips(),
+            cycle: self.core.driver.cycles(),
+            state: self.core.state.to_string(),
+            cells: cell_digest(lat),
+        }
     }
 
     /// Whether a command (or a rewind) is in progress.
