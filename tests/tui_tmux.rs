@@ -337,3 +337,50 @@ fn a_scenario_file_as_the_command_names_qmep_tui() {
         "{err}"
     );
 }
+
+#[test]
+fn a_read_out_in_tmux_grows_point_by_point_at_its_pace() {
+    let Some(e) = Explorer::start("pace", 100, 30, "") else {
+        return;
+    };
+    e.wait("PAUSED", 30);
+    // From 10 points a second down to 1: a 16×16 point takes far less than that, so the pace
+    // alone decides when the next one comes.
+    e.keys(&["<", "<", "<"]);
+    e.wait("pace 1/s", 10);
+    e.keys(&["r"]);
+    e.wait("read-out: point 2 of 16 at 1/s", 10);
+    let s = e.screen();
+    assert!(!s.contains("point 4 of 16"), "one point a second: {s}");
+    e.wait("read-out: point 3 of 16", 10);
+    // Faster to the maximum: the rest comes at once.
+    e.keys(&[">", ">", ">", ">", ">", ">", ">"]);
+    e.wait("read-out done", 20);
+    e.keys(&["q"]);
+    e.wait("EXIT=0", 10);
+}
+
+#[test]
+fn new_sample_keys_in_tmux_refuse_bad_input_and_prepare_the_glass() {
+    let Some(e) = Explorer::start("sample", 100, 30, "") else {
+        return;
+    };
+    e.wait("PAUSED", 30);
+    e.keys(&["L", "3", "Enter"]);
+    let s = e.wait("goes from 4 to 256, not 3", 10);
+    assert!(s.contains("3▏"), "the text stays: {s}");
+    e.keys(&["BSpace", "24", "Enter"]);
+    e.wait("new sample: 24×24, seed", 30);
+    e.keys(&["S", "9", "Enter"]);
+    e.wait("new sample: 24×24, seed 9", 30);
+    e.keys(&["G", "old", "Enter"]);
+    e.wait("is not a preparation", 10);
+    e.keys(&["C-u", "fresh", "Enter"]);
+    let s = e.wait("new sample: 24×24, seed 9, fresh glass", 30);
+    assert!(
+        s.contains("qmep explorer — 24×24, seed 9, fresh glass"),
+        "{s}"
+    );
+    e.keys(&["q"]);
+    e.wait("EXIT=0", 10);
+}
