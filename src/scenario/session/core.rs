@@ -25,7 +25,8 @@ pub enum CycleState {
         /// Elastic, plastic monoperiodic or multiperiodic.
         class: CycleClass,
     },
-    /// "Until limit cycle" ran out of budget.
+    /// No repeat within the training budget (this many cycles of the epoch); the search has
+    /// stopped (a later repeat is not looked for until the amplitude or phase changes).
     NoLimit(u64),
 }
 
@@ -197,14 +198,24 @@ impl Core {
     /// (once a cycle is found it has done its job: the state is periodic).
     fn end_cycle(&mut self, h: &mut History) {
         let conf = Arc::new(self.lat.configuration().to_vec());
-        if !matches!(self.state, CycleState::Limit { .. }) {
+        if let CycleState::Training(_) = self.state {
             self.state = match self.search.cycle_end(&self.lat) {
                 Some(lc) => CycleState::Limit {
                     transient: lc.transient as u64,
                     period: lc.period as u64,
                     class: lc.class,
                 },
-                None => CycleState::Training(self.search.cycles() as u64),
+                None => {
+                    let c = self.search.cycles() as u64;
+                    if c >= self.proto.max_cycles as u64 {
+                        // The search covers the training budget 𝒩_T, as `qmep train` does; past
+                        // it the states it keeps would grow without bound on a long run.
+                        self.search = LimitSearch::pending(0);
+                        CycleState::NoLimit(c)
+                    } else {
+                        CycleState::Training(c)
+                    }
+                }
             };
         }
         h.end_cycle(conf, self.driver.ticks(), self.driver.cycles());

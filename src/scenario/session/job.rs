@@ -123,8 +123,9 @@ impl Job {
             Step::UntilLimitCycle => {
                 if seg_end && q == 0 {
                     match core.state {
-                        CycleState::Limit { .. } => true,
+                        CycleState::Limit { .. } | CycleState::NoLimit(_) => true,
                         CycleState::Training(c) if c >= core.proto.max_cycles as u64 => {
+                            // The budget was lowered below the cycles already searched.
                             core.state = CycleState::NoLimit(c);
                             true
                         }
