@@ -433,7 +433,14 @@ fn the_picker_opens_a_shipped_tour() {
         "{}",
         t.scenario.name
     );
+    // Its glass is prepared beside the screen; then the session is the tour's.
+    assert!(a.rebuild.is_some());
+    a.settle();
+    let t = a.tour.as_ref().unwrap();
     assert_eq!(a.session.lattice().size(), t.scenario.params.size);
+    assert_eq!(*a.session.setup(), t.scenario.setup());
+    assert!(a.on_tour());
+    assert!(a.status.starts_with("opened \""), "{}", a.status);
 }
 
 #[test]

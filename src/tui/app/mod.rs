@@ -298,19 +298,33 @@ impl App {
         self.tour = Some(Tour::new(scenario, self.edits));
     }
 
-    /// Opens a scenario as a tour in place of the current session.
+    /// Opens a scenario as a tour in place of the current session. Its glass is prepared on a
+    /// helper thread (see [`Rebuild`]), so a large one does not freeze the screen; settings out
+    /// of range are refused at once.
     pub fn open_scenario(&mut self, scenario: Scenario, source: Option<PathBuf>) {
-        match Session::new(scenario.setup()) {
-            Ok(s) => {
-                self.stop_everything();
-                self.replace_session(s);
-                self.field = Field::Branch;
-                self.zoom = 0;
-                self.source = source;
-                self.set_tour(scenario);
-            }
-            Err(e) => self.status = format!("cannot open the scenario: {e}"),
+        let setup = scenario.setup();
+        let checked = setup
+            .params
+            .validate()
+            .and_then(|()| setup.preparation.validate())
+            .map_err(SessionError::from)
+            .and_then(|()| {
+                setup
+                    .protocol
+                    .validate("protocol.", setup.params.scale())
+                    .map_err(SessionError::from)
+            });
+        if let Err(e) = checked {
+            self.status = format!("cannot open the scenario: {e}");
+            return;
         }
+        self.stop_everything();
+        self.field = Field::Branch;
+        self.zoom = 0;
+        self.source = source;
+        self.set_tour(scenario);
+        self.rebuild_note = format!("opened \"{}\"", self.title);
+        self.rebuild = Some(Rebuild::new(setup, Vec::new(), Some(0)));
     }
 
     fn stop_everything(&mut self) {
