@@ -24,6 +24,7 @@ mod inputs_interrupt;
 mod inputs_kill_save;
 mod inputs_limits;
 mod inputs_terminal;
+mod layering;
 mod protocol_effects;
 mod replay_divergence;
 mod replay_scenarios;

@@ -319,10 +319,13 @@ pub fn replay(sc: &Scenario) -> Result<ReplayReport, ReplayError> {
     Ok(rep)
 }
 
+/// What [`record_checkpoints`] returns: the checkpoints, and the notes of the steps.
+pub type Recorded = (Vec<Checkpoint>, Vec<String>);
+
 /// Runs `sc`'s steps and returns a full checkpoint (hash and everything a replay compares) for
 /// the prepared glass and after every step, with the steps' notes: what `qmep replay --update`
 /// writes.
-pub fn record_checkpoints(sc: &Scenario) -> Result<(Vec<Checkpoint>, Vec<String>), ReplayError> {
+pub fn record_checkpoints(sc: &Scenario) -> Result<Recorded, ReplayError> {
     let mut s = Session::new(sc.setup()).map_err(ReplayError::Setup)?;
     let mut cps = vec![Checkpoint::full(0, s.initial_hash(), s.initial_summary())];
     let mut notes = Vec::new();

@@ -245,7 +245,7 @@ pub fn write_with<W: std::io::Write>(
 }
 
 /// The state as text.
-pub fn to_string(state: &StateFile, format: Format) -> std::io::Result<String> {
+pub fn to_string(state: &StateFile, format: Format) -> Result<String, std::io::Error> {
     let mut buf = Vec::new();
     write(&mut buf, state, format)?;
     String::from_utf8(buf).map_err(std::io::Error::other)
