@@ -6,8 +6,8 @@
 //! the loop curve keeps the last [`EXACT_CYCLES`] cycles exactly and at most
 //! 2 × [`OLD_POINTS`] decimated points of older ones, the avalanche list the most recent
 //! [`KEEP_AVALANCHES`] to 2 × that, the stroboscopic states one configuration (the last) and one
-//! tick per cycle, and at most [`MAX_CHECKPOINTS`] checkpoints, spaced out in time as the session
-//! grows. A rewind restores a checkpoint at least [`EXACT_CYCLES`] cycles before its target and
+//! tick per cycle, and at most [`MAX_CHECKPOINTS`] checkpoints (fewer on large lattices), spaced
+//! out in time as the session grows. A rewind restores a checkpoint at least [`EXACT_CYCLES`] cycles before its target and
 //! re-simulates from there, so what the explorer draws at the target is exact again.
 
 use std::sync::Arc;
@@ -73,6 +73,23 @@ pub const KEEP_AVALANCHES: usize = 4096;
 /// Most checkpoints kept; past it every other one is dropped (rewinds re-simulate further).
 pub const MAX_CHECKPOINTS: usize = 96;
 
+/// Fewest checkpoints kept however large the lattice.
+const MIN_CHECKPOINTS: usize = 8;
+
+/// What the checkpoints may hold in all, roughly: one is a whole driven state, measured at about
+/// [`CHECKPOINT_BYTES_PER_CELL`] bytes per cell (lattice, landscape drawn so far, limit-cycle
+/// search), so large lattices keep fewer (96 at 32×32, 10 at 128×128).
+const CHECKPOINT_BYTES: usize = 256 << 20;
+
+/// See [`CHECKPOINT_BYTES`] (≈ 125 MB for 96 checkpoints at 32×32 in `qmep bench explorer`).
+const CHECKPOINT_BYTES_PER_CELL: usize = 1536;
+
+/// How many checkpoints a lattice of `cells` cells keeps.
+fn checkpoint_cap(cells: usize) -> usize {
+    (CHECKPOINT_BYTES / (cells.max(1) * CHECKPOINT_BYTES_PER_CELL))
+        .clamp(MIN_CHECKPOINTS, MAX_CHECKPOINTS)
+}
+
 /// Fewest ticks between two checkpoints taken inside a command.
 const MIN_GAP_TICKS: u64 = 4096;
 
@@ -116,6 +133,8 @@ pub(super) struct History {
     pub(super) last_strobe: Arc<Vec<i32>>,
     pub(super) readouts: Vec<Readout>,
     checkpoints: Vec<Checkpoint>,
+    /// Most checkpoints kept (see [`checkpoint_cap`]).
+    cap: usize,
 }
 
 impl History {
@@ -136,9 +155,10 @@ impl History {
             }],
             exact_from: 0,
             strobo_ticks: vec![0],
-            last_strobe: initial,
+            last_strobe: initial.clone(),
             readouts: Vec::new(),
             checkpoints: Vec::new(),
+            cap: checkpoint_cap(initial.len()),
         }
     }
 
@@ -209,7 +229,7 @@ impl History {
     /// last one grows with the session, so their number stays bounded as it runs.
     pub(super) fn checkpoint_due(&self, ticks: u64) -> bool {
         let last = self.checkpoints.last().map_or(0, Checkpoint::ticks);
-        let gap = MIN_GAP_TICKS.max(ticks / (MAX_CHECKPOINTS as u64 / 2));
+        let gap = MIN_GAP_TICKS.max(ticks / (self.cap as u64 / 2));
         ticks >= last + gap
     }
 
@@ -221,7 +241,7 @@ impl History {
 
     fn keep(&mut self, cp: Checkpoint) {
         self.checkpoints.push(cp);
-        if self.checkpoints.len() > MAX_CHECKPOINTS {
+        if self.checkpoints.len() > self.cap {
             // Keep the first and thin the rest: rewinds stay exact, just re-simulate more.
             let last = self.checkpoints.len() - 1;
             let mut k = 0;
@@ -236,6 +256,12 @@ impl History {
     #[cfg(test)]
     pub(super) fn checkpoints_len(&self) -> usize {
         self.checkpoints.len()
+    }
+
+    /// Most checkpoints kept (for tests of the bound).
+    #[cfg(test)]
+    pub(super) fn checkpoint_cap(&self) -> usize {
+        self.cap
     }
 
     /// Completed cycles at tick `t` (as far as the history knows).
@@ -287,5 +313,17 @@ impl History {
         let partial = (keep < self.log.len() && self.log_ticks[keep].0 < t)
             .then(|| (self.log[keep].step, t - self.log_ticks[keep].0));
         (keep, partial)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn large_lattices_keep_fewer_checkpoints() {
+        assert_eq!(checkpoint_cap(32 * 32), MAX_CHECKPOINTS);
+        assert_eq!(checkpoint_cap(128 * 128), 10);
+        assert_eq!(checkpoint_cap(1024 * 1024), MIN_CHECKPOINTS);
     }
 }

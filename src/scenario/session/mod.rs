@@ -793,7 +793,13 @@ mod tests {
         );
         assert!(s.avalanches().len() <= 2 * KEEP_AVALANCHES);
         assert!(s.curve().len() <= 2 * OLD_POINTS + 1 + recent.len());
-        assert!(s.hist.checkpoints_len() > 2 && s.hist.checkpoints_len() <= MAX_CHECKPOINTS);
+        assert!(s.hist.checkpoints_len() > 2);
+        assert!(s.hist.checkpoints_len() <= s.hist.checkpoint_cap());
+        assert!(s.hist.checkpoint_cap() <= MAX_CHECKPOINTS);
+        assert!(
+            !matches!(s.cycle_state(), CycleState::Training(c) if c > 200),
+            "the search stops at the training budget"
+        );
         // Rewinds land on the state a fresh run cut at the same tick has, loop included.
         let end = s.ticks();
         for t in [end / 3, end - 7, end / 2, 5] {
