@@ -650,10 +650,10 @@ impl Lattice {
     /// Σ_i (σ_i − 2μ ε): the sum of the local stresses at zero applied strain, shift included.
     pub(crate) fn field_sum(&self) -> i128 {
         let n2 = self.cells() as i128;
-        let lead =
-            n2 * self.base as i128 + self.lead.iter().map(|&v| v as i64).sum::<i64>() as i128;
+        let isa = self.phys.isa();
+        let lead = n2 * self.base as i128 + super::pass::sum(isa, &self.lead) as i128;
         let sum_a = if self.flipped {
-            self.w.iter().map(|&v| v as i64).sum::<i64>() as i128 - lead
+            super::pass::sum(isa, &self.w) as i128 - lead
         } else {
             lead
         };

@@ -422,6 +422,23 @@ pub fn reach_table(n: usize, g: &[f32]) -> Vec<f32> {
     t
 }
 
+/// Σ v in 64 bits, exactly (integer additions, so every variant gives the same value): the
+/// sums behind the macroscopic stress, which the protocols read at every avalanche's end. The
+/// explicit variants are the portable loop compiled with wider vectors (4 or 8 sign extensions
+/// and additions per instruction instead of 2 with the baseline's SSE2).
+pub fn sum(isa: Isa, v: &[i32]) -> i64 {
+    match isa.kind() {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: an `Isa` of kind Avx512 exists only if the processor supports AVX-512 F
+        // (see `isa`).
+        IsaKind::Avx512 => unsafe { x86_64::avx512::sum(v) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: likewise for AVX2.
+        IsaKind::Avx2 => unsafe { x86_64::avx2::sum(v) },
+        _ => portable::sum(v),
+    }
+}
+
 /// The minima of the lead and of w − lead without changing them.
 pub fn scan(lead: &[i32], w: &[i32]) -> Minima {
     let mut m = Minima::NONE;
@@ -442,6 +459,20 @@ pub fn scan(lead: &[i32], w: &[i32]) -> Minima {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sums_are_exact_on_every_isa() {
+        let mut v: Vec<i32> = (0..70_000i64)
+            .map(|k| (k.wrapping_mul(0x9E37_79B9) % (1 << 31)) as i32)
+            .collect();
+        v.extend([i32::MAX, i32::MIN, i32::MIN, -1, 0]);
+        for len in [0, 1, 7, 16, 255, 256, 1000, v.len()] {
+            let want: i128 = v[..len].iter().map(|&x| x as i128).sum();
+            for isa in Isa::all_supported() {
+                assert_eq!(sum(isa, &v[..len]) as i128, want, "{isa:?} len {len}");
+            }
+        }
+    }
 
     /// An independent reference: 2D indices with modulo, the standard library's rounding, and
     /// both distances kept explicitly (not as w − lead).

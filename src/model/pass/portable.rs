@@ -86,3 +86,10 @@ pub(super) fn run(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
     }
     out
 }
+
+/// Σ v in 64 bits (see `pass::sum`); inlined into the explicit variants, which compile it with
+/// wider vectors.
+#[inline(always)]
+pub(super) fn sum(v: &[i32]) -> i64 {
+    v.iter().map(|&x| x as i64).sum()
+}

@@ -177,3 +177,12 @@ unsafe fn first_at(
     }
     lo
 }
+
+/// Σ v in 64 bits (see `pass::sum`): the portable loop compiled for AVX2.
+///
+/// # Safety
+/// The processor must support AVX2.
+#[target_feature(enable = "avx2")]
+pub(in crate::model::pass) unsafe fn sum(v: &[i32]) -> i64 {
+    super::super::portable::sum(v)
+}

@@ -164,3 +164,12 @@ unsafe fn first_at(
     }
     lo
 }
+
+/// Σ v in 64 bits (see `pass::sum`): the portable loop compiled for AVX-512 F.
+///
+/// # Safety
+/// The processor must support AVX-512 F.
+#[target_feature(enable = "avx512f")]
+pub(in crate::model::pass) unsafe fn sum(v: &[i32]) -> i64 {
+    super::super::portable::sum(v)
+}
