@@ -3,3 +3,4 @@
 pub mod accuracy;
 pub mod compare;
 pub mod engine;
+pub mod explorer;

@@ -5,7 +5,7 @@
 
 use std::sync::Arc;
 
-use super::history::{AvalancheRecord, History, LoopPoint, Strobe};
+use super::history::{AvalancheRecord, History, LoopPoint};
 use crate::model::{Lattice, ModelError, Observer, SlipEvent};
 use crate::protocol::{CycleClass, CycleDriver, LimitSearch, Phase, Tick};
 use crate::scenario::Protocol;
@@ -25,8 +25,43 @@ pub enum CycleState {
         /// Elastic, plastic monoperiodic or multiperiodic.
         class: CycleClass,
     },
-    /// "Until limit cycle" ran out of budget.
+    /// No repeat within the training budget (this many cycles of the epoch); the search has
+    /// stopped (a later repeat is not looked for until the amplitude or phase changes).
     NoLimit(u64),
+}
+
+impl std::fmt::Display for CycleState {
+    /// Plain English, as a replay summary prints it.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let cycles = |n: u64| {
+            if n == 1 {
+                "1 cycle".to_string()
+            } else {
+                format!("{n} cycles")
+            }
+        };
+        match *self {
+            CycleState::Training(c) => write!(f, "training, no repeat in {}", cycles(c)),
+            CycleState::Limit {
+                transient,
+                period,
+                class,
+            } => {
+                let kind = match class {
+                    CycleClass::Elastic => "elastic",
+                    CycleClass::Plastic1 => "plastic",
+                    CycleClass::Multi(_) => "multiperiodic",
+                    CycleClass::None => "unclassified",
+                };
+                write!(
+                    f,
+                    "{kind} limit cycle of period {period}, reached after {} of transient",
+                    cycles(transient)
+                )
+            }
+            CycleState::NoLimit(c) => write!(f, "no limit cycle within {}", cycles(c)),
+        }
+    }
 }
 
 /// The phase of a protocol's ±1.
@@ -119,11 +154,13 @@ impl Core {
             new_avalanche: !self.driver.mid_avalanche(),
         };
         let t = self.driver.tick(&mut self.lat, &mut counter)?;
+        let tick = self.driver.ticks();
         if let Tick::Triggered { start, .. } = t {
             h.curve.push(LoopPoint {
                 strain: start.strain,
                 stress: start.stress_before,
                 cycle,
+                tick,
             });
         }
         if let Some(a) = t.settled() {
@@ -131,15 +168,16 @@ impl Core {
                 strain: a.start.strain,
                 stress: a.stress_after,
                 cycle,
+                tick,
             });
-            h.avalanches.push(AvalancheRecord {
+            h.push_avalanche(AvalancheRecord {
                 cycle,
                 strain: a.start.strain,
                 size: a.slips,
                 trigger: a.start.trigger,
                 stress_before: a.start.stress_before,
                 stress_after: a.stress_after,
-                tick: self.driver.ticks(),
+                tick,
             });
         }
         if let Tick::LegEnd { quarter } = t {
@@ -147,6 +185,7 @@ impl Core {
                 strain: self.lat.strain(),
                 stress: self.lat.macro_stress(),
                 cycle,
+                tick,
             });
             if quarter == 3 {
                 self.end_cycle(h);
@@ -159,19 +198,26 @@ impl Core {
     /// (once a cycle is found it has done its job: the state is periodic).
     fn end_cycle(&mut self, h: &mut History) {
         let conf = Arc::new(self.lat.configuration().to_vec());
-        if !matches!(self.state, CycleState::Limit { .. }) {
+        if let CycleState::Training(_) = self.state {
             self.state = match self.search.cycle_end(&self.lat) {
                 Some(lc) => CycleState::Limit {
                     transient: lc.transient as u64,
                     period: lc.period as u64,
                     class: lc.class,
                 },
-                None => CycleState::Training(self.search.cycles() as u64),
+                None => {
+                    let c = self.search.cycles() as u64;
+                    if c >= self.proto.max_cycles as u64 {
+                        // The search covers the training budget 𝒩_T, as `qmep train` does; past
+                        // it the states it keeps would grow without bound on a long run.
+                        self.search = LimitSearch::pending(0);
+                        CycleState::NoLimit(c)
+                    } else {
+                        CycleState::Training(c)
+                    }
+                }
             };
         }
-        h.strobo.push(Strobe {
-            conf,
-            tick: self.driver.ticks(),
-        });
+        h.end_cycle(conf, self.driver.ticks(), self.driver.cycles());
     }
 }

@@ -52,6 +52,36 @@ pub struct Setup {
     pub protocol: Protocol,
 }
 
+/// What a replay compares besides the state hash, to say what differs when the hash does.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateSummary {
+    /// Applied strain ε.
+    pub strain: f64,
+    /// Slips since preparation.
+    pub slips: u64,
+    /// Completed cycles.
+    pub cycle: u64,
+    /// The training state, in words.
+    pub state: String,
+    /// One hexadecimal digit per cell (row by row): a digest of its branch ℓ and its two
+    /// thresholds, so differing cells can be named (two different cells share a digit once in
+    /// sixteen).
+    pub cells: String,
+}
+
+/// The per-cell digest of [`StateSummary::cells`].
+fn cell_digest(lat: &Lattice) -> String {
+    let ell = lat.configuration();
+    (0..lat.cells())
+        .map(|i| {
+            let mut h = model::rng::mix64(ell[i] as i64 as u64);
+            h = model::rng::mix64(h ^ lat.sigma_plus(i).to_bits());
+            h = model::rng::mix64(h ^ lat.sigma_minus(i).to_bits());
+            char::from_digit((h >> 60) as u32, 16).expect("a nibble is a hex digit")
+        })
+        .collect()
+}
+
 /// A rewind in progress: the commands still to re-apply and how far the re-simulation is.
 #[derive(Debug, Clone)]
 struct Rewind {
@@ -72,8 +102,8 @@ pub struct Session {
     /// Why the last rewind stopped short, if it did.
     rewind_error: Option<SessionError>,
     message: Option<String>,
-    initial: Arc<Vec<i32>>,
     initial_hash: u64,
+    initial_summary: StateSummary,
 }
 
 impl Session {
@@ -85,7 +115,7 @@ impl Session {
         let phys = Physics::new(setup.params)?;
         let (lat, _) = model::prepare(&phys, setup.seed, setup.preparation)?;
         let initial = Arc::new(lat.configuration().to_vec());
-        let hist = History::new(initial.clone(), lat.macro_stress());
+        let hist = History::new(initial, lat.macro_stress());
         let mut s = Session {
             setup,
             core: Core::new(lat, setup.protocol),
@@ -94,11 +124,26 @@ impl Session {
             rewind: None,
             rewind_error: None,
             message: None,
-            initial,
             initial_hash: 0,
+            initial_summary: StateSummary {
+                strain: 0.0,
+                slips: 0,
+                cycle: 0,
+                state: String::new(),
+                cells: String::new(),
+            },
         };
         s.hist.checkpoint(&s.core);
-        s.initial_hash = s.state_hash();
+        // The state hash covers the configuration, not the landscape: at ℓ = 0 everywhere a
+        // changed seed, κ or preparation would not show. Checkpoint 0 adds every cell's
+        // thresholds (which the seed, κ and the residual stresses set).
+        let mut h = s.state_hash();
+        for i in 0..s.core.lat.cells() {
+            h = model::rng::mix64(h ^ s.core.lat.sigma_plus(i).to_bits());
+            h = model::rng::mix64(h ^ s.core.lat.sigma_minus(i).to_bits());
+        }
+        s.initial_hash = h;
+        s.initial_summary = s.summary();
         Ok(s)
     }
 
@@ -157,12 +202,20 @@ impl Session {
         &self.core.visited
     }
 
-    /// Finished avalanches.
+    /// The most recent finished avalanches, oldest first (a bounded list: see
+    /// [`Session::avalanche_count`] for how many there were in all).
     pub fn avalanches(&self) -> &[AvalancheRecord] {
         &self.hist.avalanches
     }
 
-    /// The stress-strain curve.
+    /// Avalanches finished since preparation (the last of [`Session::avalanches`] is number
+    /// `avalanche_count()`).
+    pub fn avalanche_count(&self) -> u64 {
+        self.hist.avalanche_total
+    }
+
+    /// The stress-strain curve, oldest first: the last few cycles exactly (the current one and
+    /// the four before it), older ones decimated to a bounded number of points.
     pub fn curve(&self) -> &[LoopPoint] {
         &self.hist.curve
     }
@@ -182,9 +235,28 @@ impl Session {
         &self.hist.hashes
     }
 
-    /// The state hash of the prepared glass, before any command (what a replay checks first).
+    /// The hash of the prepared glass, before any command (what a replay checks first): the
+    /// state hash with every cell's thresholds mixed in.
     pub fn initial_hash(&self) -> u64 {
         self.initial_hash
+    }
+
+    /// What the prepared glass looked like, before any command (see [`Session::summary`]).
+    pub fn initial_summary(&self) -> &StateSummary {
+        &self.initial_summary
+    }
+
+    /// Strain, slips, cycles, training state and a per-cell digest of the current state: what a
+    /// replay names when a hash differs.
+    pub fn summary(&self) -> StateSummary {
+        let lat = &self.core.lat;
+        StateSummary {
+            strain: lat.strain(),
+            slips: lat.slips(),
+            cycle: self.core.driver.cycles(),
+            state: self.core.state.to_string(),
+            cells: cell_digest(lat),
+        }
     }
 
     /// Whether a command (or a rewind) is in progress.
@@ -231,12 +303,7 @@ impl Session {
     pub fn reference(&self) -> &[i32] {
         match &self.core.reference {
             Some(r) => r,
-            None => self
-                .hist
-                .strobo
-                .last()
-                .map(|s| s.conf.as_slice())
-                .unwrap_or(&self.initial),
+            None => &self.hist.last_strobe,
         }
     }
 
@@ -412,6 +479,11 @@ impl Session {
                     self.job = Some(job);
                     return false;
                 }
+                Ok(Outcome::Checkpoint) => {
+                    self.hist.checkpoint_in(&self.core, &job);
+                    self.job = Some(job);
+                    continue;
+                }
                 Ok(Outcome::Done) => job.limit.map(|_| job.units),
                 Ok(Outcome::Limited) => Some(job.units),
                 Err(e) => {
@@ -485,21 +557,36 @@ impl Session {
     }
 
     /// The tick of the previous event (the end of the last avalanche before now, or 0): the
-    /// target of "step back".
+    /// target of "step back". When that avalanche is older than the bounded list remembers,
+    /// the end of the last cycle before now.
     pub fn previous_event_tick(&self) -> u64 {
         let now = self.core.driver.ticks();
-        self.hist
+        let kept = self.hist.avalanches.len() as u64;
+        let all_kept = kept == self.hist.avalanche_total;
+        let avalanche = self
+            .hist
             .avalanches
             .iter()
             .rev()
             .map(|a| a.tick)
-            .find(|&t| t < now)
-            .unwrap_or(0)
+            .find(|&t| t < now);
+        let cycle = || {
+            let ticks = &self.hist.strobo_ticks;
+            ticks[..ticks.partition_point(|&t| t < now)]
+                .last()
+                .copied()
+                .unwrap_or(0)
+        };
+        match avalanche {
+            Some(t) => t,
+            None if all_kept => 0,
+            None => cycle(),
+        }
     }
 
     /// The tick at which cycle `n` ended (0: the start), if it has been run.
     pub fn cycle_tick(&self, n: u64) -> Option<u64> {
-        self.hist.strobo.get(n as usize).map(|s| s.tick)
+        self.hist.strobo_ticks.get(n as usize).copied()
     }
 
     /// Starts going back to the state right after tick `t` (a finished or cancelled command is
@@ -537,13 +624,24 @@ impl Session {
 
     fn restore(&mut self, keep: usize, partial: Option<(Step, u64)>, to: u64) {
         let old = self.hist.log.clone();
-        self.core = self.hist.restore(keep);
-        let mut queue: VecDeque<Done> = old[self.hist.log.len()..keep].iter().copied().collect();
+        let (at, core, job) = self.hist.restore(keep, to);
+        self.core = core;
+        let mut queue: VecDeque<Done> = old[at..keep].iter().copied().collect();
         if let Some((step, n)) = partial {
             queue.push_back(Done {
                 step,
                 units: Some(n),
             });
+        }
+        if let Some(mut job) = job {
+            // A checkpoint inside command `at`: resume its job where it was, to the units it was
+            // recorded with (or to where the rewind cuts it).
+            let d = queue
+                .pop_front()
+                .expect("a checkpoint inside a command has that command to resume");
+            job.limit = d.units;
+            job.record = Some(d.units);
+            self.job = Some(job);
         }
         self.message = None;
         self.rewind_error = None;
@@ -673,6 +771,49 @@ mod tests {
         let mut d = Session::new(setup(0.05)).unwrap();
         d.apply(c.log()[0]).unwrap();
         assert_eq!(d.state_hash(), c.state_hash());
+    }
+
+    #[test]
+    fn long_runs_keep_bounded_records_and_rewind_exactly() {
+        use self::history::{EXACT_CYCLES, KEEP_AVALANCHES, MAX_CHECKPOINTS, OLD_POINTS};
+        let n = 3000;
+        let mut s = Session::new(setup(0.05)).unwrap();
+        s.run(Step::Cycles(n)).unwrap();
+        let cycles = s.cycle();
+        let exact = |c: &[LoopPoint], cycles: u64| -> Vec<LoopPoint> {
+            c.iter()
+                .filter(|p| p.cycle + EXACT_CYCLES > cycles)
+                .copied()
+                .collect()
+        };
+        let recent = exact(s.curve(), cycles);
+        assert!(
+            s.avalanche_count() > 2 * KEEP_AVALANCHES as u64,
+            "long enough"
+        );
+        assert!(s.avalanches().len() <= 2 * KEEP_AVALANCHES);
+        assert!(s.curve().len() <= 2 * OLD_POINTS + 1 + recent.len());
+        assert!(s.hist.checkpoints_len() > 2 && s.hist.checkpoints_len() <= MAX_CHECKPOINTS);
+        // Rewinds land on the state a fresh run cut at the same tick has, loop included.
+        let end = s.ticks();
+        for t in [end / 3, end - 7, end / 2, 5] {
+            s.rewind_to_tick(t).unwrap();
+            let mut f = Session::new(setup(0.05)).unwrap();
+            f.apply(Done {
+                step: Step::Cycles(n),
+                units: Some(t),
+            })
+            .unwrap();
+            assert_eq!(s.ticks(), t);
+            assert_eq!(s.state_hash(), f.state_hash(), "rewind to tick {t}");
+            assert_eq!(exact(s.curve(), s.cycle()), exact(f.curve(), f.cycle()));
+            assert_eq!(s.avalanches().last(), f.avalanches().last());
+            assert_eq!(s.avalanche_count(), f.avalanche_count());
+            assert_eq!(s.log(), f.log());
+            s.rewind_to_log(0).unwrap();
+            s.run(Step::Cycles(n)).unwrap();
+        }
+        assert_eq!(exact(s.curve(), s.cycle()), recent);
     }
 
     #[test]

@@ -69,7 +69,7 @@ pub struct Before {
     /// The step.
     pub step: Step,
     /// Finished avalanches.
-    pub avalanches: usize,
+    pub avalanches: u64,
     /// Slips since preparation.
     pub slips: u64,
     /// Completed cycles.
@@ -81,7 +81,7 @@ impl Before {
     pub fn of(step: Step, s: &Session) -> Before {
         Before {
             step,
-            avalanches: s.avalanches().len(),
+            avalanches: s.avalanche_count(),
             slips: s.lattice().slips(),
             cycle: s.cycle(),
         }
@@ -98,7 +98,7 @@ pub fn finished(b: &Before, s: &Session, note: Option<String>) -> String {
     }
     let lat = s.lattice();
     let slips = lat.slips() - b.slips;
-    let avalanches = (s.avalanches().len() - b.avalanches) as u64;
+    let avalanches = s.avalanche_count().saturating_sub(b.avalanches);
     match b.step {
         Step::Slip => {
             let more = if s.mid_avalanche() {
@@ -174,6 +174,29 @@ pub fn cancelled(b: &Before, s: &Session) -> String {
             lat.strain(),
             plural(lat.slips() - b.slips, "slip")
         ),
+    }
+}
+
+/// The sample in words: "32×32, seed 7, poorly aged glass".
+pub fn sample_words(s: &crate::scenario::Setup) -> String {
+    let n = s.params.size;
+    format!(
+        "{n}×{n}, seed {}, {}",
+        s.seed,
+        preparation_words(s.preparation)
+    )
+}
+
+/// A preparation in words: "poorly aged glass".
+pub fn preparation_words(p: crate::model::Preparation) -> String {
+    use crate::model::Preparation;
+    match p {
+        Preparation::Fresh => "fresh glass".to_string(),
+        p if p == Preparation::POORLY_AGED => "poorly aged glass".to_string(),
+        Preparation::Aged { sweeps, relax, .. } if relax > 0.0 => {
+            format!("glass aged {sweeps} sweeps ({relax} without slip)")
+        }
+        Preparation::Aged { sweeps, .. } => format!("glass aged {sweeps} sweeps"),
     }
 }
 

@@ -17,11 +17,37 @@ use super::app::{App, Field, View};
 use super::data::field_data;
 use super::heatmap::FieldData;
 use super::theme::Theme;
-use crate::graph::Preview;
+use crate::graph::{Preview, What, preview};
+use crate::model::Lattice;
 use crate::scenario::session::{AvalancheRecord, LoopPoint, Readout};
 
 pub use ansi::ansi_text;
 pub use csv::grid;
+
+/// Why an export failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ExportError {
+    /// Its folder could not be made.
+    #[error("cannot create {}: {source}", path.display())]
+    Create {
+        /// The folder.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A file could not be written.
+    #[error(transparent)]
+    Write(#[from] crate::io::WriteError),
+    /// Every export-NNN name is taken.
+    #[error("no free export-NNN folder name in {}", .0.display())]
+    NoFreeName(PathBuf),
+    /// The writing thread could not start.
+    #[error("cannot start the export: {0}")]
+    Thread(std::io::Error),
+    /// The writing thread ended without an answer (it panicked).
+    #[error("the export thread stopped")]
+    Stopped,
+}
 
 /// Everything an export writes, copied out of the explorer.
 #[derive(Debug, Clone)]
@@ -58,6 +84,9 @@ pub struct Snapshot {
     pub avalanches: Vec<AvalancheRecord>,
     /// The what-if preview of the cursor cell, if it could be computed.
     pub what_if: Option<Preview>,
+    /// The lattice and cursor cell of a what-if preview the panel had not computed yet: the
+    /// export thread computes it ([`Snapshot::complete`]), not the event loop.
+    pub what_if_todo: Option<(Lattice, usize)>,
     /// The last drawn screen.
     pub screen: Option<Buffer>,
 }
@@ -93,19 +122,44 @@ impl Snapshot {
             weibull: (p.kappa, p.lambda),
             readouts: s.readouts().to_vec(),
             avalanches: s.avalanches().to_vec(),
-            what_if: super::graph_panel::what_if(app).ok(),
+            what_if: super::graph_panel::what_if(app)
+                .and_then(|r| r.as_ref().ok())
+                .cloned(),
+            what_if_todo: super::graph_panel::what_if_pending(app).then(|| {
+                let (x, y) = app.cursor;
+                (lat.clone(), y * lat.size() + x)
+            }),
             screen: app.last_screen.clone(),
         }
     }
 
+    /// Computes what the explorer left to the export thread: the what-if preview and its map.
+    pub fn complete(mut self) -> Snapshot {
+        if let Some((lat, cell)) = self.what_if_todo.take()
+            && let Ok(p) = preview(&lat, What::Trigger { cell, dir: 0 })
+        {
+            let mut v = vec![0.0; lat.cells()];
+            for s in &p.slips {
+                v[s.cell] += 1.0;
+            }
+            for (f, d) in &mut self.fields {
+                if *f == Field::WhatIf {
+                    *d = FieldData::new(self.n, std::mem::take(&mut v), f.signed());
+                }
+            }
+            self.what_if = Some(p);
+        }
+        self
+    }
+
     /// Writes every file into `self.dir` (which must not exist yet); returns the folder.
-    pub fn write(&self) -> Result<PathBuf, String> {
-        std::fs::create_dir_all(&self.dir)
-            .map_err(|e| format!("cannot create {}: {e}", self.dir.display()))?;
-        let put = |name: &str, text: &str| {
-            crate::io::write_atomic(&self.dir.join(name), text.as_bytes())
-                .map_err(|e| e.to_string())
-        };
+    pub fn write(&self) -> Result<PathBuf, ExportError> {
+        std::fs::create_dir_all(&self.dir).map_err(|source| ExportError::Create {
+            path: self.dir.clone(),
+            source,
+        })?;
+        let put =
+            |name: &str, text: &str| crate::io::write_atomic(&self.dir.join(name), text.as_bytes());
         put("lattice.csv", &csv::lattice(self))?;
         put("loop.csv", &csv::curve(self))?;
         put("histograms.csv", &csv::histograms(self))?;
@@ -122,52 +176,52 @@ impl Snapshot {
 }
 
 /// The next free `export-NNN` folder under `out`.
-pub fn next_dir(out: &Path) -> Result<PathBuf, String> {
+pub fn next_dir(out: &Path) -> Result<PathBuf, ExportError> {
     (1..10_000)
         .map(|k| out.join(format!("export-{k:03}")))
         .find(|p| !p.exists())
-        .ok_or_else(|| format!("no free export-NNN folder name in {}", out.display()))
+        .ok_or_else(|| ExportError::NoFreeName(out.to_path_buf()))
 }
 
 /// An export being written on a helper thread.
 #[derive(Debug)]
 pub struct ExportJob {
-    rx: Receiver<Result<PathBuf, String>>,
+    rx: Receiver<Result<PathBuf, ExportError>>,
     /// Where it writes.
     pub dir: PathBuf,
 }
 
 impl ExportJob {
     /// Takes the snapshot now and writes it on a thread.
-    pub fn start(app: &App) -> Result<ExportJob, String> {
+    pub fn start(app: &App) -> Result<ExportJob, ExportError> {
         let dir = next_dir(&app.out_dir)?;
         // Reserve the name at once, so a second export does not pick it too.
-        std::fs::create_dir_all(&dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(&dir).map_err(|source| ExportError::Create {
+            path: dir.clone(),
+            source,
+        })?;
         let snap = Snapshot::of(app, dir.clone());
         let (tx, rx) = channel();
         std::thread::Builder::new()
             .name("qmep-export".into())
             .spawn(move || {
-                let _ = tx.send(snap.write());
+                let _ = tx.send(snap.complete().write());
             })
-            .map_err(|e| format!("cannot start the export: {e}"))?;
+            .map_err(ExportError::Thread)?;
         Ok(ExportJob { rx, dir })
     }
 
     /// The result, once the thread has finished.
-    pub fn poll(&self) -> Option<Result<PathBuf, String>> {
+    pub fn poll(&self) -> Option<Result<PathBuf, ExportError>> {
         match self.rx.try_recv() {
             Ok(r) => Some(r),
             Err(TryRecvError::Empty) => None,
-            Err(TryRecvError::Disconnected) => Some(Err("the export thread stopped".into())),
+            Err(TryRecvError::Disconnected) => Some(Err(ExportError::Stopped)),
         }
     }
 
     /// Waits for the result (tests, quitting).
-    pub fn wait(self) -> Result<PathBuf, String> {
-        self.rx
-            .recv()
-            .unwrap_or_else(|_| Err("the export thread stopped".into()))
+    pub fn wait(self) -> Result<PathBuf, ExportError> {
+        self.rx.recv().unwrap_or(Err(ExportError::Stopped))
     }
 }
