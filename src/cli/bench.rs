@@ -232,6 +232,7 @@ fn accuracy(a: AccuracyArgs) -> Result<(), CliError> {
         ylabel: "max |Δ mean d_st|".into(),
         series,
         log_y: false,
+        ..Default::default()
     };
     draw_png(&a.plot, &panel).map_err(|e| CliError::run(e.to_string()))?;
     if a.json {

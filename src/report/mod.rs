@@ -104,6 +104,7 @@ mod tests {
             ylabel: "y".into(),
             series: vec![Series::line("a", vec![0.0, 1.0], vec![1.0, 2.0])],
             log_y: false,
+            ..Default::default()
         };
         write_panel(d.path(), &panel).unwrap();
         let csv = fs::read_to_string(d.path().join("p.csv")).unwrap();

@@ -1,16 +1,24 @@
-//! PNG line plots of panels with plotters (bundled DejaVu Sans for text).
+//! PNG line plots of panels with plotters (bundled DejaVu Sans for text), one panel per file or
+//! several in the paper's layout ([`draw_grid_png`]).
+//!
+//! A panel with many curves of one parameter (a read-out curve per training amplitude ε_T)
+//! colours them on one continuous scale and draws a colour bar instead of a legend entry per
+//! curve; a small legend then explains only the line styles (solid, dashed). Background bands
+//! mark the paper's regimes on ε_T axes, and red circles mark a point on a curve (the read-out at
+//! ε_R = ε_T, as in the paper's Fig. 2).
 
 use std::path::Path;
 use std::sync::Once;
 
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::WriteError;
 
 /// One curve.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Series {
-    /// Legend name.
+    /// Legend name (and the CSV `series` column).
     pub name: String,
     /// Abscissae.
     pub x: Vec<f64>,
@@ -24,6 +32,10 @@ pub struct Series {
     pub points: bool,
     /// Colour index among the panel's colours (None: the series' position).
     pub colour: Option<usize>,
+    /// The value of the panel's colour scale this curve belongs to (e.g. its ε_T).
+    pub value: Option<f64>,
+    /// A point to mark with a red circle and a dashed drop line (e.g. ε_R = ε_T).
+    pub mark: Option<(f64, f64)>,
 }
 
 impl Series {
@@ -33,10 +45,7 @@ impl Series {
             name: name.into(),
             x,
             y,
-            err: None,
-            dashed: false,
-            points: false,
-            colour: None,
+            ..Default::default()
         }
     }
 
@@ -63,23 +72,57 @@ impl Series {
         self.colour = Some(k);
         self
     }
+
+    /// Coloured by `v` on the panel's colour scale.
+    pub fn value(mut self, v: f64) -> Series {
+        self.value = Some(v);
+        self
+    }
+
+    /// With the point (x, y) marked.
+    pub fn mark(mut self, x: f64, y: f64) -> Series {
+        self.mark = Some((x, y));
+        self
+    }
+}
+
+/// A shaded stretch of the x axis (the paper's regime colours).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Band {
+    /// Start.
+    pub from: f64,
+    /// End.
+    pub to: f64,
+    /// Fill colour (drawn light).
+    pub rgb: (u8, u8, u8),
 }
 
 /// A panel: a set of curves with axis labels; written as NAME.csv and NAME.png.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Panel {
     /// File stem.
     pub name: String,
     /// Title drawn above the plot.
     pub title: String,
-    /// x label (also the CSV column name).
+    /// x label (the CSV column name, ASCII).
     pub xlabel: String,
-    /// y label.
+    /// y label (the CSV column name, ASCII).
     pub ylabel: String,
     /// Curves.
     pub series: Vec<Series>,
     /// Logarithmic y axis.
     pub log_y: bool,
+    /// x axis title on the plot, in the paper's symbols (empty: `xlabel`).
+    pub x_axis: String,
+    /// y axis title on the plot (empty: `ylabel`).
+    pub y_axis: String,
+    /// Colour scale: series with a `value` are coloured by it and a colour bar with this title
+    /// replaces their legend entries.
+    pub scale: Option<String>,
+    /// Legend of line styles only, (label, dashed), drawn with a colour scale.
+    pub styles: Vec<(String, bool)>,
+    /// Background bands.
+    pub bands: Vec<Band>,
 }
 
 static FONT: Once = Once::new();
@@ -94,20 +137,63 @@ fn register_font() {
     });
 }
 
+/// Colour k of n distinct curves.
 fn colour(k: usize, n: usize) -> RGBColor {
     let t = if n <= 1 {
         0.0
     } else {
         k as f64 / (n - 1) as f64
     };
-    let c = colorous::VIRIDIS.eval_continuous(0.05 + 0.85 * t);
+    on_scale(t)
+}
+
+/// The colour scale at t ∈ [0, 1] (viridis without its palest end, readable on white).
+fn on_scale(t: f64) -> RGBColor {
+    let c = colorous::VIRIDIS.eval_continuous(0.05 + 0.85 * t.clamp(0.0, 1.0));
     RGBColor(c.r, c.g, c.b)
 }
+
+/// One panel's pixel size in its own file and in a grid cell.
+const CELL: (u32, u32) = (900, 650);
 
 /// Draws `panel` to a PNG at `path`, saved atomically.
 pub fn draw_png(path: &Path, panel: &Panel) -> Result<(), WriteError> {
     register_font();
-    crate::io::write_atomic_file(path, |tmp| draw(tmp, panel).map_err(std::io::Error::other))
+    crate::io::write_atomic_file(path, |tmp| {
+        let root = BitMapBackend::new(tmp, CELL).into_drawing_area();
+        draw_on(&root, panel)
+            .and_then(|()| root.present().map_err(|e| e.to_string()))
+            .map_err(std::io::Error::other)
+    })
+}
+
+/// Draws several panels into one PNG, `cols` per row, in the order given (the paper's panel
+/// layout), under a common title.
+pub fn draw_grid_png(
+    path: &Path,
+    title: &str,
+    panels: &[&Panel],
+    cols: usize,
+) -> Result<(), WriteError> {
+    register_font();
+    let cols = cols.clamp(1, panels.len().max(1));
+    let rows = panels.len().div_ceil(cols).max(1);
+    let head = 50;
+    let size = (CELL.0 * cols as u32, CELL.1 * rows as u32 + head);
+    crate::io::write_atomic_file(path, |tmp| {
+        let run = || -> Result<(), String> {
+            let root = BitMapBackend::new(tmp, size).into_drawing_area();
+            root.fill(&WHITE).map_err(|e| e.to_string())?;
+            let (top, body) = root.split_vertically(head);
+            top.titled(title, ("sans-serif", 30))
+                .map_err(|e| e.to_string())?;
+            for (cell, p) in body.split_evenly((rows, cols)).iter().zip(panels) {
+                draw_on(cell, p)?;
+            }
+            root.present().map_err(|e| e.to_string())
+        };
+        run().map_err(std::io::Error::other)
+    })
 }
 
 fn finite_range(v: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
@@ -120,9 +206,25 @@ fn finite_range(v: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     (lo <= hi).then_some((lo, hi))
 }
 
-fn draw(path: &Path, panel: &Panel) -> Result<(), String> {
-    let root = BitMapBackend::new(path, (900, 650)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
+/// The range of the panel's colour scale: the smallest and largest series value.
+fn scale_range(panel: &Panel) -> Option<(f64, f64)> {
+    panel.scale.as_ref()?;
+    finite_range(panel.series.iter().filter_map(|s| s.value))
+}
+
+type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+
+fn draw_on(area: &Area, panel: &Panel) -> Result<(), String> {
+    area.fill(&WHITE).map_err(|e| e.to_string())?;
+    let scale = scale_range(panel);
+    let (plot_area, bar_area) = match scale {
+        Some(_) => {
+            let (w, _) = area.dim_in_pixel();
+            let (a, b) = area.split_horizontally(w.saturating_sub(105));
+            (a, Some(b))
+        }
+        None => (area.clone(), None),
+    };
     let ys = |s: &Series| -> Vec<f64> {
         s.y.iter()
             .map(|&y| {
@@ -157,25 +259,46 @@ fn draw(path: &Path, panel: &Panel) -> Result<(), String> {
     };
     let (x0, x1) = pad(x0, x1);
     let (y0, y1) = pad(y0, y1);
-    let ylabel = if panel.log_y {
-        format!("log10 {}", panel.ylabel)
-    } else {
-        panel.ylabel.clone()
+    let title_of = |axis: &str, label: &str| {
+        if axis.is_empty() {
+            label.to_string()
+        } else {
+            axis.to_string()
+        }
     };
-    let mut chart = ChartBuilder::on(&root)
+    let x_title = title_of(&panel.x_axis, &panel.xlabel);
+    let mut y_title = title_of(&panel.y_axis, &panel.ylabel);
+    if panel.log_y {
+        y_title = format!("log₁₀ {y_title}");
+    }
+    let mut chart = ChartBuilder::on(&plot_area)
         .caption(&panel.title, ("sans-serif", 22))
         .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(70)
+        .x_label_area_size(50)
+        .y_label_area_size(75)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| e.to_string())?;
     chart
         .configure_mesh()
-        .x_desc(panel.xlabel.as_str())
-        .y_desc(ylabel.as_str())
+        .x_desc(x_title.as_str())
+        .y_desc(y_title.as_str())
+        .axis_desc_style(("sans-serif", 20))
         .label_style(("sans-serif", 15))
+        .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(|e| e.to_string())?;
+    for b in &panel.bands {
+        let (r, g, bl) = b.rgb;
+        let (lo, hi) = (b.from.max(x0), b.to.min(x1));
+        if hi > lo {
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(lo, y0), (hi, y1)],
+                    RGBColor(r, g, bl).mix(0.22).filled(),
+                )))
+                .map_err(|e| e.to_string())?;
+        }
+    }
     let n = panel
         .series
         .iter()
@@ -183,8 +306,15 @@ fn draw(path: &Path, panel: &Panel) -> Result<(), String> {
         .map(|(i, s)| s.colour.unwrap_or(i) + 1)
         .max()
         .unwrap_or(1);
+    let colour_of = |i: usize, s: &Series| -> RGBColor {
+        match (scale, s.value) {
+            (Some((lo, hi)), Some(v)) => on_scale(if hi > lo { (v - lo) / (hi - lo) } else { 0.0 }),
+            _ => colour(s.colour.unwrap_or(i), n),
+        }
+    };
+    let legend_by_series = scale.is_none();
     for (i, s) in panel.series.iter().enumerate() {
-        let c = colour(s.colour.unwrap_or(i), n);
+        let c = colour_of(i, s);
         let y = ys(s);
         let pts: Vec<(f64, f64)> =
             s.x.iter()
@@ -202,9 +332,11 @@ fn draw(path: &Path, panel: &Panel) -> Result<(), String> {
                 .draw_series(LineSeries::new(pts.clone(), style))
                 .map_err(|e| e.to_string())?
         };
-        if !s.name.is_empty() {
+        if legend_by_series && !s.name.is_empty() {
+            let dashed = s.dashed;
             anno.label(s.name.as_str()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                let seg = if dashed { 8 } else { 20 };
+                PathElement::new(vec![(x, y), (x + seg, y)], c.stroke_width(2))
             });
         }
         if s.points {
@@ -223,16 +355,167 @@ fn draw(path: &Path, panel: &Panel) -> Result<(), String> {
             chart.draw_series(bars).map_err(|e| e.to_string())?;
         }
     }
-    if panel.series.iter().any(|s| !s.name.is_empty()) {
+    // Marks last, above every curve.
+    for s in &panel.series {
+        let Some((mx, my)) = s.mark else { continue };
+        let my = if panel.log_y {
+            if my > 0.0 { my.log10() } else { continue }
+        } else {
+            my
+        };
+        if !(mx.is_finite() && my.is_finite()) {
+            continue;
+        }
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(mx, y0), (mx, my)],
+                4,
+                4,
+                RGBColor(120, 120, 120).stroke_width(1),
+            ))
+            .map_err(|e| e.to_string())?;
+        chart
+            .draw_series(std::iter::once(Circle::new(
+                (mx, my),
+                5,
+                RGBColor(215, 25, 28).stroke_width(2),
+            )))
+            .map_err(|e| e.to_string())?;
+    }
+    if !legend_by_series {
+        // One entry per line style, in black.
+        for (label, dashed) in &panel.styles {
+            let dashed = *dashed;
+            chart
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+                .map_err(|e| e.to_string())?
+                .label(label.as_str())
+                .legend(move |(x, y)| {
+                    let seg = |a: i32, b: i32| {
+                        PathElement::new(vec![(a, 0), (b, 0)], BLACK.stroke_width(2))
+                    };
+                    if dashed {
+                        EmptyElement::at((x, y)) + seg(0, 6) + seg(10, 16) + seg(20, 24)
+                    } else {
+                        EmptyElement::at((x, y)) + seg(0, 24) + seg(0, 0) + seg(0, 0)
+                    }
+                });
+        }
+    }
+    let any_legend = if legend_by_series {
+        panel.series.iter().any(|s| !s.name.is_empty())
+    } else {
+        !panel.styles.is_empty()
+    };
+    if any_legend {
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
-            .label_font(("sans-serif", 13))
+            .label_font(("sans-serif", 15))
             .position(SeriesLabelPosition::UpperLeft)
             .draw()
             .map_err(|e| e.to_string())?;
     }
-    root.present().map_err(|e| e.to_string())?;
+    if let (Some(bar), Some((lo, hi)), Some(label)) = (bar_area, scale, &panel.scale) {
+        colour_bar(&bar, label, lo, hi)?;
+    }
     Ok(())
+}
+
+/// A vertical colour bar from `lo` (bottom) to `hi` (top) with a title and five labelled ticks.
+fn colour_bar(area: &Area, label: &str, lo: f64, hi: f64) -> Result<(), String> {
+    let (_, h) = area.dim_in_pixel();
+    let (top, bottom) = (70i32, h as i32 - 70);
+    let (left, right) = (12i32, 34i32);
+    area.draw(&Text::new(
+        label.to_string(),
+        (left - 4, top - 34),
+        ("sans-serif", 20).into_font(),
+    ))
+    .map_err(|e| e.to_string())?;
+    let steps = (bottom - top).max(1);
+    for k in 0..steps {
+        let t = 1.0 - k as f64 / steps as f64;
+        area.draw(&Rectangle::new(
+            [(left, top + k), (right, top + k + 1)],
+            on_scale(t).filled(),
+        ))
+        .map_err(|e| e.to_string())?;
+    }
+    area.draw(&Rectangle::new([(left, top), (right, bottom)], BLACK))
+        .map_err(|e| e.to_string())?;
+    for k in 0..5 {
+        let t = k as f64 / 4.0;
+        let v = lo + t * (hi - lo);
+        let y = bottom - (t * (bottom - top) as f64).round() as i32;
+        area.draw(&PathElement::new(vec![(right, y), (right + 5, y)], BLACK))
+            .map_err(|e| e.to_string())?;
+        area.draw(&Text::new(
+            tick_label(v, hi - lo),
+            (right + 8, y - 8),
+            ("sans-serif", 15).into_font(),
+        ))
+        .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// A tick value with as many decimals as its range needs.
+fn tick_label(v: f64, range: f64) -> String {
+    let digits = if range > 0.0 {
+        (2.0 - range.log10().ceil()).clamp(0.0, 6.0) as usize
+    } else {
+        3
+    };
+    format!("{v:.digits$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_follow_the_range() {
+        assert_eq!(tick_label(0.065, 0.06), "0.065");
+        assert_eq!(tick_label(0.0625, 0.01), "0.0625");
+        assert_eq!(tick_label(12.0, 100.0), "12");
+    }
+
+    #[test]
+    fn colour_scale_colours_by_value_and_draws() {
+        let d = tempfile::tempdir().unwrap();
+        let series: Vec<Series> = (0..30)
+            .map(|k| {
+                let e = 0.01 + 0.003 * k as f64;
+                Series::line(format!("{e}"), vec![0.0, 1.0], vec![e, 2.0 * e])
+                    .value(e)
+                    .mark(0.5, 1.5 * e)
+            })
+            .collect();
+        let p = Panel {
+            name: "p".into(),
+            title: "t".into(),
+            xlabel: "x".into(),
+            ylabel: "y".into(),
+            series,
+            x_axis: "ε_R".into(),
+            scale: Some("ε_T".into()),
+            styles: vec![("in phase".into(), false), ("out of phase".into(), true)],
+            bands: vec![Band {
+                from: 0.0,
+                to: 0.5,
+                rgb: (0, 100, 0),
+            }],
+            ..Default::default()
+        };
+        assert_eq!(scale_range(&p), Some((0.01, 0.01 + 0.003 * 29.0)));
+        let one = d.path().join("one.png");
+        draw_png(&one, &p).unwrap();
+        let grid = d.path().join("grid.png");
+        draw_grid_png(&grid, "Fig", &[&p, &p, &p], 2).unwrap();
+        for f in [one, grid] {
+            assert_eq!(&std::fs::read(f).unwrap()[1..4], b"PNG");
+        }
+    }
 }

@@ -8,9 +8,10 @@ use std::path::Path;
 use serde_json::{Value, json};
 
 use super::readouts::{PAR_T_IN, SEQ_T_IN, minima, minima_json, readout_panel};
-use super::summary::{binom_err, regimes};
+use super::summary::{binom_err, regime_bands, regimes};
 use super::{Figure, Outcome, WriteError, full_range};
 use crate::ensemble::experiment::Needs;
+use crate::report::plot::draw_grid_png;
 use crate::report::{Panel, Series, write_panel};
 
 /// The figure.
@@ -28,10 +29,14 @@ fn needs() -> Needs {
     }
 }
 
+/// The paper's Fig. 2A and B show the read-outs of ε_T = 0.02 to 0.085.
+const PAPER_RANGE: (f64, f64) = (0.02, 0.085);
+
 fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
     let x = o.config.amps.clone();
     let n = o.records.len();
     let r = regimes(o);
+    let bands = regime_bands(o);
     let frac = |name: &str, v: &[f64], k: usize| {
         Series::line(name, x.clone(), v.to_vec())
             .with_err(binom_err(v, n))
@@ -48,6 +53,8 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
             ),
             xlabel: "eps_T".into(),
             ylabel: "fraction".into(),
+            x_axis: "ε_T".into(),
+            y_axis: "fraction of realizations".into(),
             series: vec![
                 frac("elastic", &r.elastic, 0),
                 frac("period 1", &r.period1, 1),
@@ -55,7 +62,8 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
                 frac("any limit cycle", &r.cycle, 3),
                 frac("none", &r.none, 4),
             ],
-            log_y: false,
+            bands: bands.clone(),
+            ..Default::default()
         },
     )?;
     write_panel(
@@ -65,6 +73,8 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
             title: "Mean transient of the realizations that reach a limit cycle".into(),
             xlabel: "eps_T".into(),
             ylabel: "cycles".into(),
+            x_axis: "ε_T".into(),
+            y_axis: "transient (cycles)".into(),
             series: vec![
                 Series::line(
                     "transient",
@@ -74,28 +84,33 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
                 .points(),
             ],
             log_y: true,
+            bands: bands.clone(),
+            ..Default::default()
         },
     )?;
-    write_panel(
-        dir,
-        &readout_panel(
-            o,
-            "fig2A_sequential",
-            "A: sequential in-phase read-out from T",
-            &[(SEQ_T_IN, false)],
-            false,
-        ),
-    )?;
-    write_panel(
-        dir,
-        &readout_panel(
-            o,
-            "fig2B_parallel",
-            "B: parallel in-phase read-out from T",
-            &[(PAR_T_IN, false)],
-            false,
-        ),
-    )?;
+    let shown: Vec<f64> = x
+        .iter()
+        .copied()
+        .filter(|&e| e >= PAPER_RANGE.0 - 1e-9 && e <= PAPER_RANGE.1 + 1e-9)
+        .collect();
+    let a = readout_panel(
+        o,
+        "fig2A_sequential",
+        "A: sequential read-out",
+        &[(SEQ_T_IN, false)],
+        false,
+        &shown,
+    );
+    let b = readout_panel(
+        o,
+        "fig2B_parallel",
+        "B: parallel read-out",
+        &[(PAR_T_IN, false)],
+        false,
+        &shown,
+    );
+    write_panel(dir, &a)?;
+    write_panel(dir, &b)?;
     let ms = minima(o, &SEQ_T_IN);
     let mp = minima(o, &PAR_T_IN);
     let col = |m: &[Option<(f64, f64)>], k: usize| -> Vec<f64> {
@@ -106,44 +121,52 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
             })
             .collect()
     };
-    write_panel(
-        dir,
-        &Panel {
-            name: "fig2C_dmin".into(),
-            title: "C: minimum stroboscopic distance".into(),
-            xlabel: "eps_T".into(),
-            ylabel: "d_min".into(),
-            series: vec![
-                Series::line("sequential", x.clone(), col(&ms, 1))
-                    .points()
-                    .colour(0),
-                Series::line("parallel", x.clone(), col(&mp, 1))
-                    .points()
-                    .colour(2),
-            ],
-            log_y: false,
-        },
-    )?;
-    write_panel(
-        dir,
-        &Panel {
-            name: "fig2D_eps_min".into(),
-            title: "D: read-out amplitude at the minimum".into(),
-            xlabel: "eps_T".into(),
-            ylabel: "eps_R_min".into(),
-            series: vec![
-                Series::line("sequential", x.clone(), col(&ms, 0))
-                    .points()
-                    .colour(0),
-                Series::line("parallel", x.clone(), col(&mp, 0))
-                    .points()
-                    .colour(2),
-                Series::line("eps_R = eps_T", x.clone(), x.clone())
-                    .dashed()
-                    .colour(4),
-            ],
-            log_y: false,
-        },
+    let c = Panel {
+        name: "fig2C_dmin".into(),
+        title: "C: depth of the read-out minimum".into(),
+        xlabel: "eps_T".into(),
+        ylabel: "d_min".into(),
+        x_axis: "ε_T".into(),
+        y_axis: "d_st^min".into(),
+        series: vec![
+            Series::line("sequential", x.clone(), col(&ms, 1))
+                .points()
+                .colour(0),
+            Series::line("parallel", x.clone(), col(&mp, 1))
+                .points()
+                .colour(2),
+        ],
+        bands: bands.clone(),
+        ..Default::default()
+    };
+    let d = Panel {
+        name: "fig2D_eps_min".into(),
+        title: "D: read-out amplitude at the minimum".into(),
+        xlabel: "eps_T".into(),
+        ylabel: "eps_R_min".into(),
+        x_axis: "ε_T".into(),
+        y_axis: "ε_R^min".into(),
+        series: vec![
+            Series::line("sequential", x.clone(), col(&ms, 0))
+                .points()
+                .colour(0),
+            Series::line("parallel", x.clone(), col(&mp, 0))
+                .points()
+                .colour(2),
+            Series::line("ε_R^min = ε_T", x.clone(), x.clone())
+                .dashed()
+                .colour(4),
+        ],
+        bands,
+        ..Default::default()
+    };
+    write_panel(dir, &c)?;
+    write_panel(dir, &d)?;
+    draw_grid_png(
+        &dir.join("fig2.png"),
+        "Fig. 2: memory of the training amplitude (read-outs from T, in phase)",
+        &[&a, &b, &c, &d],
+        2,
     )?;
     // Regime boundaries as in the paper's background colours.
     let last = |f: &dyn Fn(usize) -> bool| {

@@ -37,18 +37,21 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
                 o.config.readout_amps.clone(),
                 y.clone(),
             )
-            .colour(a)
+            .value(o.config.amps[a])
         })
         .collect();
     write_panel(
         dir,
         &Panel {
             name: "fig3_variance".into(),
-            title: "Variance of d_st(R,T), parallel in-phase read-out".into(),
+            title: "Fig. 3: sample-to-sample variance of the parallel in-phase read-out".into(),
             xlabel: "eps_R".into(),
             ylabel: "V".into(),
+            x_axis: "ε_R".into(),
+            y_axis: "V(ε_T, ε_R)".into(),
             series,
-            log_y: false,
+            scale: Some("ε_T".into()),
+            ..Default::default()
         },
     )?;
     let (mut best, mut at) = (f64::NEG_INFINITY, (0.0, 0.0));

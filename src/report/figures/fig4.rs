@@ -7,11 +7,12 @@ use std::path::Path;
 
 use serde_json::{Value, json};
 
-use super::summary::amp_label;
+use super::summary::{amp_label, pick, regime_bands};
 use super::{Figure, Outcome, WriteError, full_range};
 use crate::ensemble::experiment::Needs;
 use crate::ensemble::stats::Moments;
 use crate::observe::Histogram;
+use crate::report::plot::draw_grid_png;
 use crate::report::{Panel, Series, write_panel};
 
 /// The figure.
@@ -32,9 +33,14 @@ fn needs() -> Needs {
     }
 }
 
+/// The training amplitudes of the paper's Fig. 4D (its distributions; E and F draw the same).
+const PAPER_D: [f64; 5] = [0.03, 0.04, 0.05, 0.06, 0.08];
+
 fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
     let x = o.config.amps.clone();
     let na = x.len();
+    let bands = regime_bands(o);
+    let shown = pick(&x, &PAPER_D, 0.0015);
     let sigma_ini = Moments::of(&o.records.iter().map(|r| r.sigma_ini).collect::<Vec<_>>()).mean;
     let m = |f: &dyn Fn(&crate::ensemble::experiment::AmpRecord) -> Option<f64>| -> Vec<Moments> {
         (0..na)
@@ -59,175 +65,246 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
     let xp = m(&|a| a.means_t.map(|b| b.x_plus));
     let xm = m(&|a| a.means_t.map(|b| b.x_minus));
     let st = m(&|a| a.means_t.map(|b| b.stress));
-    write_panel(
-        dir,
-        &Panel {
-            name: "fig4B_means".into(),
-            title: "B: mean thresholds, strengths and residual stress at T".into(),
-            xlabel: "eps_T".into(),
-            ylabel: "stress".into(),
-            series: vec![
-                ser("sigma+", &sp, 0),
-                ser("sigma-", &sm, 1),
-                ser("x+", &xp, 2),
-                ser("x-", &xm, 3),
-                ser("Sigma_T", &st, 4),
-            ],
-            log_y: false,
-        },
-    )?;
+    let b = Panel {
+        name: "fig4B_means".into(),
+        title: "B: mean thresholds, strengths and residual stress at T".into(),
+        xlabel: "eps_T".into(),
+        ylabel: "stress".into(),
+        x_axis: "ε_T".into(),
+        y_axis: "stress (units of μ)".into(),
+        series: vec![
+            ser("⟨σ⁺⟩", &sp, 0),
+            ser("⟨σ⁻⟩", &sm, 1),
+            ser("⟨x⁺⟩", &xp, 2),
+            ser("⟨x⁻⟩", &xm, 3),
+            ser("Σ_T", &st, 4),
+        ],
+        bands: bands.clone(),
+        ..Default::default()
+    };
     let hard = m(&|a| a.means_t.map(|b| b.sigma_mean() - sigma_ini));
     let ds = m(&|a| a.means_t.map(|b| b.delta_sigma()));
     let dx = m(&|a| a.means_t.map(|b| b.delta_x()));
-    write_panel(
-        dir,
-        &Panel {
-            name: "fig4C_polarization".into(),
-            title: "C: hardening and polarization at T".into(),
-            xlabel: "eps_T".into(),
-            ylabel: "stress".into(),
-            series: vec![
-                ser("mean sigma - sigma_ini", &hard, 0),
-                ser("delta sigma", &ds, 2),
-                ser("delta x", &dx, 4),
-            ],
-            log_y: false,
-        },
-    )?;
+    let c = Panel {
+        name: "fig4C_polarization".into(),
+        title: "C: hardening and polarization at T".into(),
+        xlabel: "eps_T".into(),
+        ylabel: "stress".into(),
+        x_axis: "ε_T".into(),
+        y_axis: "stress (units of μ)".into(),
+        series: vec![
+            ser("⟨σ±⟩ − σ_ini", &hard, 0),
+            ser("⟨δσ±⟩", &ds, 2),
+            ser("⟨δx±⟩", &dx, 3),
+            ser("Σ_T", &st, 4),
+        ],
+        bands,
+        ..Default::default()
+    };
+    // Distributions: the paper's amplitudes, coloured by ε_T.
     let hs = |f: &dyn Fn(&crate::ensemble::experiment::Pool) -> Option<Histogram>,
-              dashed: bool,
               tag: &str|
      -> Vec<Series> {
-        o.pools
+        shown
             .iter()
-            .enumerate()
-            .filter_map(|(a, p)| {
-                f(p).map(|h| hist_series(format!("{} {tag}", amp_label(x[a])), &h, a, dashed))
+            .filter_map(|&a| {
+                f(&o.pools[a]).map(|h| {
+                    Series::line(
+                        format!("{} {tag}", amp_label(x[a])),
+                        h.centres(),
+                        h.density(),
+                    )
+                    .value(x[a])
+                })
             })
             .collect()
     };
-    let panels: [(&str, &str, &str, Vec<Series>); 5] = [
-        (
-            "fig4D_sigma_plus",
-            "D: forward thresholds at T",
-            "sigma+",
-            hs(
-                &|p| p.hist_t.as_ref().map(|h| h.sigma_plus.clone()),
-                false,
-                "T",
-            ),
-        ),
-        (
-            "fig4D_inset_sigma_minus",
-            "D inset: backward thresholds at T",
-            "sigma-",
-            hs(
-                &|p| p.hist_t.as_ref().map(|h| h.sigma_minus.clone()),
-                false,
-                "T",
-            ),
-        ),
-        (
-            "fig4E_x_plus",
-            "E: forward strengths at T (solid) and T' (dashed)",
-            "x+",
-            [
-                hs(&|p| p.hist_t.as_ref().map(|h| h.x_plus.clone()), false, "T"),
-                hs(
-                    &|p| p.hist_tp.as_ref().map(|h| h.x_plus.clone()),
-                    true,
-                    "T'",
-                ),
-            ]
-            .concat(),
-        ),
-        (
-            "fig4F_x_minus",
-            "F: backward strengths at T (solid) and T' (dashed)",
-            "x-",
-            [
-                hs(
-                    &|p| p.hist_t.as_ref().map(|h| h.x_minus.clone()),
-                    false,
-                    "T",
-                ),
-                hs(
-                    &|p| p.hist_tp.as_ref().map(|h| h.x_minus.clone()),
-                    true,
-                    "T'",
-                ),
-            ]
-            .concat(),
-        ),
-        (
-            "fig4_avalanches",
-            "Avalanche sizes over one cycle at T",
-            "size",
-            o.pools
-                .iter()
-                .enumerate()
-                .filter_map(|(a, p)| {
-                    p.avalanches.as_ref().map(|s| {
-                        let d = s.density();
-                        Series::line(
-                            amp_label(x[a]),
-                            d.iter().map(|p| p.0.log10()).collect(),
-                            d.iter().map(|p| p.1).collect(),
-                        )
-                        .points()
-                        .colour(a)
-                    })
-                })
-                .collect(),
-        ),
-    ];
-    for (name, title, xl, series) in panels {
-        let log_y = name == "fig4_avalanches";
-        write_panel(
-            dir,
-            &Panel {
+    // Vertical dashed lines at x_T = 2ε_T, one per drawn amplitude (E and F).
+    let fronts = |series: &[Series]| -> Vec<Series> {
+        let top = series
+            .iter()
+            .flat_map(|s| s.y.iter().copied())
+            .filter(|y| y.is_finite())
+            .fold(0.0, f64::max);
+        shown
+            .iter()
+            .map(|&a| {
+                let xt = 2.0 * x[a];
+                Series::line("", vec![xt, xt], vec![0.0, top])
+                    .dashed()
+                    .value(x[a])
+            })
+            .collect()
+    };
+    let dist =
+        |name: &str, title: &str, col: &str, axis: &str, mut series: Vec<Series>, front: bool| {
+            if front {
+                let f = fronts(&series);
+                series.extend(f);
+            }
+            Panel {
                 name: name.into(),
                 title: title.into(),
-                xlabel: if log_y {
-                    "log10 size".into()
-                } else {
-                    xl.into()
-                },
-                ylabel: if log_y {
-                    "P(size)".into()
-                } else {
-                    "density".into()
-                },
+                xlabel: col.into(),
+                ylabel: "density".into(),
+                x_axis: axis.into(),
+                y_axis: "density".into(),
                 series,
-                log_y,
-            },
-        )?;
-    }
-    if let Some(loops) = o.records.first().and_then(|r| r.loops.as_ref()) {
-        let series = loops
+                scale: Some("ε_T".into()),
+                styles: if front {
+                    vec![("at T".into(), false), ("x_T = 2ε_T".into(), true)]
+                } else {
+                    Vec::new()
+                },
+                ..Default::default()
+            }
+        };
+    // The a priori Weibull law of the thresholds, drawn under the σ⁺ distributions as in the
+    // paper.
+    let (kappa, lambda) = (o.config.params.kappa, o.config.params.lambda);
+    let weibull = {
+        let xs: Vec<f64> = (0..=200).map(|k| k as f64 * 0.003).collect();
+        let ys = xs
             .iter()
-            .enumerate()
-            .map(|(a, l)| {
-                Series::line(
-                    amp_label(x[a]),
-                    l.points.iter().map(|p| p.0).collect(),
-                    l.points.iter().map(|p| p.1).collect(),
-                )
-                .colour(a)
+            .map(|&v| {
+                let u = v / lambda;
+                kappa / lambda * u.powf(kappa - 1.0) * (-u.powf(kappa)).exp()
             })
             .collect();
-        write_panel(
-            dir,
-            &Panel {
-                name: "fig4A_loop".into(),
-                title: "A: stress-strain loop from T (realization 0)".into(),
-                xlabel: "strain".into(),
-                ylabel: "Sigma".into(),
-                series,
-                log_y: false,
-            },
-        )?;
+        Series::line("Weibull", xs, ys).colour(0)
+    };
+    let mut d_series = vec![weibull.clone()];
+    d_series.extend(hs(
+        &|p| p.hist_t.as_ref().map(|h| h.sigma_plus.clone()),
+        "T",
+    ));
+    let mut d = dist(
+        "fig4D_sigma_plus",
+        "D: forward thresholds σ⁺ at T",
+        "sigma+",
+        "σ⁺",
+        d_series,
+        false,
+    );
+    d.styles = vec![("a priori Weibull (purple)".into(), false)];
+    let mut di_series = vec![weibull];
+    di_series.extend(hs(
+        &|p| p.hist_t.as_ref().map(|h| h.sigma_minus.clone()),
+        "T",
+    ));
+    let mut d_in = dist(
+        "fig4D_inset_sigma_minus",
+        "D inset: backward thresholds σ⁻ at T",
+        "sigma-",
+        "σ⁻",
+        di_series,
+        false,
+    );
+    d_in.styles = d.styles.clone();
+    let e = dist(
+        "fig4E_x_plus",
+        "E: forward strengths x⁺ at T",
+        "x+",
+        "x⁺",
+        hs(&|p| p.hist_t.as_ref().map(|h| h.x_plus.clone()), "T"),
+        true,
+    );
+    let e_in = dist(
+        "fig4E_inset_x_minus",
+        "E inset: backward strengths x⁻ at T",
+        "x-",
+        "x⁻",
+        hs(&|p| p.hist_t.as_ref().map(|h| h.x_minus.clone()), "T"),
+        true,
+    );
+    let mut f = dist(
+        "fig4F_x_minus_Tprime",
+        "F: backward strengths x⁻ at T′",
+        "x-",
+        "x⁻",
+        hs(&|p| p.hist_tp.as_ref().map(|h| h.x_minus.clone()), "T'"),
+        true,
+    );
+    let mut f_in = dist(
+        "fig4F_inset_x_plus_Tprime",
+        "F inset: forward strengths x⁺ at T′",
+        "x+",
+        "x⁺",
+        hs(&|p| p.hist_tp.as_ref().map(|h| h.x_plus.clone()), "T'"),
+        true,
+    );
+    for p in [&mut f, &mut f_in] {
+        p.styles[0].0 = "at T′".into();
     }
+    let aval = Panel {
+        name: "fig4_avalanches".into(),
+        title: "Avalanche sizes over one cycle at T".into(),
+        xlabel: "log10 size".into(),
+        ylabel: "P(size)".into(),
+        x_axis: "log₁₀ avalanche size (slips)".into(),
+        y_axis: "P(size)".into(),
+        series: shown
+            .iter()
+            .filter_map(|&a| {
+                o.pools[a].avalanches.as_ref().map(|s| {
+                    let d = s.density();
+                    Series::line(
+                        amp_label(x[a]),
+                        d.iter().map(|p| p.0.log10()).collect(),
+                        d.iter().map(|p| p.1).collect(),
+                    )
+                    .points()
+                    .value(x[a])
+                })
+            })
+            .collect(),
+        log_y: true,
+        scale: Some("ε_T".into()),
+        ..Default::default()
+    };
+    let a = o
+        .records
+        .first()
+        .and_then(|r| r.loops.as_ref())
+        .map(|loops| Panel {
+            name: "fig4A_loop".into(),
+            title: "A: stress–strain loop from T (realization 0)".into(),
+            xlabel: "strain".into(),
+            ylabel: "Sigma".into(),
+            x_axis: "ε".into(),
+            y_axis: "Σ".into(),
+            series: shown
+                .iter()
+                .filter_map(|&k| loops.get(k).map(|l| (k, l)))
+                .map(|(k, l)| {
+                    Series::line(
+                        amp_label(x[k]),
+                        l.points.iter().map(|p| p.0).collect(),
+                        l.points.iter().map(|p| p.1).collect(),
+                    )
+                    .value(x[k])
+                })
+                .collect(),
+            scale: Some("ε_T".into()),
+            ..Default::default()
+        });
+    for p in [&b, &c, &d, &d_in, &e, &e_in, &f, &f_in, &aval] {
+        write_panel(dir, p)?;
+    }
+    let mut grid: Vec<&Panel> = Vec::new();
+    if let Some(a) = &a {
+        write_panel(dir, a)?;
+        grid.push(a);
+    } else {
+        grid.push(&aval);
+    }
+    grid.extend([&b, &c, &d, &e, &f, &d_in, &e_in, &f_in]);
+    draw_grid_png(
+        &dir.join("fig4.png"),
+        "Fig. 4: training-induced anisotropy and parity (insets in the bottom row)",
+        &grid,
+        3,
+    )?;
     // The gap in x-[T] below x_T = 2 eps_T, and the parity x±[T] ~ x∓[T'].
     let gaps: Vec<Value> = o.pools.iter().enumerate().filter_map(|(a, p)| {
         let (t, tp) = (p.hist_t.as_ref()?, p.hist_tp.as_ref()?);
@@ -241,11 +318,6 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
         json!({"sigma_ini_mean": sigma_ini, "hardening_peak_eps_T": kpeak.map(|k| x[k]),
               "gap": gaps, "Sigma_T": st.iter().map(|m| m.mean).collect::<Vec<_>>()}),
     )
-}
-
-fn hist_series(name: String, h: &Histogram, k: usize, dashed: bool) -> Series {
-    let s = Series::line(name, h.centres(), h.density()).colour(k);
-    if dashed { s.dashed() } else { s }
 }
 
 fn mean_of(h: &Histogram) -> f64 {

@@ -9,9 +9,11 @@ use serde_json::{Value, json};
 use super::readouts::{
     PAR_T_IN, PAR_T_OUT, PAR_TP_IN, PAR_TP_OUT, dm_below, minima_json, readout_panel,
 };
+use super::summary::regime_bands;
 use super::{Figure, Outcome, WriteError, directional};
 use crate::ensemble::experiment::Needs;
 use crate::ensemble::stats::Moments;
+use crate::report::plot::draw_grid_png;
 use crate::report::{Panel, Series, write_panel};
 
 /// The figure.
@@ -30,37 +32,39 @@ fn needs() -> Needs {
     }
 }
 
+/// The training amplitudes of the paper's Fig. 5B and C.
+pub(super) const PAPER_BC: [f64; 5] = [0.02, 0.03, 0.04, 0.05, 0.06];
+/// Those of its Fig. 5E (the nearest of the grid is drawn).
+pub(super) const PAPER_E: [f64; 7] = [0.02, 0.03, 0.046, 0.06, 0.064, 0.07, 0.074];
+
 fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
-    write_panel(
-        dir,
-        &readout_panel(
-            o,
-            "fig5B_from_T",
-            "B: parallel read-outs from T (in: solid, out: dashed)",
-            &[(PAR_T_IN, false), (PAR_T_OUT, true)],
-            false,
-        ),
-    )?;
-    write_panel(
-        dir,
-        &readout_panel(
-            o,
-            "fig5C_from_Tprime",
-            "C: parallel read-outs from T' (in: solid, out: dashed)",
-            &[(PAR_TP_IN, false), (PAR_TP_OUT, true)],
-            false,
-        ),
-    )?;
-    write_panel(
-        dir,
-        &readout_panel(
-            o,
-            "fig5E_d_m",
-            "E: out-of-phase read-out from T, mid-cycle distance d_m(T,M)",
-            &[(PAR_T_OUT, false)],
-            true,
-        ),
-    )?;
+    let b = readout_panel(
+        o,
+        "fig5B_from_T",
+        "B: parallel read-outs from T",
+        &[(PAR_T_IN, false), (PAR_T_OUT, true)],
+        false,
+        &PAPER_BC,
+    );
+    let c = readout_panel(
+        o,
+        "fig5C_from_Tprime",
+        "C: parallel read-outs from T′",
+        &[(PAR_TP_IN, false), (PAR_TP_OUT, true)],
+        false,
+        &PAPER_BC,
+    );
+    let e = readout_panel(
+        o,
+        "fig5E_d_m",
+        "E: out of phase from T, mid-cycle distance",
+        &[(PAR_T_OUT, false)],
+        true,
+        &PAPER_E,
+    );
+    write_panel(dir, &b)?;
+    write_panel(dir, &c)?;
+    write_panel(dir, &e)?;
     let x = o.config.amps.clone();
     let na = x.len();
     type Get = fn(&crate::protocol::RpmDistances) -> f64;
@@ -96,16 +100,23 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
                 .colour(k),
         );
     }
-    write_panel(
-        dir,
-        &Panel {
-            name: "fig5D_rpm".into(),
-            title: "D: cycle widths, heights and return-point memory".into(),
-            xlabel: "eps_T".into(),
-            ylabel: "distance".into(),
-            series,
-            log_y: false,
-        },
+    let d = Panel {
+        name: "fig5D_rpm".into(),
+        title: "D: cycle widths, heights and return-point memory".into(),
+        xlabel: "eps_T".into(),
+        ylabel: "distance".into(),
+        x_axis: "ε_T".into(),
+        y_axis: "d".into(),
+        series,
+        bands: regime_bands(o),
+        ..Default::default()
+    };
+    write_panel(dir, &d)?;
+    draw_grid_png(
+        &dir.join("fig5.png"),
+        "Fig. 5: directional memory and return-point memory (solid: in phase, dashed: out of phase)",
+        &[&b, &c, &d, &e],
+        2,
     )?;
     Ok(
         json!({"rpm": js, "eps_T": x, "d_m_below_eps_T": dm_below(o, &PAR_T_OUT),

@@ -6,11 +6,12 @@ use std::path::Path;
 use serde_json::{Value, json};
 
 use super::readouts::{PAR_T_IN, PAR_T_OUT, readout_stats};
-use super::summary::amp_label;
+use super::summary::{amp_label, pick};
 use super::{Figure, Outcome, WriteError};
 use crate::ensemble::experiment::Needs;
 use crate::preisach::{Preisach, compare};
 use crate::protocol::Phase;
+use crate::report::plot::draw_grid_png;
 use crate::report::{Panel, Series, write_panel};
 
 /// The figure.
@@ -29,24 +30,22 @@ fn needs() -> Needs {
     }
 }
 
+/// The training amplitudes the paper draws in Fig. 6A (out of phase) and 6B (in phase).
+const PAPER_A: [f64; 6] = [0.028, 0.03, 0.038, 0.044, 0.054, 0.064];
+const PAPER_B: [f64; 5] = [0.028, 0.03, 0.038, 0.044, 0.05];
+
 fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
     let er = o.config.readout_amps.clone();
     let mut errors = Vec::new();
-    for (spec, tag, title) in [
-        (
-            PAR_T_OUT,
-            "A_out",
-            "A: out-of-phase read-out: simulation (solid), Preisach prediction (dashed)",
-        ),
-        (
-            PAR_T_IN,
-            "B_in",
-            "B: in-phase read-out: simulation (solid), Preisach prediction (dashed)",
-        ),
+    let mut panels = Vec::new();
+    for (spec, tag, title, shown) in [
+        (PAR_T_OUT, "A_out", "A: out-of-phase read-out", &PAPER_A[..]),
+        (PAR_T_IN, "B_in", "B: in-phase read-out", &PAPER_B[..]),
     ] {
         let Some(st) = readout_stats(o, &spec) else {
             continue;
         };
+        let drawn = pick(&o.config.amps, shown, 0.0015);
         let mut series = Vec::new();
         for (a, (d, _)) in st.iter().enumerate() {
             let Some(h) = o.pools[a].hist_t.as_ref() else {
@@ -57,29 +56,45 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
             let pred: Vec<f64> = er.iter().map(|&e| p.d_st(e, spec.phase)).collect();
             let sim: Vec<f64> = d.iter().map(|m| m.mean).collect();
             errors.push(compare(et, spec.phase, &er, &sim, &pred));
+            if !drawn.contains(&a) {
+                continue;
+            }
             series.push(
                 Series::line(format!("{} sim", amp_label(et)), er.clone(), sim)
                     .with_err(d.iter().map(|m| m.sem).collect())
-                    .colour(a),
+                    .value(et),
             );
             series.push(
                 Series::line(format!("{} Preisach", amp_label(et)), er.clone(), pred)
                     .dashed()
-                    .colour(a),
+                    .value(et),
             );
         }
-        write_panel(
-            dir,
-            &Panel {
-                name: format!("fig6{tag}"),
-                title: title.into(),
-                xlabel: "eps_R".into(),
-                ylabel: "d_st".into(),
-                series,
-                log_y: false,
-            },
-        )?;
+        let p = Panel {
+            name: format!("fig6{tag}"),
+            title: title.into(),
+            xlabel: "eps_R".into(),
+            ylabel: "d_st".into(),
+            x_axis: "ε_R".into(),
+            y_axis: "d_st(R, T)".into(),
+            series,
+            scale: Some("ε_T".into()),
+            styles: vec![
+                ("simulation".into(), false),
+                ("Preisach prediction".into(), true),
+            ],
+            ..Default::default()
+        };
+        write_panel(dir, &p)?;
+        panels.push(p);
     }
+    let refs: Vec<&Panel> = panels.iter().collect();
+    draw_grid_png(
+        &dir.join("fig6.png"),
+        "Fig. 6: Preisach-like prediction from x⁺[T] against simulation (parallel read-outs)",
+        &refs,
+        2,
+    )?;
     let by = |ph: Phase, below: bool| -> Vec<f64> {
         errors
             .iter()
@@ -99,23 +114,26 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
             title: "RMS error of the Preisach prediction".into(),
             xlabel: "eps_T".into(),
             ylabel: "rms error".into(),
+            x_axis: "ε_T".into(),
+            y_axis: "RMS error of the prediction".into(),
             series: vec![
-                Series::line("out, all eps_R", x.clone(), by(Phase::Out, false))
+                Series::line("out, all ε_R", x.clone(), by(Phase::Out, false))
                     .points()
                     .colour(0),
-                Series::line("out, eps_R <= eps_T", x.clone(), by(Phase::Out, true))
+                Series::line("out, ε_R ≤ ε_T", x.clone(), by(Phase::Out, true))
                     .points()
                     .dashed()
                     .colour(0),
-                Series::line("in, all eps_R", x.clone(), by(Phase::In, false))
+                Series::line("in, all ε_R", x.clone(), by(Phase::In, false))
                     .points()
                     .colour(3),
-                Series::line("in, eps_R <= eps_T", x.clone(), by(Phase::In, true))
+                Series::line("in, ε_R ≤ ε_T", x.clone(), by(Phase::In, true))
                     .points()
                     .dashed()
                     .colour(3),
             ],
             log_y: false,
+            ..Default::default()
         },
     )?;
     Ok(json!({"preisach_error": errors}))

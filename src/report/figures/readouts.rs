@@ -3,7 +3,7 @@
 
 use serde_json::{Value, json};
 
-use super::summary::amp_label;
+use super::summary::{amp_label, pick};
 use crate::ensemble::experiment::{Outcome, ReadoutSpec, Start};
 use crate::ensemble::stats::{Moments, readout_minimum};
 use crate::protocol::{Phase, ReadoutKind};
@@ -51,48 +51,67 @@ pub(super) fn readout_stats(
     )
 }
 
-/// One panel of read-out curves: d_st (or d_m when `mid`) against ε_R, one series per ε_T and
-/// read-out (dashed when asked).
+/// One panel of read-out curves: d_st (or d_m when `mid`) against ε_R, one series per ε_T of
+/// `only` (every ε_T when empty) and read-out (dashed when asked), coloured on an ε_T scale with
+/// the point ε_R = ε_T of the solid curves marked, as in the paper's Fig. 2.
 pub(super) fn readout_panel(
     o: &Outcome,
     name: &str,
     title: &str,
     specs: &[(ReadoutSpec, bool)],
     mid: bool,
+    only: &[f64],
 ) -> Panel {
     let er = o.config.readout_amps.clone();
+    let keep = pick(&o.config.amps, only, 0.0015);
     let mut series = Vec::new();
+    let mut styles = Vec::new();
     for (spec, dashed) in specs {
         let Some(st) = readout_stats(o, spec) else {
             continue;
         };
-        for (a, (dst, dm)) in st.iter().enumerate() {
+        let tag = match (spec.phase, mid) {
+            (_, true) => "d_m",
+            (Phase::In, _) => "in",
+            (Phase::Out, _) => "out",
+        };
+        let style = match spec.phase {
+            Phase::In => "in phase",
+            Phase::Out => "out of phase",
+        };
+        if !styles.iter().any(|(l, _): &(String, bool)| l == style) {
+            styles.push((style.to_string(), *dashed));
+        }
+        for &a in &keep {
+            let (dst, dm) = &st[a];
             let m = if mid { dm } else { dst };
-            let tag = match (spec.phase, mid) {
-                (_, true) => "d_m",
-                (Phase::In, _) => "in",
-                (Phase::Out, _) => "out",
-            };
-            let mut s = Series::line(
-                format!("{} {tag}", amp_label(o.config.amps[a])),
-                er.clone(),
-                m.iter().map(|x| x.mean).collect(),
-            )
-            .with_err(m.iter().map(|x| x.sem).collect())
-            .colour(a);
+            let et = o.config.amps[a];
+            let y: Vec<f64> = m.iter().map(|x| x.mean).collect();
+            let mut s = Series::line(format!("{} {tag}", amp_label(et)), er.clone(), y.clone())
+                .with_err(m.iter().map(|x| x.sem).collect())
+                .value(et);
             if *dashed {
                 s = s.dashed();
+            } else if let Some(j) = er.iter().position(|&e| (e - et).abs() < 1e-9) {
+                s = s.mark(et, y[j]);
             }
             series.push(s);
         }
+    }
+    if styles.len() < 2 {
+        styles.clear();
     }
     Panel {
         name: name.into(),
         title: title.into(),
         xlabel: "eps_R".into(),
         ylabel: if mid { "d_m" } else { "d_st" }.into(),
+        x_axis: "ε_R".into(),
+        y_axis: if mid { "d_m(T, M)" } else { "d_st(R, T)" }.into(),
         series,
-        log_y: false,
+        scale: Some("ε_T".into()),
+        styles,
+        ..Default::default()
     }
 }
 

@@ -6,6 +6,7 @@ use serde_json::{Value, json};
 
 use super::fig3::variance;
 use super::readouts::PAR_T_IN;
+use super::summary::regime_bands;
 use super::{Figure, Outcome, WriteError, full_range};
 use crate::ensemble::experiment::Needs;
 use crate::report::{Panel, Series, write_panel};
@@ -35,11 +36,14 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
         dir,
         &Panel {
             name: "s1_vmax".into(),
-            title: "S1: maximum read-out variance V_max(eps_T)".into(),
+            title: "Fig. S1: maximum read-out variance".into(),
             xlabel: "eps_T".into(),
             ylabel: "V_max".into(),
-            series: vec![Series::line("V_max", o.config.amps.clone(), vmax.clone()).points()],
-            log_y: false,
+            x_axis: "ε_T".into(),
+            y_axis: "V_max(ε_T)".into(),
+            series: vec![Series::line("", o.config.amps.clone(), vmax.clone()).points()],
+            bands: regime_bands(o),
+            ..Default::default()
         },
     )?;
     let k = (0..vmax.len()).max_by(|&a, &b| vmax[a].total_cmp(&vmax[b]));

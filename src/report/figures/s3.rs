@@ -5,6 +5,7 @@ use std::path::Path;
 
 use serde_json::{Value, json};
 
+use super::fig5::PAPER_BC;
 use super::readouts::{PAR_TT_IN, PAR_TT_OUT, minima_json, readout_panel};
 use super::{Figure, Outcome, WriteError, directional};
 use crate::ensemble::experiment::Needs;
@@ -31,9 +32,10 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
         &readout_panel(
             o,
             "s3_from_Ttilde",
-            "Parallel read-outs from T~ (in: solid, out: dashed)",
+            "Fig. S3: parallel read-outs from T~ (solid: in phase, dashed: out of phase)",
             &[(PAR_TT_IN, false), (PAR_TT_OUT, true)],
             false,
+            &PAPER_BC,
         ),
     )?;
     Ok(json!({"readout_minima": minima_json(o, &[PAR_TT_IN, PAR_TT_OUT])}))

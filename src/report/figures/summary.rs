@@ -13,6 +13,71 @@ pub(super) fn amp_label(e: f64) -> String {
     format!("εT={e}")
 }
 
+/// The indices of the training amplitudes nearest to each of `wanted` (within `tol`; each
+/// amplitude once, in grid order). Empty `wanted`: every amplitude.
+pub(super) fn pick(amps: &[f64], wanted: &[f64], tol: f64) -> Vec<usize> {
+    if wanted.is_empty() {
+        return (0..amps.len()).collect();
+    }
+    let mut out: Vec<usize> = wanted
+        .iter()
+        .filter_map(|&w| {
+            (0..amps.len())
+                .filter(|&a| (amps[a] - w).abs() <= tol + 1e-12)
+                .min_by(|&a, &b| (amps[a] - w).abs().total_cmp(&(amps[b] - w).abs()))
+        })
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+/// The paper's background colours of the regimes along ε_T (Fig. 2): dark green while every
+/// realization locks into a monoperiodic cycle, light green while every one finds a cycle, orange
+/// up to ε_irr, grey beyond. Boundaries sit halfway between grid amplitudes.
+pub(super) fn regime_bands(o: &Outcome) -> Vec<crate::report::plot::Band> {
+    use crate::report::plot::Band;
+    let x = &o.config.amps;
+    if x.is_empty() {
+        return Vec::new();
+    }
+    let r = regimes(o);
+    let run = |ok: &dyn Fn(usize) -> bool| (0..x.len()).take_while(|&a| ok(a)).last();
+    let edge = |k: Option<usize>| -> f64 {
+        match k {
+            None => x[0],
+            Some(k) if k + 1 < x.len() => 0.5 * (x[k] + x[k + 1]),
+            Some(k) => x[k],
+        }
+    };
+    let mono = edge(run(&|a| r.period1[a] == 1.0));
+    let cyclic = edge(run(&|a| r.cycle[a] == 1.0)).max(mono);
+    let irr = transitions(o).1.value.unwrap_or(x[x.len() - 1]).max(cyclic);
+    let (lo, hi) = (x[0] - 1.0, x[x.len() - 1] + 1.0);
+    vec![
+        Band {
+            from: lo,
+            to: mono,
+            rgb: (0, 110, 40),
+        },
+        Band {
+            from: mono,
+            to: cyclic,
+            rgb: (120, 200, 80),
+        },
+        Band {
+            from: cyclic,
+            to: irr,
+            rgb: (245, 150, 20),
+        },
+        Band {
+            from: irr,
+            to: hi,
+            rgb: (140, 140, 140),
+        },
+    ]
+}
+
 /// Fractions of realizations per class at each amplitude.
 pub(super) struct Regimes {
     pub(super) elastic: Vec<f64>,
