@@ -8,7 +8,7 @@
 
 use std::time::{Duration, Instant};
 
-use qmep::model::{ModelParams, NoObserver, Preparation};
+use qmep::model::{NoObserver, Preparation};
 use qmep::protocol::{Phase, full_cycle};
 use qmep::scenario::{Protocol, Session, Setup, Step};
 use qmep::tui::theme::Theme;
@@ -21,7 +21,8 @@ fn main() {
     let n: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(32);
     let cycles: u32 = args.next().and_then(|s| s.parse().ok()).unwrap_or(20);
     let setup = Setup {
-        params: ModelParams::with_size(n),
+        // The `physical` preset, the model the README's overhead was measured on.
+        params: qmep::model::Preset::Physical.params(n),
         seed: 1,
         preparation: Preparation::POORLY_AGED,
         protocol: Protocol {

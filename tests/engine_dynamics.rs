@@ -1,4 +1,8 @@
 //! The engine against a from-scratch reference, and its exactness over long runs.
+//!
+//! These check the engine, not the paper's numbers, so they run on the `physical` preset
+//! (kernel strength 1), whose propagator the reference values and hard cases were chosen for; the
+//! truncated propagator loops at the paper preset's strength (docs/model.md §3.6).
 
 use qmep::model::*;
 
@@ -92,7 +96,7 @@ fn matches_reference_dynamics_on_small_lattices() {
         (8, 5, Preparation::POORLY_AGED, Some(2.0)),
         (11, 6, Preparation::POORLY_AGED, Some(3.5)),
     ] {
-        let mut p = ModelParams::with_size(n);
+        let mut p = Preset::Physical.params(n);
         p.kernel.cutoff = cutoff;
         let (mut lat, _) = build(p, seed, prep).unwrap();
         let mut reference = Reference {
@@ -116,7 +120,7 @@ fn matches_reference_dynamics_on_small_lattices() {
 fn a_million_slips_stay_exact() {
     // 10⁴ cycles at an amplitude with plastic activity, plus monotonic excursions in between:
     // the maintained field must equal the from-scratch evaluation bit for bit.
-    let (mut lat, _) = build(ModelParams::default(), 7, Preparation::POORLY_AGED).unwrap();
+    let (mut lat, _) = build(Preset::Physical.params(16), 7, Preparation::POORLY_AGED).unwrap();
     let amp = lat.strain_target(0.07).unwrap();
     let mut cycles = 0;
     while lat.slips() < 1_000_000 || cycles < 10_000 {
@@ -139,7 +143,7 @@ fn a_million_slips_stay_exact() {
 
 #[test]
 fn a_slip_and_its_reverse_cancel_exactly() {
-    let (mut lat, _) = build(ModelParams::with_size(16), 3, Preparation::POORLY_AGED).unwrap();
+    let (mut lat, _) = build(Preset::Physical.params(16), 3, Preparation::POORLY_AGED).unwrap();
     let before: Vec<f64> = lat.stresses();
     let h = lat.hash();
     let s = lat.macro_stress();
@@ -157,7 +161,8 @@ fn a_slip_and_its_reverse_cancel_exactly() {
 #[test]
 fn same_seed_same_history_and_replicas_agree() {
     let run = |seed| {
-        let (mut lat, _) = build(ModelParams::default(), seed, Preparation::POORLY_AGED).unwrap();
+        let (mut lat, _) =
+            build(Preset::Physical.params(16), seed, Preparation::POORLY_AGED).unwrap();
         let mut rec = Recorder::default();
         for _ in 0..20 {
             lat.drive_to(0.05, &mut rec).unwrap();
@@ -170,7 +175,7 @@ fn same_seed_same_history_and_replicas_agree() {
     assert_eq!(a, run(11));
     assert_ne!(a.1, run(12).1);
     // A clone taken mid-way evolves exactly like the original.
-    let (mut lat, _) = build(ModelParams::default(), 11, Preparation::POORLY_AGED).unwrap();
+    let (mut lat, _) = build(Preset::Physical.params(16), 11, Preparation::POORLY_AGED).unwrap();
     lat.drive_to(0.05, &mut NoObserver).unwrap();
     let mut replica = lat.clone();
     for l in [&mut lat, &mut replica] {
@@ -184,7 +189,7 @@ fn same_seed_same_history_and_replicas_agree() {
 #[test]
 fn works_at_every_size_including_odd_ones() {
     for n in [4, 5, 7, 16, 17, 32, 33, 64, 65, 128] {
-        let (mut lat, _) = build(ModelParams::with_size(n), 5, Preparation::POORLY_AGED).unwrap();
+        let (mut lat, _) = build(Preset::Physical.params(n), 5, Preparation::POORLY_AGED).unwrap();
         let mut rec = Recorder::default();
         lat.drive_to(0.06, &mut rec).unwrap();
         lat.drive_to(-0.06, &mut rec).unwrap();
@@ -199,7 +204,7 @@ fn works_at_every_size_including_odd_ones() {
 
 #[test]
 fn events_describe_the_slips() {
-    let (mut lat, _) = build(ModelParams::default(), 9, Preparation::POORLY_AGED).unwrap();
+    let (mut lat, _) = build(Preset::Physical.params(16), 9, Preparation::POORLY_AGED).unwrap();
     let mut rec = Recorder::default();
     lat.drive_to(0.1, &mut rec).unwrap();
     let g0 = lat.physics().kernel().self_term();
@@ -216,7 +221,7 @@ fn events_describe_the_slips() {
 
 #[test]
 fn preparation_reproduces_sigma_ini() {
-    let phys = Physics::new(ModelParams::default()).unwrap();
+    let phys = Physics::new(Preset::Physical.params(16)).unwrap();
     let mean = |prep| {
         (0..20)
             .map(|s| prepare(&phys, s, prep).unwrap().1.sigma_ini)
@@ -238,7 +243,7 @@ fn preparation_reproduces_sigma_ini() {
 
 #[test]
 fn the_cutoff_approximation_is_exact_in_its_own_terms() {
-    let mut p = ModelParams::with_size(32);
+    let mut p = Preset::Physical.params(32);
     p.kernel.cutoff = Some(4.0);
     let (mut lat, _) = build(p, 2, Preparation::POORLY_AGED).unwrap();
     for _ in 0..200 {
@@ -249,7 +254,7 @@ fn the_cutoff_approximation_is_exact_in_its_own_terms() {
     assert!(lat.slips() > 10_000);
     assert!(lat.recompute().unwrap());
     // A cutoff beyond half the lattice is the exact kernel.
-    let mut q = ModelParams::with_size(16);
+    let mut q = Preset::Physical.params(16);
     q.kernel.cutoff = Some(8.0);
     assert!(Physics::new(q).unwrap().local().is_none());
 }

@@ -1,5 +1,9 @@
 //! Numerical stability on hard cases: exact ties, near-ties, and very long runs that must find
 //! the same limit cycle as a fresh run from the same state.
+//!
+//! These check the engine, not the paper's numbers, so they run on the `physical` preset
+//! (kernel strength 1), whose propagator the reference values and hard cases were chosen for; the
+//! truncated propagator loops at the paper preset's strength (docs/model.md §3.6).
 
 use qmep::model::fixed::Scale;
 use qmep::model::*;
@@ -7,7 +11,7 @@ use qmep::protocol::{CycleClass, train};
 
 /// A fresh 8×8 glass whose ℓ = 0 thresholds are set by hand (others stay random).
 fn crafted(thresholds: &[(f64, f64)]) -> Lattice {
-    let (mut lat, _) = build(ModelParams::with_size(8), 1, Preparation::Fresh).unwrap();
+    let (mut lat, _) = build(Preset::Physical.params(8), 1, Preparation::Fresh).unwrap();
     let sc = lat.scale();
     let fixed: Vec<(i64, i64)> = thresholds
         .iter()
@@ -58,7 +62,7 @@ fn a_long_run_finds_the_same_cycle_as_a_fresh_run_from_its_state() {
     // 10⁴ cycles at an amplitude near ε_irr; restart from the final T-state in a new lattice
     // (same seed and preparation, configuration set from scratch): the limit cycle must be
     // found at once with the same period and the same slips.
-    let phys = Physics::new(ModelParams::default()).unwrap();
+    let phys = Physics::new(Preset::Physical.params(16)).unwrap();
     let mut found = 0;
     for seed in 0..6 {
         let (mut lat, _) = prepare(&phys, seed, Preparation::POORLY_AGED).unwrap();
@@ -91,7 +95,7 @@ fn approximations_stay_stable_on_the_hard_cases() {
     // The truncated propagator at the hard settings: it either works or stops with a typed
     // error; it never hangs or panics. Which of the two is recorded by the assertion.
     for (kappa, eta) in [(0.5, 1.0), (10.0, 1.0), (2.0, 1.0)] {
-        let mut p = ModelParams::with_size(32);
+        let mut p = Preset::Physical.params(32);
         p.kappa = kappa;
         p.eta = eta;
         p.kernel.cutoff = Some(4.0);
@@ -103,7 +107,7 @@ fn approximations_stay_stable_on_the_hard_cases() {
         }
         assert!(lat.recompute().unwrap(), "κ={kappa}");
     }
-    let mut p = ModelParams::with_size(32);
+    let mut p = Preset::Physical.params(32);
     p.eta = 5.0;
     p.kernel.cutoff = Some(4.0);
     let (mut lat, _) = build(p, 2, Preparation::POORLY_AGED).unwrap();

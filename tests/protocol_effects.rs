@@ -1,11 +1,13 @@
 //! The paper's effects, as tests on small ensembles (issue 3, item 9). Each runs the real
-//! protocols on 16×16 poorly aged glasses with few realizations and a short training budget, so
-//! tolerances are loose but every assertion is a physical statement.
+//! protocols on 16×16 poorly aged glasses of the `physical` preset, the model they were written
+//! for, with few realizations and a short training budget, so tolerances are loose but every
+//! assertion is a physical statement. The paper preset's versions of these effects are the
+//! figures compared in docs/paper-comparison.md.
 
 use qmep::ensemble::Shard;
 use qmep::ensemble::experiment::{Config, Needs, Outcome, ReadoutSpec, Start, run_experiment};
 use qmep::ensemble::stats::{Moments, readout_minimum};
-use qmep::model::{ModelParams, Preparation};
+use qmep::model::{Preparation, Preset};
 use qmep::protocol::{Phase, ReadoutKind};
 
 fn spec(from: Start, phase: Phase) -> ReadoutSpec {
@@ -18,7 +20,7 @@ fn spec(from: Start, phase: Phase) -> ReadoutSpec {
 
 fn experiment(amps: Vec<f64>, realizations: usize, cycles: usize, needs: Needs) -> Outcome {
     let cfg = Config {
-        params: ModelParams::with_size(16),
+        params: Preset::Physical.params(16), // the model these were written for (docs/model.md §13.1)
         prep: Preparation::POORLY_AGED,
         seed: 99,
         realizations,

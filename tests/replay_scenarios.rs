@@ -3,6 +3,8 @@
 
 use std::path::Path;
 
+use qmep::model::{NoObserver, Preset, build};
+use qmep::protocol::{CycleClass, train};
 use qmep::scenario::{CycleState, Scenario, Session, replay};
 
 #[test]
@@ -41,7 +43,6 @@ fn run(name: &str) -> Session {
 
 #[test]
 fn the_stories_show_what_their_captions_say() {
-    use qmep::protocol::CycleClass;
     let first = run("01-first-plastic-event.ron");
     assert!(first.avalanches().len() >= 4);
     assert_eq!(first.quarter(), 1, "ends at +ε_T");
@@ -82,8 +83,8 @@ fn the_stories_show_what_their_captions_say() {
     let am = run("06-amplitude-memory.ron");
     let pts = &am.readouts()[0].points;
     let at = |e: f64| pts.iter().find(|p| (p.0 - e).abs() < 1e-9).unwrap().1;
-    assert_eq!(at(0.04), 0.0);
-    assert!(at(0.045) > 0.0 && at(0.06) > at(0.045));
+    assert_eq!(at(0.03), 0.0);
+    assert!(at(0.035) > 0.0 && at(0.05) > at(0.035));
 
     // Directional memory: in phase from T dips at ε_T, in phase from T′ does not, out of
     // phase from T′ does.
@@ -98,7 +99,34 @@ fn the_stories_show_what_their_captions_say() {
             .unwrap()
             .1
     };
-    assert_eq!(d_at(0, 0.04), 0.0);
-    assert!(d_at(1, 0.04) > 0.0);
-    assert_eq!(d_at(2, 0.04), 0.0);
+    assert_eq!(d_at(0, 0.03), 0.0);
+    assert!(d_at(1, 0.03) > 0.0);
+    assert_eq!(d_at(2, 0.03), 0.0);
+}
+
+#[test]
+fn the_scenarios_run_the_default_model() {
+    // What the captions say about the physics (ε_hys, ε_irr, which regime an amplitude is in)
+    // is a statement about the default preset, so every shipped scenario must use it.
+    for entry in std::fs::read_dir("scenarios").unwrap() {
+        let path = entry.unwrap().path();
+        let sc = Scenario::load(&path).unwrap();
+        assert_eq!(
+            Preset::matching(&sc.params, &sc.preparation),
+            Some(Preset::default()),
+            "{}",
+            path.display()
+        );
+    }
+}
+
+#[test]
+fn the_irreversible_tour_finds_no_cycle_within_the_papers_budget() {
+    // Tour 05 says "beyond ε_irr": its glass must not reach a limit cycle within 𝒩_T = 10⁴
+    // cycles either, not only within the tour's 40 (the paper's definition of irreversible).
+    let sc = Scenario::load(Path::new("scenarios/05-irreversibility.ron")).unwrap();
+    let (mut lat, _) = build(sc.params, sc.seed, sc.preparation).unwrap();
+    let out = train(&mut lat, sc.protocol.amplitude, 10_000, &mut NoObserver).unwrap();
+    assert_eq!(out.limit.class, CycleClass::None, "{:?}", out.limit);
+    assert_eq!(out.cycles_run, 10_000);
 }

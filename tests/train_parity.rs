@@ -37,7 +37,8 @@ fn explorer_training_equals_qmep_train() {
         let mut s = Session::new(Setup {
             params: ModelParams::with_size(size),
             seed,
-            preparation: Preparation::POORLY_AGED,
+            // The preparation `qmep train` uses when given none: the default preset's.
+            preparation: Preparation::default(),
             protocol: Protocol {
                 amplitude: amp,
                 max_cycles: cycles as u32,

@@ -4,14 +4,14 @@
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 
-use qmep::model::{ModelParams, Preparation};
+use qmep::model::{Preparation, Preset};
 use qmep::scenario::{Protocol, Session, Setup, Step};
 use qmep::tui::theme::{ColorMode, Theme};
 use qmep::tui::{Action, App, Field, Keymap, View};
 
 fn app(n: usize) -> App {
     let setup = Setup {
-        params: ModelParams::with_size(n),
+        params: Preset::Physical.params(n), // the model these were written for (docs/model.md §13.1)
         seed: 7,
         preparation: Preparation::POORLY_AGED,
         protocol: Protocol {

@@ -2,14 +2,14 @@
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
-use qmep::model::{ModelParams, Preparation};
+use qmep::model::{Preparation, Preset};
 use qmep::scenario::{Protocol, Scenario, Session, Setup, Step};
 use qmep::tui::theme::Theme;
 use qmep::tui::{Action, App, Context, Field, Keymap, View};
 
 fn app() -> App {
     let setup = Setup {
-        params: ModelParams::with_size(8),
+        params: Preset::Physical.params(8), // the model these were written for (docs/model.md §13.1)
         seed: 7,
         preparation: Preparation::POORLY_AGED,
         protocol: Protocol {

@@ -217,7 +217,9 @@ pub fn run(
     variants: &[Variant],
     progress: &dyn Progress,
 ) -> Result<AccuracyReport, RunError> {
-    let base = ModelParams::with_size(spec.size);
+    // The model the README's tables were measured on (with Preparation::POORLY_AGED below): the
+    // `physical` preset, whatever the default, so the published numbers stay reproducible.
+    let base = crate::model::Preset::Physical.params(spec.size);
     let t = Instant::now();
     let reference = run_experiment(
         &config(spec, base, spec.realizations, spec.cycles, true),

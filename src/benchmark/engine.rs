@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use serde::Serialize;
 
 use crate::model::pass::Isa;
-use crate::model::{ModelError, ModelParams, NoObserver, Physics, Preparation, prepare};
+use crate::model::{ModelError, NoObserver, Physics, Preparation, prepare};
 
 /// The loading protocol of one measurement.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -67,7 +67,9 @@ pub fn measure(
     isa: Isa,
     lazy_trail: bool,
 ) -> Result<EngineRow, ModelError> {
-    let params = ModelParams::with_size(size);
+    // The `physical` preset (with its Preparation::POORLY_AGED below), the model the README's
+    // speeds were measured on, whatever the default.
+    let params = crate::model::Preset::Physical.params(size);
     let phys = Physics::with_pass(params, isa, lazy_trail)?;
     // Machines are shared: the work is cut into trials and the fastest trial is reported (the
     // totals are kept too), as with the bare-pass benchmark.

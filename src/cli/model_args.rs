@@ -16,8 +16,8 @@ use crate::model::{
 /// The model and preparation flags.
 #[derive(Debug, Clone, Args)]
 pub struct ModelArgs {
-    /// Model preset: paper or physical (docs/model.md §13). It sets the kernel strength and the
-    /// preparation; --strength and --prep override them.
+    /// Model preset: paper (the default) or physical (docs/model.md §13). It sets the kernel
+    /// strength and the preparation; --strength and --prep override them.
     #[arg(long)]
     pub preset: Option<String>,
     /// Lattice side N (N×N cells), 4 to 1024.

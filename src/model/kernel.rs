@@ -245,8 +245,17 @@ fn fft_2d(data: &mut [Complex64], n: usize, inverse: bool) {
 mod tests {
     use super::*;
 
+    /// The physical (a = 1) continuum kernel the tabulated values are of, whatever the default
+    /// preset's strength.
+    fn physical() -> KernelParams {
+        KernelParams {
+            strength: Strength::Physical,
+            ..Default::default()
+        }
+    }
+
     fn cont(n: usize) -> Kernel {
-        Kernel::new(n, &KernelParams::default())
+        Kernel::new(n, &physical())
     }
 
     #[test]
@@ -265,7 +274,7 @@ mod tests {
                 n,
                 &KernelParams {
                     discretization: d,
-                    ..Default::default()
+                    ..physical()
                 },
             );
             assert!(
@@ -356,7 +365,7 @@ mod tests {
             16,
             &KernelParams {
                 bulk: Bulk::Ratio(1.0),
-                ..Default::default()
+                ..physical()
             },
         );
         // q ≠ 0 part halves at K = μ; the q = 0 part (−2/N² everywhere) stays.

@@ -19,11 +19,13 @@ use super::prepare::Preparation;
 pub enum Preset {
     /// Calibrated jointly on the paper's three numbers (σ_ini, ε_hys, ε_irr at 16 × 16,
     /// 𝒩_T = 10⁴; docs/calibration.md): kernel strength a = 1.65 and 1.5 aging sweeps of which
-    /// half make no slip.
+    /// half make no slip. The default: it is the model whose σ_ini, ε_hys and ε_irr are the
+    /// paper's (docs/calibration.md, 200 realizations).
+    #[default]
     Paper,
     /// The physical kernel (a = 1) and 1.2 aging sweeps, all of them slips: close to the paper's
-    /// σ_ini and ε_hys but reversible far beyond its ε_irr. The default.
-    #[default]
+    /// σ_ini and ε_hys but reversible far beyond its ε_irr (ε_irr ≈ 0.11 against 0.0689).
+    /// The default before the paper preset was calibrated.
     Physical,
 }
 

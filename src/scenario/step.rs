@@ -134,7 +134,9 @@ pub struct Protocol {
 impl Default for Protocol {
     fn default() -> Self {
         Protocol {
-            amplitude: 0.04,
+            // Between ε_hys and ε_irr of the default model at the explorer's 32 × 32, so that
+            // training finds a plastic limit cycle (at 0.04 none is found within 2000 cycles).
+            amplitude: 0.03,
             phase: 1,
             readout_max: 0.08,
             readout_points: 16,

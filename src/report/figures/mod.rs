@@ -156,9 +156,16 @@ mod tests {
                 .unwrap()
                 .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
                 .collect();
+            // Every panel is a CSV with its PNG; the composite `{n}.png` (the paper's layout)
+            // has no CSV of its own.
             let csv = files.iter().filter(|f| f.ends_with(".csv")).count();
             let png = files.iter().filter(|f| f.ends_with(".png")).count();
-            assert!(csv >= 1 && csv == png, "{n}: {files:?}");
+            let composite = files.contains(&format!("{n}.png")) as usize;
+            assert!(csv >= 1 && csv + composite == png, "{n}: {files:?}");
+            for f in files.iter().filter(|f| f.ends_with(".csv")) {
+                let png = f.replace(".csv", ".png");
+                assert!(files.contains(&png), "{n}: {f} has no {png}");
+            }
             assert!(files.contains(&"summary.json".to_string()));
             for f in files.iter().filter(|f| f.ends_with(".csv")) {
                 let txt = std::fs::read_to_string(dir.join(f)).unwrap();

@@ -14,7 +14,7 @@ pub(super) fn amp_label(e: f64) -> String {
 }
 
 /// The indices of the training amplitudes nearest to each of `wanted` (within `tol`; each
-/// amplitude once, in grid order). Empty `wanted`: every amplitude.
+/// amplitude once, in grid order). Empty `wanted`, or none of them on the grid: every amplitude.
 pub(super) fn pick(amps: &[f64], wanted: &[f64], tol: f64) -> Vec<usize> {
     if wanted.is_empty() {
         return (0..amps.len()).collect();
@@ -29,6 +29,11 @@ pub(super) fn pick(amps: &[f64], wanted: &[f64], tol: f64) -> Vec<usize> {
         .collect();
     out.sort_unstable();
     out.dedup();
+    if out.is_empty() {
+        // None of the paper's amplitudes is on this grid (a quick or custom one): draw them all
+        // rather than an empty panel.
+        return (0..amps.len()).collect();
+    }
     out
 }
 
