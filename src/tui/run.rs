@@ -78,7 +78,7 @@ fn event_loop(mut terminal: DefaultTerminal, app: &mut App, fps: u32) -> Result<
             let done = terminal
                 .draw(|f| f.render_widget(&*app, f.area()))
                 .map_err(io)?;
-            app.last_screen = buffer_text(done.buffer);
+            app.last_screen = Some(done.buffer.clone());
             last_draw = Instant::now();
             dirty = false;
         }
@@ -115,6 +115,7 @@ pub fn handle(app: &mut App, ev: Event) -> bool {
     match ev {
         Event::Key(k) if k.kind == KeyEventKind::Press => {
             if app.prompt.is_some() {
+                let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
                 match k.code {
                     KeyCode::Esc => app.update(Action::Cancel),
                     KeyCode::Enter => {
@@ -123,37 +124,60 @@ pub fn handle(app: &mut App, ev: Event) -> bool {
                     KeyCode::Backspace => {
                         app.prompt_key(None, false, true);
                     }
-                    KeyCode::Char('c') if k.modifiers.contains(KeyModifiers::CONTROL) => {
-                        app.update(Action::Quit)
+                    KeyCode::Char('c') if ctrl => app.update(Action::Quit),
+                    KeyCode::Char('u') if ctrl => {
+                        if let Some(p) = &mut app.prompt {
+                            p.text.clear();
+                            p.error = None;
+                        }
                     }
                     KeyCode::Char(c) => {
                         app.prompt_key(Some(c), false, false);
                     }
-                    _ => {}
+                    _ => {
+                        if let Some(p) = &mut app.prompt {
+                            p.error = Some(
+                                "type the value, then enter; backspace deletes, esc cancels".into(),
+                            );
+                        }
+                    }
                 }
                 return true;
             }
-            match app.keymap.lookup(app.context(), k) {
-                Some(a) => app.update(a),
-                // A fast "Esc, key" arrives as Alt+key: treat it as the two keys it was.
-                None if k.modifiers.contains(KeyModifiers::ALT) => {
-                    app.update(Action::Cancel);
-                    let plain = KeyEvent::new(k.code, k.modifiers - KeyModifiers::ALT);
-                    if let Some(a) = app.keymap.lookup(app.context(), plain) {
-                        app.update(a);
-                    }
+            // A fast "Esc, key" arrives as Alt+key: unless Alt+key is bound, it is the two keys
+            // it was (checked before the context, which maps any key in the help to "close").
+            if k.modifiers.contains(KeyModifiers::ALT) && !app.keymap.is_bound(k) {
+                app.update(Action::Cancel);
+                let plain = KeyEvent::new(k.code, k.modifiers - KeyModifiers::ALT);
+                if let Some(a) = app.keymap.lookup(app.context(), plain) {
+                    app.update(a);
                 }
-                None => {}
+                return true;
+            }
+            if let Some(a) = app.keymap.lookup(app.context(), k) {
+                app.update(a);
             }
             true
         }
-        Event::Mouse(m) => {
-            if let MouseEventKind::Down(MouseButton::Left) = m.kind {
+        Event::Mouse(m) => match m.kind {
+            MouseEventKind::Down(MouseButton::Left) => {
                 app.update(Action::Click(m.column, m.row));
-                return true;
+                true
             }
-            false
-        }
+            MouseEventKind::ScrollUp | MouseEventKind::ScrollDown => {
+                let up = matches!(m.kind, MouseEventKind::ScrollUp);
+                let a = if app.help || app.picker.is_some() {
+                    Action::Scroll(if up { -3 } else { 3 })
+                } else if up {
+                    Action::ZoomIn
+                } else {
+                    Action::ZoomOut
+                };
+                app.update(a);
+                true
+            }
+            _ => false,
+        },
         Event::Resize(..) => true,
         _ => false,
     }
