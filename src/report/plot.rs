@@ -163,7 +163,7 @@ pub fn draw_png(path: &Path, panel: &Panel) -> Result<(), WriteError> {
     crate::io::write_atomic_file(path, |tmp| {
         let root = BitMapBackend::new(tmp, CELL).into_drawing_area();
         draw_on(&root, panel)
-            .and_then(|()| root.present().map_err(|e| e.to_string()))
+            .and_then(|()| root.present())
             .map_err(std::io::Error::other)
     })
 }
@@ -182,16 +182,15 @@ pub fn draw_grid_png(
     let head = 50;
     let size = (CELL.0 * cols as u32, CELL.1 * rows as u32 + head);
     crate::io::write_atomic_file(path, |tmp| {
-        let run = || -> Result<(), String> {
+        let run = || -> Result<(), DrawError> {
             let root = BitMapBackend::new(tmp, size).into_drawing_area();
-            root.fill(&WHITE).map_err(|e| e.to_string())?;
+            root.fill(&WHITE)?;
             let (top, body) = root.split_vertically(head);
-            top.titled(title, ("sans-serif", 30))
-                .map_err(|e| e.to_string())?;
+            top.titled(title, ("sans-serif", 30))?;
             for (cell, p) in body.split_evenly((rows, cols)).iter().zip(panels) {
                 draw_on(cell, p)?;
             }
-            root.present().map_err(|e| e.to_string())
+            root.present()
         };
         run().map_err(std::io::Error::other)
     })
@@ -215,8 +214,12 @@ fn scale_range(panel: &Panel) -> Option<(f64, f64)> {
 
 type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
 
-fn draw_on(area: &Area, panel: &Panel) -> Result<(), String> {
-    area.fill(&WHITE).map_err(|e| e.to_string())?;
+/// What plotters reports when drawing on a bitmap fails (a font, a coordinate, the PNG encoder);
+/// the PNG writers turn it into the I/O error of the file being written.
+type DrawError = DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>;
+
+fn draw_on(area: &Area, panel: &Panel) -> Result<(), DrawError> {
+    area.fill(&WHITE)?;
     let scale = scale_range(panel);
     let (plot_area, bar_area) = match scale {
         Some(_) => {
@@ -277,8 +280,7 @@ fn draw_on(area: &Area, panel: &Panel) -> Result<(), String> {
         .margin(15)
         .x_label_area_size(50)
         .y_label_area_size(75)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| e.to_string())?;
+        .build_cartesian_2d(x0..x1, y0..y1)?;
     chart
         .configure_mesh()
         .x_desc(x_title.as_str())
@@ -286,18 +288,15 @@ fn draw_on(area: &Area, panel: &Panel) -> Result<(), String> {
         .axis_desc_style(("sans-serif", 20))
         .label_style(("sans-serif", 15))
         .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(|e| e.to_string())?;
+        .draw()?;
     for b in &panel.bands {
         let (r, g, bl) = b.rgb;
         let (lo, hi) = (b.from.max(x0), b.to.min(x1));
         if hi > lo {
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(lo, y0), (hi, y1)],
-                    RGBColor(r, g, bl).mix(0.22).filled(),
-                )))
-                .map_err(|e| e.to_string())?;
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(lo, y0), (hi, y1)],
+                RGBColor(r, g, bl).mix(0.22).filled(),
+            )))?;
         }
     }
     let n = panel
@@ -325,13 +324,9 @@ fn draw_on(area: &Area, panel: &Panel) -> Result<(), String> {
                 .collect();
         let style = c.stroke_width(2);
         let anno = if s.dashed {
-            chart
-                .draw_series(DashedLineSeries::new(pts.clone(), 8, 5, style))
-                .map_err(|e| e.to_string())?
+            chart.draw_series(DashedLineSeries::new(pts.clone(), 8, 5, style))?
         } else {
-            chart
-                .draw_series(LineSeries::new(pts.clone(), style))
-                .map_err(|e| e.to_string())?
+            chart.draw_series(LineSeries::new(pts.clone(), style))?
         };
         if legend_by_series && !s.name.is_empty() {
             let dashed = s.dashed;
@@ -341,9 +336,7 @@ fn draw_on(area: &Area, panel: &Panel) -> Result<(), String> {
             });
         }
         if s.points {
-            chart
-                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
-                .map_err(|e| e.to_string())?;
+            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
         }
         if let (Some(e), false) = (&s.err, panel.log_y) {
             let bars: Vec<_> =
@@ -353,7 +346,7 @@ fn draw_on(area: &Area, panel: &Panel) -> Result<(), String> {
                     .filter(|((a, b), c)| a.is_finite() && b.is_finite() && c.is_finite())
                     .map(|((&a, &b), &ee)| PathElement::new(vec![(a, b - ee), (a, b + ee)], c))
                     .collect();
-            chart.draw_series(bars).map_err(|e| e.to_string())?;
+            chart.draw_series(bars)?;
         }
     }
     // Marks last, above every curve.
@@ -367,29 +360,24 @@ fn draw_on(area: &Area, panel: &Panel) -> Result<(), String> {
         if !(mx.is_finite() && my.is_finite()) {
             continue;
         }
-        chart
-            .draw_series(DashedLineSeries::new(
-                vec![(mx, y0), (mx, my)],
-                4,
-                4,
-                RGBColor(120, 120, 120).stroke_width(1),
-            ))
-            .map_err(|e| e.to_string())?;
-        chart
-            .draw_series(std::iter::once(Circle::new(
-                (mx, my),
-                5,
-                RGBColor(215, 25, 28).stroke_width(2),
-            )))
-            .map_err(|e| e.to_string())?;
+        chart.draw_series(DashedLineSeries::new(
+            vec![(mx, y0), (mx, my)],
+            4,
+            4,
+            RGBColor(120, 120, 120).stroke_width(1),
+        ))?;
+        chart.draw_series(std::iter::once(Circle::new(
+            (mx, my),
+            5,
+            RGBColor(215, 25, 28).stroke_width(2),
+        )))?;
     }
     if !legend_by_series {
         // One entry per line style, in black.
         for (label, dashed) in &panel.styles {
             let dashed = *dashed;
             chart
-                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
-                .map_err(|e| e.to_string())?
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
                 .label(label.as_str())
                 .legend(move |(x, y)| {
                     let seg = |a: i32, b: i32| {
@@ -415,8 +403,7 @@ fn draw_on(area: &Area, panel: &Panel) -> Result<(), String> {
             .border_style(BLACK)
             .label_font(("sans-serif", 15))
             .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(|e| e.to_string())?;
+            .draw()?;
     }
     if let (Some(bar), Some((lo, hi)), Some(label)) = (bar_area, scale, &panel.scale) {
         colour_bar(&bar, label, lo, hi)?;
@@ -425,7 +412,7 @@ fn draw_on(area: &Area, panel: &Panel) -> Result<(), String> {
 }
 
 /// A vertical colour bar from `lo` (bottom) to `hi` (top) with a title and five labelled ticks.
-fn colour_bar(area: &Area, label: &str, lo: f64, hi: f64) -> Result<(), String> {
+fn colour_bar(area: &Area, label: &str, lo: f64, hi: f64) -> Result<(), DrawError> {
     let (_, h) = area.dim_in_pixel();
     let (top, bottom) = (70i32, h as i32 - 70);
     let (left, right) = (12i32, 34i32);
@@ -433,31 +420,26 @@ fn colour_bar(area: &Area, label: &str, lo: f64, hi: f64) -> Result<(), String> 
         label.to_string(),
         (left - 4, top - 34),
         ("sans-serif", 20).into_font(),
-    ))
-    .map_err(|e| e.to_string())?;
+    ))?;
     let steps = (bottom - top).max(1);
     for k in 0..steps {
         let t = 1.0 - k as f64 / steps as f64;
         area.draw(&Rectangle::new(
             [(left, top + k), (right, top + k + 1)],
             on_scale(t).filled(),
-        ))
-        .map_err(|e| e.to_string())?;
+        ))?;
     }
-    area.draw(&Rectangle::new([(left, top), (right, bottom)], BLACK))
-        .map_err(|e| e.to_string())?;
+    area.draw(&Rectangle::new([(left, top), (right, bottom)], BLACK))?;
     for k in 0..5 {
         let t = k as f64 / 4.0;
         let v = lo + t * (hi - lo);
         let y = bottom - (t * (bottom - top) as f64).round() as i32;
-        area.draw(&PathElement::new(vec![(right, y), (right + 5, y)], BLACK))
-            .map_err(|e| e.to_string())?;
+        area.draw(&PathElement::new(vec![(right, y), (right + 5, y)], BLACK))?;
         area.draw(&Text::new(
             tick_label(v, hi - lo),
             (right + 8, y - 8),
             ("sans-serif", 15).into_font(),
-        ))
-        .map_err(|e| e.to_string())?;
+        ))?;
     }
     Ok(())
 }
