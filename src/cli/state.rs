@@ -121,7 +121,7 @@ fn build(args: &StateArgs) -> Result<StateFile, CliError> {
     let mut driver = CycleDriver::new(&lat, lat.scale().strain_to_fixed(a), Phase::In);
     let mut meter = Meter::unlimited().with_stop(interrupt.flag());
     let status = driver
-        .run_until(&mut lat, &mut visited, &mut meter, |d, _, _| {
+        .run_steps_until(&mut lat, &mut visited, &mut meter, |d, _, _| {
             d.cycles() >= cycles
         })
         .map_err(|e| {

@@ -10,7 +10,7 @@ use std::collections::HashMap;
 use super::scc::Components;
 use super::{Dir, Explorer, Graph, GraphError, Target};
 use crate::model::{Lattice, NoObserver};
-use crate::protocol::{Tick, Training, check_amplitude};
+use crate::protocol::{Step, Training, check_amplitude};
 
 /// Something a protocol can be walked on: a finished [`Graph`] (through [`Fixed`]) or an
 /// [`Explorer`], which computes the edges it is asked for.
@@ -224,8 +224,8 @@ pub fn simulate_training(
     let mut strobes = vec![l.configuration().to_vec()];
     let mut turning = Vec::new();
     let mut legs: Vec<Vec<i32>> = Vec::with_capacity(3);
-    while let Some(t) = training.tick(&mut l, &mut NoObserver)? {
-        if let Tick::LegEnd { quarter } = t {
+    while let Some(s) = training.step(&mut l, &mut NoObserver)? {
+        if let Step::LegEnd { quarter } = s {
             let c = l.configuration().to_vec();
             if quarter < 3 {
                 legs.push(c);

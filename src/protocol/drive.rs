@@ -116,6 +116,29 @@ impl Tick {
     }
 }
 
+/// What a light tick ([`CycleDriver::step`]) did: a [`Tick`] without the avalanche's details.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Step {
+    /// The strain reached the end of quarter `quarter` (as [`Tick::LegEnd`]).
+    LegEnd {
+        /// The quarter just completed.
+        quarter: u8,
+    },
+    /// A slip or a relaxation step: an avalanche began or went on ([`Tick::Triggered`],
+    /// [`Tick::Relaxed`]).
+    Avalanche {
+        /// Whether the lattice is stable again: the avalanche ended.
+        settled: bool,
+    },
+}
+
+impl Step {
+    /// Whether this step completed a whole cycle.
+    pub fn ends_cycle(self) -> bool {
+        self == Step::LegEnd { quarter: 3 }
+    }
+}
+
 /// An avalanche being relaxed.
 #[derive(Debug, Clone, Copy)]
 struct Open {
@@ -216,8 +239,41 @@ impl CycleDriver {
         }
     }
 
-    /// One tick on `lat`; every slip is reported to `obs`.
+    /// One tick on `lat`; every slip is reported to `obs`. The avalanches it reports carry the
+    /// macroscopic stress Σ before and after (an O(N²) sum each); a caller that never reads Σ
+    /// takes the same tick lighter with [`CycleDriver::step`].
     pub fn tick<O: Observer>(
+        &mut self,
+        lat: &mut Lattice,
+        obs: &mut O,
+    ) -> Result<Tick, ModelError> {
+        self.tick_as::<O, true>(lat, obs)
+    }
+
+    /// One tick on `lat`, exactly as [`CycleDriver::tick`] (the same engine calls, so the same
+    /// lattice afterwards), but without measuring Σ: it says only whether a leg ended. This is
+    /// the tick of headless training, read-outs and the other drives that never show a stress;
+    /// Σ is an O(N²) sum, and reading it twice per avalanche was a quarter of the cost of a
+    /// training at N = 16. An avalanche that a `step` opened and a `tick` closes reports
+    /// NaN as its `stress_before`.
+    #[inline]
+    pub fn step<O: Observer>(
+        &mut self,
+        lat: &mut Lattice,
+        obs: &mut O,
+    ) -> Result<Step, ModelError> {
+        Ok(match self.tick_as::<O, false>(lat, obs)? {
+            Tick::LegEnd { quarter } => Step::LegEnd { quarter },
+            Tick::Triggered { settled, .. } | Tick::Relaxed { settled, .. } => Step::Avalanche {
+                settled: settled.is_some(),
+            },
+        })
+    }
+
+    /// The one tick, measuring Σ when `MEASURE` (else its fields are NaN). Inlined into both
+    /// callers, so that `step` never builds the stresses nor copies a full [`Tick`] around.
+    #[inline(always)]
+    fn tick_as<O: Observer, const MEASURE: bool>(
         &mut self,
         lat: &mut Lattice,
         obs: &mut O,
@@ -233,14 +289,18 @@ impl CycleDriver {
                 return Err(lat.cap_error(open.relax_slips, obs));
             }
             let settled = if lat.is_stable() {
-                Some(self.close(lat)?)
+                Some(self.close::<MEASURE>(lat)?)
             } else {
                 None
             };
             return Ok(Tick::Relaxed { slips, settled });
         }
         let target = self.target();
-        let (strain0, stress0) = (lat.strain(), lat.macro_stress());
+        let (strain0, stress0) = if MEASURE {
+            (lat.strain(), lat.macro_stress())
+        } else {
+            (0.0, f64::NAN)
+        };
         let drive_dir = if target >= lat.strain_fixed() { 1 } else { -1 };
         match lat.advance(target, obs)? {
             Advance::Reached => {
@@ -259,7 +319,11 @@ impl CycleDriver {
                 let start = AvalancheStart {
                     trigger,
                     strain,
-                    stress_before: stress0 + 2.0 * (strain - strain0),
+                    stress_before: if MEASURE {
+                        stress0 + 2.0 * (strain - strain0)
+                    } else {
+                        f64::NAN
+                    },
                     drive_dir,
                 };
                 self.open = Some(Open {
@@ -268,7 +332,7 @@ impl CycleDriver {
                     loops: Brent::new(lat.hash()),
                 });
                 let settled = if lat.is_stable() {
-                    Some(self.close(lat)?)
+                    Some(self.close::<MEASURE>(lat)?)
                 } else {
                     None
                 };
@@ -277,13 +341,22 @@ impl CycleDriver {
         }
     }
 
-    /// Closes the settled avalanche and watches for avalanches that loop at one strain.
-    fn close(&mut self, lat: &mut Lattice) -> Result<AvalancheEnd, ModelError> {
+    /// Closes the settled avalanche and watches for avalanches that loop at one strain; Σ after
+    /// it when `MEASURE` (else NaN).
+    #[inline(always)]
+    fn close<const MEASURE: bool>(
+        &mut self,
+        lat: &mut Lattice,
+    ) -> Result<AvalancheEnd, ModelError> {
         let open = self.open.take().expect("an avalanche is open");
         let end = AvalancheEnd {
             start: open.start,
             slips: 1 + open.relax_slips,
-            stress_after: lat.macro_stress(),
+            stress_after: if MEASURE {
+                lat.macro_stress()
+            } else {
+                f64::NAN
+            },
         };
         if lat.strain_fixed() != self.at_strain {
             self.at_strain = lat.strain_fixed();
@@ -292,6 +365,24 @@ impl CycleDriver {
             lat.confirm_drive_loop(period, self.target())?;
         }
         Ok(end)
+    }
+
+    /// Steps (light ticks, [`CycleDriver::step`]) until `done` says a step completed the work,
+    /// or the meter runs out. Returns [`Status::Done`] with the work complete.
+    pub fn run_steps_until<O: Observer>(
+        &mut self,
+        lat: &mut Lattice,
+        obs: &mut O,
+        meter: &mut Meter,
+        mut done: impl FnMut(&CycleDriver, &Lattice, Step) -> bool,
+    ) -> Result<Status, ModelError> {
+        while meter.allow() {
+            let s = self.step(lat, obs)?;
+            if done(self, lat, s) {
+                return Ok(Status::Done);
+            }
+        }
+        Ok(Status::Paused)
     }
 
     /// Ticks until `done` says a tick completed the work, or the meter runs out. Returns
@@ -378,6 +469,43 @@ mod tests {
         assert_eq!(slips, lat.slips());
         assert!(avalanches > 0);
         assert!(d.at_cycle_start() && !d.mid_avalanche());
+    }
+
+    #[test]
+    fn steps_are_ticks_without_the_stress() {
+        for (seed, eps) in [(6, 0.05), (7, 0.09)] {
+            let mut a = lattice(seed);
+            let mut b = a.clone();
+            let amp = a.strain_target(eps).unwrap();
+            let mut da = CycleDriver::new(&a, amp, Phase::In);
+            let mut db = da.clone();
+            let (mut ra, mut rb) = (Recorder::default(), Recorder::default());
+            let mut settled = 0;
+            while da.cycles() < 3 {
+                let t = da.tick(&mut a, &mut ra).unwrap();
+                let s = db.step(&mut b, &mut rb).unwrap();
+                let want = match t {
+                    Tick::LegEnd { quarter } => Step::LegEnd { quarter },
+                    Tick::Triggered { settled, .. } | Tick::Relaxed { settled, .. } => {
+                        Step::Avalanche {
+                            settled: settled.is_some(),
+                        }
+                    }
+                };
+                assert_eq!(s, want, "seed {seed}, tick {}", da.ticks());
+                assert_eq!(s.ends_cycle(), t.ends_cycle());
+                if let Some(end) = t.settled() {
+                    settled += 1;
+                    // The measured tick's Σ is the lattice's, read where the avalanche ended.
+                    assert_eq!(end.stress_after.to_bits(), a.macro_stress().to_bits());
+                }
+                assert_eq!((a.hash(), a.strain_fixed()), (b.hash(), b.strain_fixed()));
+            }
+            assert!(settled > 0, "seed {seed}: no avalanche, nothing compared");
+            assert_eq!((da.ticks(), da.quarter()), (db.ticks(), db.quarter()));
+            assert_eq!(ra.slips, rb.slips, "the same slips in the same order");
+            assert_eq!(a.configuration(), b.configuration());
+        }
     }
 
     #[test]

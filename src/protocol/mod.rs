@@ -17,7 +17,7 @@ pub mod train;
 pub use amplitude::{AmplitudeError, check_amplitude};
 pub use budget::{Budget, Meter, Progress, Status};
 pub use cycle::{CycleStats, LegStats, Phase, full_cycle, half_cycle, quarter_cycle};
-pub use drive::{AvalancheEnd, AvalancheStart, CycleDriver, Tick};
+pub use drive::{AvalancheEnd, AvalancheStart, CycleDriver, Step, Tick};
 pub use error::ProtocolError;
 pub use limit::{CycleClass, CycleDetector, LimitCycle, LimitSearch, StateHistory};
 pub use readout::{ReadoutCycle, ReadoutKind, ReadoutPoint, parallel_readout, sequential_readout};

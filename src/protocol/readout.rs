@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::budget::{Meter, Status};
 use super::cycle::Phase;
-use super::drive::{CycleDriver, Tick};
+use super::drive::{CycleDriver, Step};
 use crate::model::{Lattice, ModelError, NoObserver, distance};
 
 /// Sequential or parallel.
@@ -70,12 +70,12 @@ impl ReadoutCycle {
         let d_m = &mut self.d_m;
         let status =
             self.driver
-                .run_until(&mut self.lat, &mut NoObserver, meter, |_, lat, t| {
-                    match t {
-                        Tick::LegEnd { quarter: 1 } => {
+                .run_steps_until(&mut self.lat, &mut NoObserver, meter, |_, lat, s| {
+                    match s {
+                        Step::LegEnd { quarter: 1 } => {
                             *d_m = distance(reference, lat.configuration())
                         }
-                        Tick::LegEnd { quarter: 3 } => return true,
+                        Step::LegEnd { quarter: 3 } => return true,
                         _ => {}
                     }
                     false

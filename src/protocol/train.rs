@@ -7,7 +7,7 @@ use super::ProtocolError;
 use super::amplitude::check_amplitude;
 use super::budget::{Meter, Progress, Status};
 use super::cycle::Phase;
-use super::drive::{CycleDriver, Tick};
+use super::drive::{CycleDriver, Step, Tick};
 use super::limit::{LimitCycle, LimitSearch};
 use crate::model::{Lattice, ModelError, Observer};
 
@@ -97,8 +97,26 @@ impl Training {
         Ok(Some(t))
     }
 
+    /// One light tick (see [`CycleDriver::step`]: the same dynamics as [`Training::tick`],
+    /// without Σ); at a cycle end the T-state is recorded. Returns `None` once training is over.
+    #[inline]
+    pub fn step<O: Observer>(
+        &mut self,
+        lat: &mut Lattice,
+        obs: &mut O,
+    ) -> Result<Option<Step>, ModelError> {
+        if self.is_done() {
+            return Ok(None);
+        }
+        let s = self.driver.step(lat, obs)?;
+        if s.ends_cycle() {
+            self.search.cycle_end(lat);
+        }
+        Ok(Some(s))
+    }
+
     /// Trains until done or until `meter` runs out, reporting every finished cycle to
-    /// `progress`.
+    /// `progress`. It takes light ticks ([`Training::step`]): nothing here reads Σ.
     pub fn run<O: Observer, P: Progress + ?Sized>(
         &mut self,
         lat: &mut Lattice,
@@ -110,7 +128,7 @@ impl Training {
             if !meter.allow() {
                 return Ok(Status::Paused);
             }
-            if self.tick(lat, obs)?.is_some_and(|t| t.ends_cycle()) {
+            if self.step(lat, obs)?.is_some_and(Step::ends_cycle) {
                 progress.cycles(self.cycles(), self.max_cycles);
             }
         }
