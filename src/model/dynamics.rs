@@ -173,6 +173,9 @@ impl Lattice {
             } else {
                 u64::MAX
             };
+            // A trailing minimum at or above the cut is stable at this strain: its cell is not
+            // needed now (and is located on demand, `locate_trail`).
+            let locate_below = cut.saturating_add(self.base);
             let r = layout.pass(
                 isa,
                 &mut self.lead,
@@ -180,6 +183,7 @@ impl Lattice {
                 j,
                 dl as f32,
                 need,
+                locate_below,
                 &mut self.trail.scratch,
             );
             let (lead, tmin) = self.lanes_to_leads(r.lead, r.trail);
@@ -266,11 +270,19 @@ impl Lattice {
         let u = self.uniform_stress();
         // A trailing minimum that is only a bound is at or above its cut here, so its
         // direction is stable and the comparison below still picks the right cell.
-        let m = self.decided_minima();
+        let mut m = self.decided_minima();
         let xp = m.a.wrapping_sub(u);
         let xm = m.b.wrapping_add(u);
         if xp >= 0 && xm >= 0 {
             return None;
+        }
+        // An unstable trailing minimum is exact; its cell is located if the pass left it
+        // (only after the strain was set by hand since).
+        if xp < 0 && m.a_idx == usize::MAX {
+            m.a_idx = self.locate_trail();
+        }
+        if xm < 0 && m.b_idx == usize::MAX {
+            m.b_idx = self.locate_trail();
         }
         if xp < xm || (xp == xm && m.a_idx <= m.b_idx) {
             Some((m.a_idx, 1))
@@ -437,7 +449,10 @@ impl Lattice {
                 return Ok(Advance::Reached);
             }
             self.e = reach;
-            let j = self.min.a_idx;
+            let j = match self.min.a_idx {
+                usize::MAX => self.locate_trail(),
+                j => j,
+            };
             self.slip(j, 1, obs)?;
             Ok(Advance::Triggered(j))
         } else {
@@ -447,7 +462,11 @@ impl Lattice {
                 return Ok(Advance::Reached);
             }
             self.e = reach;
-            let j = self.min.b_idx;
+            // The trailing b of an unflipped lattice (without the lazy pass) may be unlocated.
+            let j = match self.min.b_idx {
+                usize::MAX => self.locate_trail(),
+                j => j,
+            };
             self.slip(j, -1, obs)?;
             Ok(Advance::Triggered(j))
         }

@@ -174,7 +174,8 @@ pub struct Lattice {
     pub(crate) flipped: bool,
     pub(crate) e: i64,
     /// min a and min b. The trailing one (b, or a when flipped) may be a lower bound: see
-    /// `trail_exact`.
+    /// `trail_exact`; when exact, its index may be `usize::MAX`, not located yet (see
+    /// [`Lattice::locate_trail`]).
     pub(crate) min: Minima,
     /// Whether the trailing minimum in `min` is exact (else a lower bound, index unknown).
     pub(crate) trail_exact: bool,
@@ -381,10 +382,28 @@ impl Lattice {
         }
     }
 
+    /// The lowest index of the exact trailing minimum in `min`, read from the lanes: for a
+    /// trailing minimum the pass did not locate (it was stable, see `pass::Lazy`).
+    #[cold]
+    pub(crate) fn locate_trail(&self) -> usize {
+        debug_assert!(self.trail_exact, "only an exact minimum is located");
+        let v = (self.trail_value() + self.base) as i32;
+        super::pass::first_trail(self.phys.isa(), &self.lead, &self.w, v)
+    }
+
     /// Both minima exactly, with their lowest indices.
     pub(crate) fn exact_minima(&self) -> Minima {
         if self.trail_exact {
-            return self.min;
+            let mut m = self.min;
+            if self.min_trail_idx() == usize::MAX {
+                let i = self.locate_trail();
+                if self.flipped {
+                    m.a_idx = i;
+                } else {
+                    m.b_idx = i;
+                }
+            }
+            return m;
         }
         // `scan` reads the trailing distance as its "b" = w − lead.
         let m = scan(&self.lead, &self.w);
@@ -442,6 +461,7 @@ impl Lattice {
             0,
             0.0,
             all,
+            i64::MAX,
             &mut self.trail.scratch,
         );
         self.trail.adopt_scratch(self.base);
@@ -523,7 +543,10 @@ impl Lattice {
         let xp = m.a.saturating_sub(u);
         let xm = m.b.saturating_add(u);
         if xp < -MAX_EXCURSION || xm < -MAX_EXCURSION {
-            let cell = if xp < xm { m.a_idx } else { m.b_idx };
+            let cell = match if xp < xm { m.a_idx } else { m.b_idx } {
+                usize::MAX => self.locate_trail(),
+                cell => cell,
+            };
             return Err(ModelError::StressOutOfRange { cell });
         }
         Ok(())
@@ -545,7 +568,8 @@ impl Lattice {
         };
         let sound = self.lead_min() == (lead, m.a_idx)
             && if self.trail_exact {
-                (self.trail_value(), self.min_trail_idx()) == (t, m.b_idx)
+                // An exact minimum's index, once located, is the lowest.
+                self.trail_value() == t && [usize::MAX, m.b_idx].contains(&self.min_trail_idx())
             } else {
                 self.trail_value() <= t
             }

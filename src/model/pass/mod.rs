@@ -72,7 +72,10 @@ impl Minima {
 }
 
 /// What a pass found: the exact leading minimum and the trailing minimum over the flagged
-/// blocks (`i64::MAX` and index `usize::MAX` when none was flagged).
+/// blocks (`i64::MAX` and index `usize::MAX` when none was flagged). The trailing minimum's
+/// index is located only when the minimum is below the pass's `locate_below` (else
+/// `usize::MAX`): a stable trailing minimum's index is almost never read, and locating it was
+/// a quarter of the pass at N = 16 (see `Lattice::locate_trail`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Lazy {
     /// min of the lead over all cells.
@@ -144,6 +147,9 @@ pub(crate) struct Pass<'a> {
     pub(crate) rows_per_block: usize,
     pub(crate) d: f32,
     pub(crate) need: u64,
+    /// The trailing minimum's index is located only when the minimum (lane frame) is below
+    /// this (see [`Lazy`]).
+    pub(crate) locate_below: i64,
 }
 
 /// Rows per block of the lazy trailing minimum for side N: about 256 cells, and at most
@@ -263,7 +269,8 @@ impl KernelLayout {
     /// One piece of a slip of amplitude `d` (increment units, at most [`KernelLayout::limit`])
     /// at cell `j`: every lead loses its term; returns the exact leading minimum and the
     /// trailing minimum over the blocks flagged in `need`, whose exact minima go to
-    /// `block_min` (one entry per block).
+    /// `block_min` (one entry per block). The trailing minimum's index is located when the
+    /// minimum is below `locate_below` (lane frame; `i64::MAX`: always).
     #[allow(clippy::too_many_arguments)]
     #[inline]
     pub fn pass(
@@ -274,6 +281,7 @@ impl KernelLayout {
         j: usize,
         d: f32,
         need: u64,
+        locate_below: i64,
         block_min: &mut [i64],
     ) -> Lazy {
         let n = self.n;
@@ -287,6 +295,7 @@ impl KernelLayout {
             rows_per_block: self.rows_per_block,
             d,
             need,
+            locate_below,
         };
         match isa.kind() {
             #[cfg(target_arch = "x86_64")]
@@ -304,7 +313,7 @@ impl KernelLayout {
     /// and returns both minima over all cells.
     pub fn apply(&self, isa: Isa, lead: &mut [i32], w: &[i32], j: usize, d: f32) -> Minima {
         let mut scratch = [0i64; MAX_BLOCKS];
-        let r = self.pass(isa, lead, w, j, d, u64::MAX, &mut scratch);
+        let r = self.pass(isa, lead, w, j, d, u64::MAX, i64::MAX, &mut scratch);
         Minima {
             a: r.lead,
             a_idx: r.lead_idx,
@@ -341,11 +350,11 @@ impl KernelLayout {
         block_min: &mut [i64],
     ) -> Lazy {
         if d.abs() <= self.limit {
-            return self.pass(isa, lead, w, j, d as f32, need, block_min);
+            return self.pass(isa, lead, w, j, d as f32, need, i64::MAX, block_min);
         }
         let mut r = Lazy::NONE;
         for p in pieces(d, self.limit) {
-            r = self.pass(isa, lead, w, j, p, need, block_min);
+            r = self.pass(isa, lead, w, j, p, need, i64::MAX, block_min);
         }
         r
     }
@@ -436,6 +445,19 @@ pub fn sum(isa: Isa, v: &[i32]) -> i64 {
         // SAFETY: likewise for AVX2.
         IsaKind::Avx2 => unsafe { x86_64::avx2::sum(v) },
         _ => portable::sum(v),
+    }
+}
+
+/// The lowest index i where w[i] − lead[i] (wrapping, lane frame) equals `v`, which must occur:
+/// where a pass left the trailing minimum unlocated (see [`Lazy`]) and someone needs its cell.
+/// Per ISA like the pass; every variant gives the lowest index.
+pub fn first_trail(isa: Isa, lead: &[i32], w: &[i32], v: i32) -> usize {
+    match isa.kind() {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: an `Isa` of kind Avx512 exists only if the processor supports AVX-512 F
+        // (see `isa`).
+        IsaKind::Avx512 => unsafe { x86_64::avx512::first_trail(lead, w, v) },
+        _ => portable::first_trail(lead, w, v),
     }
 }
 
@@ -610,6 +632,47 @@ mod tests {
                         assert_eq!((got.trail, got.trail_idx), want, "{what}");
                     }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn the_trailing_index_is_located_below_the_cut_and_found_alike_on_every_isa() {
+        for n in SIZES {
+            let mut s = 9u64;
+            let g = table(n, &mut s);
+            let all = u64::MAX >> (64 - blocks_of(n));
+            let layout = KernelLayout::for_size(n, &g);
+            for isa in Isa::all_supported() {
+                let (mut a, b) = state(n, &mut s);
+                let w: Vec<i32> = a.iter().zip(&b).map(|(x, y)| x + y).collect();
+                let mut block_min = vec![i64::MIN; blocks_of(n)];
+                let mut located = [0; 2];
+                for step in 0..40 {
+                    let j = (lcg(&mut s) as usize) % (n * n);
+                    let d = (lcg(&mut s) % 15) as f32 - 7.0;
+                    // The minimum this pass will leave (from a copy), then a cut just above,
+                    // at or just below it.
+                    let mut copy = a.clone();
+                    let v0 = layout
+                        .pass(isa, &mut copy, &w, j, d, all, i64::MAX, &mut block_min)
+                        .trail;
+                    let below = v0 + (lcg(&mut s) % 3) as i64 - 1;
+                    let got = layout.pass(isa, &mut a, &w, j, d, all, below, &mut block_min);
+                    assert_eq!(a, copy);
+                    let (v, i) = (0..n * n)
+                        .map(|i| (w[i].wrapping_sub(a[i]) as i64, i))
+                        .min()
+                        .unwrap();
+                    let what = format!("N={n} {isa:?} step {step}");
+                    assert_eq!(got.trail, v, "{what}");
+                    let want = if v < below { i } else { usize::MAX };
+                    assert_eq!(got.trail_idx, want, "{what}");
+                    located[usize::from(v < below)] += 1;
+                    assert_eq!(first_trail(isa, &a, &w, v as i32), i, "{what}");
+                    assert_eq!(first_trail(Isa::PORTABLE, &a, &w, v as i32), i, "{what}");
+                }
+                assert!(located[0] > 0 && located[1] > 0, "N={n}: both cases met");
             }
         }
     }

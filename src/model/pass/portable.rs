@@ -84,7 +84,20 @@ pub(super) fn run(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
             }
         }
     }
+    // Like the explicit variants, which do not locate it at all.
+    if out.trail >= p.locate_below {
+        out.trail_idx = usize::MAX;
+    }
     out
+}
+
+/// The lowest index where w − lead equals `v` (see `pass::first_trail`).
+pub(super) fn first_trail(lead: &[i32], w: &[i32], v: i32) -> usize {
+    let hit = lead
+        .iter()
+        .zip(w)
+        .position(|(&l, &w)| w.wrapping_sub(l) == v);
+    hit.expect("the value is the trailing minimum of these cells")
 }
 
 /// Σ v in 64 bits (see `pass::sum`); inlined into the explicit variants, which compile it with

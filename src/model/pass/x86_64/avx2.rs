@@ -133,8 +133,11 @@ pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> 
     if p.need & (u64::MAX >> (64 - blocks)) != 0 {
         let trail = reduce_min(gb);
         out.trail = trail as i64;
-        // SAFETY: as above.
-        out.trail_idx = unsafe { first_at(p.lead, Some(p.w), lanes_b, n, p.rows_per_block, trail) };
+        if (trail as i64) < p.locate_below {
+            // SAFETY: as above.
+            out.trail_idx =
+                unsafe { first_at(p.lead, Some(p.w), lanes_b, n, p.rows_per_block, trail) };
+        }
     }
     out
 }

@@ -120,8 +120,11 @@ pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> 
     if p.need & (u64::MAX >> (64 - blocks)) != 0 {
         let trail = _mm512_reduce_min_epi32(gb);
         out.trail = trail as i64;
-        // SAFETY: as above.
-        out.trail_idx = unsafe { first_at(p.lead, Some(p.w), lanes_b, n, p.rows_per_block, trail) };
+        if (trail as i64) < p.locate_below {
+            // SAFETY: as above.
+            out.trail_idx =
+                unsafe { first_at(p.lead, Some(p.w), lanes_b, n, p.rows_per_block, trail) };
+        }
     }
     out
 }
@@ -163,6 +166,29 @@ unsafe fn first_at(
         }
     }
     lo
+}
+
+/// The lowest index where w − lead equals `v` (see `pass::first_trail`), 16 cells at a time.
+///
+/// # Safety
+/// The processor must support AVX-512 F.
+#[target_feature(enable = "avx512f")]
+pub(in crate::model::pass) unsafe fn first_trail(lead: &[i32], w: &[i32], v: i32) -> usize {
+    assert_eq!(lead.len(), w.len());
+    let vv = _mm512_set1_epi32(v);
+    let whole = lead.len() / W * W;
+    for at in (0..whole).step_by(W) {
+        // SAFETY: at + 16 ≤ whole ≤ the length of both slices.
+        let hits = unsafe {
+            let l = _mm512_loadu_si512(lead.as_ptr().add(at) as *const _);
+            let wv = _mm512_loadu_si512(w.as_ptr().add(at) as *const _);
+            _mm512_cmpeq_epi32_mask(_mm512_sub_epi32(wv, l), vv)
+        };
+        if hits != 0 {
+            return at + hits.trailing_zeros() as usize;
+        }
+    }
+    whole + super::super::portable::first_trail(&lead[whole..], &w[whole..], v)
 }
 
 /// Σ v in 64 bits (see `pass::sum`): the portable loop compiled for AVX-512 F.
