@@ -161,3 +161,63 @@ fn train_json_reports_the_limit_cycle() {
         );
     }
 }
+
+#[test]
+fn the_first_shards_of_a_run_merge_into_the_shorter_run() {
+    // Shards 1 and 2 of a 6-realization run hold realizations 0..3: merged with --partial they
+    // are the 4-realization figure, bit for bit; a gap (shards 1 and 3) is refused.
+    let d = tempfile::tempdir().unwrap();
+    let short = d.path().join("short");
+    let shards = d.path().join("shards");
+    let merged = d.path().join("merged");
+    let with = |reals: &str| -> Vec<String> {
+        let mut v: Vec<String> = SMALL.iter().map(|s| s.to_string()).collect();
+        v[3] = reals.into();
+        v
+    };
+    let mut a = vec!["figure".to_string(), "fig2".into(), "--out".into()];
+    a.push(short.to_str().unwrap().into());
+    a.extend(with("4"));
+    run_ok(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    for k in ["1/3", "2/3", "3/3"] {
+        let mut a = vec!["figure".to_string(), "fig2".into(), "--out".into()];
+        a.push(shards.to_str().unwrap().into());
+        a.extend(["--shard".to_string(), k.into()]);
+        a.extend(with("6"));
+        run_ok(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    }
+    let file = |k: usize| shards.join(format!("shard-{k}-of-3.json"));
+    let out = qmep()
+        .arg("merge")
+        .args([file(1), file(2)])
+        .args(["--partial", "--out", merged.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("first 4 of 6"));
+    for f in ["fig2_regimes.csv", "fig2B_parallel.csv", "fig2C_dmin.csv"] {
+        assert_eq!(read(&short.join(f)), read(&merged.join(f)), "{f}");
+    }
+    let strip = |p: &Path| -> serde_json::Value {
+        let mut v: serde_json::Value = serde_json::from_str(&read(p)).unwrap();
+        v.as_object_mut().unwrap().remove("wall_seconds");
+        v
+    };
+    assert_eq!(
+        strip(&short.join("summary.json")),
+        strip(&merged.join("summary.json"))
+    );
+    let out = qmep()
+        .arg("merge")
+        .args([file(1), file(3)])
+        .args(["--partial", "--out", merged.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("realization 2 is missing"), "{err}");
+}

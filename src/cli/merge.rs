@@ -1,5 +1,9 @@
 //! `qmep merge SHARD... --out DIR`: combine the shard files of one `qmep figure --shard` run and
-//! write the figure(s), bit-identical to an unsharded run.
+//! write the figure(s), bit-identical to an unsharded run. With `--partial`, the shards finished so
+//! far of a long run: when they hold its first R realizations, the figure is the one
+//! `qmep figure --realizations R` writes (each realization's glass depends only on the master
+//! seed and its index, and the pooled read-out sums are exact), so a run can be looked at, and
+//! cited at R, long before it ends.
 
 use std::path::PathBuf;
 
@@ -19,6 +23,10 @@ pub struct MergeArgs {
     /// Output directory for the figure(s).
     #[arg(long)]
     pub out: PathBuf,
+    /// Accept a run that is not finished: the shards given must hold its first R realizations
+    /// (0..R-1, no gap), and the figure is that of `qmep figure --realizations R`.
+    #[arg(long)]
+    pub partial: bool,
 }
 
 /// Runs `qmep merge`.
@@ -52,14 +60,38 @@ pub fn run(args: MergeArgs) -> Result<(), CliError> {
         count = Some(f.shard.count);
         parts.push(f.outcome);
     }
-    let o = merge(parts).map_err(CliError::input)?;
+    let mut o = merge(parts).map_err(CliError::input)?;
+    if args.partial {
+        let first = o.records.len();
+        if first == 0 || o.records.iter().enumerate().any(|(k, r)| r.index != k) {
+            let gap = o
+                .records
+                .iter()
+                .enumerate()
+                .find(|(k, r)| r.index != *k)
+                .map_or(0, |(k, _)| k);
+            return Err(CliError::input(format!(
+                "--partial needs the first realizations of the run without a gap, but \
+                 realization {gap} is missing: give the shards K = 1, 2, ... in a row"
+            )));
+        }
+        if first < o.config.realizations {
+            eprintln!(
+                "partial merge: the first {first} of {} realizations (the figure of \
+                 --realizations {first})",
+                o.config.realizations
+            );
+        }
+        o.config.realizations = first;
+    }
     if !o.is_complete() {
         let have: Vec<usize> = o.records.iter().map(|r| r.index).collect();
         let missing = (0..o.config.realizations)
             .filter(|k| !have.contains(k))
             .count();
         return Err(CliError::input(format!(
-            "{missing} of {} realizations are missing: give every shard (K = 1..{})",
+            "{missing} of {} realizations are missing: give every shard (K = 1..{}), or \
+             --partial for the first shards of a run that is not finished",
             o.config.realizations,
             count.unwrap_or(0)
         )));
