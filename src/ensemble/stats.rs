@@ -129,8 +129,12 @@ pub fn crossing_with_ci(x: &[f64], hit: &[Vec<bool>], resamples: usize, seed: u6
 }
 
 /// The memory minimum of a read-out curve d(ε_R): the lowest local minimum that follows a rise
-/// (the curve was higher somewhere before it and is higher right after it). If there is none
-/// (a curve that only rises), the end of the leading flat stretch. Returns (ε_R^min, d^min).
+/// (the curve was higher somewhere before it and is higher right after it). If there is none and
+/// the curve starts at zero (read-outs that leave the state unchanged, as for elastic glasses),
+/// the end of that zero stretch. A curve that rises from its first point on has no memory
+/// minimum: `None` (its first point is not a minimum of memory, only the smallest read-out, and
+/// drawing it there put ε_R^min at the grid's first amplitude for glasses beyond ε_irr).
+/// Returns (ε_R^min, d^min).
 pub fn readout_minimum(x: &[f64], d: &[f64]) -> Option<(f64, f64)> {
     let n = x.len();
     if n == 0 {
@@ -145,14 +149,17 @@ pub fn readout_minimum(x: &[f64], d: &[f64]) -> Option<(f64, f64)> {
         }
         max_before = max_before.max(d[i]);
     }
-    let i = best.unwrap_or_else(|| {
-        let mut j = 0;
-        while j + 1 < n && d[j + 1] <= d[0] {
-            j += 1;
-        }
-        j
-    });
-    Some((x[i], d[i]))
+    if let Some(i) = best {
+        return Some((x[i], d[i]));
+    }
+    if d[0] != 0.0 {
+        return None;
+    }
+    let mut j = 0;
+    while j + 1 < n && d[j + 1] == 0.0 {
+        j += 1;
+    }
+    Some((x[j], d[j]))
 }
 
 #[cfg(test)]
@@ -197,5 +204,11 @@ mod tests {
         assert_eq!(readout_minimum(&x, &d), Some((4.0, 0.05)));
         let rising = [0.0, 0.0, 0.0, 0.1, 0.2, 0.3];
         assert_eq!(readout_minimum(&x, &rising), Some((3.0, 0.0)));
+        // A curve that rises from its first point on has no memory minimum.
+        let from_start = [0.03, 0.05, 0.1, 0.2, 0.3, 0.4];
+        assert_eq!(readout_minimum(&x, &from_start), None);
+        // A dip anywhere wins over the zero stretch only if it follows a rise.
+        let zero_then_dip = [0.0, 0.0, 0.1, 0.0, 0.2, 0.3];
+        assert_eq!(readout_minimum(&x, &zero_then_dip), Some((4.0, 0.0)));
     }
 }
