@@ -23,6 +23,7 @@ mod inputs_fixtures;
 mod inputs_interrupt;
 mod inputs_kill_save;
 mod inputs_limits;
+mod inputs_pipe;
 mod inputs_terminal;
 mod layering;
 mod protocol_effects;

@@ -135,20 +135,20 @@ fn engine(a: EngineArgs) -> Result<(), CliError> {
         }
     }
     if a.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&rows).map_err(|e| CliError::run(e.to_string()))?
         );
     } else {
-        println!(
+        outln!(
             "# {} ({} threads available), one thread",
             cpu_model(),
             rayon::current_num_threads()
         );
-        println!("| N | protocol | slips/s | ns/slip | pass |");
-        println!("|---|---|---|---|---|");
+        outln!("| N | protocol | slips/s | ns/slip | pass |");
+        outln!("|---|---|---|---|---|");
         for r in &rows {
-            println!(
+            outln!(
                 "| {} | {} | {:.3} M | {:.1} | {}{} |",
                 r.size,
                 r.protocol.name(),
@@ -194,25 +194,25 @@ fn compare(a: &EngineArgs, other: &std::path::Path) -> Result<(), CliError> {
     })
     .map_err(|e| CliError::run(e.0))?;
     if a.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&rows).map_err(|e| CliError::run(e.to_string()))?
         );
         return Ok(());
     }
-    println!(
+    outln!(
         "# {} ({} threads available), one thread; medians of {} alternating rounds of \
          best-trial slips/s",
         cpu_model(),
         rayon::current_num_threads(),
         a.rounds
     );
-    println!("# this: {}", this.display());
-    println!("# other: {}", other.display());
-    println!("| N | protocol | other | this | this / other |");
-    println!("|---|---|---|---|---|");
+    outln!("# this: {}", this.display());
+    outln!("# other: {}", other.display());
+    outln!("| N | protocol | other | this | this / other |");
+    outln!("|---|---|---|---|---|");
     for r in &rows {
-        println!(
+        outln!(
             "| {} | {} | {:.3} M | {:.3} M | {:.2} |",
             r.size,
             r.protocol,
@@ -225,9 +225,9 @@ fn compare(a: &EngineArgs, other: &std::path::Path) -> Result<(), CliError> {
 }
 
 fn pass(a: PassArgs) -> Result<(), CliError> {
-    println!("# {}: ns per bare pass (best of 7 repeats)", cpu_model());
-    println!("| N | portable | avx2 | avx512 |");
-    println!("|---|---|---|---|");
+    outln!("# {}: ns per bare pass (best of 7 repeats)", cpu_model());
+    outln!("| N | portable | avx2 | avx512 |");
+    outln!("|---|---|---|---|");
     for &n in &a.sizes {
         if !(4..=1024).contains(&n) {
             return Err(CliError::input(format!("size {n} is outside 4..=1024")));
@@ -237,7 +237,7 @@ fn pass(a: PassArgs) -> Result<(), CliError> {
             Some(isa) => format!("{:.1}", pass_ns(n, isa, reps)),
             None => "n/a".into(),
         };
-        println!(
+        outln!(
             "| {n} | {} | {} | {} |",
             cell(IsaKind::Portable),
             cell(IsaKind::Avx2),
@@ -314,7 +314,7 @@ fn accuracy(a: AccuracyArgs) -> Result<(), CliError> {
     };
     draw_png(&a.plot, &panel).map_err(|e| CliError::run(e.to_string()))?;
     if a.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&rep).map_err(|e| CliError::run(e.to_string()))?
         );
@@ -326,7 +326,7 @@ fn accuracy(a: AccuracyArgs) -> Result<(), CliError> {
         Some(false) => "outside",
         None => "—",
     };
-    println!(
+    outln!(
         "# {}x{} PA, {} realizations, N_T = {}, seed {}; reference ε_hys = {} [{}, {}], ε_irr = {} [{}, {}]; mean sem of d_st = {:.4}",
         a.size,
         a.size,
@@ -341,19 +341,22 @@ fn accuracy(a: AccuracyArgs) -> Result<(), CliError> {
         c(rep.reference_irr.hi),
         rep.reference_sem
     );
-    println!(
+    outln!(
         "| approximation | time (s) | speed-up | max abs Δd_st | mean abs Δd_st | max Δ / sem | ε_hys (Δ) | ε_irr (Δ) |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    outln!("|---|---|---|---|---|---|---|---|");
     for r in &rep.rows {
         if let Some(e) = &r.error {
-            println!(
+            outln!(
                 "| {} | {:.2} | {:.2} | failed: {} | | | | |",
-                r.label, r.seconds, r.speedup, e
+                r.label,
+                r.seconds,
+                r.speedup,
+                e
             );
             continue;
         }
-        println!(
+        outln!(
             "| {} | {:.2} | {:.2}× | {:.4} | {:.4} | {:.1} | {} ({}, {}) | {} ({}, {}) |",
             r.label,
             r.seconds,
@@ -369,6 +372,6 @@ fn accuracy(a: AccuracyArgs) -> Result<(), CliError> {
             inside(r.eps_irr.inside_ci),
         );
     }
-    println!("plot: {}", a.plot.display());
+    outln!("plot: {}", a.plot.display());
     Ok(())
 }

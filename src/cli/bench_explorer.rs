@@ -92,24 +92,24 @@ pub fn run(a: ExplorerArgs) -> Result<(), CliError> {
         rate: r,
     };
     if json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&report).map_err(CliError::run)?
         );
         return Ok(());
     }
-    println!(
+    outln!(
         "# {}: explorer at {n}×{n}, ε_T = {}, frames 120×40",
         report.cpu,
         report.amplitude,
         n = report.size
     );
-    println!(
+    outln!(
         "| cycles | resident MB | frame ms (median) | frame ms (worst) | loop points | avalanches kept / all |"
     );
-    println!("|---|---|---|---|---|---|");
+    outln!("|---|---|---|---|---|---|");
     for m in &report.memory {
-        println!(
+        outln!(
             "| {} | {:.1} | {:.2} | {:.2} | {} | {} / {} |",
             m.cycles,
             m.resident_mb,
@@ -121,7 +121,7 @@ pub fn run(a: ExplorerArgs) -> Result<(), CliError> {
         );
     }
     let r = &report.rate;
-    println!(
+    outln!(
         "rate: {} cycles in {:.3} s through the explorer ({} frames) vs {:.3} s replayed headless: {:.1} % of the replay's rate (medians of {} rounds)",
         r.cycles,
         r.explorer_s,

@@ -378,7 +378,7 @@ fn calibration(args: &FigureArgs) -> Result<(), CliError> {
         write_calibration(&args.out, &rows, &table, &md)?;
         finish(journal)?;
     }
-    print!("{md}");
+    outln!("{}", md.trim_end_matches('\n'));
     Ok(())
 }
 

@@ -225,7 +225,7 @@ pub fn run(args: GraphArgs) -> Result<(), CliError> {
     match &args.out {
         Some(path) => {
             crate::io::write_atomic_with(path, |w| write(w)).map_err(CliError::run)?;
-            println!("{text}\n  written to {}", path.display());
+            outln!("{text}\n  written to {}", path.display());
         }
         None => {
             let stdout = std::io::stdout();

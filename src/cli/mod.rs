@@ -2,6 +2,18 @@
 
 use clap::{Parser, Subcommand};
 
+/// `println!` for command output: a reader that goes away (`qmep replay -v FILE | head`) ends
+/// the command quietly with exit code 0 instead of the panic `println!` raises on a broken pipe;
+/// any other failure to write stdout is reported and exits with 1.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout(), $($arg)*) {
+            $crate::cli::stdout_failed(e);
+        }
+    }};
+}
+
 pub mod bench;
 pub mod bench_explorer;
 pub mod figure;
@@ -117,4 +129,14 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Graph(a)) => graph::run(a),
         Some(Command::Bench(a)) => bench::run(a),
     }
+}
+
+/// Ends the process after a failed write to stdout: quietly with 0 when the reader is gone (a
+/// pipe into `head`), else with the error and exit code 1.
+pub fn stdout_failed(e: std::io::Error) -> ! {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    eprintln!("qmep: cannot write the output: {e}");
+    std::process::exit(1);
 }

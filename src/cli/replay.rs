@@ -57,13 +57,13 @@ pub fn run(args: ReplayArgs) -> Result<(), CliError> {
                 record_checkpoints(&sc).map_err(|e| CliError::run(format!("{name}: {e}")))?;
             if !args.json {
                 for n in &notes {
-                    println!("  {n}");
+                    outln!("  {n}");
                 }
             }
             sc.checkpoints = cps;
             sc.save(f).map_err(CliError::run)?;
             if !args.json {
-                println!("{name}: wrote {} checkpoints", sc.checkpoints.len());
+                outln!("{name}: wrote {} checkpoints", sc.checkpoints.len());
             }
         }
         let rep = replay(&sc).map_err(|e| CliError::run(format!("{name}: {e}")))?;
@@ -77,10 +77,10 @@ pub fn run(args: ReplayArgs) -> Result<(), CliError> {
         } else {
             if args.verbose {
                 for n in &rep.notes {
-                    println!("  {n}");
+                    outln!("  {n}");
                 }
             }
-            println!("{name}: {}", rep.summary());
+            outln!("{name}: {}", rep.summary());
         }
     }
     if args.json {
@@ -93,7 +93,7 @@ pub fn run(args: ReplayArgs) -> Result<(), CliError> {
                 report: r,
             })
             .collect();
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&out).map_err(CliError::run)?
         );

@@ -110,9 +110,9 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     if args.json {
         let txt = serde_json::to_string_pretty(&s)
             .map_err(|e| CliError::run(format!("could not encode the summary: {e}")))?;
-        println!("{txt}");
+        outln!("{txt}");
     } else if o.limit.class.is_cycle() {
-        println!(
+        outln!(
             "N={} seed={} ε_T={}: {} limit cycle, transient {} cycles, period {}, {:.2} slips/cycle \
              ({} slips in training, {:.3}s)",
             s.size,
@@ -126,9 +126,14 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             s.seconds
         );
     } else {
-        println!(
+        outln!(
             "N={} seed={} ε_T={}: no limit cycle within {} cycles ({} slips, {:.3}s)",
-            s.size, s.seed, s.amp, s.cycles_run, s.total_slips, s.seconds
+            s.size,
+            s.seed,
+            s.amp,
+            s.cycles_run,
+            s.total_slips,
+            s.seconds
         );
     }
     Ok(())
