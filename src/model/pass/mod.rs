@@ -432,7 +432,8 @@ pub fn reach_table(n: usize, g: &[f32]) -> Vec<f32> {
 }
 
 /// Σ v in 64 bits, exactly (integer additions, so every variant gives the same value): the
-/// sums behind the macroscopic stress, which the protocols read at every avalanche's end. The
+/// sums behind the macroscopic stress, which the explorer's session reads at every avalanche's
+/// start and end (headless drives take the light tick and never read it). The
 /// explicit variants are the portable loop compiled with wider vectors (4 or 8 sign extensions
 /// and additions per instruction instead of 2 with the baseline's SSE2).
 pub fn sum(isa: Isa, v: &[i32]) -> i64 {
