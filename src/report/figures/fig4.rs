@@ -171,7 +171,7 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
                 kappa / lambda * u.powf(kappa - 1.0) * (-u.powf(kappa)).exp()
             })
             .collect();
-        Series::line("Weibull", xs, ys).colour(0)
+        Series::line("Weibull", xs, ys).colour(0).dashed()
     };
     let mut d_series = vec![weibull.clone()];
     d_series.extend(hs(
@@ -186,7 +186,7 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
         d_series,
         false,
     );
-    d.styles = vec![("a priori Weibull (purple)".into(), false)];
+    d.styles = vec![("a priori Weibull (dashed)".into(), true)];
     let mut di_series = vec![weibull];
     di_series.extend(hs(
         &|p| p.hist_t.as_ref().map(|h| h.sigma_minus.clone()),

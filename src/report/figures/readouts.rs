@@ -53,7 +53,9 @@ pub(super) fn readout_stats(
 
 /// One panel of read-out curves: d_st (or d_m when `mid`) against ε_R, one series per ε_T of
 /// `only` (every ε_T when empty) and read-out (dashed when asked), coloured on an ε_T scale with
-/// the point ε_R = ε_T of the solid curves marked, as in the paper's Fig. 2.
+/// the point ε_R = ε_T marked on the curves that carry the memory, as in the paper's Fig. 2: the
+/// in-phase read-outs from T and T̃, the out-of-phase ones from T′ (the last shear direction at
+/// T′ is reversed, Fig. 5C). The distance axis names the state read out from.
 pub(super) fn readout_panel(
     o: &Outcome,
     name: &str,
@@ -92,7 +94,10 @@ pub(super) fn readout_panel(
                 .value(et);
             if *dashed {
                 s = s.dashed();
-            } else if let Some(j) = er.iter().position(|&e| (e - et).abs() < 1e-9) {
+            }
+            if carries_memory(spec)
+                && let Some(j) = er.iter().position(|&e| (e - et).abs() < 1e-9)
+            {
                 s = s.mark(et, y[j]);
             }
             series.push(s);
@@ -107,11 +112,32 @@ pub(super) fn readout_panel(
         xlabel: "eps_R".into(),
         ylabel: if mid { "d_m" } else { "d_st" }.into(),
         x_axis: "ε_R".into(),
-        y_axis: if mid { "d_m(T, M)" } else { "d_st(R, T)" }.into(),
+        y_axis: distance_axis(specs.first().map_or(Start::T, |(s, _)| s.from), mid).into(),
         series,
         scale: Some("ε_T".into()),
         styles,
         ..Default::default()
+    }
+}
+
+/// Whether a read-out is in phase with the last shear direction of its start (where the paper
+/// finds the memory minimum): in phase from T and T̃, out of phase from T′.
+fn carries_memory(spec: &ReadoutSpec) -> bool {
+    match spec.from {
+        Start::T | Start::TTilde => spec.phase == Phase::In,
+        Start::TPrime => spec.phase == Phase::Out,
+    }
+}
+
+/// The distance axis of a read-out panel, naming the state the read-out starts from.
+fn distance_axis(from: Start, mid: bool) -> &'static str {
+    match (from, mid) {
+        (Start::T, false) => "d_st(R, T)",
+        (Start::TPrime, false) => "d_st(R, T′)",
+        (Start::TTilde, false) => "d_st(R, T̃)",
+        (Start::T, true) => "d_m(T, M)",
+        (Start::TPrime, true) => "d_m(T′, M)",
+        (Start::TTilde, true) => "d_m(T̃, M)",
     }
 }
 
