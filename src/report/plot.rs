@@ -186,7 +186,10 @@ pub fn draw_grid_png(
             let root = BitMapBackend::new(tmp, size).into_drawing_area();
             root.fill(&WHITE)?;
             let (top, body) = root.split_vertically(head);
-            top.titled(title, ("sans-serif", 30))?;
+            // A long title on a one-column figure (S2) shrinks to fit the width (≈ 0.55 em per
+            // character) instead of running off the right edge.
+            let fit = size.0 as f64 / (0.55 * title.chars().count().max(1) as f64);
+            top.titled(title, ("sans-serif", fit.clamp(14.0, 30.0)))?;
             for (cell, p) in body.split_evenly((rows, cols)).iter().zip(panels) {
                 draw_on(cell, p)?;
             }
@@ -435,13 +438,27 @@ fn colour_bar(area: &Area, label: &str, lo: f64, hi: f64) -> Result<(), DrawErro
         let v = lo + t * (hi - lo);
         let y = bottom - (t * (bottom - top) as f64).round() as i32;
         area.draw(&PathElement::new(vec![(right, y), (right + 5, y)], BLACK))?;
+        // The ends are data values (the smallest and largest ε_T): print them exactly, so that
+        // 0.015 does not read 0.01.
+        let text = if k == 0 || k == 4 {
+            exact_label(v)
+        } else {
+            tick_label(v, hi - lo)
+        };
         area.draw(&Text::new(
-            tick_label(v, hi - lo),
+            text,
             (right + 8, y - 8),
             ("sans-serif", 15).into_font(),
         ))?;
     }
     Ok(())
+}
+
+/// A value with up to six decimals and no trailing zeros (0.015, 0.12, 2).
+fn exact_label(v: f64) -> String {
+    let t = format!("{v:.6}");
+    let t = t.trim_end_matches('0').trim_end_matches('.');
+    if t == "-0" { "0".into() } else { t.into() }
 }
 
 /// A tick value with as many decimals as its range needs.
@@ -463,6 +480,10 @@ mod tests {
         assert_eq!(tick_label(0.065, 0.06), "0.065");
         assert_eq!(tick_label(0.0625, 0.01), "0.0625");
         assert_eq!(tick_label(12.0, 100.0), "12");
+        assert_eq!(exact_label(0.015), "0.015");
+        assert_eq!(exact_label(0.12), "0.12");
+        assert_eq!(exact_label(2.0), "2");
+        assert_eq!(exact_label(0.0), "0");
     }
 
     #[test]
