@@ -19,6 +19,7 @@
 
 use std::sync::Arc;
 
+use super::aligned::Aligned;
 use super::error::ModelError;
 use super::fixed::{MAX_EXCURSION, Scale, pieces, term};
 use super::kernel::Kernel;
@@ -165,11 +166,11 @@ pub struct Lattice {
     pub(crate) ell: Vec<i32>,
     /// The leading distance at zero strain, a = σ⁺ − s or b = σ⁻ + s when `flipped`, as
     /// lanes: lead_i = base + lead[i].
-    pub(crate) lead: Vec<i32>,
+    pub(crate) lead: Aligned<i32>,
     /// The base of the lanes.
     pub(crate) base: i64,
     /// Width of the current branch, σ⁺ + σ⁻ = a + b: the trailing distance is w − lead.
-    pub(crate) w: Vec<i32>,
+    pub(crate) w: Aligned<i32>,
     /// Whether the lead is b (the strain last moved down).
     pub(crate) flipped: bool,
     pub(crate) e: i64,
@@ -210,9 +211,9 @@ impl Lattice {
             land,
             s0,
             ell: vec![0; n2],
-            lead: vec![0; n2],
+            lead: Aligned::filled(0, n2),
             base: 0,
-            w: vec![0; n2],
+            w: Aligned::filled(0, n2),
             flipped: false,
             e: 0,
             min: Minima::NONE,

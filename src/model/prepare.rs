@@ -28,6 +28,7 @@ use std::sync::Arc;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use super::aligned::Aligned;
 use super::dynamics::NoObserver;
 use super::error::ModelError;
 use super::fixed::{KERNEL_BITS, MAX_EXCURSION};
@@ -240,8 +241,10 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64, relax: f64) -> Result<Aged, 
     let mut thr: Vec<(i64, i64)> = (0..n2).map(|_| (draw(&mut rng), draw(&mut rng))).collect();
     // At ε = 0 and s = 0: a = σ⁺, and w = σ⁺ + σ⁻ (b = w − a = σ⁻), as the engine's 32-bit
     // lanes with base 0 (thresholds are clamped at 2²⁷, see `fixed`).
-    let mut a: Vec<i32> = thr.iter().map(|t| t.0 as i32).collect();
-    let mut w: Vec<i32> = thr.iter().map(|t| (t.0 + t.1) as i32).collect();
+    // On cache lines, as the lattice's (see `aligned`).
+    let a: Vec<i32> = thr.iter().map(|t| t.0 as i32).collect();
+    let w: Vec<i32> = thr.iter().map(|t| (t.0 + t.1) as i32).collect();
+    let (mut a, mut w) = (Aligned::from_slice(&a), Aligned::from_slice(&w));
     let mut min = scan(&a, &w);
     let steps = (sweeps * n2 as f64).round() as u64;
     let cap = p.effective_avalanche_cap();
@@ -251,8 +254,8 @@ fn age(phys: &Arc<Physics>, seed: u64, sweeps: f64, relax: f64) -> Result<Aged, 
     let renew_slip = |j: usize,
                       dir: i8,
                       rng: &mut ChaCha8Rng,
-                      a: &mut Vec<i32>,
-                      w: &mut Vec<i32>,
+                      a: &mut Aligned<i32>,
+                      w: &mut Aligned<i32>,
                       thr: &mut Vec<(i64, i64)>| {
         let (sp, sm) = (draw(rng), draw(rng));
         let (old_sp, old_sm) = thr[j];

@@ -35,6 +35,7 @@ mod x86_64;
 
 pub use isa::{Isa, IsaKind};
 
+use super::aligned::Aligned;
 use super::fixed::{piece_limit, pieces, term};
 
 /// The largest number of blocks of the lazy trailing minimum: blocks are flagged in a 64-bit
@@ -185,7 +186,8 @@ pub struct KernelLayout {
     /// Doubled rows stored only for dy = 0..=N/2 (the kernel is even in dy, checked bit for
     /// bit when the layout is built).
     mirror: bool,
-    data: Vec<f32>,
+    /// On a cache line, so that the runs of pre-shifted copies load aligned.
+    data: Aligned<f32>,
     /// The largest increment one pass carries (`fixed::piece_limit`).
     limit: i64,
     rows_per_block: usize,
@@ -233,7 +235,7 @@ impl KernelLayout {
             n,
             shifted,
             mirror,
-            data,
+            data: Aligned::from_slice(&data),
             limit,
             rows_per_block: rows_per_block(n),
             blocks: blocks_of(n),
