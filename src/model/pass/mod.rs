@@ -223,12 +223,15 @@ impl KernelLayout {
             data
         } else {
             let rows = if mirror { n / 2 + 1 } else { n };
-            let mut data = Vec::with_capacity(2 * n * rows);
+            let mut data = Vec::with_capacity(2 * n * rows + 16);
             for r in 0..rows {
                 let row = &g[r * n..r * n + n];
                 data.extend_from_slice(row);
                 data.extend_from_slice(row);
             }
+            // The AVX-512 pass reads each run from the aligned address below it up to 16
+            // values past it (read, never used).
+            data.extend_from_slice(&[0.0; 16]);
             data
         };
         KernelLayout {

@@ -52,45 +52,87 @@ pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> 
     let (mut ga, mut gb) = (max, max);
     let (pl, pw, pg) = (p.lead.as_mut_ptr(), p.w.as_ptr(), p.g.as_ptr());
     let contiguous = runs.contiguous();
+    // Doubled rows: every run starts at the same offset s modulo 16 (first = N − jx, strides
+    // of 2N), so each 16 kernel values are taken from two aligned loads by one permutation
+    // instead of an unaligned load across two cache lines (`Runs::end` + 16 values are in the
+    // table: `KernelLayout::new` pads it).
+    let s = runs.first % W;
+    let idx = _mm512_add_epi32(
+        _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0),
+        _mm512_set1_epi32(s as i32),
+    );
+    if !contiguous {
+        assert!(runs.end() + W <= p.g.len());
+    }
     let mut r = runs.shift % n;
     for b in 0..blocks {
         let flagged = p.need >> b & 1 == 1;
         let y0 = b * p.rows_per_block;
         let y1 = (y0 + p.rows_per_block).min(n);
         let (mut ma, mut mb) = (max, max);
-        // One run: cells at..at + len against kernel values off..off + len.
-        let mut run = |at: usize, off: usize, len: usize| {
-            if flagged {
-                for k in (0..len).step_by(W) {
-                    // SAFETY: at + len ≤ n², the lengths of lead and w, and off + len ≤
-                    // `Runs::end` ≤ the length of g (asserted above); len is a multiple of 16.
-                    unsafe {
-                        let t = terms(pg.add(off + k), dv);
-                        let l = _mm512_sub_epi32(_mm512_loadu_si512(pl.add(at + k) as *const _), t);
-                        _mm512_storeu_si512(pl.add(at + k) as *mut _, l);
+        // One row of doubled rows: cells at..at + n against kernel values off..off + n, read
+        // from the aligned address off − s on.
+        let mut row = |at: usize, off: usize| {
+            let pa = pg.wrapping_add(off - s);
+            // SAFETY: off − s + n + 16 ≤ `Runs::end` + 16 ≤ the length of g (asserted above).
+            let mut lo = unsafe { _mm512_loadu_ps(pa) };
+            for k in (0..n).step_by(W) {
+                // SAFETY: at + n ≤ n², the lengths of lead and w; the kernel loads as above.
+                unsafe {
+                    let hi = _mm512_loadu_ps(pa.add(k + W));
+                    let t = _mm512_cvt_roundps_epi32::<
+                        { _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC },
+                    >(_mm512_mul_ps(
+                        _mm512_permutex2var_ps(lo, idx, hi),
+                        dv,
+                    ));
+                    lo = hi;
+                    let l = _mm512_sub_epi32(_mm512_loadu_si512(pl.add(at + k) as *const _), t);
+                    _mm512_storeu_si512(pl.add(at + k) as *mut _, l);
+                    ma = _mm512_min_epi32(ma, l);
+                    if flagged {
                         let bw =
                             _mm512_sub_epi32(_mm512_loadu_si512(pw.add(at + k) as *const _), l);
-                        ma = _mm512_min_epi32(ma, l);
                         mb = _mm512_min_epi32(mb, bw);
-                    }
-                }
-            } else {
-                for k in (0..len).step_by(W) {
-                    // SAFETY: as above, without w.
-                    unsafe {
-                        let t = terms(pg.add(off + k), dv);
-                        let l = _mm512_sub_epi32(_mm512_loadu_si512(pl.add(at + k) as *const _), t);
-                        _mm512_storeu_si512(pl.add(at + k) as *mut _, l);
-                        ma = _mm512_min_epi32(ma, l);
                     }
                 }
             }
         };
         if contiguous {
+            // One run: cells at..at + len against kernel values off..off + len.
+            let mut run = |at: usize, off: usize, len: usize| {
+                if flagged {
+                    for k in (0..len).step_by(W) {
+                        // SAFETY: at + len ≤ n², the lengths of lead and w, and off + len ≤
+                        // `Runs::end` ≤ the length of g (asserted above); len is a multiple of 16.
+                        unsafe {
+                            let t = terms(pg.add(off + k), dv);
+                            let l =
+                                _mm512_sub_epi32(_mm512_loadu_si512(pl.add(at + k) as *const _), t);
+                            _mm512_storeu_si512(pl.add(at + k) as *mut _, l);
+                            let bw =
+                                _mm512_sub_epi32(_mm512_loadu_si512(pw.add(at + k) as *const _), l);
+                            ma = _mm512_min_epi32(ma, l);
+                            mb = _mm512_min_epi32(mb, bw);
+                        }
+                    }
+                } else {
+                    for k in (0..len).step_by(W) {
+                        // SAFETY: as above, without w.
+                        unsafe {
+                            let t = terms(pg.add(off + k), dv);
+                            let l =
+                                _mm512_sub_epi32(_mm512_loadu_si512(pl.add(at + k) as *const _), t);
+                            _mm512_storeu_si512(pl.add(at + k) as *mut _, l);
+                            ma = _mm512_min_epi32(ma, l);
+                        }
+                    }
+                }
+            };
             run(y0 * n, runs.first + y0 * n, (y1 - y0) * n);
         } else {
             for iy in y0..y1 {
-                run(iy * n, runs.offset(r), n);
+                row(iy * n, runs.offset(r));
                 r += 1;
                 if r == n {
                     r = 0;
