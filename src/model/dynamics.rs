@@ -169,7 +169,7 @@ impl Lattice {
             let need = if lazy {
                 let limit = layout.limit() as u64;
                 self.trail
-                    .loosen(layout.reach(j), dl.unsigned_abs(), limit, cut)
+                    .loosen(layout.reach_q(j), dl.unsigned_abs(), limit, cut)
             } else {
                 u64::MAX
             };

@@ -22,20 +22,37 @@
 //! physical (engine stress units); a pass reports lane-frame minima (w − lane), and the
 //! functions that read the lanes take the base.
 
+#[cfg(test)]
+use super::pass::reach_fixed;
 use super::pass::{MAX_BLOCKS, Minima, block_cells, block_of, blocks_of, scan};
 
 /// An upper bound on how far a slip of amplitude `abs_d` (applied in pieces of at most
-/// `limit`) lowers any value whose kernel entry is at most `reach` in magnitude: each piece p
-/// adds a term of at most |g·p|·(1 + 2⁻²⁴) + ½ (an `f32` product, then rounding), so
-/// |d|·reach·(1 + 2⁻²⁰) + 2 per piece covers it with room for the `f64` arithmetic here.
+/// `limit`) lowers any value whose kernel entry is at most `reach` in magnitude, given as
+/// `reach_q` = `pass::reach_fixed(reach)` ≥ reach·(1 + 2⁻²⁴)·2³² (units of 2⁻³²): each piece p
+/// adds a term of at most |g·p|·(1 + 2⁻²⁴) + ½ (an `f32` product, then rounding), so the drop
+/// is at most reach·(1 + 2⁻²⁴)·|d| + ½ per piece, which ⌊reach_q·|d| / 2³²⌋ + 1 + pieces
+/// covers. Integer arithmetic (one 64×64 → 128-bit product), exact for every input.
 #[inline]
-pub fn drop_bound(reach: f32, abs_d: u64, limit: u64) -> i64 {
-    const SLACK: f64 = 1.0 + 1.0 / (1u64 << 20) as f64;
-    let pieces = abs_d / limit + 1;
-    let v = reach as f64 * SLACK * abs_d as f64;
-    // `as` truncates (and saturates far beyond any stress the engine accepts): one more unit
-    // covers the fraction, without a call to `ceil`.
-    (v as i64).saturating_add(1 + 2 * pieces as i64)
+pub fn drop_bound(reach_q: u64, abs_d: u64, limit: u64) -> i64 {
+    drop_bound_with(reach_q, abs_d, 1 + pieces_of(abs_d, limit))
+}
+
+/// Pieces of a slip of amplitude `abs_d` (at most one more than `fixed::pieces` gives).
+#[inline]
+fn pieces_of(abs_d: u64, limit: u64) -> i64 {
+    // One piece is the engine's case; the division is for the rare wide slips.
+    if abs_d < limit {
+        1
+    } else {
+        (abs_d / limit + 1) as i64
+    }
+}
+
+/// [`drop_bound`] with 1 + pieces already worked out.
+#[inline(always)]
+fn drop_bound_with(reach_q: u64, abs_d: u64, extra: i64) -> i64 {
+    let v = (reach_q as u128 * abs_d as u128) >> 32;
+    (v.min(i64::MAX as u128) as i64).saturating_add(extra)
 }
 
 /// The trailing minimum after a pass: its value, and whether the value is exact (then `idx` is
@@ -112,13 +129,15 @@ impl TrailBounds {
     }
 
     /// Loosens every bound for a slip of amplitude `abs_d` (pieces of at most `limit`) at a
-    /// cell whose row of the reach table is `reach`, and returns the mask of blocks whose bound
+    /// cell whose row of the fixed-point reach table is `reach_q` (`KernelLayout::reach_q`),
+    /// and returns the mask of blocks whose bound
     /// is now below `cut`: the blocks the pass must compute exactly.
     #[inline]
-    pub fn loosen(&mut self, reach: &[f32], abs_d: u64, limit: u64, cut: i64) -> u64 {
+    pub fn loosen(&mut self, reach_q: &[u64], abs_d: u64, limit: u64, cut: i64) -> u64 {
+        let extra = 1 + pieces_of(abs_d, limit);
         let mut need = 0u64;
-        for (b, (lb, &r)) in self.lb.iter_mut().zip(reach).enumerate() {
-            *lb = lb.saturating_sub(drop_bound(r, abs_d, limit));
+        for (b, (lb, &r)) in self.lb.iter_mut().zip(reach_q).enumerate() {
+            *lb = lb.saturating_sub(drop_bound_with(r, abs_d, extra));
             need |= ((*lb < cut) as u64) << b;
         }
         need
@@ -144,26 +163,29 @@ impl TrailBounds {
         base: i64,
     ) -> Trail {
         let bj = block_of(self.n, j);
-        let mut skipped_min = i64::MAX;
         let mut best = (exact_min, exact_idx);
-        for b in 0..self.lb.len() {
-            if need >> b & 1 == 1 {
-                self.lb[b] = self.scratch[b] - base;
-                continue;
-            }
-            if b == bj {
-                self.lb[b] = self.lb[b].min(t_j);
-                if self.lb[b] < cut {
-                    // The slip left its own cell below the cut: this block must be exact.
-                    let (v, i) = self.block_min(lead, w, base, b);
-                    self.lb[b] = v;
-                    if v < best.0 || (v == best.0 && i < best.1) {
-                        best = (v, i);
-                    }
-                    continue;
+        // Blocks whose minimum is exact after this call: the flagged ones, and the slipping
+        // cell's block if the slip left that cell below the cut.
+        let mut exact = need;
+        if need >> bj & 1 == 0 {
+            let lb = self.lb[bj].min(t_j);
+            self.lb[bj] = lb;
+            if lb < cut {
+                let (v, i) = self.block_min(lead, w, base, bj);
+                self.lb[bj] = v;
+                if v < best.0 || (v == best.0 && i < best.1) {
+                    best = (v, i);
                 }
+                exact |= 1 << bj;
             }
-            skipped_min = skipped_min.min(self.lb[b]);
+        }
+        // Without branches on the mask (which the predictor cannot learn): flagged blocks take
+        // the pass's minima, the others keep their bounds and count towards the skipped minimum.
+        let mut skipped_min = i64::MAX;
+        for (b, (lb, &s)) in self.lb.iter_mut().zip(&self.scratch).enumerate() {
+            let v = if need >> b & 1 == 1 { s - base } else { *lb };
+            *lb = v;
+            skipped_min = skipped_min.min(if exact >> b & 1 == 1 { i64::MAX } else { v });
         }
         decide(best, skipped_min)
     }
@@ -261,18 +283,51 @@ mod tests {
         // Block minima 1000, 1256, 1512, 1768; a slip of 10 with reaches 30, 0, 10, 0: drops
         // of 300, 0, 100, 0 plus the rounding allowance (see `drop_bound`).
         let limit = 1 << 24;
-        assert_eq!(drop_bound(30.0, 10, limit), 303);
-        assert_eq!(drop_bound(0.0, 10, limit), 3);
-        let need = tb.loosen(&[30.0, 0.0, 10.0, 0.0], 10, limit, 1300);
+        let q = |r: &[f32]| r.iter().map(|&r| reach_fixed(r)).collect::<Vec<_>>();
+        assert_eq!(drop_bound(reach_fixed(30.0), 10, limit), 302);
+        assert_eq!(drop_bound(reach_fixed(0.0), 10, limit), 2);
+        let need = tb.loosen(&q(&[30.0, 0.0, 10.0, 0.0]), 10, limit, 1300);
         assert_eq!(need, 0b0011);
-        assert_eq!(tb.lb, vec![697, 1253, 1409, 1765]);
+        assert_eq!(tb.lb, vec![698, 1254, 1410, 1766]);
         // Saturation instead of overflow.
-        let big = [f32::MAX, 0.0, 0.0, 0.0];
+        let big = q(&[f32::MAX, 0.0, 0.0, 0.0]);
         let need = tb.loosen(&big, u64::MAX, limit, i64::MIN + 1000);
         assert_eq!(need, 0b0001);
-        assert_eq!(tb.lb[0], 697 - i64::MAX);
+        assert_eq!(tb.lb[0], 698 - i64::MAX);
         tb.loosen(&big, u64::MAX, limit, 0);
         assert_eq!(tb.lb[0], i64::MIN);
+    }
+
+    #[test]
+    fn the_drop_bound_covers_every_term() {
+        use crate::model::fixed::{piece_limit, pieces, term};
+        let mut s = 7u64;
+        let mut next = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            s >> 11
+        };
+        for k in 0..200_000 {
+            // Kernel-like magnitudes, and ones near 1 and beyond (the test tables' range).
+            let g = match k % 3 {
+                0 => (next() % (1 << 24)) as f32 / (1 << 24) as f32,
+                1 => 1.0 - (next() % 1000) as f32 * f32::EPSILON,
+                _ => (next() % 1_000_000) as f32 / 8000.0,
+            };
+            let limit = piece_limit(g) as u64;
+            // One piece mostly (the engine's case), several sometimes.
+            let d = match k % 4 {
+                0 => next() % 64,
+                1 | 2 => next() % (limit + 1),
+                _ => next() % (8 * limit),
+            };
+            let drop: i64 = pieces(d as i64, limit as i64)
+                .map(|p| term(g, p).unsigned_abs() as i64)
+                .sum();
+            assert!(drop <= drop_bound(reach_fixed(g), d, limit), "g {g} d {d}");
+            assert!(drop <= drop_bound(reach_fixed(-g), d, limit), "g {g} d {d}");
+        }
     }
 
     #[test]

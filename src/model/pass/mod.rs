@@ -195,6 +195,8 @@ pub struct KernelLayout {
     /// `[jy * blocks + b]`: max over the cells i of block b other than the source j (on row jy)
     /// of |G(r_i − r_j)|, how far a slip can lower the block's trailing minimum (see `trail`).
     reach: Vec<f32>,
+    /// The reach table in fixed point ([`reach_fixed`]), for the lazy pass's integer bounds.
+    reach_q: Vec<u64>,
 }
 
 impl KernelLayout {
@@ -234,6 +236,7 @@ impl KernelLayout {
             data.extend_from_slice(&[0.0; 16]);
             data
         };
+        let reach = reach_table(n, g);
         KernelLayout {
             n,
             shifted,
@@ -242,7 +245,8 @@ impl KernelLayout {
             limit,
             rows_per_block: rows_per_block(n),
             blocks: blocks_of(n),
-            reach: reach_table(n, g),
+            reach_q: reach.iter().map(|&r| reach_fixed(r)).collect(),
+            reach,
         }
     }
 
@@ -406,10 +410,26 @@ impl KernelLayout {
         &self.reach[jy * self.blocks..(jy + 1) * self.blocks]
     }
 
+    /// The row of the fixed-point reach table for source cell `j` (see [`reach_fixed`]).
+    #[inline]
+    pub fn reach_q(&self, j: usize) -> &[u64] {
+        let jy = j / self.n;
+        &self.reach_q[jy * self.blocks..(jy + 1) * self.blocks]
+    }
+
     /// Bytes held by the layout.
     pub fn bytes(&self) -> usize {
-        (self.data.len() + self.reach.len()) * 4
+        (self.data.len() + self.reach.len()) * 4 + self.reach_q.len() * 8
     }
+}
+
+/// A reach (a kernel magnitude) in units of 2⁻³², rounded up with a margin: at least
+/// reach·(1 + 2⁻²⁰)·(1 − 2⁻⁵³)·2³² ≥ reach·(1 + 2⁻²⁴)·2³² (the `f64` products round once each,
+/// then `ceil`; huge values saturate at `u64::MAX`, still an upper bound). The lazy pass's
+/// bounds (`trail::drop_bound`) multiply it by an amplitude in integers.
+pub fn reach_fixed(reach: f32) -> u64 {
+    const SLACK: f64 = 1.0 + 1.0 / (1u64 << 20) as f64;
+    (reach.abs() as f64 * SLACK * (1u64 << 32) as f64).ceil() as u64
 }
 
 /// The reach table of [`KernelLayout`]: for every source row jy and block b, the largest
