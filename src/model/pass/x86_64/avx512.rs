@@ -34,6 +34,10 @@ unsafe fn terms(g: *const f32, d: __m512) -> __m512i {
 /// The processor must support AVX-512 F.
 #[target_feature(enable = "avx512f")]
 pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
+    if p.n == W && p.runs.contiguous() {
+        // SAFETY: AVX-512 F is available (this function's contract).
+        return unsafe { run16(p, block_min) };
+    }
     let n = p.n;
     assert!(n.is_multiple_of(W));
     let blocks = n.div_ceil(p.rows_per_block);
@@ -166,6 +170,73 @@ pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> 
             // SAFETY: as above.
             out.trail_idx =
                 unsafe { first_at(p.lead, Some(p.w), lanes_b, n, p.rows_per_block, trail) };
+        }
+    }
+    out
+}
+
+/// [`run`] for N = 16 on pre-shifted copies (one run of 256 values, one block): the 16 vectors
+/// unrolled, no per-block arrays, and the leading minimum's cell found from the vectors still
+/// in registers. At N = 16 the pass is short enough that this bookkeeping was a third of it.
+///
+/// # Safety
+/// The processor must support AVX-512 F.
+#[target_feature(enable = "avx512f")]
+unsafe fn run16(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
+    const CELLS: usize = W * W;
+    assert!(p.n == W && p.runs.contiguous() && p.rows_per_block == W);
+    assert!(p.lead.len() >= CELLS && p.w.len() >= CELLS && !block_min.is_empty());
+    assert!(p.runs.first + CELLS <= p.g.len());
+    let flagged = p.need & 1 == 1;
+    let dv = _mm512_set1_ps(p.d);
+    let (pl, pw) = (p.lead.as_mut_ptr(), p.w.as_ptr());
+    // SAFETY: first + 256 ≤ the length of g (asserted above).
+    let pg = unsafe { p.g.as_ptr().add(p.runs.first) };
+    let mut l = [_mm512_setzero_si512(); W];
+    let mut mb = _mm512_set1_epi32(i32::MAX);
+    for (k, lk) in l.iter_mut().enumerate() {
+        // SAFETY: 16·k + 16 ≤ 256 values of lead, w and the run of g (asserted above).
+        unsafe {
+            let t = terms(pg.add(k * W), dv);
+            let x = _mm512_sub_epi32(_mm512_loadu_si512(pl.add(k * W) as *const _), t);
+            _mm512_storeu_si512(pl.add(k * W) as *mut _, x);
+            if flagged {
+                let bw = _mm512_sub_epi32(_mm512_loadu_si512(pw.add(k * W) as *const _), x);
+                mb = _mm512_min_epi32(mb, bw);
+            }
+            *lk = x;
+        }
+    }
+    // A tree of minima (depth 4 instead of a chain of 16).
+    let mut m = l;
+    let mut width = W;
+    while width > 1 {
+        width /= 2;
+        for k in 0..width {
+            m[k] = _mm512_min_epi32(m[k], m[k + width]);
+        }
+    }
+    let mut out = Lazy::NONE;
+    let lead = _mm512_reduce_min_epi32(m[0]);
+    out.lead = lead as i64;
+    let vv = _mm512_set1_epi32(lead);
+    // A plain loop: a closure would not inherit this function's target features and would be
+    // called, not inlined.
+    out.lead_idx = 0;
+    for (k, &x) in l.iter().enumerate() {
+        let hits = _mm512_cmpeq_epi32_mask(x, vv);
+        if hits != 0 {
+            out.lead_idx = k * W + hits.trailing_zeros() as usize;
+            break;
+        }
+    }
+    if flagged {
+        let trail = _mm512_reduce_min_epi32(mb);
+        out.trail = trail as i64;
+        block_min[0] = trail as i64;
+        if (trail as i64) < p.locate_below {
+            // SAFETY: AVX-512 F is available (this function's contract).
+            out.trail_idx = unsafe { first_trail(&p.lead[..CELLS], &p.w[..CELLS], trail) };
         }
     }
     out
