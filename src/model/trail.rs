@@ -72,6 +72,9 @@ pub struct Trail {
 pub struct TrailBounds {
     /// Lattice side.
     n: usize,
+    /// Cells per block (`pass::block_cells`), so that a cell's block is one division (the
+    /// generic `pass::block_of` takes four, a fifth of `finish` at N = 64).
+    block_len: usize,
     /// Lower bound on min T for each block (physical).
     lb: Vec<i64>,
     /// Exact block minima written by the last pass for the blocks it computed (lane frame).
@@ -88,6 +91,7 @@ impl TrailBounds {
         );
         TrailBounds {
             n,
+            block_len: block_cells(n, 0).len().max(1),
             lb: vec![i64::MIN; blocks],
             scratch: vec![i64::MAX; blocks],
         }
@@ -162,7 +166,8 @@ impl TrailBounds {
         w: &[i32],
         base: i64,
     ) -> Trail {
-        let bj = block_of(self.n, j);
+        let bj = j / self.block_len;
+        debug_assert_eq!(bj, block_of(self.n, j));
         let mut best = (exact_min, exact_idx);
         // Blocks whose minimum is exact after this call: the flagged ones, and the slipping
         // cell's block if the slip left that cell below the cut.
@@ -183,9 +188,12 @@ impl TrailBounds {
         // the pass's minima, the others keep their bounds and count towards the skipped minimum.
         let mut skipped_min = i64::MAX;
         for (b, (lb, &s)) in self.lb.iter_mut().zip(&self.scratch).enumerate() {
-            let v = if need >> b & 1 == 1 { s - base } else { *lb };
+            // All ones where flagged (the compiler made a branch of an `if` here).
+            let take = ((need >> b) & 1).wrapping_neg() as i64;
+            let v = (s.wrapping_sub(base) & take) | (*lb & !take);
             *lb = v;
-            skipped_min = skipped_min.min(if exact >> b & 1 == 1 { i64::MAX } else { v });
+            let keep = ((exact >> b) & 1).wrapping_neg() as i64;
+            skipped_min = skipped_min.min((v & !keep) | (i64::MAX & keep));
         }
         decide(best, skipped_min)
     }
