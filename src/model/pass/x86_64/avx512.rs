@@ -34,11 +34,28 @@ unsafe fn terms(g: *const f32, d: __m512) -> __m512i {
 /// The processor must support AVX-512 F.
 #[target_feature(enable = "avx512f")]
 pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
-    if p.n == W && p.runs.contiguous() {
-        // SAFETY: AVX-512 F is available (this function's contract).
-        return unsafe { run16(p, block_min) };
+    match p.n {
+        // SAFETY: AVX-512 F is available (this function's contract), in every arm.
+        16 if p.runs.contiguous() => unsafe { run16(p, block_min) },
+        // SAFETY: as above.
+        64 => unsafe { run_n::<4>(p, block_min) },
+        // SAFETY: as above.
+        _ => unsafe { run_n::<0>(p, block_min) },
     }
+}
+
+/// [`run`] for any side; with `NV` > 0 the side is 16·NV, so a row of doubled rows is NV
+/// vectors in straight-line code: at N = 64 a row is only 4 vectors, and the loop around them
+/// cost more than a plain contiguous sweep of the same operations (measured on the bare loop;
+/// at N = 128, 8 vectors per row, straight-line rows did not pay).
+///
+/// # Safety
+/// The processor must support AVX-512 F.
+#[target_feature(enable = "avx512f")]
+unsafe fn run_n<const NV: usize>(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
     let n = p.n;
+    assert!(NV == 0 || n == NV * W);
+    let nv = if NV > 0 { NV } else { n / W };
     assert!(n.is_multiple_of(W));
     let blocks = n.div_ceil(p.rows_per_block);
     assert!(blocks <= MAX_BLOCKS && block_min.len() >= blocks);
@@ -80,7 +97,8 @@ pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> 
             let pa = pg.wrapping_add(off - s);
             // SAFETY: off − s + n + 16 ≤ `Runs::end` + 16 ≤ the length of g (asserted above).
             let mut lo = unsafe { _mm512_loadu_ps(pa) };
-            for k in (0..n).step_by(W) {
+            for kv in 0..nv {
+                let k = kv * W;
                 // SAFETY: at + n ≤ n², the lengths of lead and w; the kernel loads as above.
                 unsafe {
                     let hi = _mm512_loadu_ps(pa.add(k + W));
