@@ -190,7 +190,7 @@ fn compare(a: &EngineArgs, other: &std::path::Path) -> Result<(), CliError> {
         args.extend(["--isa".to_string(), isa.clone()]);
     }
     let rows = crate::benchmark::compare::compare(&this, other, &args, a.rounds, |r, exe| {
-        eprintln!("round {}/{}: {}", r + 1, a.rounds, exe.display())
+        errln!("round {}/{}: {}", r + 1, a.rounds, exe.display())
     })
     .map_err(|e| CliError::run(e.0))?;
     if a.json {

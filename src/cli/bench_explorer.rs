@@ -79,7 +79,7 @@ pub fn run(a: ExplorerArgs) -> Result<(), CliError> {
     let json = a.json;
     let mem = memory(&o, |c| {
         if !json {
-            eprintln!("  … {c} cycles");
+            errln!("  … {c} cycles");
         }
     })
     .map_err(CliError::run)?;

@@ -167,7 +167,7 @@ pub fn write_figures(names: &[&str], o: &Outcome, out: &Path) -> Result<(), CliE
         };
         ensure_dir(&dir).map_err(CliError::run)?;
         let s = figures::write_figure(n, o, &dir).map_err(CliError::run)?;
-        eprintln!(
+        errln!(
             "{n}: wrote {} (eps_hys {}, eps_irr {})",
             dir.display(),
             s["eps_hys"]["value"],
@@ -200,7 +200,7 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
             outcome: o,
         };
         write_json(&path, &f).map_err(CliError::run)?;
-        eprintln!("wrote {}", path.display());
+        errln!("wrote {}", path.display());
         return finish(journal);
     }
     write_figures(&names, &o, &args.out)?;
@@ -220,7 +220,7 @@ fn run_journaled(
     let path = args.out.join(journal_name(label, cfg, shard));
     if args.fresh {
         match std::fs::remove_file(&path) {
-            Ok(()) => eprintln!("--fresh: discarded {}", path.display()),
+            Ok(()) => errln!("--fresh: discarded {}", path.display()),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
             Err(e) => {
                 return Err(CliError::run(format!(
@@ -234,7 +234,7 @@ fn run_journaled(
     let (journal, done) = Journal::open(&path, label, cfg, shard).map_err(CliError::run)?;
     let total = shard.range(cfg.realizations).len();
     if !done.is_empty() {
-        eprintln!(
+        errln!(
             "resuming from {}: {} of {total} realizations already finished",
             path.display(),
             done.len()
@@ -267,7 +267,7 @@ fn note_other_journals(dir: &Path, mine: &Path) {
     };
     for p in rd.filter_map(|e| e.ok().map(|e| e.path())) {
         if is_journal_file(&p) && p != mine {
-            eprintln!(
+            errln!(
                 "note: {} is the journal of another experiment (other flags); it is left alone",
                 p.display()
             );
@@ -335,9 +335,10 @@ fn calibration(args: &FigureArgs) -> Result<(), CliError> {
         let mut cfg = config_for(&a, &[])?;
         cfg.needs = Needs::default();
         cfg.readout_amps = Vec::new();
-        eprintln!(
+        errln!(
             "calibration variant {spec}: {} realizations, {} cycles",
-            cfg.realizations, cfg.cycles
+            cfg.realizations,
+            cfg.cycles
         );
         let (o, journal) = run_journaled(args, "calibration", &cfg, Shard::WHOLE)?;
         let h = figures::headline(&o);

@@ -232,7 +232,7 @@ pub fn run(args: GraphArgs) -> Result<(), CliError> {
             let mut lock = stdout.lock();
             write(&mut lock)
                 .map_err(|e| CliError::run(format!("could not write the graph: {e}")))?;
-            eprintln!("{text}");
+            errln!("{text}");
         }
     }
     Ok(())

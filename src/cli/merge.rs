@@ -76,7 +76,7 @@ pub fn run(args: MergeArgs) -> Result<(), CliError> {
             )));
         }
         if first < o.config.realizations {
-            eprintln!(
+            errln!(
                 "partial merge: the first {first} of {} realizations (the figure of \
                  --realizations {first})",
                 o.config.realizations

@@ -2,6 +2,16 @@
 
 use clap::{Parser, Subcommand};
 
+/// `eprintln!` for diagnostics (progress lines, "wrote FILE", warnings): a write to a stderr
+/// whose reader has gone is dropped instead of panicking, so a long run whose log pipe closed
+/// (`qmep merge … 2>&1 | head -2`) still finishes and writes its results.
+macro_rules! errln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 /// `println!` for command output: a reader that goes away (`qmep replay -v FILE | head`) ends
 /// the command quietly with exit code 0 instead of the panic `println!` raises on a broken pipe;
 /// any other failure to write stdout is reported and exits with 1.
@@ -137,6 +147,6 @@ pub fn stdout_failed(e: std::io::Error) -> ! {
     if e.kind() == std::io::ErrorKind::BrokenPipe {
         std::process::exit(0);
     }
-    eprintln!("qmep: cannot write the output: {e}");
+    errln!("qmep: cannot write the output: {e}");
     std::process::exit(1);
 }
