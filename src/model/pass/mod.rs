@@ -35,6 +35,7 @@ mod x86_64;
 
 pub use isa::{Isa, IsaKind};
 
+use super::aligned::Aligned;
 use super::fixed::{piece_limit, pieces, term};
 
 /// The largest number of blocks of the lazy trailing minimum: blocks are flagged in a 64-bit
@@ -185,7 +186,8 @@ pub struct KernelLayout {
     /// Doubled rows stored only for dy = 0..=N/2 (the kernel is even in dy, checked bit for
     /// bit when the layout is built).
     mirror: bool,
-    data: Vec<f32>,
+    /// On a cache line, so that the runs of pre-shifted copies load aligned.
+    data: Aligned<f32>,
     /// The largest increment one pass carries (`fixed::piece_limit`).
     limit: i64,
     rows_per_block: usize,
@@ -193,6 +195,8 @@ pub struct KernelLayout {
     /// `[jy * blocks + b]`: max over the cells i of block b other than the source j (on row jy)
     /// of |G(r_i − r_j)|, how far a slip can lower the block's trailing minimum (see `trail`).
     reach: Vec<f32>,
+    /// The reach table in fixed point ([`reach_fixed`]), for the lazy pass's integer bounds.
+    reach_q: Vec<u64>,
 }
 
 impl KernelLayout {
@@ -221,23 +225,28 @@ impl KernelLayout {
             data
         } else {
             let rows = if mirror { n / 2 + 1 } else { n };
-            let mut data = Vec::with_capacity(2 * n * rows);
+            let mut data = Vec::with_capacity(2 * n * rows + 16);
             for r in 0..rows {
                 let row = &g[r * n..r * n + n];
                 data.extend_from_slice(row);
                 data.extend_from_slice(row);
             }
+            // The AVX-512 pass reads each run from the aligned address below it up to 16
+            // values past it (read, never used).
+            data.extend_from_slice(&[0.0; 16]);
             data
         };
+        let reach = reach_table(n, g);
         KernelLayout {
             n,
             shifted,
             mirror,
-            data,
+            data: Aligned::from_slice(&data),
             limit,
             rows_per_block: rows_per_block(n),
             blocks: blocks_of(n),
-            reach: reach_table(n, g),
+            reach_q: reach.iter().map(|&r| reach_fixed(r)).collect(),
+            reach,
         }
     }
 
@@ -401,10 +410,26 @@ impl KernelLayout {
         &self.reach[jy * self.blocks..(jy + 1) * self.blocks]
     }
 
+    /// The row of the fixed-point reach table for source cell `j` (see [`reach_fixed`]).
+    #[inline]
+    pub fn reach_q(&self, j: usize) -> &[u64] {
+        let jy = j / self.n;
+        &self.reach_q[jy * self.blocks..(jy + 1) * self.blocks]
+    }
+
     /// Bytes held by the layout.
     pub fn bytes(&self) -> usize {
-        (self.data.len() + self.reach.len()) * 4
+        (self.data.len() + self.reach.len()) * 4 + self.reach_q.len() * 8
     }
+}
+
+/// A reach (a kernel magnitude) in units of 2⁻³², rounded up with a margin: at least
+/// reach·(1 + 2⁻²⁰)·(1 − 2⁻⁵³)·2³² ≥ reach·(1 + 2⁻²⁴)·2³² (the `f64` products round once each,
+/// then `ceil`; huge values saturate at `u64::MAX`, still an upper bound). The lazy pass's
+/// bounds (`trail::drop_bound`) multiply it by an amplitude in integers.
+pub fn reach_fixed(reach: f32) -> u64 {
+    const SLACK: f64 = 1.0 + 1.0 / (1u64 << 20) as f64;
+    (reach.abs() as f64 * SLACK * (1u64 << 32) as f64).ceil() as u64
 }
 
 /// The reach table of [`KernelLayout`]: for every source row jy and block b, the largest
