@@ -74,9 +74,10 @@ impl Minima {
 
 /// What a pass found: the exact leading minimum and the trailing minimum over the flagged
 /// blocks (`i64::MAX` and index `usize::MAX` when none was flagged). The trailing minimum's
-/// index is located only when the minimum is below the pass's `locate_below` (else
-/// `usize::MAX`): a stable trailing minimum's index is almost never read, and locating it was
-/// a quarter of the pass at N = 16 (see `Lattice::locate_trail`).
+/// index is located when the minimum is below the pass's `locate_below`; above it, it is
+/// `usize::MAX` unless the variant found it at no extra cost (the AVX2 pass at N = 16 locates
+/// both minima as it goes): a stable trailing minimum's index is rarely read, and locating it
+/// after a pass was a quarter of the pass at N = 16 (see `Lattice::locate_trail`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Lazy {
     /// min of the lead over all cells.
@@ -250,11 +251,23 @@ impl KernelLayout {
         }
     }
 
+    /// Column and row of cell `j`. The source cell of the next slip is known only when the
+    /// previous pass ends, so this sits on the chain from pass to pass: for the usual powers of
+    /// two it is a mask and a shift instead of a division.
+    #[inline(always)]
+    fn column_row(&self, j: usize) -> (usize, usize) {
+        if self.n.is_power_of_two() {
+            (j & (self.n - 1), j >> self.n.trailing_zeros())
+        } else {
+            (j % self.n, j / self.n)
+        }
+    }
+
     /// The runs for source cell `j` (see [`Runs`]).
     #[inline]
     fn runs(&self, j: usize) -> Runs {
         let n = self.n;
-        let (jx, jy) = (j % n, j / n);
+        let (jx, jy) = self.column_row(j);
         if self.shifted {
             // Row iy of the target needs kernel row (iy − jy) mod N = row iy + N − jy of copy jx.
             Runs {
@@ -413,7 +426,7 @@ impl KernelLayout {
     /// The row of the fixed-point reach table for source cell `j` (see [`reach_fixed`]).
     #[inline]
     pub fn reach_q(&self, j: usize) -> &[u64] {
-        let jy = j / self.n;
+        let jy = self.column_row(j).1;
         &self.reach_q[jy * self.blocks..(jy + 1) * self.blocks]
     }
 
@@ -483,6 +496,9 @@ pub fn first_trail(isa: Isa, lead: &[i32], w: &[i32], v: i32) -> usize {
         // SAFETY: an `Isa` of kind Avx512 exists only if the processor supports AVX-512 F
         // (see `isa`).
         IsaKind::Avx512 => unsafe { x86_64::avx512::first_trail(lead, w, v) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: likewise for AVX2.
+        IsaKind::Avx2 => unsafe { x86_64::avx2::first_trail(lead, w, v) },
         _ => portable::first_trail(lead, w, v),
     }
 }
@@ -692,8 +708,12 @@ mod tests {
                         .unwrap();
                     let what = format!("N={n} {isa:?} step {step}");
                     assert_eq!(got.trail, v, "{what}");
-                    let want = if v < below { i } else { usize::MAX };
-                    assert_eq!(got.trail_idx, want, "{what}");
+                    // Above the cut the index may be left unlocated, never wrong.
+                    if v < below {
+                        assert_eq!(got.trail_idx, i, "{what}");
+                    } else {
+                        assert!([i, usize::MAX].contains(&got.trail_idx), "{what}");
+                    }
                     located[usize::from(v < below)] += 1;
                     assert_eq!(first_trail(isa, &a, &w, v as i32), i, "{what}");
                     assert_eq!(first_trail(Isa::PORTABLE, &a, &w, v as i32), i, "{what}");

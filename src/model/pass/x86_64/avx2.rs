@@ -40,6 +40,15 @@ fn reduce_min(v: __m256i) -> i32 {
 #[target_feature(enable = "avx2")]
 pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
     let n = p.n;
+    if n == 2 * W && p.runs.contiguous() && p.rows_per_block == n {
+        return if p.need & 1 == 1 {
+            // SAFETY: AVX2 is available (this function's contract).
+            unsafe { run16::<true>(p, block_min) }
+        } else {
+            // SAFETY: as above.
+            unsafe { run16::<false>(p, block_min) }
+        };
+    }
     assert!(n.is_multiple_of(W));
     let blocks = n.div_ceil(p.rows_per_block);
     assert!(blocks <= MAX_BLOCKS && block_min.len() >= blocks);
@@ -142,6 +151,86 @@ pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> 
     out
 }
 
+/// [`run`] for N = 16 on pre-shifted copies (one run of 256 values, one block), with the block
+/// flagged or not (`FLAGGED`).
+///
+/// Branch-free: each lane keeps, beside its running minimum, the lowest cell index where that
+/// minimum was first met (a strict compare and a blend per vector), so both minima come out
+/// located without a second sweep. At N = 16 the second sweep, with its unpredictable exit, cost
+/// more than the update itself, and a trailing minimum the pass left unlocated was searched
+/// for again by the driving loop at nearly every backward trigger. The trailing index is
+/// therefore returned whatever `locate_below` says (see [`Lazy`]).
+///
+/// # Safety
+/// The processor must support AVX2.
+#[target_feature(enable = "avx2")]
+unsafe fn run16<const FLAGGED: bool>(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
+    const CELLS: usize = 256;
+    assert!(p.n == 16 && p.runs.contiguous() && p.rows_per_block == 16);
+    assert!(p.lead.len() >= CELLS && p.w.len() >= CELLS && !block_min.is_empty());
+    assert!(p.runs.first + CELLS <= p.g.len());
+    let dv = _mm256_set1_ps(p.d);
+    let (pl, pw) = (p.lead.as_mut_ptr(), p.w.as_ptr());
+    // SAFETY: first + 256 ≤ the length of g (asserted above).
+    let pg = unsafe { p.g.as_ptr().add(p.runs.first) };
+    let max = _mm256_set1_epi32(i32::MAX);
+    let step = _mm256_set1_epi32(2 * W as i32);
+    // Two interleaved accumulators per minimum (even and odd vectors), for shorter chains.
+    let mut cur = [
+        _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+        _mm256_setr_epi32(8, 9, 10, 11, 12, 13, 14, 15),
+    ];
+    let (mut ma, mut ia) = ([max; 2], [max; 2]);
+    let (mut mb, mut ib) = ([max; 2], [max; 2]);
+    for k in (0..CELLS).step_by(2 * W) {
+        for h in 0..2 {
+            let at = k + h * W;
+            // SAFETY: at + 8 ≤ 256 values of lead, w and the run of g (asserted above).
+            unsafe {
+                let t = terms(pg.add(at), dv);
+                let x = _mm256_sub_epi32(_mm256_loadu_si256(pl.add(at) as *const __m256i), t);
+                _mm256_storeu_si256(pl.add(at) as *mut __m256i, x);
+                // Strictly below: an equal value later keeps the earlier index.
+                let lt = _mm256_cmpgt_epi32(ma[h], x);
+                ma[h] = _mm256_min_epi32(ma[h], x);
+                ia[h] = _mm256_blendv_epi8(ia[h], cur[h], lt);
+                if FLAGGED {
+                    let y = _mm256_sub_epi32(_mm256_loadu_si256(pw.add(at) as *const __m256i), x);
+                    let lt = _mm256_cmpgt_epi32(mb[h], y);
+                    mb[h] = _mm256_min_epi32(mb[h], y);
+                    ib[h] = _mm256_blendv_epi8(ib[h], cur[h], lt);
+                }
+            }
+            cur[h] = _mm256_add_epi32(cur[h], step);
+        }
+    }
+    let mut out = Lazy::NONE;
+    let (lead, lead_idx) = located_min(ma, ia);
+    out.lead = lead as i64;
+    out.lead_idx = lead_idx;
+    if FLAGGED {
+        let (trail, trail_idx) = located_min(mb, ib);
+        out.trail = trail as i64;
+        out.trail_idx = trail_idx;
+        block_min[0] = trail as i64;
+    }
+    out
+}
+
+/// The smallest value over the lanes of both accumulators and the lowest cell index that holds
+/// it: each lane's index is the lowest one of its own minimum, so the answer is the lowest index
+/// among the lanes whose minimum is the overall one.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn located_min(m: [__m256i; 2], i: [__m256i; 2]) -> (i32, usize) {
+    let v = reduce_min(_mm256_min_epi32(m[0], m[1]));
+    let vv = _mm256_set1_epi32(v);
+    let max = _mm256_set1_epi32(i32::MAX);
+    let c0 = _mm256_blendv_epi8(max, i[0], _mm256_cmpeq_epi32(m[0], vv));
+    let c1 = _mm256_blendv_epi8(max, i[1], _mm256_cmpeq_epi32(m[1], vv));
+    (v, reduce_min(_mm256_min_epi32(c0, c1)) as usize)
+}
+
 /// The lowest index where the lane (or, given w, w − lane) equals `v`, given the lane minima of
 /// each block: the first block whose minima hold `v`, then its first cell, 8 at a time.
 ///
@@ -179,6 +268,29 @@ unsafe fn first_at(
         }
     }
     lo
+}
+
+/// The lowest index where w − lead equals `v` (see `pass::first_trail`), 8 cells at a time.
+///
+/// # Safety
+/// The processor must support AVX2.
+#[target_feature(enable = "avx2")]
+pub(in crate::model::pass) unsafe fn first_trail(lead: &[i32], w: &[i32], v: i32) -> usize {
+    assert_eq!(lead.len(), w.len());
+    let vv = _mm256_set1_epi32(v);
+    let whole = lead.len() / W * W;
+    for at in (0..whole).step_by(W) {
+        // SAFETY: at + 8 ≤ whole ≤ the length of both slices.
+        let hits = unsafe {
+            let l = _mm256_loadu_si256(lead.as_ptr().add(at) as *const __m256i);
+            let wv = _mm256_loadu_si256(w.as_ptr().add(at) as *const __m256i);
+            _mm256_movemask_epi8(_mm256_cmpeq_epi32(_mm256_sub_epi32(wv, l), vv)) as u32
+        };
+        if hits != 0 {
+            return at + hits.trailing_zeros() as usize / 4;
+        }
+    }
+    whole + super::super::portable::first_trail(&lead[whole..], &w[whole..], v)
 }
 
 /// Σ v in 64 bits (see `pass::sum`): the portable loop compiled for AVX2.
