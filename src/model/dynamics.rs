@@ -123,7 +123,7 @@ impl DriveStats {
 impl Lattice {
     /// Slips cell `j` by one branch in direction `dir` (±1) at the current strain, whatever its
     /// stability, and updates every stress.
-    #[inline]
+    #[inline(always)]
     pub fn slip<O: Observer>(&mut self, j: usize, dir: i8, obs: &mut O) -> Result<(), ModelError> {
         let l = self.ell[j];
         let (old, new, d) = if dir > 0 {
@@ -265,7 +265,7 @@ impl Lattice {
 
     /// The most unstable cell and its slip direction, or None when stable. The most negative
     /// plastic strength wins; ties go to the lowest index.
-    #[inline]
+    #[inline(always)]
     pub fn most_unstable(&self) -> Option<(usize, i8)> {
         let u = self.uniform_stress();
         // A trailing minimum that is only a bound is at or above its cut here, so its
@@ -293,7 +293,7 @@ impl Lattice {
 
     /// [`Lattice::most_unstable`] after making the trailing minimum exact where it matters, so
     /// that the read-only fallback scan is never needed on the hot path.
-    #[inline]
+    #[inline(always)]
     fn settled_most_unstable(&mut self) -> Option<(usize, i8)> {
         self.settle();
         self.most_unstable()
@@ -316,6 +316,7 @@ impl Lattice {
     /// One step of relaxation under the model's rule: one slip of the most unstable cell
     /// (sequential) or one sweep in which every unstable cell slips (synchronous). Returns the
     /// number of slips (0 when the state was already stable).
+    #[inline(always)]
     pub fn relax_step<O: Observer>(&mut self, obs: &mut O) -> Result<u64, ModelError> {
         match self.phys.params().rule {
             AvalancheRule::Sequential => match self.settled_most_unstable() {
@@ -338,6 +339,7 @@ impl Lattice {
     /// Relaxes at fixed strain until stable. Stops with [`ModelError::AvalancheLoop`] if the
     /// configuration repeats (it would repeat forever) and [`ModelError::AvalancheCap`] past the
     /// slip cap. Returns the number of slips.
+    #[inline]
     pub fn relax<O: Observer>(&mut self, obs: &mut O) -> Result<u64, ModelError> {
         let cap = self.phys.params().effective_avalanche_cap();
         let mut slips = 0u64;
@@ -429,6 +431,7 @@ impl Lattice {
     /// Moves the strain toward `target` up to the next instability. If a cell reaches its
     /// threshold strictly before the target, the strain stops there and that cell slips
     /// (lowest index among ties). Needs a stable configuration.
+    #[inline(always)]
     pub fn advance<O: Observer>(
         &mut self,
         target_fixed: i64,
@@ -480,6 +483,7 @@ impl Lattice {
 
     /// The next avalanche on the way to `target` (engine units): None if the target is reached
     /// first.
+    #[inline]
     pub fn avalanche<O: Observer>(
         &mut self,
         target_fixed: i64,

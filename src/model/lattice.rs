@@ -442,10 +442,16 @@ impl Lattice {
 
     /// Makes the distance in the driving direction the lead: a when `forward`, b otherwise.
     /// One read-write sweep, and every minimum exact afterwards. No-op without the lazy pass.
+    #[inline]
     pub(crate) fn orient(&mut self, forward: bool) {
         if !self.lazy() || self.flipped != forward {
             return;
         }
+        self.flip(forward);
+    }
+
+    /// The sweep of [`Lattice::orient`].
+    fn flip(&mut self, forward: bool) {
         // New lead w − (base + lane) = (w − lane) − base: new lanes w − lane, base −base.
         for (l, &w) in self.lead.iter_mut().zip(&self.w) {
             *l = w.wrapping_sub(*l);

@@ -294,7 +294,7 @@ impl KernelLayout {
     /// `block_min` (one entry per block). The trailing minimum's index is located when the
     /// minimum is below `locate_below` (lane frame; `i64::MAX`: always).
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     pub fn pass(
         &self,
         isa: Isa,
