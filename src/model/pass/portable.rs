@@ -84,7 +84,8 @@ pub(super) fn run(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
             }
         }
     }
-    // Like the explicit variants, which do not locate it at all.
+    // Like the explicit variants, which do not locate it there (but for the AVX2 pass at
+    // N = 16, which locates it at no cost).
     if out.trail >= p.locate_below {
         out.trail_idx = usize::MAX;
     }
