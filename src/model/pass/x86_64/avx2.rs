@@ -182,28 +182,49 @@ unsafe fn run16<const FLAGGED: bool>(p: Pass<'_>, block_min: &mut [i64]) -> Lazy
     ];
     let (mut ma, mut ia) = ([max; 2], [max; 2]);
     let (mut mb, mut ib) = ([max; 2], [max; 2]);
-    for k in (0..CELLS).step_by(2 * W) {
-        for h in 0..2 {
-            let at = k + h * W;
-            // SAFETY: at + 8 ≤ 256 values of lead, w and the run of g (asserted above).
-            unsafe {
-                let t = terms(pg.add(at), dv);
-                let x = _mm256_sub_epi32(_mm256_loadu_si256(pl.add(at) as *const __m256i), t);
-                _mm256_storeu_si256(pl.add(at) as *mut __m256i, x);
-                // Strictly below: an equal value later keeps the earlier index.
-                let lt = _mm256_cmpgt_epi32(ma[h], x);
-                ma[h] = _mm256_min_epi32(ma[h], x);
-                ia[h] = _mm256_blendv_epi8(ia[h], cur[h], lt);
-                if FLAGGED {
-                    let y = _mm256_sub_epi32(_mm256_loadu_si256(pw.add(at) as *const __m256i), x);
-                    let lt = _mm256_cmpgt_epi32(mb[h], y);
-                    mb[h] = _mm256_min_epi32(mb[h], y);
-                    ib[h] = _mm256_blendv_epi8(ib[h], cur[h], lt);
+    // Straight-line code, the 16 pairs of vectors written out: with the loop around them N = 16
+    // cycling was about 5 % slower (alternating runs, medians of 11 and 15).
+    macro_rules! pair {
+        ($k:expr) => {
+            for h in 0..2 {
+                let at = $k + h * W;
+                // SAFETY: at + 8 ≤ 256 values of lead, w and the run of g (asserted above).
+                unsafe {
+                    let t = terms(pg.add(at), dv);
+                    let x = _mm256_sub_epi32(_mm256_loadu_si256(pl.add(at) as *const __m256i), t);
+                    _mm256_storeu_si256(pl.add(at) as *mut __m256i, x);
+                    // Strictly below: an equal value later keeps the earlier index.
+                    let lt = _mm256_cmpgt_epi32(ma[h], x);
+                    ma[h] = _mm256_min_epi32(ma[h], x);
+                    ia[h] = _mm256_blendv_epi8(ia[h], cur[h], lt);
+                    if FLAGGED {
+                        let y =
+                            _mm256_sub_epi32(_mm256_loadu_si256(pw.add(at) as *const __m256i), x);
+                        let lt = _mm256_cmpgt_epi32(mb[h], y);
+                        mb[h] = _mm256_min_epi32(mb[h], y);
+                        ib[h] = _mm256_blendv_epi8(ib[h], cur[h], lt);
+                    }
                 }
+                cur[h] = _mm256_add_epi32(cur[h], step);
             }
-            cur[h] = _mm256_add_epi32(cur[h], step);
-        }
+        };
     }
+    pair!(0);
+    pair!(16);
+    pair!(32);
+    pair!(48);
+    pair!(64);
+    pair!(80);
+    pair!(96);
+    pair!(112);
+    pair!(128);
+    pair!(144);
+    pair!(160);
+    pair!(176);
+    pair!(192);
+    pair!(208);
+    pair!(224);
+    pair!(240);
     let mut out = Lazy::NONE;
     let (lead, lead_idx) = located_min(ma, ia);
     out.lead = lead as i64;
