@@ -27,7 +27,8 @@
 //! The trailing minimum is taken only over flagged blocks of rows (the lazy pass, see `trail`
 //! for why the result stays exact); per block the pass keeps lane-wise minima only, and the
 //! lowest index is recovered afterwards from the first block that holds the minimum (the AVX2
-//! pass at N = 16 instead keeps each lane's index beside its minimum, see `x86_64::avx2`).
+//! pass at N = 16 instead keeps, beside each lane's minimum, the group of 32 cells where it was
+//! first met, and locates both minima in the lanes it just wrote, see `x86_64::avx2`).
 
 mod isa;
 mod portable;

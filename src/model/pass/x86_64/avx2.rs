@@ -154,12 +154,14 @@ pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> 
 /// [`run`] for N = 16 on pre-shifted copies (one run of 256 values, one block), with the block
 /// flagged or not (`FLAGGED`).
 ///
-/// Branch-free: each lane keeps, beside its running minimum, the lowest cell index where that
-/// minimum was first met (a strict compare and a blend per vector), so both minima come out
-/// located without a second sweep. At N = 16 the second sweep, with its unpredictable exit, cost
-/// more than the update itself, and a trailing minimum the pass left unlocated was searched
-/// for again by the driving loop at nearly every backward trigger. The trailing index is
-/// therefore returned whatever `locate_below` says (see [`Lazy`]).
+/// Branch-free, in groups of 4 vectors (32 cells): each lane keeps its running minimum and the
+/// first group where it was met (a strict compare and a blend per group, not per vector); after
+/// the sweep the first group that holds the overall minimum, in any lane, is read back from the
+/// lanes just written and its lowest cell with that value is the located minimum ([`locate`]).
+/// Both minima come out located without a second sweep with an unpredictable exit: at N = 16 that
+/// sweep cost more than the update itself, and a trailing minimum the pass left unlocated was
+/// searched for again by the driving loop at nearly every backward trigger. The trailing index
+/// is therefore returned whatever `locate_below` says (see [`Lazy`]).
 ///
 /// # Safety
 /// The processor must support AVX2.
@@ -174,83 +176,106 @@ unsafe fn run16<const FLAGGED: bool>(p: Pass<'_>, block_min: &mut [i64]) -> Lazy
     // SAFETY: first + 256 ≤ the length of g (asserted above).
     let pg = unsafe { p.g.as_ptr().add(p.runs.first) };
     let max = _mm256_set1_epi32(i32::MAX);
-    let step = _mm256_set1_epi32(2 * W as i32);
-    // Two interleaved accumulators per minimum (even and odd vectors), for shorter chains.
-    let mut cur = [
-        _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
-        _mm256_setr_epi32(8, 9, 10, 11, 12, 13, 14, 15),
-    ];
-    let (mut ma, mut ia) = ([max; 2], [max; 2]);
-    let (mut mb, mut ib) = ([max; 2], [max; 2]);
-    // Straight-line code, the 16 pairs of vectors written out: with the loop around them N = 16
+    let (mut ma, mut ia) = (max, max);
+    let (mut mb, mut ib) = (max, max);
+    // Straight-line code, the 8 groups written out: with a loop around the vectors N = 16
     // cycling was about 5 % slower (alternating runs, medians of 11 and 15).
-    macro_rules! pair {
-        ($k:expr) => {
-            for h in 0..2 {
-                let at = $k + h * W;
-                // SAFETY: at + 8 ≤ 256 values of lead, w and the run of g (asserted above).
-                unsafe {
-                    let t = terms(pg.add(at), dv);
-                    let x = _mm256_sub_epi32(_mm256_loadu_si256(pl.add(at) as *const __m256i), t);
-                    _mm256_storeu_si256(pl.add(at) as *mut __m256i, x);
-                    // Strictly below: an equal value later keeps the earlier index.
-                    let lt = _mm256_cmpgt_epi32(ma[h], x);
-                    ma[h] = _mm256_min_epi32(ma[h], x);
-                    ia[h] = _mm256_blendv_epi8(ia[h], cur[h], lt);
+    macro_rules! group {
+        ($g:expr) => {{
+            let at = $g * GROUP;
+            // SAFETY: at + 32 ≤ 256 values of lead, w and the run of g (asserted above).
+            let (x, y) = unsafe {
+                let mut x = [max; 4];
+                let mut y = [max; 4];
+                for k in 0..4 {
+                    let c = at + k * W;
+                    let t = terms(pg.add(c), dv);
+                    x[k] = _mm256_sub_epi32(_mm256_loadu_si256(pl.add(c) as *const __m256i), t);
+                    _mm256_storeu_si256(pl.add(c) as *mut __m256i, x[k]);
                     if FLAGGED {
-                        let y =
-                            _mm256_sub_epi32(_mm256_loadu_si256(pw.add(at) as *const __m256i), x);
-                        let lt = _mm256_cmpgt_epi32(mb[h], y);
-                        mb[h] = _mm256_min_epi32(mb[h], y);
-                        ib[h] = _mm256_blendv_epi8(ib[h], cur[h], lt);
+                        y[k] =
+                            _mm256_sub_epi32(_mm256_loadu_si256(pw.add(c) as *const __m256i), x[k]);
                     }
                 }
-                cur[h] = _mm256_add_epi32(cur[h], step);
+                (x, y)
+            };
+            let id = _mm256_set1_epi32(at as i32);
+            let gx = _mm256_min_epi32(_mm256_min_epi32(x[0], x[1]), _mm256_min_epi32(x[2], x[3]));
+            // Strictly below: an equal value in a later group keeps the earlier group.
+            let lt = _mm256_cmpgt_epi32(ma, gx);
+            ma = _mm256_min_epi32(ma, gx);
+            ia = _mm256_blendv_epi8(ia, id, lt);
+            if FLAGGED {
+                let gy =
+                    _mm256_min_epi32(_mm256_min_epi32(y[0], y[1]), _mm256_min_epi32(y[2], y[3]));
+                let lt = _mm256_cmpgt_epi32(mb, gy);
+                mb = _mm256_min_epi32(mb, gy);
+                ib = _mm256_blendv_epi8(ib, id, lt);
             }
-        };
+        }};
     }
-    pair!(0);
-    pair!(16);
-    pair!(32);
-    pair!(48);
-    pair!(64);
-    pair!(80);
-    pair!(96);
-    pair!(112);
-    pair!(128);
-    pair!(144);
-    pair!(160);
-    pair!(176);
-    pair!(192);
-    pair!(208);
-    pair!(224);
-    pair!(240);
+    group!(0);
+    group!(1);
+    group!(2);
+    group!(3);
+    group!(4);
+    group!(5);
+    group!(6);
+    group!(7);
     let mut out = Lazy::NONE;
-    let (lead, lead_idx) = located_min(ma, ia);
-    out.lead = lead as i64;
-    out.lead_idx = lead_idx;
-    if FLAGGED {
-        let (trail, trail_idx) = located_min(mb, ib);
-        out.trail = trail as i64;
-        out.trail_idx = trail_idx;
-        block_min[0] = trail as i64;
+    // SAFETY: lead and w hold 256 values (asserted above); AVX2 is available.
+    unsafe {
+        let (lead, lead_idx) = locate(ma, ia, pl, None);
+        out.lead = lead as i64;
+        out.lead_idx = lead_idx;
+        if FLAGGED {
+            let (trail, trail_idx) = locate(mb, ib, pl, Some(pw));
+            out.trail = trail as i64;
+            out.trail_idx = trail_idx;
+            block_min[0] = trail as i64;
+        }
     }
     out
 }
 
-/// The smallest value over the lanes of both accumulators and the lowest cell index that holds
-/// it: each lane's index is the lowest one of its own minimum, so the answer is the lowest index
-/// among the lanes whose minimum is the overall one.
+/// Cells per group of [`run16`].
+const GROUP: usize = 4 * W;
+
+/// The smallest value over the lanes of `m` and the lowest cell that holds it, given in `g` the
+/// first cell of the first group where each lane met its minimum: the first group that holds
+/// the overall minimum is the lowest of those among the lanes whose minimum it is, and the cell
+/// is the lowest one in that group with the value (read from the lanes, or w − lanes).
+///
+/// # Safety
+/// The processor must support AVX2; 256 values must be readable at `lead` (and `w`).
 #[inline]
 #[target_feature(enable = "avx2")]
-fn located_min(m: [__m256i; 2], i: [__m256i; 2]) -> (i32, usize) {
-    let v = reduce_min(_mm256_min_epi32(m[0], m[1]));
+unsafe fn locate(m: __m256i, g: __m256i, lead: *const i32, w: Option<*const i32>) -> (i32, usize) {
+    let v = reduce_min(m);
     let vv = _mm256_set1_epi32(v);
-    let max = _mm256_set1_epi32(i32::MAX);
-    let c0 = _mm256_blendv_epi8(max, i[0], _mm256_cmpeq_epi32(m[0], vv));
-    let c1 = _mm256_blendv_epi8(max, i[1], _mm256_cmpeq_epi32(m[1], vv));
-    (v, reduce_min(_mm256_min_epi32(c0, c1)) as usize)
+    let first = _mm256_blendv_epi8(_mm256_set1_epi32(i32::MAX), g, _mm256_cmpeq_epi32(m, vv));
+    // Every lane holds a group start below 256: a lane that met its minimum met it in a group.
+    let at = (reduce_min(first) as usize).min(CELLS16 - GROUP);
+    let mut hits = 0u32;
+    for k in 0..4 {
+        // SAFETY: at + 32 ≤ 256 values at lead and w (the caller's guarantee).
+        let x = unsafe {
+            let x = _mm256_loadu_si256(lead.add(at + k * W) as *const __m256i);
+            match w {
+                Some(w) => {
+                    _mm256_sub_epi32(_mm256_loadu_si256(w.add(at + k * W) as *const __m256i), x)
+                }
+                None => x,
+            }
+        };
+        let e = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(x, vv))) as u32;
+        hits |= e << (k * W);
+    }
+    (v, at + hits.trailing_zeros().min(GROUP as u32 - 1) as usize)
 }
+
+/// Cells at N = 16.
+const CELLS16: usize = 256;
 
 /// The lowest index where the lane (or, given w, w − lane) equals `v`, given the lane minima of
 /// each block: the first block whose minima hold `v`, then its first cell, 8 at a time.
