@@ -41,12 +41,13 @@ fn reduce_min(v: __m256i) -> i32 {
 pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
     let n = p.n;
     if n == 2 * W && p.runs.contiguous() && p.rows_per_block == n {
+        let g = &p.g[p.runs.first..];
         return if p.need & 1 == 1 {
             // SAFETY: AVX2 is available (this function's contract).
-            unsafe { run16::<true>(p, block_min) }
+            unsafe { run16::<true>(p.lead, p.w, g, p.d, block_min) }
         } else {
             // SAFETY: as above.
-            unsafe { run16::<false>(p, block_min) }
+            unsafe { run16::<false>(p.lead, p.w, g, p.d, block_min) }
         };
     }
     assert!(n.is_multiple_of(W));
@@ -151,8 +152,8 @@ pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> 
     out
 }
 
-/// [`run`] for N = 16 on pre-shifted copies (one run of 256 values, one block), with the block
-/// flagged or not (`FLAGGED`).
+/// [`run`] for N = 16 on pre-shifted copies (one run of 256 values `g`, one block), with the
+/// block flagged or not (`FLAGGED`).
 ///
 /// Branch-free, in groups of 4 vectors (32 cells): each lane keeps its running minimum and the
 /// first group where it was met (a strict compare and a blend per group, not per vector); after
@@ -166,15 +167,18 @@ pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> 
 /// # Safety
 /// The processor must support AVX2.
 #[target_feature(enable = "avx2")]
-unsafe fn run16<const FLAGGED: bool>(p: Pass<'_>, block_min: &mut [i64]) -> Lazy {
+#[inline]
+unsafe fn run16<const FLAGGED: bool>(
+    lead: &mut [i32],
+    w: &[i32],
+    g: &[f32],
+    d: f32,
+    block_min: &mut [i64],
+) -> Lazy {
     const CELLS: usize = 256;
-    assert!(p.n == 16 && p.runs.contiguous() && p.rows_per_block == 16);
-    assert!(p.lead.len() >= CELLS && p.w.len() >= CELLS && !block_min.is_empty());
-    assert!(p.runs.first + CELLS <= p.g.len());
-    let dv = _mm256_set1_ps(p.d);
-    let (pl, pw) = (p.lead.as_mut_ptr(), p.w.as_ptr());
-    // SAFETY: first + 256 ≤ the length of g (asserted above).
-    let pg = unsafe { p.g.as_ptr().add(p.runs.first) };
+    assert!(lead.len() >= CELLS && w.len() >= CELLS && g.len() >= CELLS && !block_min.is_empty());
+    let dv = _mm256_set1_ps(d);
+    let (pl, pw, pg) = (lead.as_mut_ptr(), w.as_ptr(), g.as_ptr());
     let max = _mm256_set1_epi32(i32::MAX);
     let (mut ma, mut ia) = (max, max);
     let (mut mb, mut ib) = (max, max);
@@ -251,11 +255,20 @@ const GROUP: usize = 4 * W;
 #[inline]
 #[target_feature(enable = "avx2")]
 unsafe fn locate(m: __m256i, g: __m256i, lead: *const i32, w: Option<*const i32>) -> (i32, usize) {
-    let v = reduce_min(m);
-    let vv = _mm256_set1_epi32(v);
-    let first = _mm256_blendv_epi8(_mm256_set1_epi32(i32::MAX), g, _mm256_cmpeq_epi32(m, vv));
+    // One reduction of 64-bit keys (value, group start), compared as signed integers, so
+    // lexicographically (the starts are below 2³¹): the smallest value and, among the lanes
+    // that hold it, the first group. Shorter than a reduction of the values followed by one of
+    // the groups, and it sits on the chain from pass to pass.
+    let min64 = |a: __m256i, b: __m256i| _mm256_blendv_epi8(a, b, _mm256_cmpgt_epi64(a, b));
+    let k = min64(_mm256_unpacklo_epi32(g, m), _mm256_unpackhi_epi32(g, m));
+    let k = min64(k, _mm256_permute2x128_si256::<1>(k, k));
+    let k = min64(k, _mm256_shuffle_epi32::<0b01_00_11_10>(k));
+    let key = _mm_cvtsi128_si64(_mm256_castsi256_si128(k));
+    let v = (key >> 32) as i32;
+    // The value in every lane, without a round trip through a general register.
+    let vv = _mm256_shuffle_epi32::<0b01_01_01_01>(k);
     // Every lane holds a group start below 256: a lane that met its minimum met it in a group.
-    let at = (reduce_min(first) as usize).min(CELLS16 - GROUP);
+    let at = (key as u32 as usize).min(CELLS16 - GROUP);
     let mut hits = 0u32;
     for k in 0..4 {
         // SAFETY: at + 32 ≤ 256 values at lead and w (the caller's guarantee).
