@@ -634,6 +634,31 @@ mod tests {
     }
 
     #[test]
+    fn a_lattice_of_equal_extremes_is_located_at_its_first_cell() {
+        // Every lead, or every trailing distance, at i32::MAX: no lane ever drops below its
+        // starting value, and the lowest index is still the answer.
+        for n in SIZES {
+            let mut s = 11u64;
+            let g = table(n, &mut s);
+            for shifted in [true, false] {
+                let layout = KernelLayout::new(n, &g, shifted);
+                for isa in Isa::all_supported() {
+                    for (a0, b0) in [(i32::MAX, 0), (0, i32::MAX)] {
+                        let (mut a, mut ra) = (vec![a0; n * n], vec![a0; n * n]);
+                        let mut rb = vec![b0; n * n];
+                        let w = vec![a0 + b0; n * n];
+                        let j = (lcg(&mut s) as usize) % (n * n);
+                        let m = layout.apply(isa, &mut a, &w, j, 0.0);
+                        let r = reference(n, &g, &mut ra, &mut rb, j, 0.0);
+                        assert_eq!(m, r, "N={n} shifted={shifted} {isa:?} a={a0} b={b0}");
+                        assert_eq!((m.a_idx, m.b_idx), (0, 0));
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn the_lazy_pass_matches_the_reference_on_every_mask() {
         for n in SIZES {
             let mut s = 5u64;

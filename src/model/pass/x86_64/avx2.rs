@@ -180,8 +180,10 @@ unsafe fn run16<const FLAGGED: bool>(
     let dv = _mm256_set1_ps(d);
     let (pl, pw, pg) = (lead.as_mut_ptr(), w.as_ptr(), g.as_ptr());
     let max = _mm256_set1_epi32(i32::MAX);
-    let (mut ma, mut ia) = (max, max);
-    let (mut mb, mut ib) = (max, max);
+    // A lane whose values are all i32::MAX meets its minimum in the first group, hence 0.
+    let zero = _mm256_setzero_si256();
+    let (mut ma, mut ia) = (max, zero);
+    let (mut mb, mut ib) = (max, zero);
     // Straight-line code, the 8 groups written out: with a loop around the vectors N = 16
     // cycling was about 5 % slower (alternating runs, medians of 11 and 15).
     macro_rules! group {
@@ -267,8 +269,9 @@ unsafe fn locate(m: __m256i, g: __m256i, lead: *const i32, w: Option<*const i32>
     let v = (key >> 32) as i32;
     // The value in every lane, without a round trip through a general register.
     let vv = _mm256_shuffle_epi32::<0b01_01_01_01>(k);
-    // Every lane holds a group start below 256: a lane that met its minimum met it in a group.
-    let at = (key as u32 as usize).min(CELLS16 - GROUP);
+    // Every lane holds a group start, a multiple of 32 below 256, so the mask changes nothing
+    // but keeps the loads below in bounds for any input.
+    let at = key as u32 as usize & (CELLS16 - GROUP);
     let mut hits = 0u32;
     for k in 0..4 {
         // SAFETY: at + 32 ≤ 256 values at lead and w (the caller's guarantee).
