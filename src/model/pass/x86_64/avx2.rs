@@ -175,7 +175,7 @@ unsafe fn run16<const FLAGGED: bool>(
     d: f32,
     block_min: &mut [i64],
 ) -> Lazy {
-    const CELLS: usize = 256;
+    const CELLS: usize = CELLS16;
     assert!(lead.len() >= CELLS && w.len() >= CELLS && g.len() >= CELLS && !block_min.is_empty());
     let dv = _mm256_set1_ps(d);
     let (pl, pw, pg) = (lead.as_mut_ptr(), w.as_ptr(), g.as_ptr());
@@ -262,13 +262,13 @@ unsafe fn locate(m: __m256i, g: __m256i, lead: *const i32, w: Option<*const i32>
     // that hold it, the first group. Shorter than a reduction of the values followed by one of
     // the groups, and it sits on the chain from pass to pass.
     let min64 = |a: __m256i, b: __m256i| _mm256_blendv_epi8(a, b, _mm256_cmpgt_epi64(a, b));
-    let k = min64(_mm256_unpacklo_epi32(g, m), _mm256_unpackhi_epi32(g, m));
-    let k = min64(k, _mm256_permute2x128_si256::<1>(k, k));
-    let k = min64(k, _mm256_shuffle_epi32::<0b01_00_11_10>(k));
-    let key = _mm_cvtsi128_si64(_mm256_castsi256_si128(k));
+    let keys = min64(_mm256_unpacklo_epi32(g, m), _mm256_unpackhi_epi32(g, m));
+    let keys = min64(keys, _mm256_permute2x128_si256::<1>(keys, keys));
+    let keys = min64(keys, _mm256_shuffle_epi32::<0b01_00_11_10>(keys));
+    let key = _mm_cvtsi128_si64(_mm256_castsi256_si128(keys));
     let v = (key >> 32) as i32;
     // The value in every lane, without a round trip through a general register.
-    let vv = _mm256_shuffle_epi32::<0b01_01_01_01>(k);
+    let vv = _mm256_shuffle_epi32::<0b01_01_01_01>(keys);
     // Every lane holds a group start, a multiple of 32 below 256, so the mask changes nothing
     // but keeps the loads below in bounds for any input.
     let at = key as u32 as usize & (CELLS16 - GROUP);
