@@ -86,7 +86,11 @@ fn explorer_in_tmux_start_step_help_save_quit() {
     wait_for(&session, "avalanche of", 10);
     tmux(&["send-keys", "-t", &session, "s"]);
     wait_for(&session, "saved 1 step to", 10);
+    // q asks first (nothing is lost: the step was saved); y quits.
     tmux(&["send-keys", "-t", &session, "q"]);
+    let screen = wait_for(&session, "Quit qmep?", 10);
+    assert!(screen.contains("Nothing is lost"), "{screen}");
+    tmux(&["send-keys", "-t", &session, "y"]);
     let screen = wait_for(&session, "EXIT=", 10);
     assert!(screen.contains("EXIT=0"), "{screen}");
     assert_eq!(
@@ -214,6 +218,14 @@ impl Explorer {
     fn screen(&self) -> String {
         tmux(&["capture-pane", "-t", &self.session, "-p"])
     }
+
+    /// q, which asks, then y: the explorer ends with code 0.
+    fn quit(&self) {
+        self.keys(&["q"]);
+        self.wait("Quit qmep?", 10);
+        self.keys(&["y"]);
+        self.wait("EXIT=0", 10);
+    }
 }
 
 #[test]
@@ -244,9 +256,7 @@ fn a_tour_in_tmux_at_80x24_survives_stray_keys() {
     e.wait("tour step 2/5 · paused", 10);
     e.keys(&["Home"]);
     e.wait("tour step 0/5 · paused", 10);
-    e.keys(&["q"]);
-    let s = e.wait("EXIT=", 10);
-    assert!(s.contains("EXIT=0"), "{s}");
+    e.quit();
 }
 
 #[test]
@@ -265,8 +275,8 @@ fn prompts_in_tmux_take_4e_minus_2() {
     e.keys(&["A", "-1", "Enter"]);
     let s = e.wait("≥ 0", 10);
     assert!(s.contains("-1▏"), "the text stays: {s}");
-    e.keys(&["Escape", "q"]);
-    e.wait("EXIT=0", 10);
+    e.keys(&["Escape"]);
+    e.quit();
 }
 
 #[test]
@@ -283,8 +293,7 @@ fn a_read_out_in_tmux_shows_its_progress_and_esc_stops_it() {
     e.keys(&["Escape"]);
     let s = e.wait("read-out cancelled after", 10);
     assert!(s.contains("of 1000 points"), "{s}");
-    e.keys(&["q"]);
-    e.wait("EXIT=0", 10);
+    e.quit();
 }
 
 #[test]
@@ -356,8 +365,7 @@ fn a_read_out_in_tmux_grows_point_by_point_at_its_pace() {
     // Faster to the maximum: the rest comes at once.
     e.keys(&[">", ">", ">", ">", ">", ">", ">"]);
     e.wait("read-out done", 20);
-    e.keys(&["q"]);
-    e.wait("EXIT=0", 10);
+    e.quit();
 }
 
 #[test]
@@ -381,6 +389,34 @@ fn new_sample_keys_in_tmux_refuse_bad_input_and_prepare_the_glass() {
         s.contains("qmep explorer — 24×24, seed 9, fresh glass"),
         "{s}"
     );
+    e.quit();
+}
+
+#[test]
+fn in_tmux_q_asks_and_undo_gives_back_a_discarded_glass() {
+    let Some(e) = Explorer::start("undo", 80, 24, "") else {
+        return;
+    };
+    e.wait("PAUSED", 30);
+    e.keys(&["a"]);
+    e.wait("avalanche of", 10);
+    // q asks, says what is lost; n stays.
     e.keys(&["q"]);
-    e.wait("EXIT=0", 10);
+    let s = e.wait("Quit qmep?", 10);
+    assert!(s.contains("1 step of this session is not saved"), "{s}");
+    e.keys(&["n"]);
+    e.wait("not done", 10);
+    // G fresh throws the glass away; U brings it back with its step.
+    e.keys(&["G", "fresh", "Enter"]);
+    e.wait("new sample: 16×16", 30);
+    e.keys(&["U"]);
+    let s = e.wait("undone: back to 16×16", 10);
+    assert!(!s.contains("fresh glass"), "{s}");
+    // An absurd request asks, with the time it would take; n runs nothing.
+    e.keys(&["g", "1e9", "Enter"]);
+    let s = e.wait("take about", 10);
+    assert!(s.contains("Start 1000000000 cycles?"), "{s}");
+    e.keys(&["n"]);
+    e.wait("PAUSED", 10);
+    e.quit();
 }

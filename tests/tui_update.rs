@@ -68,7 +68,7 @@ fn keys_map_to_the_documented_actions() {
             Context::Main,
             KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL)
         ),
-        Some(Action::Quit)
+        Some(Action::QuitNow)
     );
     // In the help, other keys just close it.
     assert_eq!(
@@ -299,7 +299,48 @@ fn view_actions() {
     a.update(Action::Cancel);
     assert!(!a.help().is_open());
     key(&mut a, 'q');
+    assert!(a.quitting() || a.question().is_some());
+}
+
+#[test]
+fn q_asks_and_says_what_is_lost() {
+    let mut a = app();
+    key(&mut a, 'q');
+    assert_eq!(a.context(), Context::Confirm);
+    let q = a.question().unwrap().text.clone();
+    assert!(q.contains("Nothing is lost"), "{q}");
+    // n (or esc) stays; stray keys do nothing while it asks.
+    press(&mut a, KeyCode::Char('a'));
+    a.settle();
+    assert_eq!(a.session().log().len(), 0, "a stray key runs nothing");
+    assert!(a.question().is_some());
+    key(&mut a, 'n');
+    assert!(!a.quitting() && a.question().is_none());
+    key(&mut a, 'a');
+    key(&mut a, 'q');
+    let q = a.question().unwrap().text.clone();
+    assert!(q.contains("1 step of this session is not saved"), "{q}");
+    press(&mut a, KeyCode::Esc);
+    assert!(!a.quitting() && a.question().is_none());
+    // q q quits, and so does y.
+    key(&mut a, 'q');
+    key(&mut a, 'q');
     assert!(a.quitting());
+    let mut b = app();
+    key(&mut b, 'q');
+    key(&mut b, 'y');
+    assert!(b.quitting());
+    // ctrl+c quits at once.
+    let mut c = app();
+    c.update(
+        c.keymap()
+            .lookup(
+                Context::Main,
+                KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL),
+            )
+            .unwrap(),
+    );
+    assert!(c.quitting());
 }
 
 #[test]
@@ -416,8 +457,10 @@ fn a_tour_survives_every_stray_key() {
     key(&mut a, 'N');
     assert_eq!(a.tour().unwrap().pos, 1);
     assert_eq!(a.session().state_hash(), one);
-    // Only quitting leaves.
+    // Only quitting leaves (after a yes).
     key(&mut a, 'q');
+    assert!(!a.quitting() && a.tour().is_some());
+    key(&mut a, 'y');
     assert!(a.quitting());
 }
 
@@ -425,6 +468,8 @@ fn a_tour_survives_every_stray_key() {
 fn the_picker_opens_a_shipped_tour() {
     let dir = tempfile::tempdir().unwrap();
     let mut a = app().with_options(in_dir(dir.path()));
+    key(&mut a, 'a');
+    let mine = (a.session().state_hash(), a.session().log().to_vec());
     key(&mut a, 'O');
     assert_eq!(a.context(), Context::Picker);
     let p = a.picker().unwrap();
@@ -438,20 +483,31 @@ fn the_picker_opens_a_shipped_tour() {
     }
     press(&mut a, KeyCode::Enter);
     assert!(a.picker().is_none());
+    // Its glass is prepared beside the screen; then the session and the tour are the scenario's.
+    assert!(a.jobs().rebuild().is_some());
+    assert!(
+        a.tour().is_none(),
+        "until it is ready the screen shows what it had"
+    );
+    a.settle();
     let t = a.tour().unwrap();
     assert!(
         t.scenario.name.to_lowercase().contains("amplitude"),
         "{}",
         t.scenario.name
     );
-    // Its glass is prepared beside the screen; then the session is the tour's.
-    assert!(a.jobs().rebuild().is_some());
-    a.settle();
-    let t = a.tour().unwrap();
     assert_eq!(a.session().lattice().size(), t.scenario.params.size);
     assert_eq!(*a.session().setup(), t.scenario.setup());
     assert!(a.on_tour());
     assert!(a.status().starts_with("opened \""), "{}", a.status());
+    // U brings back the session the scenario replaced, history and all; ctrl+r the tour again.
+    key(&mut a, 'U');
+    assert!(a.tour().is_none(), "{}", a.status());
+    assert_eq!((a.session().state_hash(), a.session().log().to_vec()), mine);
+    assert!(a.status().starts_with("undone"), "{}", a.status());
+    a.update(Action::Redo);
+    assert!(a.on_tour());
+    assert_eq!(*a.session().setup(), a.tour().unwrap().scenario.setup());
 }
 
 #[test]
@@ -778,4 +834,150 @@ fn a_new_sample_in_a_tour_is_a_detour() {
     a.settle();
     assert_eq!(a.session().setup().seed, seed);
     assert_eq!(a.tour().unwrap().pos, 0);
+}
+
+#[test]
+fn undo_gives_back_the_trained_glass_after_a_new_sample() {
+    // The trial of issue 24: t, G fresh, then undo; the trained glass was gone.
+    let mut a = app();
+    key(&mut a, 't');
+    key(&mut a, 'r');
+    let trained = (
+        a.session().state_hash(),
+        a.session().log().to_vec(),
+        a.session().readouts().len(),
+        a.session().curve().len(),
+    );
+    key(&mut a, 'G');
+    type_in(&mut a, "fresh");
+    a.update(Action::Type(Typed::Enter));
+    a.settle();
+    assert_eq!(a.session().setup().preparation, Preparation::Fresh);
+    key(&mut a, 'S');
+    type_in(&mut a, "11");
+    a.update(Action::Type(Typed::Enter));
+    a.settle();
+    assert_eq!(a.session().setup().seed, 11);
+    assert_eq!(a.undo_depth(), (2, 0));
+    // U twice: the fresh glass, then the trained one with its whole history.
+    key(&mut a, 'U');
+    assert_eq!(a.session().setup().preparation, Preparation::Fresh);
+    key(&mut a, 'U');
+    let back = (
+        a.session().state_hash(),
+        a.session().log().to_vec(),
+        a.session().readouts().len(),
+        a.session().curve().len(),
+    );
+    assert_eq!(back, trained);
+    assert_eq!(a.undo_depth(), (0, 2));
+    let again = a.status().to_string();
+    key(&mut a, 'U');
+    assert!(
+        a.status().starts_with("nothing to undo"),
+        "{again} / {}",
+        a.status()
+    );
+    // The history is whole: it rewinds and replays like before.
+    key(&mut a, 'u');
+    assert!(a.session().ticks() > 0);
+    // Redo goes forward again.
+    a.update(Action::Redo);
+    assert_eq!(a.session().setup().preparation, Preparation::Fresh);
+    assert_eq!(a.undo_depth(), (1, 1));
+}
+
+#[test]
+fn absurd_requests_ask_first_with_the_estimated_time() {
+    let mut a = app();
+    key(&mut a, '3');
+    // g 1e9: about a billion cycles; it asks, says how long, and n runs nothing.
+    key(&mut a, 'g');
+    type_in(&mut a, "1e9");
+    a.update(Action::Type(Typed::Enter));
+    assert!(a.prompt().is_none());
+    let q = a.question().expect("it asks").text.clone();
+    assert!(q.contains("999999999 cycles at 8×8 take about"), "{q}");
+    assert!(
+        ["minutes", "hours", "days", "years"]
+            .iter()
+            .any(|u| q.contains(u)),
+        "{q}"
+    );
+    key(&mut a, 'n');
+    assert!(!a.session().busy() && a.session().cycle() == 1);
+    // A 150: valid for the engine at this λ? If so it asks; the yes sets it.
+    key(&mut a, 'A');
+    type_in(&mut a, "0.5");
+    a.update(Action::Type(Typed::Enter));
+    let q = a
+        .question()
+        .expect("far beyond the physical range")
+        .text
+        .clone();
+    assert!(q.contains("far beyond anything physical"), "{q}");
+    assert!(q.contains("One cycle at it takes about"), "{q}");
+    key(&mut a, 'y');
+    assert_eq!(a.session().protocol().amplitude, 0.5);
+    // A yes lets through that request only: the next absurd one asks again.
+    key(&mut a, 'A');
+    type_in(&mut a, "0.6");
+    a.update(Action::Type(Typed::Enter));
+    assert!(a.question().is_some());
+    press(&mut a, KeyCode::Esc);
+    assert_eq!(a.session().protocol().amplitude, 0.5);
+    // Ordinary requests do not ask.
+    key(&mut a, 'A');
+    type_in(&mut a, "0.04");
+    a.update(Action::Type(Typed::Enter));
+    assert!(a.question().is_none());
+    a.update(Action::JumpToCycle(5));
+    a.settle();
+    assert!(a.question().is_none());
+    assert_eq!(a.session().cycle(), 5);
+}
+
+#[test]
+fn n_pauses_play_and_no_caption_is_skipped() {
+    // The trial of issue 24: in tour 02, n a space n jumped from step 1 to step 3.
+    let mut a = tour("02-elastic-limit-cycle.ron");
+    key(&mut a, 'n');
+    assert_eq!(a.tour().unwrap().pos, 1);
+    key(&mut a, 'a');
+    assert!(a.detoured());
+    a.update(Action::TogglePlay);
+    assert!(a.play().playing());
+    key(&mut a, 'n');
+    assert!(!a.play().playing(), "n pauses play");
+    // Back on the tour where it was, caption 1 on screen, and nothing plays on.
+    let t0 = std::time::Instant::now();
+    for k in 0..50 {
+        a.tick(
+            std::time::Duration::from_millis(50),
+            t0 + std::time::Duration::from_secs(k),
+        );
+    }
+    assert!(a.on_tour());
+    assert_eq!(a.tour().unwrap().pos, 1);
+    assert_eq!(a.caption().unwrap().at, 1);
+    // While the tour plays, n pauses it at the step it reached.
+    a.update(Action::TogglePlay);
+    a.tick(
+        std::time::Duration::from_secs(5),
+        t0 + std::time::Duration::from_secs(100),
+    );
+    key(&mut a, 'n');
+    assert!(!a.play().playing());
+    a.settle();
+    let pos = a.tour().unwrap().pos;
+    assert_eq!(pos, 2, "one step, then paused");
+    // At the end of the tour, space does not leave it (no avalanches played), n says it is over.
+    while !a.tour().unwrap().finished() {
+        key(&mut a, 'n');
+    }
+    a.update(Action::TogglePlay);
+    assert!(!a.play().playing());
+    assert!(a.status().starts_with("the tour is over"), "{}", a.status());
+    key(&mut a, 'n');
+    assert!(a.on_tour());
 }

@@ -140,8 +140,17 @@ pub enum Action {
     ToggleHelp,
     /// Turn mouse capture on or off.
     ToggleMouse,
-    /// Quit.
+    /// Quit (asks first).
     Quit,
+    /// Quit at once, without asking (Ctrl+C).
+    QuitNow,
+    /// Yes to the open question.
+    Yes,
+    /// Bring back the session the last new sample, opened scenario or return to a tour put
+    /// aside, with its whole history.
+    Undo,
+    /// Redo what the last undo undid.
+    Redo,
     /// A mouse click at a terminal position.
     Click(u16, u16),
     /// A key typed into the open prompt.

@@ -58,6 +58,8 @@ pub enum Context {
     Main,
     /// A prompt is open: keys type into it.
     Prompt,
+    /// A question is open: y or Enter says yes, n or Esc says no.
+    Confirm,
     /// The help popup is open.
     Help,
     /// The scenario picker is open.
@@ -140,7 +142,10 @@ const DEFAULTS: &[Row] = &[
     ("export",            A::Export,                  &["x"],              "file",     "export: every panel's data, a PNG, the screen"),
     ("save",              A::Save,                    &["s"],              "file",     "save the session as a scenario"),
     ("help",              A::ToggleHelp,              &["?", "f1"],        "app",      "this help"),
-    ("quit",              A::Quit,                    &["q", "ctrl+c"],    "app",      "quit"),
+    ("undo",              A::Undo,                    &["U"],              "time",     "undo a new sample or an opened scenario: the session comes back whole"),
+    ("redo",              A::Redo,                    &["ctrl+r"],         "time",     "redo what U undid"),
+    ("quit",              A::Quit,                    &["q"],              "app",      "quit (asks first)"),
+    ("quit-now",          A::QuitNow,                 &["ctrl+c"],         "app",      "quit at once, without asking"),
 ];
 
 /// The help groups, in order.
@@ -256,18 +261,32 @@ impl Keymap {
                     KeyCode::Esc => Action::Cancel,
                     KeyCode::Enter => Action::Type(Typed::Enter),
                     KeyCode::Backspace => Action::Type(Typed::Backspace),
-                    KeyCode::Char('c') if ctrl => Action::Quit,
+                    KeyCode::Char('c') if ctrl => Action::QuitNow,
                     KeyCode::Char('u') if ctrl => Action::Type(Typed::Clear),
                     KeyCode::Char(c) => Action::Type(Typed::Char(c)),
                     _ => Action::Type(Typed::Other),
                 })
             }
+            // A question takes y and n (and Enter, Esc); quit again confirms a quit.
+            Context::Confirm => match k.code {
+                KeyCode::Char('y' | 'Y') | KeyCode::Enter => Some(Action::Yes),
+                KeyCode::Char('n' | 'N') | KeyCode::Esc => Some(Action::Cancel),
+                _ => match bound {
+                    Some(a @ (Action::Quit | Action::QuitNow | Action::ToggleHelp)) => Some(a),
+                    _ => None,
+                },
+            },
             // In the help only closing, quitting and scrolling mean something; any other key
             // closes it.
             Context::Help => match (page, bound) {
                 (Some(p), _) => Some(p),
                 (_, Some(Action::Move(0, d))) => Some(Action::Scroll(d)),
-                (_, Some(a @ (Action::ToggleHelp | Action::Cancel | Action::Quit))) => Some(a),
+                (
+                    _,
+                    Some(
+                        a @ (Action::ToggleHelp | Action::Cancel | Action::Quit | Action::QuitNow),
+                    ),
+                ) => Some(a),
                 _ => Some(Action::ToggleHelp),
             },
             Context::Picker => match (page, bound) {
@@ -280,6 +299,7 @@ impl Keymap {
                         a @ (Action::OpenPicker
                         | Action::Cancel
                         | Action::Quit
+                        | Action::QuitNow
                         | Action::ToggleHelp),
                     ),
                 ) => Some(a),
@@ -420,7 +440,7 @@ mod tests {
             Some(Action::Sim(Step::Avalanche))
         );
         let ctrl_c = KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL);
-        assert_eq!(km.lookup(Context::Main, ctrl_c), Some(Action::Quit));
+        assert_eq!(km.lookup(Context::Main, ctrl_c), Some(Action::QuitNow));
         // Shift on a typed capital is ignored.
         let cap = KeyEvent::new(KeyCode::Char('A'), KeyModifiers::SHIFT);
         assert_eq!(km.lookup(Context::Main, cap), Some(Action::PromptAmplitude));
@@ -447,7 +467,7 @@ mod tests {
                 KeyEvent::new(KeyCode::Char(c), KeyModifiers::CONTROL),
             )
         };
-        assert_eq!(ctrl('c'), Some(Action::Quit));
+        assert_eq!(ctrl('c'), Some(Action::QuitNow));
         assert_eq!(ctrl('u'), Some(Action::Type(Typed::Clear)));
     }
 

@@ -4,8 +4,9 @@
 use std::time::{Duration, Instant};
 
 use super::App;
+use super::estimate::{self, ASK_ABOVE, PHYSICAL_AMPLITUDE};
 use super::jobs::Goal;
-use super::messages::{self, Before};
+use super::messages::{self, Before, plural};
 use super::prompt::InputError;
 use crate::session::{Budget, Rebuild, Session, Step};
 use crate::tui::action::SampleChange;
@@ -36,10 +37,65 @@ impl App {
         }
     }
 
-    /// Starts an own step (not the tour's): it makes a detour from a tour.
+    /// Why `step` deserves a question before it starts (a run of many minutes or more, an
+    /// amplitude far beyond the physical range), with the estimated time; None if it does not.
+    pub(super) fn absurd(&self, step: Step) -> Option<String> {
+        let s = &self.session;
+        let cells = s.lattice().cells();
+        let per_tick = self.speed.secs_per_tick(cells);
+        let amp = s.protocol().amplitude;
+        let cycle = |eps: f64| estimate::ticks_per_cycle(s, eps) * per_tick;
+        let n = s.lattice().size();
+        match step {
+            Step::Cycles(k) => {
+                let t = k as f64 * cycle(amp);
+                (t > ASK_ABOVE.as_secs_f64()).then(|| {
+                    format!(
+                        "{} at {n}×{n} take about {} (estimated from this session's speed).",
+                        plural(k as u64, "cycle"),
+                        estimate::words(t)
+                    )
+                })
+            }
+            Step::SetMaxCycles(k) => {
+                let t = k as f64 * cycle(amp);
+                (t > ASK_ABOVE.as_secs_f64()).then(|| {
+                    format!(
+                        "A training budget of {} lets t run for up to {} at {n}×{n} when no                          limit cycle comes (estimated).",
+                        plural(k as u64, "cycle"),
+                        estimate::words(t)
+                    )
+                })
+            }
+            // One the engine cannot drive is refused by the session, without a question.
+            Step::SetAmplitude(a)
+                if a > PHYSICAL_AMPLITUDE
+                    && crate::protocol::check_amplitude("ε_T", a, s.lattice().scale()).is_ok() =>
+            {
+                Some(format!(
+                    "ε_T = {a} is far beyond anything physical (the paper trains at ε_T below 0.1;                  above about 0.1 every cell flows). One cycle at it takes about {} at {n}×{n},                  t up to {} (estimated).",
+                    estimate::words(cycle(a)),
+                    estimate::words(cycle(a) * s.protocol().max_cycles as f64)
+                ))
+            }
+            _ => None,
+        }
+    }
+
+    /// Starts an own step (not the tour's): it makes a detour from a tour. An absurd one asks
+    /// first (see [`App::absurd`]); the yes starts it.
     pub(super) fn start_own(&mut self, step: Step) -> Result<(), InputError> {
         if self.session.busy() {
             return Err(InputError::Busy);
+        }
+        if let Some(why) = self.absurd(step)
+            && !self.confirm.take_grant()
+        {
+            self.confirm.ask(
+                format!("{why} Start {}?", step.label()),
+                crate::tui::action::Action::Sim(step),
+            );
+            return Ok(());
         }
         let mark = step.drives().then(|| self.session.lattice().stresses());
         let before = Before::of(step, &self.session);
@@ -161,11 +217,17 @@ impl App {
     /// Esc: closes the innermost popup, else stops what runs (a rebuild, a rewind, a step,
     /// play, the graph panel's computation).
     pub(super) fn cancel(&mut self) {
+        if self.confirm.no() {
+            self.status = "not done".into();
+            return;
+        }
         if self.help.close() || self.picker.take().is_some() || self.input.close() {
             return;
         }
         if let Some(r) = self.jobs.rebuild.take() {
-            self.status = if r.tour_pos.is_some() {
+            self.status = if self.jobs.opening.take().is_some() {
+                "stopped opening the scenario; the screen shows where you were".into()
+            } else if r.tour_pos.is_some() {
                 "stopped returning to the tour; the screen shows where you were".into()
             } else {
                 "stopped preparing the new sample; the screen shows the one you had".into()
@@ -217,6 +279,18 @@ impl App {
             self.status = "returning to the tour (esc stops it)".into();
             return;
         }
+        // At the end of a tour there is nothing to play: playing avalanches would leave it.
+        if !self.play.playing()
+            && self.on_tour()
+            && self.tour.as_ref().is_some_and(|t| t.finished())
+        {
+            self.status = format!(
+                "the tour is over: {} restarts it, {} opens another",
+                self.keymap.key_of("rewind"),
+                self.keymap.key_of("open")
+            );
+            return;
+        }
         self.status = if self.play.toggle() {
             match &self.tour {
                 Some(t) if !t.finished() && self.on_tour() => {
@@ -233,6 +307,7 @@ impl App {
     pub(super) fn stop_everything(&mut self) {
         self.play.stop();
         self.jobs.rebuild = None;
+        self.jobs.opening = None;
         self.jobs.rewinding = None;
         self.jobs.before = None;
         self.play.clear_point();
@@ -242,12 +317,13 @@ impl App {
         let _ = self.session.take_event();
     }
 
-    /// Puts a new session in place (a rebuilt tour state, an opened scenario, a new sample).
-    pub(super) fn replace_session(&mut self, s: Session) {
+    /// Puts a new session in place (a rebuilt tour state, an opened scenario, a new sample) and
+    /// returns the one it replaces.
+    pub(super) fn replace_session(&mut self, s: Session) -> Session {
         let (n, old) = (s.lattice().size(), self.session.lattice().size());
         self.look.resized(n, old);
         self.stress_mark = s.lattice().stresses();
-        self.session = s;
+        std::mem::replace(&mut self.session, s)
     }
 
     /// Does up to `budget` of pending work (a rebuild, a running step, the next played step).
@@ -265,7 +341,16 @@ impl App {
             let done = if paced {
                 self.paced_readout(budget, now)
             } else {
-                self.session.work(Budget::Time(budget))
+                let (t0, ticks) = (Instant::now(), self.session.ticks());
+                let done = self.session.work(Budget::Time(budget));
+                // The engine's speed, for estimates (main-lattice ticks: a read-out, which works
+                // on replicas, books none).
+                let did = self.session.ticks().saturating_sub(ticks);
+                if did > 0 {
+                    let cells = self.session.lattice().cells();
+                    self.speed.book(did, t0.elapsed().as_secs_f64(), cells);
+                }
+                done
             };
             if done {
                 self.play.clear_point();

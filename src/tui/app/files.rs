@@ -50,9 +50,16 @@ impl App {
         }
         self.stop_everything();
         self.look.reset_map();
-        self.source = source;
-        self.set_tour(scenario);
-        self.jobs.rebuild_note = format!("opened \"{}\"", self.title);
+        // It becomes the tour when its glass is ready; until then (and if Esc stops it) the
+        // session and tour on screen stay as they are.
+        let name = if scenario.name.is_empty() {
+            "scenario"
+        } else {
+            scenario.name.as_str()
+        };
+        self.jobs.rebuild_note = format!("opened \"{name}\"");
+        self.status = format!("opening \"{name}\"…");
+        self.jobs.opening = Some((scenario, source));
         self.jobs.rebuild = Some(Rebuild::new(setup, Vec::new(), Some(0)));
     }
 
@@ -134,6 +141,7 @@ impl App {
             .unwrap_or_else(|| out.join(format!("{stem}.run.ron")));
         match sc.save(&path) {
             Ok(()) => {
+                self.saved = Some((self.session.log().len(), self.session.state_hash()));
                 self.status = format!(
                     "saved {} to {} (qmep replay checks it)",
                     plural(sc.actions.len() as u64, "step"),

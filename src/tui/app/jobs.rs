@@ -3,7 +3,10 @@
 //! rewind the session is working on, an export being written, and the counters a running step
 //! started from (to say afterwards what it did).
 
+use std::path::PathBuf;
+
 use super::messages::Before;
+use crate::scenario::Scenario;
 use crate::session::Rebuild;
 use crate::tui::export::ExportJob;
 
@@ -23,6 +26,8 @@ pub struct Jobs {
     pub(super) rebuild: Option<Rebuild>,
     /// Said when the rebuild arrives.
     pub(super) rebuild_note: String,
+    /// The scenario being opened (and its file): it becomes the tour when its glass is ready.
+    pub(super) opening: Option<(Scenario, Option<PathBuf>)>,
     /// A rewind the session is working on: what it is for.
     pub(super) rewinding: Option<Goal>,
     /// An export being written on its thread.

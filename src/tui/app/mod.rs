@@ -8,7 +8,9 @@
 //! into `update`. What drives the session lives in `drive.rs`, files (save, open, export) in
 //! `files.rs`, the tour's navigation in `tour.rs`.
 
+mod confirm;
 mod drive;
+pub mod estimate;
 mod files;
 mod help;
 mod input;
@@ -18,12 +20,14 @@ mod messages;
 mod play;
 mod prompt;
 mod tour;
+mod undo;
 
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 
 use ratatui::buffer::Buffer;
 
+pub use confirm::{Confirm, Question};
 pub use help::Help;
 pub use input::Input;
 pub use jobs::{Goal, Jobs};
@@ -35,6 +39,7 @@ pub use messages::{
 pub use play::{Play, SPEEDS};
 pub use prompt::{InputError, MAX_PROMPT, Prompt, PromptKind, Request};
 pub use tour::Tour;
+pub use undo::{Kept, Undo};
 
 use super::action::Action;
 use super::graph_panel::GraphPanel;
@@ -86,6 +91,12 @@ pub struct App {
     look: Look,
     help: Help,
     input: Input,
+    confirm: Confirm,
+    undo: Undo,
+    /// The engine's speed as measured here (for estimates).
+    speed: estimate::Speed,
+    /// The log length and state hash at the last save.
+    saved: Option<(usize, u64)>,
     picker: Option<Picker>,
     tour: Option<Tour>,
     play: Play,
@@ -119,6 +130,10 @@ impl App {
             look: Look::new(n),
             help: Help::default(),
             input: Input::default(),
+            confirm: Confirm::default(),
+            undo: Undo::default(),
+            speed: estimate::Speed::default(),
+            saved: None,
             picker: None,
             tour: None,
             play: Play::default(),
@@ -200,6 +215,22 @@ impl App {
         &self.help
     }
 
+    /// The open question.
+    pub fn question(&self) -> Option<&Question> {
+        self.confirm.question()
+    }
+
+    /// Undos and redos possible.
+    pub fn undo_depth(&self) -> (usize, usize) {
+        self.undo.depth()
+    }
+
+    /// Whether the session has steps a save has not recorded.
+    pub fn unsaved(&self) -> bool {
+        let s = &self.session;
+        !s.log().is_empty() && self.saved != Some((s.log().len(), s.state_hash()))
+    }
+
     /// The open prompt.
     pub fn prompt(&self) -> Option<&Prompt> {
         self.input.prompt()
@@ -277,7 +308,9 @@ impl App {
 
     /// The keymap context.
     pub fn context(&self) -> Context {
-        if self.input.is_open() {
+        if self.confirm.is_open() {
+            Context::Confirm
+        } else if self.input.is_open() {
             Context::Prompt
         } else if self.help.is_open() {
             Context::Help
@@ -317,12 +350,18 @@ impl App {
                 None => {}
             }
         }
+        // A yes lets through the one request it answered, nothing later.
+        self.confirm.take_grant();
     }
 
     fn dispatch(&mut self, a: Action) -> Option<Effect> {
         let n = self.session.lattice().size();
         match a {
-            Action::Quit => self.quit = true,
+            Action::Quit => return self.ask_quit(),
+            Action::QuitNow => self.quit = true,
+            Action::Yes => return self.confirm.yes(),
+            Action::Undo => self.undo_redo(false),
+            Action::Redo => self.undo_redo(true),
             Action::ToggleHelp => self.help.toggle(),
             Action::Scroll(d) if self.help.is_open() => self.help.scroll_by(d),
             Action::Scroll(d) => self.picker.as_mut().map_or((), |p| p.step(d)),
@@ -390,6 +429,31 @@ impl App {
         } else {
             say("the read-out range cannot go below one step".into())
         })
+    }
+
+    /// `q`: asks first, saying what would be lost; `q` again (or y) quits.
+    fn ask_quit(&mut self) -> Option<Effect> {
+        if self
+            .confirm
+            .question()
+            .is_some_and(|q| q.then == Action::QuitNow)
+        {
+            return self.confirm.yes();
+        }
+        let lost = if self.unsaved() {
+            let n = self.session.log().len() as u64;
+            format!(
+                "{} of this session {} not saved (n, then {} saves).",
+                plural(n, "step"),
+                if n == 1 { "is" } else { "are" },
+                self.keymap.key_of("save")
+            )
+        } else {
+            "Nothing is lost: the session has no unsaved steps.".into()
+        };
+        self.confirm
+            .ask(format!("Quit qmep? {lost}"), Action::QuitNow);
+        None
     }
 
     fn toggle_mouse(&mut self) -> Effect {

@@ -105,6 +105,11 @@ impl Play {
         }
     }
 
+    /// The next played step waits at least until `t` (a caption is being read).
+    pub(super) fn hold(&mut self, t: Instant) {
+        self.next_play = Some(self.next_play.map_or(t, |n| n.max(t)));
+    }
+
     /// Whether a paced read-out may work on its next point at `now`.
     pub(super) fn point_due(&self, now: Instant) -> bool {
         self.next_point.is_none_or(|t| now >= t)

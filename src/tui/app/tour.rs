@@ -5,6 +5,7 @@
 use super::App;
 use super::jobs::Goal;
 use super::messages::{Before, plural};
+use super::undo::Kept;
 use crate::scenario::{Caption, Scenario};
 use crate::session::Rebuild;
 
@@ -89,6 +90,17 @@ impl App {
         if self.jobs.going_back() {
             self.status = "rewinding already (esc stops it)".into();
             return;
+        }
+        // n pauses play: the caption it reached stays until n is pressed again.
+        if self.play.playing() {
+            self.play.stop();
+            if !self.detoured() {
+                self.status = format!(
+                    "paused: {} runs the next step",
+                    self.keymap.key_of("tour-next")
+                );
+                return;
+            }
         }
         if self.detoured() {
             if self.session.busy() {
@@ -212,7 +224,22 @@ impl App {
                     return;
                 };
                 let was_on_tour = self.on_tour();
-                self.replace_session(session);
+                let (tour, title, source) =
+                    (self.tour.clone(), self.title.clone(), self.source.clone());
+                let old = self.replace_session(session);
+                // What it replaces can come back (U).
+                self.undo.keep(Kept {
+                    what: super::undo::describe(&old),
+                    session: old,
+                    tour,
+                    on_tour: was_on_tour,
+                    title,
+                    source,
+                });
+                if let Some((sc, src)) = self.jobs.opening.take() {
+                    self.source = src;
+                    self.set_tour(sc);
+                }
                 match (pos, &mut self.tour) {
                     (Some(pos), Some(t)) => {
                         t.pos = pos;
@@ -240,12 +267,15 @@ impl App {
                 }
             }
             Err(e) => {
-                let what = if r.tour_pos.is_some() {
+                let what = if self.jobs.opening.is_some() {
+                    "cannot open the scenario"
+                } else if r.tour_pos.is_some() {
                     "cannot rebuild the tour"
                 } else {
                     "cannot prepare the new sample"
                 };
                 self.jobs.rebuild = None;
+                self.jobs.opening = None;
                 self.status = format!("{what}: {e}");
             }
         }
@@ -296,6 +326,17 @@ impl App {
         }
         if t.finished() {
             self.play.stop();
+        }
+        // A caption that does not pause stays on screen long enough to be read.
+        if let Some(c) = t
+            .scenario
+            .captions
+            .iter()
+            .find(|c| c.at == t.pos && !c.pause)
+        {
+            let words = c.text.split_whitespace().count() as f64;
+            let read = std::time::Duration::from_secs_f64((words / 3.0).clamp(3.0, 20.0));
+            self.play.hold(std::time::Instant::now() + read);
         }
         if let Some(c) = t.scenario.captions.iter().find(|c| c.at == t.pos)
             && c.pause

@@ -16,6 +16,12 @@ pub type Hint = (String, &'static str);
 pub fn hints(app: &App) -> (Vec<Hint>, Vec<Hint>) {
     let k = |name: &str| app.keymap().key_of(name);
     let tail = vec![(k("help"), "help"), (k("quit"), "quit")];
+    if app.question().is_some() {
+        return (
+            vec![("y".into(), "yes"), ("n".into(), "no")],
+            vec![(k("quit-now"), "quit now")],
+        );
+    }
     if app.help().is_open() {
         return (
             vec![
@@ -43,7 +49,7 @@ pub fn hints(app: &App) -> (Vec<Hint>, Vec<Hint>) {
                 (k("cancel"), "cancel"),
                 ("backspace".into(), "delete"),
             ],
-            vec![("ctrl+c".into(), "quit")],
+            vec![(k("quit-now"), "quit now")],
         );
     }
     if app.jobs().rebuild().is_some() {

@@ -8,6 +8,7 @@
 //! the whole screen.
 
 mod caption;
+mod confirm;
 mod distances;
 mod help;
 mod hints;
@@ -84,6 +85,7 @@ impl App {
         if self.help().is_open() {
             help::draw(self, area, buf);
         }
+        confirm::draw(self, area, buf);
     }
 
     /// The normal layout: map and inspector on the left, the loop and a lower panel on the right.
@@ -155,6 +157,33 @@ fn too_small(area: Rect, buf: &mut Buffer) {
         let x = area.x + area.width.saturating_sub(w) / 2;
         buf.set_stringn(x, yy, l, area.width as usize, Style::default());
     }
+}
+
+/// Lines `text` takes when word-wrapped at `width` columns (as ratatui's `Wrap` breaks it:
+/// at spaces, a word longer than the line on its own lines).
+pub fn wrapped_height(text: &str, width: u16) -> u16 {
+    let w = width.max(1) as usize;
+    let mut lines = 0u16;
+    for para in text.split('\n') {
+        let mut col = 0usize;
+        lines += 1;
+        for word in para.split_whitespace() {
+            let n = word.chars().count();
+            if col > 0 && col + 1 + n > w {
+                lines += 1;
+                col = 0;
+            }
+            if col > 0 {
+                col += 1;
+            }
+            col += n;
+            while col > w {
+                lines += 1;
+                col -= w;
+            }
+        }
+    }
+    lines
 }
 
 /// A bordered panel, highlighted when it has the focus.
