@@ -61,9 +61,22 @@ fn the_stories_show_what_their_captions_say() {
         CycleState::Limit {
             period: 1,
             class: CycleClass::Elastic,
-            ..
+            transient: 1..,
         }
     ));
+    // It slips a few times, then settles: every slip is in the first cycle, none after (the
+    // session's hashes after each step: the first cycle changes the state, the last two not).
+    let sc = Scenario::load(Path::new("scenarios/02-elastic-limit-cycle.ron")).unwrap();
+    let slips: Vec<u64> = sc.checkpoints.iter().map(|c| c.slips.unwrap()).collect();
+    assert_eq!(slips[0], 0);
+    assert!(
+        (3..=20).contains(&slips[1]),
+        "a few slips in cycle 1: {slips:?}"
+    );
+    assert!(slips.iter().all(|&s| s == slips[1] || s == 0), "{slips:?}");
+    assert_eq!(el.lattice().slips(), slips[1]);
+    // Every caption of it names what to watch.
+    assert!(sc.captions.iter().all(|c| !c.watch.is_empty()));
 
     let rp = run("03-reversible-plasticity.ron");
     assert!(matches!(

@@ -281,3 +281,66 @@ fn the_preisach_overlay_shows_and_hides_with_o() {
     assert!(off.contains("Preisach prediction hidden"), "{off}");
     assert!(off.contains("d_st #1 T+"), "{off}");
 }
+
+#[test]
+fn captions_repeat_what_they_point_to_and_messages_wrap() {
+    // Tour 02 at 80×24 and 120×40: the caption names the slips counter, and it is on screen.
+    let sc =
+        qmep::scenario::Scenario::load("scenarios/02-elastic-limit-cycle.ron".as_ref()).unwrap();
+    let mut a = App::with_scenario(sc, Keymap::default(), Theme::default()).unwrap();
+    a.update(Action::TourNext);
+    a.settle();
+    let slips = a.session().lattice().slips();
+    assert!(slips > 0);
+    for (w, h) in [(80, 24), (120, 40)] {
+        let s = screen(&a, w, h);
+        assert!(
+            s.contains(&format!("watch: slips {slips}")),
+            "{w}×{h}:\n{s}"
+        );
+        // The whole caption is there: its last words too.
+        assert!(s.contains("cycle repeats."), "{w}×{h}:\n{s}");
+    }
+    // A message longer than the line wraps onto the next one instead of being cut.
+    a.update(Action::TourNext);
+    a.update(Action::TourNext);
+    a.settle();
+    let msg = a.status().to_string();
+    assert!(msg.chars().count() > 60, "{msg}");
+    let s = screen(&a, 80, 24);
+    let last_word = msg.split_whitespace().last().unwrap();
+    assert!(s.contains(last_word), "{msg}\n{s}");
+}
+
+#[test]
+fn prompt_errors_wrap_and_the_help_cuts_no_description() {
+    let mut a = app(16);
+    a.update(Action::PromptPreparation);
+    for c in "very old".chars() {
+        a.update(Action::Type(qmep::tui::action::Typed::Char(c)));
+    }
+    a.update(Action::Type(qmep::tui::action::Typed::Enter));
+    let err = a.prompt().unwrap().error.clone().unwrap();
+    assert!(err.chars().count() > 70, "{err}");
+    let s = screen(&a, 80, 24);
+    assert!(
+        s.contains("RELAX from 0 to 1)"),
+        "the end of the error is on screen:\n{s}"
+    );
+    // The help at 120×40 and 200×60: every description's last word is on screen (scrolling
+    // through it).
+    let mut b = app(16);
+    b.update(Action::ToggleHelp);
+    for (w, h) in [(120u16, 40u16), (200, 60)] {
+        let mut seen = String::new();
+        for _ in 0..6 {
+            seen.push_str(&screen(&b, w, h));
+            b.update(Action::Scroll(20));
+        }
+        b.update(Action::Scroll(-1000));
+        for (_, _, desc) in b.keymap().help() {
+            let last = desc.split_whitespace().last().unwrap();
+            assert!(seen.contains(last), "{w}×{h}: {desc}");
+        }
+    }
+}

@@ -981,3 +981,77 @@ fn n_pauses_play_and_no_caption_is_skipped() {
     key(&mut a, 'n');
     assert!(a.on_tour());
 }
+
+#[test]
+fn a_forward_jump_after_a_rewind_goes_back_into_the_history_and_esc_undoes_a_rewind() {
+    let mut a = app();
+    a.update(Action::JumpToCycle(30));
+    a.settle();
+    let at30 = a.session().state_hash();
+    a.update(Action::JumpToCycle(3));
+    a.settle();
+    assert_eq!(a.session().cycle(), 3);
+    // g 20 goes forward into the history the rewind left, from its nearest checkpoint: the
+    // state is the one a run to cycle 20 gives, and the log still ends at cycle 30's step.
+    a.update(Action::JumpToCycle(20));
+    assert!(
+        a.status().starts_with("forward to the end of cycle 20"),
+        "{}",
+        a.status()
+    );
+    a.settle();
+    assert_eq!(a.session().cycle(), 20);
+    let mut fresh = Session::new(*a.session().setup()).unwrap();
+    fresh.run(Step::Cycles(20)).unwrap();
+    assert_eq!(a.session().lattice().hash(), fresh.lattice().hash());
+    a.update(Action::JumpToCycle(30));
+    a.settle();
+    assert_eq!(a.session().state_hash(), at30);
+    // Esc during a rewind returns to where it started, not to a state on the way.
+    a.update(Action::JumpToCycle(1));
+    assert!(a.session().busy() || a.session().cycle() == 1);
+    if a.session().busy() {
+        a.update(Action::Cancel);
+        assert_eq!(a.session().state_hash(), at30, "{}", a.status());
+        assert!(
+            a.status().contains("back where it started"),
+            "{}",
+            a.status()
+        );
+    }
+    // An own step makes the kept history stale: forward is simulated again.
+    a.update(Action::JumpToCycle(2));
+    a.settle();
+    key(&mut a, 'a');
+    a.update(Action::JumpToCycle(5));
+    assert!(!a.status().starts_with("forward"), "{}", a.status());
+    a.settle();
+    assert_eq!(a.session().cycle(), 5);
+}
+
+#[test]
+fn step_back_says_where_it_goes() {
+    let mut a = app();
+    key(&mut a, 'u');
+    assert!(
+        a.status().starts_with("already at the prepared glass"),
+        "{}",
+        a.status()
+    );
+    key(&mut a, 'e');
+    key(&mut a, 'u');
+    assert!(
+        a.status().starts_with("back to the prepared glass"),
+        "{}",
+        a.status()
+    );
+    key(&mut a, 'a');
+    key(&mut a, 'a');
+    key(&mut a, 'u');
+    assert!(
+        a.status()
+            .starts_with("back to the end of the previous avalanche"),
+        "{}",
+        a.status()
+    );
+}

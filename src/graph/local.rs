@@ -41,6 +41,18 @@ pub struct LocalCycle {
     pub rpm: Option<(f64, f64)>,
 }
 
+/// Why the neighbourhood has no training cycle.
+#[derive(Debug, Clone, PartialEq)]
+pub enum NoCycle {
+    /// None within this many cycles.
+    NotWithin(u32),
+    /// The walk could not go on (an edge outside the states explored, an engine error).
+    Failed(GraphError),
+}
+
+/// Cycles the walk of the training cycle may take.
+pub const CYCLE_WALK: u32 = 1000;
+
 /// What the panel shows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Neighbourhood {
@@ -53,7 +65,7 @@ pub struct Neighbourhood {
     /// The training cycle at the amplitude asked for, if it fits in the budget.
     pub cycle: Option<LocalCycle>,
     /// Why the cycle is missing, if it is.
-    pub cycle_note: Option<String>,
+    pub no_cycle: Option<NoCycle>,
     /// Size of the current state's component and its strain range (within the local graph, so a
     /// lower bound on the full component).
     pub component: (u32, f64, f64),
@@ -80,9 +92,9 @@ pub fn neighbourhood(
     };
     let mut ex = Explorer::new(lat, options)?;
     let mut cycle = None;
-    let mut cycle_note = None;
+    let mut no_cycle = None;
     if let Some(a) = amp {
-        match training_cycle_on(&mut ex, 0, a, 1000) {
+        match training_cycle_on(&mut ex, 0, a, CYCLE_WALK as usize) {
             Ok(Some(gc)) => {
                 let rpm = rpm_check_on(&mut ex, &gc).ok().map(|r| (r.d_xx, r.d_yy));
                 let nodes = gc.limit_nodes();
@@ -95,8 +107,8 @@ pub fn neighbourhood(
                     rpm,
                 });
             }
-            Ok(None) => cycle_note = Some("no limit cycle within 1000 cycles".into()),
-            Err(e) => cycle_note = Some(e.to_string()),
+            Ok(None) => no_cycle = Some(NoCycle::NotWithin(CYCLE_WALK)),
+            Err(e) => no_cycle = Some(NoCycle::Failed(e)),
         }
     }
     let g = ex.finish_within(max_nodes)?;
@@ -124,7 +136,7 @@ pub fn neighbourhood(
         up: step(Dir::Up),
         down: step(Dir::Down),
         cycle,
-        cycle_note,
+        no_cycle,
         component: (info.size, info.eps_min, info.eps_max),
         nodes: g.len(),
         truncated: st.truncated > 0,
@@ -159,7 +171,9 @@ mod tests {
         let small = neighbourhood(&lat, Some(0.04), 3, 3).unwrap();
         assert!(small.nodes <= 3);
         if small.cycle.is_none() {
-            assert!(small.cycle_note.unwrap().contains("budget"));
+            assert!(
+                matches!(small.no_cycle, Some(NoCycle::Failed(ref e)) if e.to_string().contains("budget"))
+            );
         } else {
             assert_eq!(small.cycle, nb.cycle);
         }

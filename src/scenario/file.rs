@@ -106,6 +106,68 @@ pub struct Caption {
     /// Stop the tour here until the user continues.
     #[serde(default)]
     pub pause: bool,
+    /// The quantities the text talks about: the explorer keeps them on screen while the caption
+    /// is shown, whatever the width.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub watch: Vec<Watch>,
+}
+
+/// A quantity a caption can point to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Watch {
+    /// Applied strain ε.
+    Strain,
+    /// Macroscopic stress Σ.
+    Stress,
+    /// Completed cycles.
+    Cycle,
+    /// Slips since preparation.
+    Slips,
+    /// Size of the last avalanche.
+    Avalanche,
+    /// Avalanches since preparation.
+    Avalanches,
+    /// The training state: training, or the limit cycle found (class, period, transient).
+    LimitCycle,
+    /// The training amplitude ε_T and its phase.
+    Amplitude,
+    /// The smallest d_st of the last read-out, and where.
+    Distance,
+    /// The cell under the cursor: ℓ, Δℓ, σ and its slips.
+    Cell,
+}
+
+impl Watch {
+    /// Every quantity, in the order the explorer shows them.
+    pub const ALL: [Watch; 10] = [
+        Watch::Strain,
+        Watch::Stress,
+        Watch::Cycle,
+        Watch::Slips,
+        Watch::Avalanche,
+        Watch::Avalanches,
+        Watch::LimitCycle,
+        Watch::Amplitude,
+        Watch::Distance,
+        Watch::Cell,
+    ];
+
+    /// Its name in a scenario file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Watch::Strain => "strain",
+            Watch::Stress => "stress",
+            Watch::Cycle => "cycle",
+            Watch::Slips => "slips",
+            Watch::Avalanche => "avalanche",
+            Watch::Avalanches => "avalanches",
+            Watch::LimitCycle => "limit_cycle",
+            Watch::Amplitude => "amplitude",
+            Watch::Distance => "distance",
+            Watch::Cell => "cell",
+        }
+    }
 }
 
 /// A state hash after a step, with what to compare when it differs.

@@ -5,5 +5,5 @@
 pub mod file;
 pub mod replay;
 
-pub use file::{Caption, Checkpoint, FORMAT_VERSION, Scenario};
+pub use file::{Caption, Checkpoint, FORMAT_VERSION, Scenario, Watch};
 pub use replay::{ReplayReport, replay};

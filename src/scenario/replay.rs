@@ -333,8 +333,9 @@ pub fn note(e: &Event) -> String {
             period,
             class,
         } => format!(
-            "limit cycle ({}) of period {period} after {transient} transient cycles",
-            class.name()
+            "limit cycle ({}) of period {period} after {transient} transient {}",
+            class.name(),
+            if *transient == 1 { "cycle" } else { "cycles" }
         ),
         Event::NoLimit { cycles } => format!("no limit cycle within {cycles} cycles"),
         Event::ReadoutDone { best: Some((e, d)) } => {

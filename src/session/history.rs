@@ -112,7 +112,7 @@ impl Checkpoint {
 }
 
 /// The history of a session.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub(super) struct History {
     pub(super) log: Vec<Done>,
     /// The state hash after each command.
@@ -132,7 +132,9 @@ pub(super) struct History {
     /// The last stroboscopic configuration.
     pub(super) last_strobe: Arc<Vec<i32>>,
     pub(super) readouts: Vec<Readout>,
-    checkpoints: Vec<Checkpoint>,
+    /// Shared, so a copy of the session (the explorer keeps one to go forward again after a
+    /// rewind) does not copy every checkpoint's lattice.
+    checkpoints: Vec<Arc<Checkpoint>>,
     /// Most checkpoints kept (see [`checkpoint_cap`]).
     cap: usize,
 }
@@ -228,7 +230,7 @@ impl History {
     /// Whether a command running at `ticks` should leave a checkpoint now: the gap since the
     /// last one grows with the session, so their number stays bounded as it runs.
     pub(super) fn checkpoint_due(&self, ticks: u64) -> bool {
-        let last = self.checkpoints.last().map_or(0, Checkpoint::ticks);
+        let last = self.checkpoints.last().map_or(0, |c| c.ticks());
         let gap = MIN_GAP_TICKS.max(ticks / (self.cap as u64 / 2));
         ticks >= last + gap
     }
@@ -240,7 +242,7 @@ impl History {
     }
 
     fn keep(&mut self, cp: Checkpoint) {
-        self.checkpoints.push(cp);
+        self.checkpoints.push(Arc::new(cp));
         if self.checkpoints.len() > self.cap {
             // Keep the first and thin the rest: rewinds stay exact, just re-simulate more.
             let last = self.checkpoints.len() - 1;

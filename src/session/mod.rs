@@ -100,8 +100,9 @@ struct Rewind {
     to: u64,
 }
 
-/// A running session. See the module docs.
-#[derive(Debug)]
+/// A running session. See the module docs. A clone is a second session with the same history
+/// (its checkpoints are shared, not copied).
+#[derive(Debug, Clone)]
 pub struct Session {
     setup: Setup,
     driven: Driven,

@@ -26,7 +26,8 @@ use ratatui::style::Stylize;
 use ratatui::text::Line;
 use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 
-use super::app::{App, Field, Look};
+use super::app::{App, Field, Look, plural};
+use crate::graph::local::NoCycle;
 use crate::graph::{GraphError, Neighbourhood, Preview, Step, What, neighbourhood, preview};
 use crate::model::{Lattice, ModelError};
 use crate::session::Session;
@@ -286,11 +287,11 @@ fn step_line(name: &str, s: &Option<Step>, n: usize) -> Line<'static> {
     match s {
         None => Line::from(format!("{name}: outside the window, or it never settles")).dim(),
         Some(s) => Line::from(format!(
-            "{name} at ε = {:+.5}: cell {} → {} slips over {} cells → [{:+.5}, {:+.5}] {}",
+            "{name} at ε = {:+.5}: cell {} → {} over {} → [{:+.5}, {:+.5}] {}",
             s.strain,
             xy(s.trigger as usize, n),
-            s.slips,
-            s.cells.len(),
+            plural(s.slips, "slip"),
+            plural(s.cells.len() as u64, "cell"),
             s.next_interval.0,
             s.next_interval.1,
             if s.reversible {
@@ -325,7 +326,7 @@ fn neighbourhood_lines(nb: &Neighbourhood, lat: &Lattice, fresh: bool) -> Vec<Li
             ""
         }
     )));
-    match (&nb.cycle, &nb.cycle_note) {
+    match (&nb.cycle, &nb.no_cycle) {
         (Some(c), _) => {
             let rpm = c.rpm.map_or(String::new(), |(x, y)| {
                 format!("; d(X,X′) = {x:.3}, d(Y,Y′) = {y:.3}")
@@ -339,7 +340,17 @@ fn neighbourhood_lines(nb: &Neighbourhood, lat: &Lattice, fresh: bool) -> Vec<Li
                 if c.here_on_cycle { "on it" } else { "off it" }
             )));
         }
-        (None, Some(note)) => lines.push(Line::from(format!("cycle: {note}")).dim()),
+        // In the explorer's words: the walk's own error names the flags of `qmep graph`.
+        (None, Some(NoCycle::NotWithin(n))) => {
+            lines.push(Line::from(format!("cycle: no limit cycle within {n} cycles")).dim())
+        }
+        (None, Some(NoCycle::Failed(GraphError::Unexplored { why, .. }))) => lines.push(
+            Line::from(format!(
+                "cycle: the training cycle leaves the states explored around this one ({why})"
+            ))
+            .dim(),
+        ),
+        (None, Some(NoCycle::Failed(e))) => lines.push(Line::from(format!("cycle: {e}")).dim()),
         (None, None) => {}
     }
     lines
@@ -382,10 +393,13 @@ pub fn draw(app: &App, area: Rect, buf: &mut Buffer) {
             }
             lines.push(
                 Line::from(format!(
-                    "what if {} slips {dir}: {} slips, {} cells end on another branch {}{}",
+                    "what if {} slips {dir}: {}, {} on another branch {}{}",
                     xy(cell, n),
-                    p.slips.len(),
-                    p.changed.len(),
+                    plural(p.slips.len() as u64, "slip"),
+                    match p.changed.len() {
+                        1 => "1 cell ends".to_string(),
+                        k => format!("{k} cells end"),
+                    },
                     changed.join(" "),
                     if p.error.is_some() {
                         " (never settles)"

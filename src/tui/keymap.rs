@@ -98,7 +98,7 @@ const DEFAULTS: &[Row] = &[
     ("slip",              A::Sim(S::Slip),            &["e", "."],         "step",     "one plastic event (slip)"),
     ("avalanche",         A::Sim(S::Avalanche),       &["a", "enter"],     "step",     "one whole avalanche"),
     ("quarter",           A::Sim(S::Quarter),         &["1"],              "step",     "quarter cycle (to ±ε_T or 0)"),
-    ("half",              A::Sim(S::Half),            &["2"],              "step",     "half cycle"),
+    ("half",              A::Sim(S::Half),            &["2"],              "step",     "half cycle: on to the next ε = 0"),
     ("cycle",             A::Sim(S::Cycle),           &["3"],              "step",     "full cycle"),
     ("until-limit-cycle", A::Sim(S::UntilLimitCycle), &["t"],              "step",     "train until a limit cycle"),
     ("readout",           A::Sim(S::Readout),         &["r"],              "step",     "parallel read-out from here"),

@@ -5,7 +5,7 @@ use std::time::{Duration, Instant};
 
 use super::App;
 use super::estimate::{self, ASK_ABOVE, PHYSICAL_AMPLITUDE};
-use super::jobs::Goal;
+use super::jobs::{Future, Goal};
 use super::messages::{self, Before, plural};
 use super::prompt::InputError;
 use crate::session::{Budget, Rebuild, Session, Step};
@@ -143,13 +143,24 @@ impl App {
         Ok(())
     }
 
-    /// `u`: back to the end of the previous avalanche.
+    /// `u`: back to the end of the previous avalanche (or the prepared glass).
     pub(super) fn step_back(&mut self) {
         if self.refuse_while_busy() {
             return;
         }
+        if self.session.ticks() == 0 {
+            self.status = "already at the prepared glass: nothing to step back to".into();
+            return;
+        }
         let t = self.session.previous_event_tick();
-        self.rewind(t, "back to the end of the previous avalanche");
+        let what = if t == 0 {
+            "back to the prepared glass"
+        } else if self.session.avalanches().iter().any(|a| a.tick == t) {
+            "back to the end of the previous avalanche"
+        } else {
+            "back to the end of the previous cycle"
+        };
+        self.rewind(t, what);
     }
 
     /// Home: back to the prepared glass (in a tour: the tour's start).
@@ -161,9 +172,31 @@ impl App {
         }
     }
 
+    /// The session before the rewinds since the last own change, if it still is the future of
+    /// the session on screen.
+    fn future(&self) -> Option<&Session> {
+        self.jobs
+            .future
+            .as_ref()
+            .filter(|f| f.edits == self.edits)
+            .map(|f| &f.session)
+    }
+
     /// Starts a rewind to tick `tick`; the session re-simulates in slices under [`App::tick`].
+    /// What it leaves behind is kept, for a forward jump and for Esc.
     pub(super) fn rewind(&mut self, tick: u64, what: &str) {
         self.play.stop();
+        if self.future().is_some() {
+            // Rewinding further within the same future: it stays.
+            if let Some(f) = &mut self.jobs.future {
+                f.edits = Future::PENDING;
+            }
+        } else if tick < self.session.ticks() {
+            self.jobs.future = Some(Future {
+                session: self.session.clone(),
+                edits: Future::PENDING,
+            });
+        }
         self.session.start_rewind_to_tick(tick);
         self.edits += 1;
         self.jobs.rewinding = Some(Goal {
@@ -184,6 +217,11 @@ impl App {
         let _ = self.session.take_event();
         self.stress_mark = self.session.lattice().stresses();
         self.status = format!("{} (cycle {})", g.what, self.session.cycle());
+        if let Some(f) = &mut self.jobs.future
+            && f.edits == Future::PENDING
+        {
+            f.edits = self.edits;
+        }
         if let Some(pos) = g.tour_pos {
             self.arrive_on_tour(pos, &g.what);
         }
@@ -195,6 +233,29 @@ impl App {
             match self.session.cycle_tick(n) {
                 Some(t) => self.rewind(t, &format!("back to the end of cycle {n}")),
                 None => self.status = format!("cycle {n} is not in the history"),
+            }
+        } else if n > now
+            && let Some(f) = self.future().filter(|f| f.cycle() >= n)
+        {
+            // Forward into the history a rewind left: from its nearest checkpoint, not from
+            // here (which would simulate every cycle again).
+            let s = f.clone();
+            let t = s.cycle_tick(n).unwrap_or_else(|| s.ticks());
+            let kept = self.jobs.future.take();
+            self.replace_session(s);
+            self.jobs.future = kept.map(|f| Future {
+                edits: Future::PENDING,
+                ..f
+            });
+            self.session.start_rewind_to_tick(t);
+            self.edits += 1;
+            self.jobs.rewinding = Some(Goal {
+                what: format!("forward to the end of cycle {n}"),
+                tour_pos: None,
+            });
+            self.status = format!("forward to the end of cycle {n}…");
+            if !self.session.busy() {
+                self.finish_rewind();
             }
         } else if n > now {
             self.sim(Step::Cycles((n - now).min(u32::MAX as u64) as u32));
@@ -233,17 +294,35 @@ impl App {
                 "stopped preparing the new sample; the screen shows the one you had".into()
             };
         } else if let Some(g) = self.jobs.rewinding.take() {
-            // The session stops re-simulating where it is: a state of its own, so a detour.
             self.session.cancel();
             let _ = self.session.take_event();
             self.edits += 1;
+            // Back to where the rewind started, not an intermediate state on the way.
+            let back = self
+                .jobs
+                .future
+                .take()
+                .filter(|f| f.edits == Future::PENDING && g.tour_pos.is_none());
+            match back {
+                Some(f) => {
+                    let _ = self.replace_session(f.session);
+                    self.status = format!(
+                        "stopped ({}): back where it started, cycle {}, ε = {:+.4}",
+                        g.what,
+                        self.session.cycle(),
+                        self.session.lattice().strain()
+                    );
+                }
+                None => {
+                    self.status = format!(
+                        "rewind stopped on the way ({}), at cycle {}, ε = {:+.4}",
+                        g.what,
+                        self.session.cycle(),
+                        self.session.lattice().strain()
+                    );
+                }
+            }
             self.stress_mark = self.session.lattice().stresses();
-            self.status = format!(
-                "rewind stopped on the way ({}), at cycle {}, ε = {:+.4}",
-                g.what,
-                self.session.cycle(),
-                self.session.lattice().strain()
-            );
         } else if self.session.busy() {
             self.play.stop();
             self.play.clear_point();
@@ -323,6 +402,8 @@ impl App {
         let (n, old) = (s.lattice().size(), self.session.lattice().size());
         self.look.resized(n, old);
         self.stress_mark = s.lattice().stresses();
+        // What a rewind left behind belonged to the old session.
+        self.jobs.future = None;
         std::mem::replace(&mut self.session, s)
     }
 

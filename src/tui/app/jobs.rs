@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use super::messages::Before;
 use crate::scenario::Scenario;
-use crate::session::Rebuild;
+use crate::session::{Rebuild, Session};
 use crate::tui::export::ExportJob;
 
 /// What a rewind in progress is for.
@@ -17,6 +17,22 @@ pub struct Goal {
     pub what: String,
     /// The tour position it returns to, for tour navigation.
     pub tour_pos: Option<usize>,
+}
+
+/// The session as it was before the rewinds since the last own step: a forward jump goes back
+/// into it instead of simulating again, and Esc during a rewind returns to it.
+#[derive(Debug, Clone)]
+pub struct Future {
+    /// The session before the rewinds.
+    pub(super) session: Session,
+    /// The explorer's edit count when the last rewind arrived ([`Future::PENDING`] while one
+    /// runs): the copy is the session's future only while nothing else changed it.
+    pub(super) edits: u64,
+}
+
+impl Future {
+    /// The edit count of a future whose rewind is still running.
+    pub(super) const PENDING: u64 = u64::MAX;
 }
 
 /// The background work in progress.
@@ -30,6 +46,8 @@ pub struct Jobs {
     pub(super) opening: Option<(Scenario, Option<PathBuf>)>,
     /// A rewind the session is working on: what it is for.
     pub(super) rewinding: Option<Goal>,
+    /// What the session was before the last rewinds.
+    pub(super) future: Option<Future>,
     /// An export being written on its thread.
     pub(super) export: Option<ExportJob>,
     /// The session's counters when the running step started.

@@ -7,6 +7,7 @@ use ratatui::style::{Modifier, Style, Stylize};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 
+use super::wrapped_height;
 use crate::tui::app::App;
 
 /// "32×32, seed 1, poorly aged glass".
@@ -52,25 +53,65 @@ pub(super) fn header(app: &App, area: Rect, buf: &mut Buffer) {
     .render(area, buf);
 }
 
-/// Lines the caption needs at `width`, at most `max`: borders and text, or, `compact`, a
-/// state line over the text with no border.
-pub fn caption_height(app: &App, width: u16, max: u16, compact: bool) -> u16 {
-    match app.caption() {
-        Some(c) => {
-            let w = if compact {
-                width
-            } else {
-                width.saturating_sub(2)
-            }
-            .max(1) as usize;
-            let extra = if app.detoured() { 90 } else { 0 };
-            // Word wrap needs a little slack over the character count.
-            let text = ((c.text.chars().count() + extra) * 11 / 10).div_ceil(w);
-            let chrome = if compact { 1 } else { 2 };
-            ((text + chrome) as u16).min(max)
-        }
-        None => 0,
+/// The caption's lines (state line when `compact`, the detour notice, the text paragraph by
+/// paragraph, the watched quantities), each with whether it is dimmed or bold.
+fn lines(app: &App, compact: bool) -> Vec<(String, Mode)> {
+    let (Some(c), Some(t)) = (app.caption(), app.tour()) else {
+        return Vec::new();
+    };
+    let k = |n: &str| app.keymap().key_of(n);
+    let mut out = Vec::new();
+    if compact {
+        out.push((state(app), Mode::Bold));
     }
+    let text_mode = if app.detoured() {
+        out.push((
+            format!(
+                "You left the tour at step {}; it waits. {} returns to it, {} saves your own steps first.",
+                t.pos,
+                k("tour-next"),
+                k("save")
+            ),
+            Mode::Bold,
+        ));
+        Mode::Dim
+    } else {
+        Mode::Plain
+    };
+    for para in c.text.split('\n') {
+        out.push((para.to_string(), text_mode));
+    }
+    if let Some(w) = super::watch::line(app) {
+        out.push((w, Mode::Key));
+    }
+    out
+}
+
+/// How a caption line is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Mode {
+    Plain,
+    Dim,
+    Bold,
+    Key,
+}
+
+/// Lines the caption needs at `width`, at most `max`: borders and text, or, `compact`, a
+/// state line over the text with no border. Counted as the wrap will break them, so no line
+/// is cut.
+pub fn caption_height(app: &App, width: u16, max: u16, compact: bool) -> u16 {
+    let inner = if compact {
+        width
+    } else {
+        width.saturating_sub(2)
+    };
+    let ls = lines(app, compact);
+    if ls.is_empty() {
+        return 0;
+    }
+    let text: u16 = ls.iter().map(|(l, _)| wrapped_height(l, inner)).sum();
+    let chrome = if compact { 0 } else { 2 };
+    (text + chrome).min(max)
 }
 
 /// Where the tour stands, in words.
@@ -100,28 +141,19 @@ fn state(app: &App) -> String {
 
 /// The caption.
 pub(super) fn caption(app: &App, area: Rect, compact: bool, buf: &mut Buffer) {
-    let (Some(c), Some(t)) = (app.caption(), app.tour()) else {
+    let ls = lines(app, compact);
+    if ls.is_empty() {
         return;
-    };
-    let k = |n: &str| app.keymap().key_of(n);
-    let mut lines = Vec::new();
-    if compact {
-        lines.push(Line::from(state(app)).bold());
     }
-    if app.detoured() {
-        lines.push(
-            Line::from(format!(
-                "You left the tour at step {}; it waits. {} returns to it, {} saves your own steps first.",
-                t.pos,
-                k("tour-next"),
-                k("save")
-            ))
-            .bold(),
-        );
-        lines.push(Line::from(c.text.as_str()).dim());
-    } else {
-        lines.push(Line::from(c.text.as_str()));
-    }
+    let lines: Vec<Line> = ls
+        .into_iter()
+        .map(|(l, m)| match m {
+            Mode::Plain => Line::from(l),
+            Mode::Dim => Line::from(l).dim(),
+            Mode::Bold => Line::from(l).bold(),
+            Mode::Key => Line::from(l).style(app.theme().key()),
+        })
+        .collect();
     let mut p = Paragraph::new(lines)
         .wrap(Wrap { trim: true })
         .style(app.theme().caption());

@@ -17,7 +17,9 @@ const NOTES: [&str; 3] = [
     "Rebind keys in the [keys] table of the config (qmep.sample.toml).",
 ];
 
-fn lines(app: &App, key_w: usize) -> Vec<Line<'static>> {
+/// The key lines; a description longer than the column goes on under itself, never cut.
+fn lines(app: &App, key_w: usize, col_w: usize) -> Vec<Line<'static>> {
+    let room = col_w.saturating_sub(key_w + 3).max(12);
     let mut out: Vec<Line> = Vec::new();
     let mut last = "";
     for (g, keys, desc) in app.keymap().help() {
@@ -28,10 +30,39 @@ fn lines(app: &App, key_w: usize) -> Vec<Line<'static>> {
             )));
             last = g;
         }
+        let mut parts = wrap(desc, room).into_iter();
         out.push(Line::from(vec![
             Span::styled(format!("  {keys:<key_w$} "), app.theme().key()),
-            Span::raw(desc.to_string()),
+            Span::raw(parts.next().unwrap_or_default()),
         ]));
+        for more in parts {
+            out.push(Line::from(format!("  {:<key_w$} {more}", "")));
+        }
+    }
+    out
+}
+
+/// `text` broken at spaces into lines of at most `width` characters (a longer word is split).
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut line = String::new();
+    for w in text.split_whitespace() {
+        let n = line.chars().count();
+        if n > 0 && n + 1 + w.chars().count() > width {
+            out.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(w);
+        while line.chars().count() > width {
+            let head: String = line.chars().take(width).collect();
+            line = line.chars().skip(width).collect();
+            out.push(head);
+        }
+    }
+    if !line.is_empty() || out.is_empty() {
+        out.push(line);
     }
     out
 }
@@ -58,7 +89,7 @@ fn notes(width: usize) -> Vec<Line<'static>> {
 }
 
 pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
-    let w = area.width.saturating_sub(2).min(120);
+    let w = area.width.saturating_sub(2).min(160);
     let h = area.height.saturating_sub(2);
     if w < 20 || h < 6 {
         return;
@@ -68,7 +99,7 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     let two = w >= 100;
     let col_w = if two { (w - 2) / 2 } else { w - 2 } as usize;
     let key_w = if col_w >= 60 { 16 } else { 12 };
-    let mut all = lines(app, key_w);
+    let mut all = lines(app, key_w, col_w);
     all.extend(notes(col_w.saturating_sub(1)));
     let block = Block::bordered().title(" keys · ↑↓ pgup pgdn scroll · esc closes ");
     let list = block.inner(r);

@@ -22,6 +22,7 @@ pub mod plot;
 pub mod progress;
 mod prompt;
 mod status;
+pub mod watch;
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -56,17 +57,19 @@ impl Widget for &App {
 impl App {
     /// The whole screen at a usable size.
     fn screen(&self, area: Rect, buf: &mut Buffer) {
-        // The caption may take a quarter of the height (6 lines at 24 rows, 8 from 32); below 32
-        // rows it drops its border.
+        // The caption may take a third of the height (8 lines at 24 rows, 10 at 32, 12 from 36);
+        // below 32 rows it drops its border.
         let compact = area.height < 32;
-        let cap_max = (area.height / 4).clamp(5, 8);
+        let cap_max = (area.height / 3).clamp(5, 12);
         let caption_h = caption::caption_height(self, area.width, cap_max, compact);
+        // The message wraps over up to three lines rather than being cut.
+        let message_h = progress::height(self, area.width, 3);
         let [head, main, cap, status, message, hints] = Layout::vertical([
             Constraint::Length(1),
             Constraint::Min(10),
             Constraint::Length(caption_h),
             Constraint::Length(1),
-            Constraint::Length(1),
+            Constraint::Length(message_h),
             Constraint::Length(1),
         ])
         .areas(area);

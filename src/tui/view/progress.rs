@@ -4,7 +4,7 @@
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::Widget;
+use ratatui::widgets::{Paragraph, Widget, Wrap};
 
 use crate::session::Step;
 use crate::tui::app::App;
@@ -66,7 +66,8 @@ pub fn progress(app: &App) -> Option<(String, Option<f64>)> {
     })
 }
 
-pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
+/// The message line's pieces: the progress bar and label, a divergence warning, the message.
+fn spans(app: &App) -> Vec<Span<'static>> {
     let mut spans = Vec::new();
     if let Some((label, frac)) = progress(app) {
         if let Some(f) = frac {
@@ -89,5 +90,17 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         ));
     }
     spans.push(Span::raw(format!(" {}", app.status())));
-    Line::from(spans).render(area, buf);
+    spans
+}
+
+/// Lines the message needs at `width` (it wraps, never cut), at most `max`.
+pub fn height(app: &App, width: u16, max: u16) -> u16 {
+    let text: String = spans(app).iter().map(|s| s.content.as_ref()).collect();
+    super::wrapped_height(&text, width).clamp(1, max.max(1))
+}
+
+pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
+    Paragraph::new(Line::from(spans(app)))
+        .wrap(Wrap { trim: false })
+        .render(area, buf);
 }

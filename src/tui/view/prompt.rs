@@ -5,18 +5,16 @@ use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::Stylize;
 use ratatui::text::Line;
-use ratatui::widgets::{Block, Clear, Paragraph, Widget};
+use ratatui::widgets::{Block, Clear, Paragraph, Widget, Wrap};
 
 use crate::tui::app::{App, Request, prompt_preview};
 
 pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     let Some(p) = app.prompt() else { return };
-    let w = 60.min(area.width.saturating_sub(4));
-    let r = Rect::new(area.x + 2, area.bottom().saturating_sub(7), w, 4);
-    if r.height < 4 || w < 20 {
+    let w = 76.min(area.width.saturating_sub(4));
+    if w < 20 {
         return;
     }
-    Clear.render(r, buf);
     let second = match &p.error {
         Some(e) => Line::from(e.clone()).style(app.theme().warn()),
         None if p.text.trim().is_empty() => Line::from(p.kind.example()).dim(),
@@ -27,7 +25,13 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
             Err(e) => Line::from(e.to_string()).dim(),
         },
     };
+    // The second line wraps (an error is never cut); the popup grows to hold it.
+    let second_h = super::wrapped_height(&second.to_string(), w - 2);
+    let h = (3 + second_h).min(area.height.saturating_sub(4));
+    let r = Rect::new(area.x + 2, area.bottom().saturating_sub(h + 3), w, h);
+    Clear.render(r, buf);
     Paragraph::new(vec![Line::from(format!("{}▏", p.text)), second])
+        .wrap(Wrap { trim: true })
         .block(Block::bordered().title(format!(" {} · enter sets, esc cancels ", p.kind.title())))
         .render(r, buf);
 }

@@ -7,6 +7,8 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
+use super::watch;
+use crate::scenario::Watch;
 use crate::tui::app::{App, cycle_state_short};
 use crate::tui::theme::ColorMode;
 
@@ -32,15 +34,27 @@ pub fn fields(app: &App) -> Vec<(u8, String)> {
     let q = ["↗", "↘", "↙", "↖"][s.quarter() as usize % 4];
     let sign = |v: i8| if v > 0 { "+" } else { "−" };
     let last = s.avalanches().last().map(|a| a.size).unwrap_or(0);
+    // What the caption on screen talks about is never dropped.
+    let watched = watch::watched(app);
+    let rank = |r: u8, w: Watch| if watched.contains(&w) { 0 } else { r };
     vec![
         (0, mode),
-        (0, format!("ε {:+.4}", lat.strain())),
-        (1, format!("Σ {:+.4}", lat.macro_stress())),
+        (0, format!("ε {}", watch::signed(lat.strain(), 4))),
+        (
+            rank(1, Watch::Stress),
+            format!("Σ {}", watch::signed(lat.macro_stress(), 4)),
+        ),
         (0, format!("cycle {} {q}", s.cycle())),
-        (3, format!("slips {}", lat.slips())),
-        (4, format!("last avalanche {last}")),
-        (2, cycle_state_short(s.cycle_state())),
-        (1, format!("ε_T {:.4}{}", p.amplitude, sign(p.phase))),
+        (rank(3, Watch::Slips), format!("slips {}", lat.slips())),
+        (rank(4, Watch::Avalanche), format!("last avalanche {last}")),
+        (
+            rank(2, Watch::LimitCycle),
+            cycle_state_short(s.cycle_state()),
+        ),
+        (
+            rank(1, Watch::Amplitude),
+            format!("ε_T {:.4}{}", p.amplitude, sign(p.phase)),
+        ),
         (
             5,
             format!(
