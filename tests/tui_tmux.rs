@@ -364,7 +364,9 @@ fn a_read_out_in_tmux_grows_point_by_point_at_its_pace() {
     e.wait("read-out: point 3 of 16", 10);
     // Faster to the maximum: the rest comes at once.
     e.keys(&[">", ">", ">", ">", ">", ">", ">"]);
-    e.wait("read-out done", 20);
+    // Under load the read-out may end before the last keys, whose pace messages then replace
+    // "read-out done": the status bar says it is over (paused, not running) at full pace.
+    e.wait("PAUSED · play max", 20);
     e.quit();
 }
 
