@@ -5,7 +5,10 @@
 //! colours them on one continuous scale and draws a colour bar instead of a legend entry per
 //! curve; a small legend then explains only the line styles (solid, dashed). Background bands
 //! mark the paper's regimes on ε_T axes, and red circles mark a point on a curve (the read-out at
-//! ε_R = ε_T, as in the paper's Fig. 2).
+//! ε_R = ε_T, as in the paper's Fig. 2). Curves of distinct quantities (no scale) take colours of
+//! a qualitative, colour-blind-safe palette (Okabe and Ito) and, with markers, a distinct marker
+//! shape each, so that they can be told apart also in grey. A curve breaks where its values are
+//! missing (NaN) instead of bridging the gap.
 
 use std::path::Path;
 use std::sync::Once;
@@ -36,6 +39,10 @@ pub struct Series {
     pub value: Option<f64>,
     /// A point to mark with a red circle and a dashed drop line (e.g. ε_R = ε_T).
     pub mark: Option<(f64, f64)>,
+    /// An explicit colour (e.g. the regime colour of its ε_T), over `colour` and `value`.
+    pub rgb: Option<(u8, u8, u8)>,
+    /// Kept out of the legend (its name still labels its CSV rows).
+    pub unlabelled: bool,
 }
 
 impl Series {
@@ -82,6 +89,18 @@ impl Series {
     /// With the point (x, y) marked.
     pub fn mark(mut self, x: f64, y: f64) -> Series {
         self.mark = Some((x, y));
+        self
+    }
+
+    /// In the colour `rgb`.
+    pub fn rgb(mut self, rgb: (u8, u8, u8)) -> Series {
+        self.rgb = Some(rgb);
+        self
+    }
+
+    /// Without a legend entry.
+    pub fn unlabelled(mut self) -> Series {
+        self.unlabelled = true;
         self
     }
 }
@@ -138,14 +157,58 @@ pub fn register_font() {
     });
 }
 
-/// Colour k of n distinct curves.
-fn colour(k: usize, n: usize) -> RGBColor {
-    let t = if n <= 1 {
-        0.0
-    } else {
-        k as f64 / (n - 1) as f64
-    };
-    on_scale(t)
+/// The qualitative palette of curves of distinct quantities: Okabe and Ito's colour-blind-safe
+/// colours (their yellow, too pale on white, last), then repeating.
+const PALETTE: [(u8, u8, u8); 8] = [
+    (0, 114, 178),
+    (213, 94, 0),
+    (0, 158, 115),
+    (204, 121, 167),
+    (230, 159, 0),
+    (86, 180, 233),
+    (0, 0, 0),
+    (200, 180, 0),
+];
+
+/// Colour k of the qualitative palette.
+fn colour(k: usize) -> RGBColor {
+    let (r, g, b) = PALETTE[k % PALETTE.len()];
+    RGBColor(r, g, b)
+}
+
+/// Marker k, as a polygon around (0, 0) in pixels: circle (an octagon), square, triangle,
+/// diamond, downward triangle, then repeating.
+fn marker(k: usize) -> Vec<(i32, i32)> {
+    match k % 5 {
+        0 => vec![
+            (4, 0),
+            (3, 3),
+            (0, 4),
+            (-3, 3),
+            (-4, 0),
+            (-3, -3),
+            (0, -4),
+            (3, -3),
+        ],
+        1 => vec![(-3, -3), (3, -3), (3, 3), (-3, 3)],
+        2 => vec![(0, -5), (4, 3), (-4, 3)],
+        3 => vec![(0, -5), (4, 0), (0, 5), (-4, 0)],
+        _ => vec![(0, 5), (4, -3), (-4, -3)],
+    }
+}
+
+/// The stretches of consecutive finite points of a curve (a NaN breaks it).
+fn runs(x: &[f64], y: &[f64]) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for (&a, &b) in x.iter().zip(y) {
+        if a.is_finite() && b.is_finite() {
+            out.last_mut().expect("never empty").push((a, b));
+        } else if !out.last().expect("never empty").is_empty() {
+            out.push(Vec::new());
+        }
+    }
+    out.retain(|r| !r.is_empty());
+    out
 }
 
 /// The colour scale at t ∈ [0, 1] (viridis without its palest end, readable on white).
@@ -302,17 +365,13 @@ fn draw_on(area: &Area, panel: &Panel) -> Result<(), DrawError> {
             )))?;
         }
     }
-    let n = panel
-        .series
-        .iter()
-        .enumerate()
-        .map(|(i, s)| s.colour.unwrap_or(i) + 1)
-        .max()
-        .unwrap_or(1);
     let colour_of = |i: usize, s: &Series| -> RGBColor {
-        match (scale, s.value) {
-            (Some((lo, hi)), Some(v)) => on_scale(if hi > lo { (v - lo) / (hi - lo) } else { 0.0 }),
-            _ => colour(s.colour.unwrap_or(i), n),
+        match (s.rgb, scale, s.value) {
+            (Some((r, g, b)), _, _) => RGBColor(r, g, b),
+            (None, Some((lo, hi)), Some(v)) => {
+                on_scale(if hi > lo { (v - lo) / (hi - lo) } else { 0.0 })
+            }
+            _ => colour(s.colour.unwrap_or(i)),
         }
     };
     let legend_by_series = scale.is_none();
@@ -326,20 +385,40 @@ fn draw_on(area: &Area, panel: &Panel) -> Result<(), DrawError> {
                 .map(|(&a, &b)| (a, b))
                 .collect();
         let style = c.stroke_width(2);
-        let anno = if s.dashed {
-            chart.draw_series(DashedLineSeries::new(pts.clone(), 8, 5, style))?
+        // Markers by colour index on panels of distinct quantities; circles on a colour scale.
+        let shape = if legend_by_series {
+            marker(s.colour.unwrap_or(i))
         } else {
-            chart.draw_series(LineSeries::new(pts.clone(), style))?
+            marker(0)
         };
-        if legend_by_series && !s.name.is_empty() {
-            let dashed = s.dashed;
-            anno.label(s.name.as_str()).legend(move |(x, y)| {
-                let seg = if dashed { 8 } else { 20 };
-                PathElement::new(vec![(x, y), (x + seg, y)], c.stroke_width(2))
-            });
+        for run in runs(&s.x, &y) {
+            if s.dashed {
+                chart.draw_series(DashedLineSeries::new(run, 8, 5, style))?;
+            } else {
+                chart.draw_series(LineSeries::new(run, style))?;
+            }
+        }
+        if legend_by_series && !s.name.is_empty() && !s.unlabelled {
+            let (dashed, points, shape) = (s.dashed, s.points, shape.clone());
+            chart
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
+                .label(s.name.as_str())
+                .legend(move |(x, y)| {
+                    let seg = if dashed { 8 } else { 20 };
+                    let dot = if points { shape.clone() } else { Vec::new() };
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (seg, 0)], c.stroke_width(2))
+                        + Polygon::new(
+                            dot.iter().map(|&(a, b)| (a + 10, b)).collect::<Vec<_>>(),
+                            c.filled(),
+                        )
+                });
         }
         if s.points {
-            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
+            chart.draw_series(
+                pts.iter()
+                    .map(|&p| EmptyElement::at(p) + Polygon::new(shape.clone(), c.filled())),
+            )?;
         }
         if let (Some(e), false) = (&s.err, panel.log_y) {
             let bars: Vec<_> =
@@ -395,7 +474,10 @@ fn draw_on(area: &Area, panel: &Panel) -> Result<(), DrawError> {
         }
     }
     let any_legend = if legend_by_series {
-        panel.series.iter().any(|s| !s.name.is_empty())
+        panel
+            .series
+            .iter()
+            .any(|s| !s.name.is_empty() && !s.unlabelled)
     } else {
         !panel.styles.is_empty()
     };
