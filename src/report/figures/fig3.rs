@@ -1,12 +1,13 @@
 //! Fig. 3: the variance V(ε_R) of d_st over the realizations, parallel in-phase read-out from T,
-//! one curve per ε_T, and where it peaks.
+//! one curve per ε_T in the colour of its regime (as the paper's Fig. 3 colours its lines like
+//! the backgrounds of Fig. 2), V at ε_R = ε_T marked, and where it peaks.
 
 use std::path::Path;
 
 use serde_json::{Value, json};
 
 use super::readouts::{PAR_T_IN, readout_stats};
-use super::summary::amp_label;
+use super::summary::{REGIMES, amp_label, regime_bands, regime_rgb};
 use super::{Figure, Outcome, WriteError, full_range};
 use crate::ensemble::experiment::Needs;
 use crate::report::{Panel, Series, write_panel};
@@ -28,18 +29,28 @@ fn needs() -> Needs {
 
 fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
     let v = variance(o);
-    let series = v
+    let bands = regime_bands(o);
+    let mut series: Vec<Series> = v
         .iter()
         .enumerate()
         .map(|(a, y)| {
-            Series::line(
-                amp_label(o.config.amps[a]),
-                o.config.readout_grid(a),
-                y.clone(),
-            )
-            .value(o.config.amps[a])
+            let et = o.config.amps[a];
+            let er = o.config.readout_grid(a);
+            let mut s = Series::line(amp_label(et), er.clone(), y.clone())
+                .rgb(regime_rgb(&bands, et))
+                .unlabelled();
+            if let Some(j) = er.iter().position(|&e| (e - et).abs() < 1e-9) {
+                s = s.mark(et, y[j]);
+            }
+            s
         })
         .collect();
+    // One legend key per regime present (no data, so no CSV rows).
+    for (name, rgb) in REGIMES {
+        if series.iter().any(|s| s.rgb == Some(rgb)) {
+            series.push(Series::line(name, Vec::new(), Vec::new()).rgb(rgb));
+        }
+    }
     write_panel(
         dir,
         &Panel {
@@ -50,7 +61,6 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
             x_axis: "ε_R".into(),
             y_axis: "V(ε_T, ε_R)".into(),
             series,
-            scale: Some("ε_T".into()),
             ..Default::default()
         },
     )?;

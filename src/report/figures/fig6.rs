@@ -59,11 +59,13 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
             if !drawn.contains(&a) {
                 continue;
             }
-            series.push(
-                Series::line(format!("{} sim", amp_label(et)), er.clone(), sim)
-                    .with_err(d.iter().map(|m| m.sem).collect())
-                    .value(et),
-            );
+            let mut s = Series::line(format!("{} sim", amp_label(et)), er.clone(), sim.clone())
+                .with_err(d.iter().map(|m| m.sem).collect())
+                .value(et);
+            if let Some(j) = er.iter().position(|&e| (e - et).abs() < 1e-9) {
+                s = s.mark(et, sim[j]);
+            }
+            series.push(s);
             series.push(
                 Series::line(format!("{} Preisach", amp_label(et)), er.clone(), pred)
                     .dashed()

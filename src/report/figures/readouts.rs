@@ -96,7 +96,8 @@ pub(super) fn readout_panel(
             if *dashed {
                 s = s.dashed();
             }
-            if carries_memory(spec)
+            // The mid-cycle distance d_m marks ε_T in either phase (Fig. 5E).
+            if (mid || carries_memory(spec))
                 && let Some(j) = er.iter().position(|&e| (e - et).abs() < 1e-9)
             {
                 s = s.mark(et, y[j]);

@@ -83,6 +83,24 @@ pub(super) fn regime_bands(o: &Outcome) -> Vec<crate::report::plot::Band> {
     ]
 }
 
+/// The regimes of the paper's Fig. 2 backgrounds, with the full colour of each (for lines; the
+/// bands draw them light).
+pub(super) const REGIMES: [(&str, (u8, u8, u8)); 4] = [
+    ("all monoperiodic", (0, 110, 40)),
+    ("some multiperiodic", (120, 200, 80)),
+    ("some without a cycle", (245, 150, 20)),
+    ("beyond ε_irr", (140, 140, 140)),
+];
+
+/// The regime colour of training amplitude `e` (the band of [`regime_bands`] it lies in).
+pub(super) fn regime_rgb(bands: &[crate::report::plot::Band], e: f64) -> (u8, u8, u8) {
+    bands
+        .iter()
+        .find(|b| e >= b.from && e < b.to)
+        .or(bands.last())
+        .map_or((0, 0, 0), |b| b.rgb)
+}
+
 /// Fractions of realizations per class at each amplitude.
 pub(super) struct Regimes {
     pub(super) elastic: Vec<f64>,
