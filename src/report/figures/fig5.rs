@@ -1,6 +1,7 @@
 //! Fig. 5: directional memory. Parallel read-outs in and out of phase from T (B) and from T′ (C),
 //! the return-point-memory distances between the named states (D), and the mid-cycle distance
-//! d_m of the out-of-phase read-out (E).
+//! d_m of the out-of-phase read-out from T beside its final distance d_st (E). It trains the
+//! amplitudes of B and C and those of E (0.046, 0.064, 0.07, 0.074 as well).
 
 use std::path::Path;
 
@@ -10,7 +11,7 @@ use super::readouts::{
     PAR_T_IN, PAR_T_OUT, PAR_TP_IN, PAR_TP_OUT, dm_below, minima_json, readout_panel,
 };
 use super::summary::regime_bands;
-use super::{Figure, Outcome, WriteError, directional};
+use super::{Figure, Outcome, WriteError};
 use crate::ensemble::experiment::Needs;
 use crate::ensemble::stats::Moments;
 use crate::report::plot::draw_grid_png;
@@ -20,9 +21,17 @@ use crate::report::{Panel, Series, write_panel};
 pub(super) const FIGURE: Figure = Figure {
     name: "fig5",
     needs,
-    amps: directional,
+    amps,
     write,
 };
+
+/// The amplitudes of panels B and C, and of E.
+pub(super) fn amps(_quick: bool) -> Vec<f64> {
+    let mut v: Vec<f64> = PAPER_BC.iter().chain(&PAPER_E).copied().collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v
+}
 
 fn needs() -> Needs {
     Needs {
@@ -34,8 +43,30 @@ fn needs() -> Needs {
 
 /// The training amplitudes of the paper's Fig. 5B and C.
 pub(super) const PAPER_BC: [f64; 5] = [0.02, 0.03, 0.04, 0.05, 0.06];
-/// Those of its Fig. 5E (the nearest of the grid is drawn).
+/// Those of its Fig. 5E.
 pub(super) const PAPER_E: [f64; 7] = [0.02, 0.03, 0.046, 0.06, 0.064, 0.07, 0.074];
+
+/// Panel E: the out-of-phase read-out from T, its mid-cycle distance d_m(T, M) (solid, marked at
+/// ε_R = ε_T) beside its final distance d_st(R, T) (dashed), which carries no memory.
+fn mid_cycle_panel(o: &Outcome) -> Panel {
+    let mut e = readout_panel(
+        o,
+        "fig5E_d_m",
+        "E: out of phase from T, mid-cycle and final distances",
+        &[(PAR_T_OUT, false)],
+        true,
+        &PAPER_E,
+    );
+    let st = readout_panel(o, "", "", &[(PAR_T_OUT, true)], false, &PAPER_E);
+    e.series.extend(st.series.into_iter().map(|mut s| {
+        s.name = s.name.replace(" out", " d_st");
+        s
+    }));
+    e.ylabel = "distance".into();
+    e.y_axis = "d_m(T, M), d_st(R, T)".into();
+    e.styles = vec![("d_m(T, M)".into(), false), ("d_st(R, T)".into(), true)];
+    e
+}
 
 fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
     let b = readout_panel(
@@ -54,14 +85,7 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
         false,
         &PAPER_BC,
     );
-    let e = readout_panel(
-        o,
-        "fig5E_d_m",
-        "E: out of phase from T, mid-cycle distance",
-        &[(PAR_T_OUT, false)],
-        true,
-        &PAPER_E,
-    );
+    let e = mid_cycle_panel(o);
     write_panel(dir, &b)?;
     write_panel(dir, &c)?;
     write_panel(dir, &e)?;

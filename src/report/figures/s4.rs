@@ -7,7 +7,7 @@ use serde_json::{Value, json};
 
 use super::fig5::PAPER_E;
 use super::readouts::{SEQ_T_OUT, dm_below, readout_panel};
-use super::{Figure, Outcome, WriteError, directional};
+use super::{Figure, Outcome, WriteError};
 use crate::ensemble::experiment::Needs;
 use crate::report::plot::draw_grid_png;
 use crate::report::write_panel;
@@ -16,7 +16,7 @@ use crate::report::write_panel;
 pub(super) const FIGURE: Figure = Figure {
     name: "s4",
     needs,
-    amps: directional,
+    amps: super::fig5::amps,
     write,
 };
 
