@@ -210,6 +210,13 @@ fn realization(
         pools.push(pool);
         loops.extend(l);
     }
+    if cfg.needs.histograms
+        && let Some(p) = pools.first_mut()
+    {
+        let mut h = StateHistograms::new();
+        h.add(&glass);
+        p.hist_ini = Some(h);
+    }
     Ok((
         Record {
             index: k,

@@ -58,6 +58,10 @@ pub struct Pool {
     pub hist_tp: Option<StateHistograms>,
     /// Avalanche sizes over one cycle at T.
     pub avalanches: Option<AvalancheSizes>,
+    /// Histograms of the prepared, untrained glass (with `histograms`). They do not depend on
+    /// ε_T, so only the first amplitude's pool holds them. Left out when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hist_ini: Option<StateHistograms>,
 }
 
 impl Pool {
@@ -73,6 +77,7 @@ impl Pool {
         m(&mut self.hist_t, &o.hist_t, |x, y| x.merge(y));
         m(&mut self.hist_tp, &o.hist_tp, |x, y| x.merge(y));
         m(&mut self.avalanches, &o.avalanches, |x, y| x.merge(y));
+        m(&mut self.hist_ini, &o.hist_ini, |x, y| x.merge(y));
     }
 }
 

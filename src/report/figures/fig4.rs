@@ -9,9 +9,9 @@ use serde_json::{Value, json};
 
 use super::summary::{amp_label, pick, regime_bands};
 use super::{Figure, Outcome, WriteError, full_range};
-use crate::ensemble::experiment::Needs;
+use crate::ensemble::experiment::{Needs, Pool};
 use crate::ensemble::stats::Moments;
-use crate::observe::Histogram;
+use crate::observe::{BranchMeans, Histogram, StateHistograms};
 use crate::report::plot::draw_grid_png;
 use crate::report::{Panel, Series, write_panel};
 
@@ -37,35 +37,95 @@ fn needs() -> Needs {
 const PAPER_D: [f64; 5] = [0.03, 0.04, 0.05, 0.06, 0.08];
 
 fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
-    let x = o.config.amps.clone();
-    let na = x.len();
-    let bands = regime_bands(o);
-    let shown = pick(&x, &PAPER_D, 0.0015);
-    let sigma_ini = Moments::of(&o.records.iter().map(|r| r.sigma_ini).collect::<Vec<_>>()).mean;
-    let m = |f: &dyn Fn(&crate::ensemble::experiment::AmpRecord) -> Option<f64>| -> Vec<Moments> {
-        (0..na)
-            .map(|a| {
-                Moments::of(
-                    &o.records
-                        .iter()
-                        .filter_map(|r| f(&r.amps[a]))
-                        .collect::<Vec<_>>(),
-                )
-            })
-            .collect()
-    };
-    let ser = |name: &str, v: &[Moments], k: usize| {
-        Series::line(name, x.clone(), v.iter().map(|m| m.mean).collect())
-            .with_err(v.iter().map(|m| m.sem).collect())
-            .points()
-            .colour(k)
-    };
-    let sp = m(&|a| a.means_t.map(|b| b.sigma_plus));
-    let sm = m(&|a| a.means_t.map(|b| b.sigma_minus));
-    let xp = m(&|a| a.means_t.map(|b| b.x_plus));
-    let xm = m(&|a| a.means_t.map(|b| b.x_minus));
-    let st = m(&|a| a.means_t.map(|b| b.stress));
-    let b = Panel {
+    let c = Cells::of(o);
+    let shown = pick(&o.config.amps, &PAPER_D, 0.0015);
+    let b = means_panel(o, &c);
+    let cp = polarization_panel(o, &c);
+    let (d, d_in) = threshold_panels(o, &shown);
+    let e = strength_panel(o, &shown, Which::T, true);
+    let e_in = strength_panel(o, &shown, Which::T, false);
+    let f = strength_panel(o, &shown, Which::TPrime, false);
+    let f_in = strength_panel(o, &shown, Which::TPrime, true);
+    let aval = avalanche_panel(o, &shown);
+    for p in [&b, &cp, &d, &d_in, &e, &e_in, &f, &f_in, &aval] {
+        write_panel(dir, p)?;
+    }
+    let mut grid: Vec<&Panel> = Vec::new();
+    let a = loop_panel(o, &shown);
+    if let Some(a) = &a {
+        write_panel(dir, a)?;
+        grid.push(a);
+    } else {
+        grid.push(&aval);
+    }
+    grid.extend([&b, &cp, &d, &e, &f, &d_in, &e_in, &f_in]);
+    draw_grid_png(
+        &dir.join("fig4.png"),
+        "Fig. 4: training-induced anisotropy and parity (insets in the bottom row)",
+        &grid,
+        3,
+    )?;
+    Ok(summary(o, &c))
+}
+
+/// Cell averages over the glasses at T, per ε_T.
+struct Cells {
+    sigma_ini: f64,
+    sigma_plus: Vec<Moments>,
+    sigma_minus: Vec<Moments>,
+    x_plus: Vec<Moments>,
+    x_minus: Vec<Moments>,
+    stress: Vec<Moments>,
+    hardening: Vec<Moments>,
+    delta_sigma: Vec<Moments>,
+    delta_x: Vec<Moments>,
+}
+
+impl Cells {
+    fn of(o: &Outcome) -> Cells {
+        let m = |f: &dyn Fn(&BranchMeans) -> f64| -> Vec<Moments> {
+            (0..o.config.amps.len())
+                .map(|a| {
+                    Moments::of(
+                        &o.records
+                            .iter()
+                            .filter_map(|r| r.amps[a].means_t.as_ref().map(f))
+                            .collect::<Vec<_>>(),
+                    )
+                })
+                .collect()
+        };
+        let sigma_ini =
+            Moments::of(&o.records.iter().map(|r| r.sigma_ini).collect::<Vec<_>>()).mean;
+        Cells {
+            sigma_ini,
+            sigma_plus: m(&|b| b.sigma_plus),
+            sigma_minus: m(&|b| b.sigma_minus),
+            x_plus: m(&|b| b.x_plus),
+            x_minus: m(&|b| b.x_minus),
+            stress: m(&|b| b.stress),
+            hardening: m(&|b| b.sigma_mean() - sigma_ini),
+            delta_sigma: m(&|b| b.delta_sigma()),
+            delta_x: m(&|b| b.delta_x()),
+        }
+    }
+}
+
+/// A series of means against ε_T with their standard errors.
+fn means_series(o: &Outcome, name: &str, v: &[Moments], k: usize) -> Series {
+    Series::line(
+        name,
+        o.config.amps.clone(),
+        v.iter().map(|m| m.mean).collect(),
+    )
+    .with_err(v.iter().map(|m| m.sem).collect())
+    .points()
+    .colour(k)
+}
+
+/// Panel B: the mean thresholds, strengths and residual stress at T.
+fn means_panel(o: &Outcome, c: &Cells) -> Panel {
+    Panel {
         name: "fig4B_means".into(),
         title: "B: mean thresholds, strengths and residual stress at T".into(),
         xlabel: "eps_T".into(),
@@ -73,19 +133,20 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
         x_axis: "ε_T".into(),
         y_axis: "stress (units of μ)".into(),
         series: vec![
-            ser("⟨σ⁺⟩", &sp, 0),
-            ser("⟨σ⁻⟩", &sm, 1),
-            ser("⟨x⁺⟩", &xp, 2),
-            ser("⟨x⁻⟩", &xm, 3),
-            ser("Σ_T", &st, 4),
+            means_series(o, "⟨σ⁺⟩", &c.sigma_plus, 0),
+            means_series(o, "⟨σ⁻⟩", &c.sigma_minus, 1),
+            means_series(o, "⟨x⁺⟩", &c.x_plus, 2),
+            means_series(o, "⟨x⁻⟩", &c.x_minus, 3),
+            means_series(o, "Σ_T", &c.stress, 4),
         ],
-        bands: bands.clone(),
+        bands: regime_bands(o),
         ..Default::default()
-    };
-    let hard = m(&|a| a.means_t.map(|b| b.sigma_mean() - sigma_ini));
-    let ds = m(&|a| a.means_t.map(|b| b.delta_sigma()));
-    let dx = m(&|a| a.means_t.map(|b| b.delta_x()));
-    let c = Panel {
+    }
+}
+
+/// Panel C: hardening and polarization at T, with Σ_T as the reference scale.
+fn polarization_panel(o: &Outcome, c: &Cells) -> Panel {
+    Panel {
         name: "fig4C_polarization".into(),
         title: "C: hardening and polarization at T".into(),
         xlabel: "eps_T".into(),
@@ -93,150 +154,176 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
         x_axis: "ε_T".into(),
         y_axis: "stress (units of μ)".into(),
         series: vec![
-            ser("⟨σ±⟩ − σ_ini", &hard, 0),
-            ser("⟨δσ±⟩", &ds, 2),
-            ser("⟨δx±⟩", &dx, 3),
-            ser("Σ_T", &st, 4),
+            means_series(o, "⟨σ±⟩ − σ_ini", &c.hardening, 0),
+            means_series(o, "⟨δσ±⟩", &c.delta_sigma, 1),
+            means_series(o, "⟨δx±⟩", &c.delta_x, 2),
+            means_series(o, "Σ_T", &c.stress, 4),
         ],
-        bands,
+        bands: regime_bands(o),
         ..Default::default()
-    };
-    // Distributions: the paper's amplitudes, coloured by ε_T.
-    let hs = |f: &dyn Fn(&crate::ensemble::experiment::Pool) -> Option<Histogram>,
-              tag: &str|
-     -> Vec<Series> {
-        shown
-            .iter()
-            .filter_map(|&a| {
-                f(&o.pools[a]).map(|h| {
-                    Series::line(
-                        format!("{} {tag}", amp_label(x[a])),
-                        h.centres(),
-                        h.density(),
-                    )
-                    .value(x[a])
-                })
-            })
-            .collect()
-    };
-    // Vertical dashed lines at x_T = 2ε_T, one per drawn amplitude (E and F).
-    let fronts = |series: &[Series]| -> Vec<Series> {
-        let top = series
-            .iter()
-            .flat_map(|s| s.y.iter().copied())
-            .filter(|y| y.is_finite())
-            .fold(0.0, f64::max);
-        shown
-            .iter()
-            .map(|&a| {
-                let xt = 2.0 * x[a];
-                Series::line("", vec![xt, xt], vec![0.0, top])
-                    .dashed()
-                    .value(x[a])
-            })
-            .collect()
-    };
-    let dist =
-        |name: &str, title: &str, col: &str, axis: &str, mut series: Vec<Series>, front: bool| {
-            if front {
-                let f = fronts(&series);
-                series.extend(f);
-            }
-            Panel {
-                name: name.into(),
-                title: title.into(),
-                xlabel: col.into(),
-                ylabel: "density".into(),
-                x_axis: axis.into(),
-                y_axis: "density".into(),
-                series,
-                scale: Some("ε_T".into()),
-                styles: if front {
-                    vec![("at T".into(), false), ("x_T = 2ε_T".into(), true)]
-                } else {
-                    Vec::new()
-                },
-                ..Default::default()
-            }
-        };
-    // The a priori Weibull law of the thresholds, drawn under the σ⁺ distributions as in the
-    // paper.
-    let (kappa, lambda) = (o.config.params.kappa, o.config.params.lambda);
-    let weibull = {
-        let xs: Vec<f64> = (0..=200).map(|k| k as f64 * 0.003).collect();
-        let ys = xs
-            .iter()
-            .map(|&v| {
-                let u = v / lambda;
-                kappa / lambda * u.powf(kappa - 1.0) * (-u.powf(kappa)).exp()
-            })
-            .collect();
-        Series::line("Weibull", xs, ys).colour(0).dashed()
-    };
-    let mut d_series = vec![weibull.clone()];
-    d_series.extend(hs(
-        &|p| p.hist_t.as_ref().map(|h| h.sigma_plus.clone()),
-        "T",
-    ));
-    let mut d = dist(
-        "fig4D_sigma_plus",
-        "D: forward thresholds σ⁺ at T",
-        "sigma+",
-        "σ⁺",
-        d_series,
-        false,
-    );
-    d.styles = vec![("a priori Weibull (dashed)".into(), true)];
-    let mut di_series = vec![weibull];
-    di_series.extend(hs(
-        &|p| p.hist_t.as_ref().map(|h| h.sigma_minus.clone()),
-        "T",
-    ));
-    let mut d_in = dist(
-        "fig4D_inset_sigma_minus",
-        "D inset: backward thresholds σ⁻ at T",
-        "sigma-",
-        "σ⁻",
-        di_series,
-        false,
-    );
-    d_in.styles = d.styles.clone();
-    let e = dist(
-        "fig4E_x_plus",
-        "E: forward strengths x⁺ at T",
-        "x+",
-        "x⁺",
-        hs(&|p| p.hist_t.as_ref().map(|h| h.x_plus.clone()), "T"),
-        true,
-    );
-    let e_in = dist(
-        "fig4E_inset_x_minus",
-        "E inset: backward strengths x⁻ at T",
-        "x-",
-        "x⁻",
-        hs(&|p| p.hist_t.as_ref().map(|h| h.x_minus.clone()), "T"),
-        true,
-    );
-    let mut f = dist(
-        "fig4F_x_minus_Tprime",
-        "F: backward strengths x⁻ at T′",
-        "x-",
-        "x⁻",
-        hs(&|p| p.hist_tp.as_ref().map(|h| h.x_minus.clone()), "T'"),
-        true,
-    );
-    let mut f_in = dist(
-        "fig4F_inset_x_plus_Tprime",
-        "F inset: forward strengths x⁺ at T′",
-        "x+",
-        "x⁺",
-        hs(&|p| p.hist_tp.as_ref().map(|h| h.x_plus.clone()), "T'"),
-        true,
-    );
-    for p in [&mut f, &mut f_in] {
-        p.styles[0].0 = "at T′".into();
     }
-    let aval = Panel {
+}
+
+/// The pooled histograms `f` of the drawn amplitudes, coloured by ε_T.
+fn histograms(
+    o: &Outcome,
+    shown: &[usize],
+    tag: &str,
+    f: &dyn Fn(&Pool) -> Option<Histogram>,
+) -> Vec<Series> {
+    shown
+        .iter()
+        .filter_map(|&a| {
+            f(&o.pools[a]).map(|h| {
+                let e = o.config.amps[a];
+                Series::line(format!("{} {tag}", amp_label(e)), h.centres(), h.density()).value(e)
+            })
+        })
+        .collect()
+}
+
+/// A distribution panel on the ε_T colour scale.
+fn distribution(name: &str, title: &str, col: &str, axis: &str, series: Vec<Series>) -> Panel {
+    Panel {
+        name: name.into(),
+        title: title.into(),
+        xlabel: col.into(),
+        ylabel: "density".into(),
+        x_axis: axis.into(),
+        y_axis: "density".into(),
+        series,
+        scale: Some("ε_T".into()),
+        ..Default::default()
+    }
+}
+
+/// Panel D and its inset: the thresholds σ⁺ and σ⁻ at T, over the a priori Weibull law of the
+/// thresholds and the distribution of the prepared, untrained glass (its ℓ = 0 thresholds, the
+/// paper's σ_ini their mean) as references.
+fn threshold_panels(o: &Outcome, shown: &[usize]) -> (Panel, Panel) {
+    let (kappa, lambda) = (o.config.params.kappa, o.config.params.lambda);
+    let xs: Vec<f64> = (0..=200).map(|k| k as f64 * 0.003).collect();
+    let ys = xs
+        .iter()
+        .map(|&v| {
+            let u = v / lambda;
+            kappa / lambda * u.powf(kappa - 1.0) * (-u.powf(kappa)).exp()
+        })
+        .collect();
+    let weibull = Series::line("Weibull", xs, ys)
+        .rgb((110, 110, 110))
+        .dashed();
+    let untrained = |f: fn(&StateHistograms) -> &Histogram| {
+        o.pools.first().and_then(|p| p.hist_ini.as_ref()).map(|h| {
+            let h = f(h);
+            Series::line("untrained", h.centres(), h.density()).rgb((0, 0, 0))
+        })
+    };
+    let styles = |with_ini: bool| {
+        let mut s = vec![("a priori Weibull (grey, dashed)".to_string(), true)];
+        if with_ini {
+            s.push(("untrained glass (black)".to_string(), false));
+        }
+        s
+    };
+    let mut panels = Vec::new();
+    for (name, title, col, axis, hist, ini) in [
+        (
+            "fig4D_sigma_plus",
+            "D: forward thresholds σ⁺ at T",
+            "sigma+",
+            "σ⁺",
+            (|p: &Pool| p.hist_t.as_ref().map(|h| h.sigma_plus.clone()))
+                as fn(&Pool) -> Option<Histogram>,
+            (|h: &StateHistograms| &h.sigma_plus) as fn(&StateHistograms) -> &Histogram,
+        ),
+        (
+            "fig4D_inset_sigma_minus",
+            "D inset: backward thresholds σ⁻ at T",
+            "sigma-",
+            "σ⁻",
+            |p: &Pool| p.hist_t.as_ref().map(|h| h.sigma_minus.clone()),
+            |h: &StateHistograms| &h.sigma_minus,
+        ),
+    ] {
+        let mut series = vec![weibull.clone()];
+        let u = untrained(ini);
+        let with_ini = u.is_some();
+        series.extend(u);
+        series.extend(histograms(o, shown, "T", &hist));
+        let mut p = distribution(name, title, col, axis, series);
+        p.styles = styles(with_ini);
+        panels.push(p);
+    }
+    let d_in = panels.pop().expect("two panels");
+    let d = panels.pop().expect("two panels");
+    (d, d_in)
+}
+
+/// At T or at T′.
+#[derive(Clone, Copy, PartialEq)]
+enum Which {
+    T,
+    TPrime,
+}
+
+/// Panels E (x⁺ at T, inset x⁻ at T) and F (x⁻ at T′, inset x⁺ at T′), with a dashed line at
+/// x_T = 2ε_T per drawn amplitude.
+fn strength_panel(o: &Outcome, shown: &[usize], at: Which, plus: bool) -> Panel {
+    let (name, title, col, axis) = match (at, plus) {
+        (Which::T, true) => ("fig4E_x_plus", "E: forward strengths x⁺ at T", "x+", "x⁺"),
+        (Which::T, false) => (
+            "fig4E_inset_x_minus",
+            "E inset: backward strengths x⁻ at T",
+            "x-",
+            "x⁻",
+        ),
+        (Which::TPrime, false) => (
+            "fig4F_x_minus_Tprime",
+            "F: backward strengths x⁻ at T′",
+            "x-",
+            "x⁻",
+        ),
+        (Which::TPrime, true) => (
+            "fig4F_inset_x_plus_Tprime",
+            "F inset: forward strengths x⁺ at T′",
+            "x+",
+            "x⁺",
+        ),
+    };
+    let hist = move |p: &Pool| {
+        let h = match at {
+            Which::T => p.hist_t.as_ref(),
+            Which::TPrime => p.hist_tp.as_ref(),
+        }?;
+        Some(if plus {
+            h.x_plus.clone()
+        } else {
+            h.x_minus.clone()
+        })
+    };
+    let tag = if at == Which::T { "T" } else { "T'" };
+    let mut series = histograms(o, shown, tag, &hist);
+    let top = series
+        .iter()
+        .flat_map(|s| s.y.iter().copied())
+        .filter(|y| y.is_finite())
+        .fold(0.0, f64::max);
+    series.extend(shown.iter().map(|&a| {
+        let e = o.config.amps[a];
+        Series::line("", vec![2.0 * e, 2.0 * e], vec![0.0, top])
+            .dashed()
+            .value(e)
+    }));
+    let mut p = distribution(name, title, col, axis, series);
+    let state = if at == Which::T { "at T" } else { "at T′" };
+    p.styles = vec![(state.into(), false), ("x_T = 2ε_T".into(), true)];
+    p
+}
+
+/// The avalanche sizes over one cycle at T.
+fn avalanche_panel(o: &Outcome, shown: &[usize]) -> Panel {
+    Panel {
         name: "fig4_avalanches".into(),
         title: "Avalanche sizes over one cycle at T".into(),
         xlabel: "log10 size".into(),
@@ -249,63 +336,52 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
                 o.pools[a].avalanches.as_ref().map(|s| {
                     let d = s.density();
                     Series::line(
-                        amp_label(x[a]),
+                        amp_label(o.config.amps[a]),
                         d.iter().map(|p| p.0.log10()).collect(),
                         d.iter().map(|p| p.1).collect(),
                     )
                     .points()
-                    .value(x[a])
+                    .value(o.config.amps[a])
                 })
             })
             .collect(),
         log_y: true,
         scale: Some("ε_T".into()),
         ..Default::default()
-    };
-    let a = o
-        .records
-        .first()
-        .and_then(|r| r.loops.as_ref())
-        .map(|loops| Panel {
-            name: "fig4A_loop".into(),
-            title: "A: stress–strain loop from T (realization 0)".into(),
-            xlabel: "strain".into(),
-            ylabel: "Sigma".into(),
-            x_axis: "ε".into(),
-            y_axis: "Σ".into(),
-            series: shown
-                .iter()
-                .filter_map(|&k| loops.get(k).map(|l| (k, l)))
-                .map(|(k, l)| {
-                    Series::line(
-                        amp_label(x[k]),
-                        l.points.iter().map(|p| p.0).collect(),
-                        l.points.iter().map(|p| p.1).collect(),
-                    )
-                    .value(x[k])
-                })
-                .collect(),
-            scale: Some("ε_T".into()),
-            ..Default::default()
-        });
-    for p in [&b, &c, &d, &d_in, &e, &e_in, &f, &f_in, &aval] {
-        write_panel(dir, p)?;
     }
-    let mut grid: Vec<&Panel> = Vec::new();
-    if let Some(a) = &a {
-        write_panel(dir, a)?;
-        grid.push(a);
-    } else {
-        grid.push(&aval);
-    }
-    grid.extend([&b, &c, &d, &e, &f, &d_in, &e_in, &f_in]);
-    draw_grid_png(
-        &dir.join("fig4.png"),
-        "Fig. 4: training-induced anisotropy and parity (insets in the bottom row)",
-        &grid,
-        3,
-    )?;
-    // The gap in x-[T] below x_T = 2 eps_T, and the parity x±[T] ~ x∓[T'].
+}
+
+/// Panel A: the stress–strain loop from T of realization 0, when it was recorded.
+fn loop_panel(o: &Outcome, shown: &[usize]) -> Option<Panel> {
+    let loops = o.records.first()?.loops.as_ref()?;
+    Some(Panel {
+        name: "fig4A_loop".into(),
+        title: "A: stress–strain loop from T (realization 0)".into(),
+        xlabel: "strain".into(),
+        ylabel: "Sigma".into(),
+        x_axis: "ε".into(),
+        y_axis: "Σ".into(),
+        series: shown
+            .iter()
+            .filter_map(|&k| loops.get(k).map(|l| (k, l)))
+            .map(|(k, l)| {
+                Series::line(
+                    amp_label(o.config.amps[k]),
+                    l.points.iter().map(|p| p.0).collect(),
+                    l.points.iter().map(|p| p.1).collect(),
+                )
+                .value(o.config.amps[k])
+            })
+            .collect(),
+        scale: Some("ε_T".into()),
+        ..Default::default()
+    })
+}
+
+/// The figure's summary entries: σ_ini, the hardening peak, the gap in x⁻[T] below
+/// x_T = 2ε_T and the parity x±[T] ~ x∓[T′], Σ_T.
+fn summary(o: &Outcome, c: &Cells) -> Value {
+    let x = &o.config.amps;
     let gaps: Vec<Value> = o.pools.iter().enumerate().filter_map(|(a, p)| {
         let (t, tp) = (p.hist_t.as_ref()?, p.hist_tp.as_ref()?);
         Some(json!({"eps_T": x[a], "P_xminus_T_below_2epsT": t.x_minus.cdf(2.0 * x[a]),
@@ -313,11 +389,9 @@ fn write(o: &Outcome, dir: &Path) -> Result<Value, WriteError> {
                     "P_xplus_Tprime_below_2epsT": tp.x_plus.cdf(2.0 * x[a]),
                     "parity_mean_gap": (mean_of(&t.x_plus) - mean_of(&tp.x_minus)).abs() + (mean_of(&t.x_minus) - mean_of(&tp.x_plus)).abs()}))
     }).collect();
-    let kpeak = (0..na).max_by(|&a, &b| hard[a].mean.total_cmp(&hard[b].mean));
-    Ok(
-        json!({"sigma_ini_mean": sigma_ini, "hardening_peak_eps_T": kpeak.map(|k| x[k]),
-              "gap": gaps, "Sigma_T": st.iter().map(|m| m.mean).collect::<Vec<_>>()}),
-    )
+    let kpeak = (0..x.len()).max_by(|&a, &b| c.hardening[a].mean.total_cmp(&c.hardening[b].mean));
+    json!({"sigma_ini_mean": c.sigma_ini, "hardening_peak_eps_T": kpeak.map(|k| x[k]),
+           "gap": gaps, "Sigma_T": c.stress.iter().map(|m| m.mean).collect::<Vec<_>>()})
 }
 
 fn mean_of(h: &Histogram) -> f64 {
