@@ -62,7 +62,8 @@ pub struct Defaults {
     pub preset: Option<String>,
     /// "pa" (the preset's poorly aged glass, the default), "fresh", "aged:SWEEPS" or
     /// "aged:SWEEPS:RELAX" (RELAX: the fraction of aging steps without slip), "law:AGE",
-    /// "law:AGE:SWEEPS[:RELAX]" (an aged threshold law), each optionally after "thermal:T:"
+    /// "law:AGE:SWEEPS[:RELAX]" (an aged threshold law), "cut:CUT[:SWEEPS[:RELAX]]" (the law cut
+    /// below CUT·λ), each optionally after "thermal:T:"
     /// (docs/model.md §5).
     pub preparation: Option<String>,
     /// Training amplitude ε_T.
@@ -166,7 +167,8 @@ pub enum ConfigProblem {
     /// A preparation that does not parse.
     #[error(
         "defaults.preparation = \"{0}\": expected \"pa\", \"fresh\", \"aged:SWEEPS\", \
-         \"aged:SWEEPS:RELAX\" or \"law:AGE[:SWEEPS[:RELAX]]\", optionally after \"thermal:T:\""
+         \"aged:SWEEPS:RELAX\", \"law:AGE[:SWEEPS[:RELAX]]\" or \"cut:CUT[:SWEEPS[:RELAX]]\", \
+         optionally after \"thermal:T:\""
     )]
     PreparationName(String),
     /// A preparation out of range.

@@ -55,8 +55,8 @@ pub struct ModelArgs {
     /// Preparation: fresh, pa (the preset's poorly aged glass, the default), aged:SWEEPS or
     /// aged:SWEEPS:RELAX (RELAX: the fraction of aging steps that renew the weakest cell without
     /// a slip), law:AGE[:SWEEPS[:RELAX]] (thresholds of the aged law, Weibull scale AGE·λ, then
-    /// SWEEPS aging sweeps renewing from it), any of them after thermal:T: (T randomizing sweeps
-    /// first); docs/model.md §5.
+    /// SWEEPS aging sweeps renewing from it), cut:CUT[:SWEEPS[:RELAX]] (the law cut below CUT·λ),
+    /// any of them after thermal:T: (T randomizing sweeps first); docs/model.md §5.
     #[arg(long)]
     pub prep: Option<String>,
 }
@@ -243,10 +243,10 @@ pub fn parse_preparation(s: &str) -> Result<Preparation, CliError> {
             .map(|m| format!("; did you mean `{m}`?"))
             .unwrap_or_default();
         return Err(CliError::input(format!(
-            "invalid --prep {s}: expected fresh, pa, aged:SWEEPS[:RELAX] or law:AGE[:SWEEPS[:RELAX]], \
-             optionally after thermal:T: (SWEEPS a number ≥ 0, RELAX the fraction of aging steps \
-             without slip, AGE the scale of the aged threshold law in units of λ, T thermal \
-             sweeps before the aging){hint}"
+            "invalid --prep {s}: expected fresh, pa, aged:SWEEPS[:RELAX], law:AGE[:SWEEPS[:RELAX]] \
+             or cut:CUT[:SWEEPS[:RELAX]], optionally after thermal:T: (SWEEPS a number ≥ 0, RELAX \
+             the fraction of aging steps without slip, AGE the scale of the aged threshold law and \
+             CUT its lower cut, in units of λ, T thermal sweeps before the aging){hint}"
         )));
     };
     p.validate().map_err(|e| match e {

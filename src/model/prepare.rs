@@ -61,6 +61,12 @@ pub enum Preparation {
         /// out of files) is the landscape's own law.
         #[serde(default = "one", skip_serializing_if = "is_one")]
         law: f64,
+        /// The lower cut C of the threshold law before freezing (docs/model.md §5.7), in units of
+        /// λ: the first thresholds and the renewals during the aging are drawn from the law
+        /// conditioned on σ ≥ C·λ, a law with no weak tail. 0 (the default, left out of files) is
+        /// no cut.
+        #[serde(default, skip_serializing_if = "is_zero")]
+        cut: f64,
         /// Thermal (randomizing) sweeps before the aging (docs/model.md §5.8): round(T·N²)
         /// slips of uniformly random cells in random directions, with renewal, each followed
         /// by its avalanche. 0 (the default, left out of files) is none.
@@ -93,6 +99,7 @@ impl Preparation {
         zero_mean: true,
         relax: 0.0,
         law: 1.0,
+        cut: 0.0,
         thermal: 0.0,
     };
 
@@ -104,6 +111,7 @@ impl Preparation {
             zero_mean: true,
             relax,
             law: 1.0,
+            cut: 0.0,
             thermal: 0.0,
         }
     }
@@ -116,6 +124,20 @@ impl Preparation {
             zero_mean: true,
             relax: 0.0,
             law,
+            cut: 0.0,
+            thermal: 0.0,
+        }
+    }
+
+    /// The landscape's threshold law cut below `cut`·λ (docs/model.md §5.7), relaxed by
+    /// `sweeps` aging sweeps with renewal from the same law, and the zero-mean shift.
+    pub fn cut_law(cut: f64, sweeps: f64) -> Preparation {
+        Preparation::Aged {
+            sweeps,
+            zero_mean: true,
+            relax: 0.0,
+            law: 1.0,
+            cut,
             thermal: 0.0,
         }
     }
@@ -128,12 +150,14 @@ impl Preparation {
                 zero_mean,
                 relax,
                 law,
+                cut,
                 ..
             } => Preparation::Aged {
                 sweeps,
                 zero_mean,
                 relax,
                 law,
+                cut,
                 thermal,
             },
             // A fresh glass has no aging to precede: thermal sweeps then zero aging.
@@ -142,6 +166,7 @@ impl Preparation {
                 zero_mean: true,
                 relax: 0.0,
                 law: 1.0,
+                cut: 0.0,
                 thermal,
             },
         }
@@ -163,7 +188,10 @@ impl Preparation {
             "fresh" => Some(Preparation::Fresh),
             "pa" | "aged" => Some(super::preset::Preset::default().preparation()),
             _ => {
-                if let Some(rest) = s.strip_prefix("law:") {
+                for (prefix, is_cut) in [("law:", false), ("cut:", true)] {
+                    let Some(rest) = s.strip_prefix(prefix) else {
+                        continue;
+                    };
                     let f: Vec<&str> = rest.split(':').collect();
                     if f.len() > 3 {
                         return None;
@@ -171,13 +199,15 @@ impl Preparation {
                     let num = |k: usize| -> Option<f64> {
                         f.get(k).map_or(Some(0.0), |v| v.parse().ok())
                     };
-                    let law: f64 = f[0].parse().ok()?;
+                    let knob: f64 = f[0].parse().ok()?;
                     let (sweeps, relax) = (num(1)?, num(2)?);
+                    let (law, cut) = if is_cut { (1.0, knob) } else { (knob, 0.0) };
                     return Some(Preparation::Aged {
                         sweeps,
                         zero_mean: true,
                         relax,
                         law,
+                        cut,
                         thermal: 0.0,
                     });
                 }
@@ -199,10 +229,12 @@ impl Preparation {
             Preparation::Aged {
                 zero_mean: false, ..
             } => None,
+            Preparation::Aged { law, cut, .. } if law != 1.0 && cut != 0.0 => None,
             Preparation::Aged {
                 sweeps,
                 relax,
                 law,
+                cut,
                 thermal,
                 ..
             } => {
@@ -211,11 +243,13 @@ impl Preparation {
                 } else {
                     String::new()
                 };
-                let core = match (law == 1.0, relax == 0.0) {
-                    (true, true) => format!("aged:{sweeps}"),
-                    (true, false) => format!("aged:{sweeps}:{relax}"),
-                    (false, true) => format!("law:{law}:{sweeps}"),
-                    (false, false) => format!("law:{law}:{sweeps}:{relax}"),
+                let core = match (law == 1.0, cut == 0.0, relax == 0.0) {
+                    (true, true, true) => format!("aged:{sweeps}"),
+                    (true, true, false) => format!("aged:{sweeps}:{relax}"),
+                    (false, _, true) => format!("law:{law}:{sweeps}"),
+                    (false, _, false) => format!("law:{law}:{sweeps}:{relax}"),
+                    (true, false, true) => format!("cut:{cut}:{sweeps}"),
+                    (true, false, false) => format!("cut:{cut}:{sweeps}:{relax}"),
                 };
                 Some(hot + &core)
             }
@@ -228,10 +262,18 @@ impl Preparation {
             sweeps,
             relax,
             law,
+            cut,
             thermal,
             ..
         } = *self
         {
+            if !(cut.is_finite() && (0.0..=5.0).contains(&cut)) {
+                return Err(ModelError::InvalidParameter {
+                    field: "preparation.cut",
+                    value: cut.to_string(),
+                    expected: "a lower cut of the threshold law from 0 to 5 (in units of λ)",
+                });
+            }
             if !(law.is_finite() && (0.1..=10.0).contains(&law)) {
                 return Err(ModelError::InvalidParameter {
                     field: "preparation.law",
@@ -303,13 +345,14 @@ pub fn prepare(
             zero_mean,
             relax,
             law,
+            cut,
             thermal,
         } => {
             let Aged {
                 thresholds: thr,
                 stress: mut s,
                 slips,
-            } = age(phys, seed, sweeps, relax, law, thermal)?;
+            } = age(phys, seed, sweeps, relax, (law, cut), thermal)?;
             report.aging_slips = slips;
             if zero_mean {
                 let mean = (s.iter().map(|&v| v as i128).sum::<i128>() / n2 as i128) as i64;
@@ -358,13 +401,13 @@ fn weakest(min: &super::pass::Minima) -> (usize, i8) {
 }
 
 /// Renewal extremal aging, a fraction `relax` of the steps without slip, with thresholds of
-/// scale `law`·λ, after `thermal` randomizing sweeps.
+/// scale `law`·λ cut below `cut`·λ, after `thermal` randomizing sweeps.
 fn age(
     phys: &Arc<Physics>,
     seed: u64,
     sweeps: f64,
     relax: f64,
-    law: f64,
+    (law, cut): (f64, f64),
     thermal: f64,
 ) -> Result<Aged, ModelError> {
     let p = *phys.params();
@@ -377,12 +420,12 @@ fn age(
     // The thermal sweeps' picks (cell and direction) come from stream 2.
     let mut picks = keyed_rng(seed, Domain::Preparation);
     picks.set_stream(2);
-    // At law = 1 the draw is the landscape's law bit for bit (no multiplication).
+    // At law = 1 and no cut the draw is the landscape's law bit for bit (no arithmetic added).
     let draw = |rng: &mut ChaCha8Rng| {
-        if law == 1.0 {
+        if law == 1.0 && cut == 0.0 {
             threshold_units(rng.open01(), p.kappa)
         } else {
-            scaled_threshold_units(rng.open01(), p.kappa, law)
+            scaled_threshold_units(rng.open01(), p.kappa, law, cut)
         }
     };
     let mut thr: Vec<(i64, i64)> = (0..n2).map(|_| (draw(&mut rng), draw(&mut rng))).collect();
@@ -515,6 +558,8 @@ mod tests {
             "aged:2:1",
             "law:1.25:0.5",
             "law:1.25:0.5:0.25",
+            "cut:0.65:0.25",
+            "cut:0.6:0.5:0.5",
             "thermal:0.5:aged:1.5",
             "thermal:2:law:1.2:0",
         ] {
@@ -529,6 +574,7 @@ mod tests {
                 zero_mean: true,
                 relax: 0.5,
                 law: 1.0,
+                cut: 0.0,
                 thermal: 0.0,
             })
         );
@@ -633,6 +679,34 @@ mod tests {
         for bad in [0.0, 0.05, 11.0, f64::NAN] {
             let e = Preparation::aged_law(bad, 0.5).validate().unwrap_err();
             assert!(e.to_string().contains("preparation.law"), "{e}");
+        }
+    }
+
+    #[test]
+    fn the_cut_law_has_no_weak_tail() {
+        // No aging sweep: every ℓ = 0 threshold is a first draw, at or above the cut.
+        let (mut lat, r) = glass(Preparation::cut_law(0.65, 0.0), 7);
+        assert_eq!(r.aging_slips, 0);
+        let sc = lat.params().scale();
+        let cells = lat.cells();
+        let mut lowest = f64::INFINITY;
+        for i in 0..cells {
+            let b = lat.landscape_mut().get(i, 0).unwrap();
+            lowest = lowest.min(sc.stress_of(b.sp)).min(sc.stress_of(b.sm));
+        }
+        assert!(lowest >= 0.065 - 1e-9, "lowest threshold {lowest}");
+        // The cut raises the mean over the uncut law of the same draws.
+        let (_, uncut) = glass(Preparation::aged_law(1.0, 0.0), 7);
+        assert!(r.sigma_ini > uncut.sigma_ini, "{r:?} vs {uncut:?}");
+        assert_eq!(
+            Preparation::parse("cut:0.65:0.25"),
+            Some(Preparation::cut_law(0.65, 0.25))
+        );
+        let text = ron::to_string(&Preparation::cut_law(0.65, 0.25)).unwrap();
+        assert!(text.contains("cut:0.65"), "{text}");
+        for bad in [-0.1, 6.0, f64::NAN] {
+            let e = Preparation::cut_law(bad, 0.5).validate().unwrap_err();
+            assert!(e.to_string().contains("preparation.cut"), "{e}");
         }
     }
 

@@ -117,10 +117,21 @@ pub fn threshold_units(u: f64, kappa: f64) -> i64 {
     units_of(weibull_unit(u, kappa))
 }
 
-/// [`threshold_units`] for a Weibull law of scale `scale`·λ (the aged law of docs/model.md
-/// §5.7): the variate in units of λ is multiplied by `scale` before it is rounded.
-pub fn scaled_threshold_units(u: f64, kappa: f64, scale: f64) -> i64 {
-    units_of(scale * weibull_unit(u, kappa))
+/// [`threshold_units`] for a Weibull law of scale `scale`·λ conditioned on σ ≥ `cut`·λ (the
+/// aged laws of docs/model.md §5.7), by inversion: with w = (−ln U)^{1/κ}, the variate in units
+/// of λ is scale·(w^κ + (cut/scale)^κ)^{1/κ} (the plain scaled variate when `cut` is 0).
+pub fn scaled_threshold_units(u: f64, kappa: f64, scale: f64, cut: f64) -> i64 {
+    let w = weibull_unit(u, kappa);
+    if cut == 0.0 {
+        return units_of(scale * w);
+    }
+    let c = cut / scale;
+    let t = if kappa == 2.0 {
+        (w * w + c * c).sqrt()
+    } else {
+        libm::pow(libm::pow(w, kappa) + libm::pow(c, kappa), 1.0 / kappa)
+    };
+    units_of(scale * t)
 }
 
 /// A threshold (in units of λ, ≥ 0) in engine stress units: rounded to nearest by adding ½ and
