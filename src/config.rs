@@ -8,11 +8,12 @@
 
 use std::collections::BTreeMap;
 use std::path::Path;
+use std::str::FromStr;
 
 use serde::Deserialize;
 
 use crate::io::Diagnostic;
-use crate::model::{ModelError, Preparation, Preset};
+use crate::model::{ModelError, ModelSpec, Overrides, PrepChoice, Preset, WordError};
 use crate::session::SettingsError;
 use crate::session::{Protocol, Setup};
 
@@ -128,6 +129,27 @@ pub fn did_you_mean(word: &str, candidates: &[&str]) -> String {
     }
 }
 
+/// Reads `[defaults]` key `key` in the model's words; a misspelt word gets the nearest one.
+fn word<T: FromStr<Err = WordError>>(
+    key: &'static str,
+    text: Option<&str>,
+) -> Result<Option<T>, ConfigProblem> {
+    let Some(text) = text else {
+        return Ok(None);
+    };
+    text.parse()
+        .map(Some)
+        .map_err(|error: WordError| ConfigProblem::Word {
+            key,
+            hint: if error.words.is_empty() {
+                String::new()
+            } else {
+                did_you_mean(&error.given, error.words)
+            },
+            error: Box::new(error),
+        })
+}
+
 /// A settings file that cannot be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConfigError {
@@ -156,21 +178,16 @@ pub enum ConfigProblem {
     /// A theme setting the explorer refuses (its message).
     #[error("{0}")]
     Theme(String),
-    /// An unknown model preset.
-    #[error("defaults.preset = \"{name}\": unknown preset{hint}")]
-    Preset {
-        /// As written.
-        name: String,
-        /// The nearest preset or the list of them.
+    /// A value of `[defaults]` that is none of the model's words (a preset, a preparation).
+    #[error("defaults.{key} = \"{}\": {error}{hint}", error.given)]
+    Word {
+        /// The key.
+        key: &'static str,
+        /// What the model's words say about the value (which it holds, trimmed).
+        error: Box<WordError>,
+        /// The nearest word, when it is a misspelt one.
         hint: String,
     },
-    /// A preparation that does not parse.
-    #[error(
-        "defaults.preparation = \"{0}\": expected \"pa\", \"fresh\", \"aged:SWEEPS\", \
-         \"aged:SWEEPS:RELAX\", \"law:AGE[:SWEEPS[:RELAX]]\" or \"cut:CUT[:SWEEPS[:RELAX]]\", \
-         optionally after \"thermal:T:\""
-    )]
-    PreparationName(String),
     /// A preparation out of range.
     #[error("defaults.preparation = \"{text}\": {error}")]
     Preparation {
@@ -241,34 +258,33 @@ impl Config {
         })
     }
 
-    /// The default session setup.
+    /// The preset of `[defaults]` (the default one when absent): the model of a new session,
+    /// and the glass that `pa` names in the explorer's prompts.
+    pub fn preset(&self) -> Result<Preset, ConfigProblem> {
+        word("preset", self.defaults.preset.as_deref()).map(Option::unwrap_or_default)
+    }
+
+    /// The default session setup: the preset with the size and preparation of `[defaults]` on
+    /// top ([`ModelSpec::resolve`], as on the command line).
     pub fn setup(&self) -> Result<Setup, ConfigProblem> {
         let d = &self.defaults;
-        let preset = match d.preset.as_deref() {
-            None => Preset::default(),
-            Some(name) => Preset::parse(name).ok_or_else(|| {
-                let names: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
-                ConfigProblem::Preset {
-                    name: name.to_string(),
-                    hint: did_you_mean(name, &names),
-                }
-            })?,
+        let overrides = Overrides {
+            size: Some(d.size),
+            preparation: word::<PrepChoice>("preparation", d.preparation.as_deref())?,
+            ..Overrides::default()
         };
-        let preparation = match d.preparation.as_deref().map(str::trim) {
-            // "pa" names the poorly aged glass of the preset in force.
-            None | Some("pa") => preset.preparation(),
-            Some(text) => {
-                let p = Preparation::parse(text)
-                    .ok_or_else(|| ConfigProblem::PreparationName(text.to_string()))?;
-                p.validate().map_err(|error| ConfigProblem::Preparation {
-                    text: text.to_string(),
+        let ModelSpec {
+            params,
+            preparation,
+        } = ModelSpec::resolve(self.preset()?, &overrides).map_err(|error| match error {
+            ModelError::InvalidParameter { field, .. } if field.starts_with("preparation.") => {
+                ConfigProblem::Preparation {
+                    text: d.preparation.clone().unwrap_or_default(),
                     error,
-                })?;
-                p
+                }
             }
-        };
-        let params = preset.params(d.size);
-        params.validate().map_err(ConfigProblem::Params)?;
+            other => ConfigProblem::Params(other),
+        })?;
         let protocol = Protocol {
             amplitude: d.amplitude,
             readout_max: d.readout_max,
@@ -289,6 +305,7 @@ impl Config {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::Preparation;
 
     #[test]
     fn sample_parses_and_matches_defaults() {

@@ -5,6 +5,7 @@
 mod bench_cli;
 mod bench_explorer;
 mod bench_figure;
+mod cli_help;
 mod docs_state_format;
 mod engine_dynamics;
 mod engine_hard_cases;

@@ -323,9 +323,10 @@ fn prompt_errors_wrap_and_the_help_cuts_no_description() {
     let err = a.prompt().unwrap().error.clone().unwrap();
     assert!(err.chars().count() > 70, "{err}");
     let s = screen(&a, 80, 24);
+    let last_word = err.split_whitespace().last().unwrap();
     assert!(
-        s.contains("RELAX from 0 to 1)"),
-        "the end of the error is on screen:\n{s}"
+        s.contains(last_word),
+        "the end of the error ({last_word}) is on screen:\n{s}"
     );
     // The help at 120×40 and 200×60: every description's last word is on screen (scrolling
     // through it).

@@ -1,24 +1,63 @@
 //! The model flags, one set for every subcommand that builds a lattice (`state`, `train`,
 //! `figure`, `graph`): lattice size, threshold distribution, interaction, kernel, avalanche rule,
-//! engine caps and preparation, on top of a named preset (`--preset`, docs/model.md §13) that
-//! sets the kernel strength and the preparation together. Every failure is a
-//! [`CliError::input`] (exit code 2) that names the flag, the value and what is allowed.
+//! engine caps and preparation, on top of a named preset (`--preset`, docs/model.md §13). The
+//! words are the model's own (`FromStr` of each type, the same as in scenario and state files),
+//! `--help` lists them (each flag's value parser carries the type's [`Words::CHOICES`]), and
+//! the model is put together by [`ModelSpec::resolve`], as the settings file and the explorer do.
+//! Every failure is a [`CliError::input`] (exit code 2) that names the flag, the value and what
+//! is allowed.
+
+use std::ffi::OsStr;
+use std::str::FromStr;
 
 use clap::Args;
+use clap::builder::{PossibleValue, StringValueParser, TypedValueParser};
 
 use super::CliError;
 use crate::io::did_you_mean;
 use crate::model::params::MAX_SIZE;
 use crate::model::{
-    AvalancheRule, Bulk, Discretization, ModelError, ModelParams, Preparation, Preset, Strength,
+    AvalancheRule, Bulk, Choice, Discretization, ModelError, ModelParams, ModelSpec, Overrides,
+    PrepChoice, Preparation, Preset, Strength, WordError, Words,
 };
+
+/// A value parser that takes the text as it is (the model's own `FromStr` reads it, with its
+/// message) and lists the choices of `T` in `--help`.
+#[derive(Clone, Copy)]
+struct Listed(&'static [Choice]);
+
+/// The value parser of a flag that takes a `T`.
+fn listed<T: Words>() -> Listed {
+    Listed(T::CHOICES)
+}
+
+impl TypedValueParser for Listed {
+    type Value = String;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &OsStr,
+    ) -> Result<String, clap::Error> {
+        StringValueParser::new().parse_ref(cmd, arg, value)
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        Some(Box::new(
+            self.0
+                .iter()
+                .map(|c| PossibleValue::new(c.word).help(c.means)),
+        ))
+    }
+}
 
 /// The model and preparation flags.
 #[derive(Debug, Clone, Args)]
 pub struct ModelArgs {
-    /// Model preset: paper (the default) or physical (docs/model.md §13). It sets the kernel
-    /// strength and the preparation; --strength and --prep override them.
-    #[arg(long)]
+    /// Model preset (docs/model.md §13): the kernel strength and the preparation together;
+    /// --strength and --prep override them.
+    #[arg(long, value_parser = listed::<Preset>())]
     pub preset: Option<String>,
     /// Lattice side N (N×N cells), 4 to 1024.
     #[arg(long, short = 'n', default_value_t = 16, allow_hyphen_values = true)]
@@ -32,19 +71,18 @@ pub struct ModelArgs {
     /// Interaction strength η.
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub eta: f64,
-    /// Kernel strength: physical, full-release, or a factor a on the q ≠ 0 part (default: the
-    /// preset's).
-    #[arg(long)]
+    /// Kernel strength, the factor a on the q ≠ 0 part of the kernel (default: the preset's;
+    /// docs/model.md §3.4).
+    #[arg(long, value_parser = listed::<Strength>())]
     pub strength: Option<String>,
-    /// Kernel discretization: cont (default) or sin.
-    #[arg(long)]
+    /// Kernel discretization (docs/model.md §3.3).
+    #[arg(long, value_parser = listed::<Discretization>())]
     pub discretization: Option<String>,
-    /// Bulk modulus K/μ (a positive number, or inf for incompressible).
-    #[arg(long)]
+    /// Compressibility: the 2D bulk modulus K/μ (docs/model.md §3.5).
+    #[arg(long, value_parser = listed::<Bulk>())]
     pub bulk: Option<String>,
-    /// Avalanche rule: sequential (default), synchronous, or hybrid (synchronous sweeps; an
-    /// avalanche whose sweeps oscillate is finished sequentially).
-    #[arg(long)]
+    /// Avalanche rule (docs/model.md §6.2).
+    #[arg(long, value_parser = listed::<AvalancheRule>())]
     pub rule: Option<String>,
     /// Stop an avalanche after this many slips (0: the default, 100·N² + 10⁵).
     #[arg(long, default_value_t = 0)]
@@ -52,12 +90,8 @@ pub struct ModelArgs {
     /// Stop when the landscape holds this many branches (0: the default, 5·10⁷ ≈ 1.2 GB).
     #[arg(long, default_value_t = 0)]
     pub branch_cap: u64,
-    /// Preparation: fresh, pa (the preset's poorly aged glass, the default), aged:SWEEPS or
-    /// aged:SWEEPS:RELAX (RELAX: the fraction of aging steps that renew the weakest cell without
-    /// a slip), law:AGE[:SWEEPS[:RELAX]] (thresholds of the aged law, Weibull scale AGE·λ, then
-    /// SWEEPS aging sweeps renewing from it), cut:CUT[:SWEEPS[:RELAX]] (the law cut below CUT·λ),
-    /// any of them after thermal:T: (T randomizing sweeps first); docs/model.md §5.
-    #[arg(long)]
+    /// Preparation of the glass (docs/model.md §5).
+    #[arg(long, value_parser = listed::<PrepChoice>())]
     pub prep: Option<String>,
 }
 
@@ -99,79 +133,41 @@ fn invalid(flag: &str, value: &str, expected: &str) -> CliError {
     CliError::input(format!("invalid {flag} {value}: expected {expected}"))
 }
 
-/// Parses a kernel strength: "physical", "full-release" or a number.
-pub fn parse_strength(s: &str) -> Result<Strength, CliError> {
-    match s {
-        "physical" => Ok(Strength::Physical),
-        "full-release" | "full" => Ok(Strength::FullRelease),
-        _ => s.parse::<f64>().map(Strength::Factor).map_err(|_| {
-            invalid(
-                "--strength",
-                s,
-                "physical, full-release or a number such as 1.5",
-            )
-        }),
-    }
-}
-
-fn parse_rule(r: &str) -> Result<AvalancheRule, CliError> {
-    match r {
-        "sequential" | "seq" => Ok(AvalancheRule::Sequential),
-        "synchronous" | "sync" => Ok(AvalancheRule::Synchronous),
-        "hybrid" => Ok(AvalancheRule::Hybrid),
-        _ => Err(invalid("--rule", r, "sequential, synchronous or hybrid")),
-    }
-}
-
-fn parse_discretization(d: &str) -> Result<Discretization, CliError> {
-    match d {
-        "cont" => Ok(Discretization::Cont),
-        "sin" => Ok(Discretization::Sin),
-        _ => Err(invalid("--discretization", d, "cont or sin")),
-    }
-}
-
-fn parse_bulk(b: &str) -> Result<Bulk, CliError> {
-    match b {
-        "inf" | "incompressible" => Ok(Bulk::Incompressible),
-        _ => b
-            .parse()
-            .map(Bulk::Ratio)
-            .map_err(|_| invalid("--bulk", b, "a positive K/μ or inf")),
-    }
-}
-
-/// Parses a preset name, suggesting the nearest one.
-pub fn parse_preset(s: &str) -> Result<Preset, CliError> {
-    Preset::parse(s.trim()).ok_or_else(|| {
-        let names: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
-        let hint = did_you_mean(s, &names)
+/// Reads flag `flag`'s text as a `T`, in the model's words; a misspelt word gets the nearest
+/// one suggested.
+fn word<T: FromStr<Err = WordError>>(
+    flag: &str,
+    text: Option<&str>,
+) -> Result<Option<T>, CliError> {
+    let Some(text) = text else {
+        return Ok(None);
+    };
+    text.parse().map(Some).map_err(|e: WordError| {
+        let hint = did_you_mean(&e.given, e.words)
             .map(|m| format!("; did you mean `{m}`?"))
             .unwrap_or_default();
-        invalid("--preset", s, &format!("{}{hint}", names.join(" or ")))
+        CliError::input(format!("invalid {flag} {text}: {e}{hint}"))
     })
 }
 
 impl ModelArgs {
     /// The preset in force (the default one unless --preset names another).
     pub fn preset(&self) -> Result<Preset, CliError> {
-        self.preset
-            .as_deref()
-            .map(parse_preset)
-            .unwrap_or(Ok(Preset::default()))
+        Ok(word("--preset", self.preset.as_deref())?.unwrap_or_default())
     }
 
     /// The preparation as a user would write it: the flag, or the preset's.
     pub fn prep_label(&self) -> String {
         match (&self.prep, self.preset()) {
             (Some(p), _) => p.clone(),
-            (None, Ok(ps)) => ps.preparation().label().unwrap_or_else(|| ps.name().into()),
+            (None, Ok(ps)) => ps.preparation().to_string(),
             (None, Err(_)) => String::new(),
         }
     }
 
-    /// The validated parameters.
-    pub fn params(&self) -> Result<ModelParams, CliError> {
+    /// The model: the preset with the flags on top ([`ModelSpec::resolve`]), every value
+    /// checked.
+    pub fn spec(&self) -> Result<ModelSpec, CliError> {
         if !(4..=MAX_SIZE as i64).contains(&self.size) {
             return Err(invalid(
                 "--size",
@@ -179,88 +175,48 @@ impl ModelArgs {
                 &format!("an integer from 4 to {MAX_SIZE} (memory grows as N²)"),
             ));
         }
-        let mut p = ModelParams {
-            size: self.size as usize,
-            kappa: self.kappa,
-            lambda: self.lambda,
-            eta: self.eta,
-            avalanche_cap: self.avalanche_cap,
-            branch_cap: self.branch_cap,
-            ..self.preset()?.params(16)
+        let preset = self.preset()?;
+        let overrides = Overrides {
+            size: Some(self.size as usize),
+            kappa: Some(self.kappa),
+            lambda: Some(self.lambda),
+            eta: Some(self.eta),
+            strength: word("--strength", self.strength.as_deref())?,
+            rule: word("--rule", self.rule.as_deref())?,
+            discretization: word("--discretization", self.discretization.as_deref())?,
+            bulk: word("--bulk", self.bulk.as_deref())?,
+            avalanche_cap: Some(self.avalanche_cap),
+            branch_cap: Some(self.branch_cap),
+            preparation: word("--prep", self.prep.as_deref())?,
         };
-        if let Some(s) = &self.strength {
-            p.kernel.strength = parse_strength(s)?;
-        }
-        if let Some(r) = &self.rule {
-            p.rule = parse_rule(r)?;
-        }
-        if let Some(d) = &self.discretization {
-            p.kernel.discretization = parse_discretization(d)?;
-        }
-        if let Some(b) = &self.bulk {
-            p.kernel.bulk = parse_bulk(b)?;
-        }
-        p.validate().map_err(|e| match e {
+        ModelSpec::resolve(preset, &overrides).map_err(|e| match e {
+            ModelError::InvalidParameter {
+                field,
+                value,
+                expected,
+            } if field.starts_with("preparation.") => CliError::input(format!(
+                "invalid --prep {}: {} = {value}, expected {expected}",
+                self.prep.as_deref().unwrap_or("pa"),
+                field.trim_start_matches("preparation.")
+            )),
             ModelError::InvalidParameter {
                 field,
                 value,
                 expected,
             } => invalid(flag_of(field), &value, expected),
             other => CliError::input(other.to_string()),
-        })?;
-        Ok(p)
+        })
     }
 
-    /// The validated preparation: --prep, else the preset's.
+    /// The validated parameters ([`ModelArgs::spec`]).
+    pub fn params(&self) -> Result<ModelParams, CliError> {
+        self.spec().map(|s| s.params)
+    }
+
+    /// The validated preparation: --prep, else the preset's ([`ModelArgs::spec`]).
     pub fn preparation(&self) -> Result<Preparation, CliError> {
-        match self.prep.as_deref().map(str::trim) {
-            // "pa" names the poorly aged glass of the preset in force.
-            None | Some("pa") => Ok(self.preset()?.preparation()),
-            Some(s) => parse_preparation(s),
-        }
+        self.spec().map(|s| s.preparation)
     }
-}
-
-/// Parses and validates a preparation name, suggesting the nearest valid one.
-pub fn parse_preparation(s: &str) -> Result<Preparation, CliError> {
-    if let Some(rest) = s.trim().strip_prefix("aged:")
-        && Preparation::parse(s.trim()).is_none()
-    {
-        let (sweeps, relax) = rest.split_once(':').unwrap_or((rest, "0"));
-        let what = if sweeps.parse::<f64>().is_err() {
-            format!("the number of sweeps `{sweeps}` must be a number from 0 to 1000")
-        } else if relax.parse::<f64>().is_err() {
-            format!(
-                "the fraction of aging steps without slip `{relax}` must be a number from 0 to 1"
-            )
-        } else {
-            "expected aged:SWEEPS or aged:SWEEPS:RELAX (e.g. aged:1.5:0.5)".to_string()
-        };
-        return Err(CliError::input(format!("invalid --prep {s}: {what}")));
-    }
-    let Some(p) = Preparation::parse(s.trim()) else {
-        let hint = did_you_mean(s, &["fresh", "pa", "aged"])
-            .map(|m| format!("; did you mean `{m}`?"))
-            .unwrap_or_default();
-        return Err(CliError::input(format!(
-            "invalid --prep {s}: expected fresh, pa, aged:SWEEPS[:RELAX], law:AGE[:SWEEPS[:RELAX]] \
-             or cut:CUT[:SWEEPS[:RELAX]], optionally after thermal:T: (SWEEPS a number ≥ 0, RELAX \
-             the fraction of aging steps without slip, AGE the scale of the aged threshold law and \
-             CUT its lower cut, in units of λ, T thermal sweeps before the aging){hint}"
-        )));
-    };
-    p.validate().map_err(|e| match e {
-        ModelError::InvalidParameter {
-            field,
-            value,
-            expected,
-        } => CliError::input(format!(
-            "invalid --prep {s}: {} = {value}, expected {expected}",
-            field.trim_start_matches("preparation.")
-        )),
-        other => CliError::input(format!("invalid --prep {s}: {other}")),
-    })?;
-    Ok(p)
 }
 
 #[cfg(test)]
@@ -366,9 +322,9 @@ mod tests {
     fn kernel_flags_reach_the_parameters() {
         let p = ModelArgs {
             strength: Some("1.5".into()),
-            rule: Some("sync".into()),
+            rule: Some("synchronous".into()),
             discretization: Some("sin".into()),
-            bulk: Some("inf".into()),
+            bulk: Some("incompressible".into()),
             ..ModelArgs::default()
         }
         .params()
@@ -381,19 +337,81 @@ mod tests {
 
     #[test]
     fn preparations() {
-        assert_eq!(parse_preparation("fresh").unwrap(), Preparation::Fresh);
-        assert_eq!(parse_preparation("pa").unwrap(), Preparation::default());
-        let m = msg(parse_preparation("frsh"));
+        let prep = |s: &str| {
+            ModelArgs {
+                prep: Some(s.into()),
+                ..ModelArgs::default()
+            }
+            .preparation()
+        };
+        assert_eq!(prep("fresh").unwrap(), Preparation::Fresh);
+        assert_eq!(prep("pa").unwrap(), Preparation::default());
+        let m = msg(prep("frsh"));
         assert!(m.contains("did you mean `fresh`"), "{m}");
-        msg(parse_preparation("aged:-1"));
-        msg(parse_preparation("aged:1e9"));
+        let m = msg(prep("aged:-1"));
+        assert!(m.starts_with("invalid --prep aged:-1: sweeps = -1"), "{m}");
+        msg(prep("aged:1e9"));
+        let m = msg(prep("aged:1.5:half"));
+        assert!(m.contains("`half` must be a number"), "{m}");
+    }
+
+    #[test]
+    fn the_words_are_the_models_and_misspelt_ones_get_a_suggestion() {
+        let m = msg(ModelArgs {
+            rule: Some("sequentail".into()),
+            ..ModelArgs::default()
+        }
+        .params());
+        assert!(
+            m.contains("expected sequential, synchronous or hybrid")
+                && m.contains("did you mean `sequential`"),
+            "{m}"
+        );
+        // `inf` was the command line's own word for incompressible; the word is the files'.
+        let m = msg(ModelArgs {
+            bulk: Some("incompresible".into()),
+            ..ModelArgs::default()
+        }
+        .params());
+        assert!(m.contains("did you mean `incompressible`"), "{m}");
+        for rule in AvalancheRule::CHOICES {
+            let p = ModelArgs {
+                rule: Some(rule.word.into()),
+                ..ModelArgs::default()
+            }
+            .params()
+            .unwrap();
+            assert_eq!(p.rule.to_string(), rule.word);
+        }
+    }
+
+    #[test]
+    fn help_lists_the_choices_of_every_model_flag() {
+        use clap::CommandFactory;
+        #[derive(clap::Parser)]
+        struct Flags {
+            #[command(flatten)]
+            model: ModelArgs,
+        }
+        let help = Flags::command().render_long_help().to_string();
+        let lists: [&[Choice]; 6] = [
+            Preset::CHOICES,
+            Strength::CHOICES,
+            Discretization::CHOICES,
+            Bulk::CHOICES,
+            AvalancheRule::CHOICES,
+            PrepChoice::CHOICES,
+        ];
+        for c in lists.iter().flat_map(|l| l.iter()) {
+            assert!(help.contains(c.word), "--help lacks {}:\n{help}", c.word);
+        }
     }
 
     #[test]
     fn a_preset_sets_strength_and_preparation_and_flags_override_it() {
         for preset in Preset::ALL {
             let m = ModelArgs {
-                preset: Some(preset.name().into()),
+                preset: Some(preset.to_string()),
                 ..ModelArgs::default()
             };
             assert_eq!(m.params().unwrap(), preset.params(16));

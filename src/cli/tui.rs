@@ -82,6 +82,7 @@ pub fn build_app(args: &TuiArgs) -> Result<(App, u32), CliError> {
         mouse: cfg.ui.mouse && !args.no_mouse,
         out_dir: PathBuf::from(&cfg.ui.output_dir),
         amplitude_step: cfg.ui.amplitude_step,
+        preset: cfg.preset().map_err(CliError::input)?,
     });
     Ok((app, fps))
 }

@@ -5,11 +5,15 @@
 //! 2μ δe/N²). `a` is the kernel-strength factor of docs/model.md §3.4. The table is inverted with
 //! rustfft's scalar planner, whose output does not depend on which SIMD unit the machine has.
 
+use std::fmt;
+use std::str::FromStr;
+
 use rustfft::FftPlannerScalar;
 use rustfft::num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 
 use super::fixed::kernel_to_f32;
+use super::words::{Choice, WordError, Words, word_of};
 
 /// How the continuum wave vector is put on the lattice (docs/model.md §3.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -45,12 +49,140 @@ pub enum Strength {
     Factor(f64),
 }
 
+impl Strength {
+    /// The `paper` preset's strength, a = 1.65 (docs/model.md §13), the default.
+    pub const PAPER: Strength = Strength::Factor(1.65);
+}
+
 /// The default preset's strength (docs/model.md §13), so that a file that leaves the strength
 /// out gets the same model as every other entry point.
 impl Default for Strength {
     fn default() -> Self {
-        super::preset::Preset::default().strength()
+        Strength::PAPER
     }
+}
+
+impl fmt::Display for Discretization {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Discretization::Cont => "cont",
+            Discretization::Sin => "sin",
+        })
+    }
+}
+
+impl FromStr for Discretization {
+    type Err = WordError;
+    fn from_str(s: &str) -> Result<Discretization, WordError> {
+        word_of(
+            s,
+            &[("cont", Discretization::Cont), ("sin", Discretization::Sin)],
+            "cont or sin",
+            &["cont", "sin"],
+        )
+    }
+}
+
+impl Words for Discretization {
+    const CHOICES: &'static [Choice] = &[
+        Choice {
+            word: "cont",
+            means: "the continuum formula at the FFT wave vectors (default)",
+        },
+        Choice {
+            word: "sin",
+            means: "the finite-difference symbol, q → 2 sin(q/2)",
+        },
+    ];
+}
+
+impl fmt::Display for Bulk {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Bulk::Incompressible => f.write_str("incompressible"),
+            Bulk::Ratio(k) => write!(f, "{k}"),
+        }
+    }
+}
+
+impl FromStr for Bulk {
+    type Err = WordError;
+    fn from_str(s: &str) -> Result<Bulk, WordError> {
+        let t = s.trim();
+        if t == "incompressible" {
+            return Ok(Bulk::Incompressible);
+        }
+        // A number that is not finite (`inf`) is no ratio; incompressible is written as such.
+        t.parse::<f64>()
+            .ok()
+            .filter(|k| k.is_finite())
+            .map(Bulk::Ratio)
+            .ok_or_else(|| {
+                WordError::unknown(
+                    t,
+                    "incompressible or a positive K/μ such as 3",
+                    &["incompressible"],
+                )
+            })
+    }
+}
+
+impl Words for Bulk {
+    const CHOICES: &'static [Choice] = &[
+        Choice {
+            word: "incompressible",
+            means: "K → ∞, μ* = μ (default)",
+        },
+        Choice {
+            word: "K",
+            means: "a number: the 2D bulk modulus K/μ > 0",
+        },
+    ];
+}
+
+impl fmt::Display for Strength {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Strength::Physical => f.write_str("physical"),
+            Strength::FullRelease => f.write_str("full-release"),
+            Strength::Factor(a) => write!(f, "{a}"),
+        }
+    }
+}
+
+impl FromStr for Strength {
+    type Err = WordError;
+    fn from_str(s: &str) -> Result<Strength, WordError> {
+        let t = s.trim();
+        match t {
+            "physical" => Ok(Strength::Physical),
+            "full-release" => Ok(Strength::FullRelease),
+            _ => t.parse().map(Strength::Factor).map_err(|_| {
+                WordError::unknown(
+                    t,
+                    "physical, full-release or a number such as 1.5",
+                    &["physical", "full-release"],
+                )
+            }),
+        }
+    }
+}
+
+impl Words for Strength {
+    const CHOICES: &'static [Choice] = &[
+        Choice {
+            word: "physical",
+            means: "a = 1: the lattice kernel as elasticity gives it",
+        },
+        Choice {
+            word: "full-release",
+            means: "a such that G(0,0) = −2μ: a slip releases its own stress",
+        },
+        Choice {
+            word: "A",
+            means: "a number: the factor a on the q ≠ 0 part, 0 < a ≤ 10 (paper preset: 1.65)",
+        },
+    ];
 }
 
 /// Everything that determines the propagator of an N×N lattice.

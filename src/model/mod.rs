@@ -15,6 +15,7 @@ pub mod prepare;
 pub mod preset;
 pub mod rng;
 pub mod trail;
+pub mod words;
 
 pub use dynamics::{Advance, Avalanche, DriveStats, NoObserver, Observer, Recorder, SlipEvent};
 pub use error::ModelError;
@@ -22,7 +23,8 @@ pub use kernel::{Bulk, Discretization, Kernel, KernelParams, Strength};
 pub use lattice::{Lattice, Physics, config_hash};
 pub use params::{AvalancheRule, ModelParams};
 pub use prepare::{PrepReport, Preparation, prepare};
-pub use preset::Preset;
+pub use preset::{ModelSpec, Overrides, PrepChoice, Preset};
+pub use words::{Choice, WordError, Words};
 
 /// The stroboscopic (Hamming) distance between two configurations: the fraction of cells on
 /// different branches (the paper's Eq. 1).

@@ -1,11 +1,15 @@
 //! Model parameters, their defaults and their validation; docs/model.md gives each one's status
 //! (from the paper, inferred, or our choice) and why.
 
+use std::fmt;
+use std::str::FromStr;
+
 use serde::{Deserialize, Serialize};
 
 use super::error::ModelError;
 use super::fixed::Scale;
 use super::kernel::KernelParams;
+use super::words::{Choice, WordError, Words, word_of};
 
 /// How an avalanche at fixed strain is relaxed (docs/model.md §6.2, our choice).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -25,6 +29,49 @@ pub enum AvalancheRule {
     /// [`AvalancheRule::Sequential`] (docs/model.md §6.2). Where synchronous sweeps end, the two
     /// rules are the same.
     Hybrid,
+}
+
+impl fmt::Display for AvalancheRule {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            AvalancheRule::Sequential => "sequential",
+            AvalancheRule::Synchronous => "synchronous",
+            AvalancheRule::Hybrid => "hybrid",
+        })
+    }
+}
+
+impl FromStr for AvalancheRule {
+    type Err = WordError;
+    fn from_str(s: &str) -> Result<AvalancheRule, WordError> {
+        word_of(
+            s,
+            &[
+                ("sequential", AvalancheRule::Sequential),
+                ("synchronous", AvalancheRule::Synchronous),
+                ("hybrid", AvalancheRule::Hybrid),
+            ],
+            "sequential, synchronous or hybrid",
+            &["sequential", "synchronous", "hybrid"],
+        )
+    }
+}
+
+impl Words for AvalancheRule {
+    const CHOICES: &'static [Choice] = &[
+        Choice {
+            word: "sequential",
+            means: "one slip at a time, the most unstable cell first (default)",
+        },
+        Choice {
+            word: "synchronous",
+            means: "every unstable cell at once, then the stresses",
+        },
+        Choice {
+            word: "hybrid",
+            means: "synchronous; an avalanche whose sweeps oscillate is finished sequentially",
+        },
+    ];
 }
 
 /// The physical and numerical parameters of one QMEP lattice.

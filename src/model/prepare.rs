@@ -23,6 +23,8 @@
 //! relaxations. A fresh threshold can lie below the cell's current stress. The cell is then
 //! unstable and relaxes like any other, with slips.
 
+use std::fmt;
+use std::str::FromStr;
 use std::sync::Arc;
 
 use rand_chacha::ChaCha8Rng;
@@ -36,6 +38,7 @@ use super::landscape::Landscape;
 use super::lattice::{Lattice, Physics};
 use super::pass::scan;
 use super::rng::{Domain, Draw, keyed_rng, scaled_threshold_units, threshold_units};
+use super::words::{Choice, WordError, Words};
 
 /// How the untrained glass is made.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -98,6 +101,17 @@ impl Preparation {
         sweeps: 1.2,
         zero_mean: true,
         relax: 0.0,
+        law: 1.0,
+        cut: 0.0,
+        thermal: 0.0,
+    };
+
+    /// 1.5 aging sweeps, half of them without slip: the preparation of the `paper` preset
+    /// (docs/model.md §13), the default.
+    pub const PAPER: Preparation = Preparation::Aged {
+        sweeps: 1.5,
+        zero_mean: true,
+        relax: 0.5,
         law: 1.0,
         cut: 0.0,
         thermal: 0.0,
@@ -172,57 +186,29 @@ impl Preparation {
         }
     }
 
-    /// Parses "fresh", "pa" (the poorly aged glass of the default preset), "aged:SWEEPS",
-    /// "aged:SWEEPS:RELAX" (RELAX the fraction of aging steps without slip), "law:AGE",
-    /// "law:AGE:SWEEPS" or "law:AGE:SWEEPS:RELAX" (an aged threshold law of age AGE, then SWEEPS
-    /// aging sweeps with renewal from it), each optionally after "thermal:T:" (T randomizing
-    /// sweeps first). Range checks are [`Preparation::validate`]'s.
+    /// Its [`FromStr`] as an option: "fresh", "aged:SWEEPS", "aged:SWEEPS:RELAX", "law:AGE",
+    /// "law:AGE:SWEEPS", "law:AGE:SWEEPS:RELAX", or "cut:CUT" with the same optional fields,
+    /// each optionally after "thermal:T:". (`pa`
+    /// is not a preparation but the preset's: [`super::preset::PrepChoice`].) Range checks are
+    /// [`Preparation::validate`]'s.
     pub fn parse(s: &str) -> Option<Preparation> {
-        if let Some(rest) = s.strip_prefix("thermal:") {
-            let (t, inner) = rest.split_once(':')?;
-            let t: f64 = t.parse().ok()?;
-            let inner = Preparation::parse(inner)?;
-            return Some(inner.with_thermal(t));
-        }
-        match s {
-            "fresh" => Some(Preparation::Fresh),
-            "pa" | "aged" => Some(super::preset::Preset::default().preparation()),
-            _ => {
-                for (prefix, is_cut) in [("law:", false), ("cut:", true)] {
-                    let Some(rest) = s.strip_prefix(prefix) else {
-                        continue;
-                    };
-                    let f: Vec<&str> = rest.split(':').collect();
-                    if f.len() > 3 {
-                        return None;
-                    }
-                    let num = |k: usize| -> Option<f64> {
-                        f.get(k).map_or(Some(0.0), |v| v.parse().ok())
-                    };
-                    let knob: f64 = f[0].parse().ok()?;
-                    let (sweeps, relax) = (num(1)?, num(2)?);
-                    let (law, cut) = if is_cut { (1.0, knob) } else { (knob, 0.0) };
-                    return Some(Preparation::Aged {
-                        sweeps,
-                        zero_mean: true,
-                        relax,
-                        law,
-                        cut,
-                        thermal: 0.0,
-                    });
-                }
-                let rest = s.strip_prefix("aged:")?;
-                let (sweeps, relax) = match rest.split_once(':') {
-                    Some((a, b)) => (a.parse().ok()?, b.parse().ok()?),
-                    None => (rest.parse().ok()?, 0.0),
-                };
-                Some(Preparation::aged(sweeps, relax))
-            }
-        }
+        s.parse().ok()
     }
 
-    /// The short form [`Preparation::parse`] reads back, when there is one (a glass aged without
-    /// the zero-mean shift has none).
+    /// The forms of a preparation, for messages: what `FromStr` reads, with `pa` first when
+    /// the preset's glass may be named.
+    pub fn forms(with_pa: bool) -> String {
+        format!(
+            "fresh, {}aged:SWEEPS[:RELAX], law:AGE[:SWEEPS[:RELAX]] or cut:CUT[:SWEEPS[:RELAX]], \
+             optionally after thermal:T: (SWEEPS a number ≥ 0, RELAX the fraction of aging steps \
+             without slip, AGE the scale of the aged threshold law and CUT its lower cut, in \
+             units of λ, T thermal sweeps before the aging)",
+            if with_pa { "pa, " } else { "" }
+        )
+    }
+
+    /// The short form `FromStr` reads back, when there is one (a glass aged without the
+    /// zero-mean shift has none, nor one whose law is both rescaled and cut).
     pub fn label(&self) -> Option<String> {
         match *self {
             Preparation::Fresh => Some("fresh".into()),
@@ -310,8 +296,150 @@ impl Preparation {
 /// The default preset's preparation (docs/model.md §13).
 impl Default for Preparation {
     fn default() -> Self {
-        super::preset::Preset::default().preparation()
+        Preparation::PAPER
     }
+}
+
+/// Its short form; a glass that has none (aged without the zero-mean shift, or with a law both
+/// rescaled and cut) is written with every knob.
+impl fmt::Display for Preparation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.label(), *self) {
+            (Some(l), _) => f.write_str(&l),
+            (
+                None,
+                Preparation::Aged {
+                    sweeps,
+                    zero_mean,
+                    relax,
+                    law,
+                    cut,
+                    thermal,
+                },
+            ) => write!(
+                f,
+                "aged (sweeps {sweeps}, relax {relax}, law {law}, cut {cut}, thermal {thermal}, \
+                 zero-mean shift {})",
+                if zero_mean { "on" } else { "off" }
+            ),
+            (None, Preparation::Fresh) => f.write_str("fresh"),
+        }
+    }
+}
+
+/// A field of a preparation's form that is not a number.
+fn not_a_number(given: &str, what: &str, field: &str, range: &str) -> WordError {
+    WordError {
+        given: given.to_string(),
+        problem: format!("{what} `{field}` must be a number {range}"),
+        words: &[],
+    }
+}
+
+/// The words a preparation starts with, to suggest the nearest one.
+const WORDS: &[&str] = &["fresh", "aged", "law", "cut", "thermal"];
+
+impl FromStr for Preparation {
+    type Err = WordError;
+    fn from_str(s: &str) -> Result<Preparation, WordError> {
+        let t = s.trim();
+        let number = |field: &str, what: &str, range: &str| -> Result<f64, WordError> {
+            field
+                .parse()
+                .map_err(|_| not_a_number(t, what, field, range))
+        };
+        if let Some(rest) = t.strip_prefix("thermal:") {
+            let (sweeps, inner) = rest.split_once(':').unwrap_or((rest, ""));
+            let sweeps = number(sweeps, "the number of thermal sweeps", "from 0 to 1000")?;
+            return inner.parse::<Preparation>().map(|p| p.with_thermal(sweeps));
+        }
+        if t == "fresh" {
+            return Ok(Preparation::Fresh);
+        }
+        if let Some(rest) = t.strip_prefix("aged:") {
+            let f: Vec<&str> = rest.split(':').collect();
+            if f.len() > 2 {
+                return Err(WordError {
+                    given: t.to_string(),
+                    problem: "expected aged:SWEEPS or aged:SWEEPS:RELAX (e.g. aged:1.5:0.5)".into(),
+                    words: &[],
+                });
+            }
+            let sweeps = number(f[0], "the number of sweeps", "from 0 to 1000")?;
+            let relax = match f.get(1) {
+                Some(r) => number(r, "the fraction of aging steps without slip", "from 0 to 1")?,
+                None => 0.0,
+            };
+            return Ok(Preparation::aged(sweeps, relax));
+        }
+        // law:AGE and cut:CUT share their optional fields.
+        for (word, is_cut) in [("law", false), ("cut", true)] {
+            let Some(rest) = t.strip_prefix(word).and_then(|r| r.strip_prefix(':')) else {
+                continue;
+            };
+            let f: Vec<&str> = rest.split(':').collect();
+            let (knob, what, range) = if is_cut {
+                ("CUT", "the lower cut of the threshold law", "from 0 to 5")
+            } else {
+                ("AGE", "the age of the threshold law", "from 0.1 to 10")
+            };
+            if f.len() > 3 {
+                return Err(WordError {
+                    given: t.to_string(),
+                    problem: format!(
+                        "expected {word}:{knob}, {word}:{knob}:SWEEPS or {word}:{knob}:SWEEPS:RELAX \
+                         (e.g. {word}:{}:1.5)",
+                        if is_cut { "0.6" } else { "1.2" }
+                    ),
+                    words: &[],
+                });
+            }
+            let value = number(f[0], what, range)?;
+            let sweeps = match f.get(1) {
+                Some(v) => number(v, "the number of sweeps", "from 0 to 1000")?,
+                None => 0.0,
+            };
+            let relax = match f.get(2) {
+                Some(r) => number(r, "the fraction of aging steps without slip", "from 0 to 1")?,
+                None => 0.0,
+            };
+            let (law, cut) = if is_cut { (1.0, value) } else { (value, 0.0) };
+            return Ok(Preparation::Aged {
+                sweeps,
+                zero_mean: true,
+                relax,
+                law,
+                cut,
+                thermal: 0.0,
+            });
+        }
+        Err(WordError::unknown(t, &Preparation::forms(false), WORDS))
+    }
+}
+
+impl Words for Preparation {
+    const CHOICES: &'static [Choice] = &[
+        Choice {
+            word: "fresh",
+            means: "stress free, the raw Weibull thresholds",
+        },
+        Choice {
+            word: "aged:SWEEPS[:RELAX]",
+            means: "SWEEPS aging sweeps, a fraction RELAX of the steps without slip",
+        },
+        Choice {
+            word: "law:AGE[:SWEEPS[:RELAX]]",
+            means: "thresholds of an aged law (Weibull scale AGE·λ), then aging",
+        },
+        Choice {
+            word: "cut:CUT[:SWEEPS[:RELAX]]",
+            means: "thresholds of the law cut below CUT·λ (no weak tail), then aging",
+        },
+        Choice {
+            word: "thermal:T:PREP",
+            means: "T randomizing sweeps before the preparation PREP",
+        },
+    ];
 }
 
 /// What preparation produced, for reports.
@@ -590,7 +718,11 @@ mod tests {
             Preparation::parse("aged:1.2"),
             Some(Preparation::POORLY_AGED)
         );
-        assert_eq!(Preparation::parse("pa"), Some(Preparation::default()));
+        assert_eq!(
+            Preparation::parse("pa"),
+            None,
+            "pa is the preset's glass: PrepChoice"
+        );
         for bad in [
             "aged:",
             "aged:1.5:",

@@ -70,6 +70,9 @@ pub struct Options {
     pub out_dir: PathBuf,
     /// Step of `[`/`]` on ε_T.
     pub amplitude_step: f64,
+    /// The preset in force (`[defaults] preset` of the settings): `pa` in the preparation
+    /// prompt is its glass.
+    pub preset: crate::model::Preset,
 }
 
 impl Default for Options {
@@ -78,6 +81,7 @@ impl Default for Options {
             mouse: true,
             out_dir: PathBuf::from("."),
             amplitude_step: 0.005,
+            preset: crate::model::Preset::default(),
         }
     }
 }
@@ -469,7 +473,7 @@ impl App {
     fn submit(&mut self) {
         let Some(p) = self.input.prompt() else { return };
         let points = self.session.protocol().readout_points;
-        let r = prompt::parse(p.kind, &p.text, points).and_then(|req| {
+        let r = prompt::parse(p.kind, &p.text, points, self.opts.preset).and_then(|req| {
             if self.session.busy() || self.jobs.rebuild.is_some() {
                 return Err(InputError::Busy);
             }
@@ -502,7 +506,12 @@ fn say(s: String) -> Effect {
 /// What the open prompt's text would do on Enter (shown under it while typing).
 pub fn prompt_preview(app: &App) -> Result<Request, InputError> {
     match app.prompt() {
-        Some(p) => prompt::parse(p.kind, &p.text, app.session.protocol().readout_points),
+        Some(p) => prompt::parse(
+            p.kind,
+            &p.text,
+            app.session.protocol().readout_points,
+            app.opts.preset,
+        ),
         None => Err(InputError::NoPrompt),
     }
 }

@@ -2,7 +2,7 @@
 //! takes a number Rust's parser accepts (`4e-2`, `-0.03`, `.05`) or says, in the prompt, why not.
 
 use super::super::action::SampleChange;
-use crate::model::Preparation;
+use crate::model::{ModelSpec, Overrides, PrepChoice, Preset, Words};
 use crate::session::Step;
 
 /// The largest lattice side the explorer prepares (the engine takes up to 1024; beyond 256 a
@@ -100,12 +100,14 @@ pub enum InputError {
     /// Enter on an empty preparation prompt.
     #[error("type a preparation first (e.g. pa or aged:1.5:0.5)")]
     NoPreparation,
-    /// Not a preparation's spelling.
-    #[error(
-        "\"{0}\" is not a preparation: fresh, pa, aged:SWEEPS or aged:SWEEPS:RELAX \
-         (SWEEPS ≥ 0, RELAX from 0 to 1)"
-    )]
-    NotAPreparation(String),
+    /// Not a preparation in the model's words.
+    #[error("\"{text}\" is not a preparation: {problem}")]
+    NotAPreparation {
+        /// As typed.
+        text: String,
+        /// What is wrong: the field that is not a number, or the forms there are.
+        problem: String,
+    },
     /// A setting of the sample the model refuses.
     #[error(transparent)]
     Model(#[from] crate::model::ModelError),
@@ -180,7 +182,12 @@ pub fn whole(t: &str, what: &'static str, lo: u64, hi: u64) -> Result<u64, Input
 
 /// Turns a prompt's text into a request, or says what is wrong with it. `points` is the current
 /// number of read-out points (kept when only ε_R is typed).
-pub fn parse(kind: PromptKind, text: &str, points: u32) -> Result<Request, InputError> {
+pub fn parse(
+    kind: PromptKind,
+    text: &str,
+    points: u32,
+    preset: Preset,
+) -> Result<Request, InputError> {
     match kind {
         PromptKind::Jump => whole(text, "a cycle number", 0, u64::MAX >> 11).map(Request::Jump),
         PromptKind::Amplitude => {
@@ -223,9 +230,24 @@ pub fn parse(kind: PromptKind, text: &str, points: u32) -> Result<Request, Input
             if t.is_empty() {
                 return Err(InputError::NoPreparation);
             }
-            let p =
-                Preparation::parse(t).ok_or_else(|| InputError::NotAPreparation(t.to_string()))?;
-            p.validate()?;
+            let choice: PrepChoice =
+                t.parse()
+                    .map_err(|e: crate::model::WordError| InputError::NotAPreparation {
+                        text: t.to_string(),
+                        problem: if e.words.is_empty() {
+                            e.problem
+                        } else {
+                            let forms: Vec<&str> =
+                                PrepChoice::CHOICES.iter().map(|c| c.word).collect();
+                            forms.join(", ")
+                        },
+                    })?;
+            // `pa` is the glass of the preset in force: [defaults] preset of the settings.
+            let overrides = Overrides {
+                preparation: Some(choice),
+                ..Overrides::default()
+            };
+            let p = ModelSpec::resolve(preset, &overrides)?.preparation;
             Ok(Request::Sample(SampleChange::Preparation(p)))
         }
     }
@@ -234,10 +256,11 @@ pub fn parse(kind: PromptKind, text: &str, points: u32) -> Result<Request, Input
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::Preparation;
 
     #[test]
     fn numbers_as_rust_parses_them() {
-        let amp = |t| parse(PromptKind::Amplitude, t, 16);
+        let amp = |t| parse(PromptKind::Amplitude, t, 16, Preset::default());
         assert_eq!(amp("4e-2"), Ok(Request::Sim(Step::SetAmplitude(0.04))));
         assert_eq!(amp(".05"), Ok(Request::Sim(Step::SetAmplitude(0.05))));
         assert_eq!(amp(" 0.03 "), Ok(Request::Sim(Step::SetAmplitude(0.03))));
@@ -250,49 +273,52 @@ mod tests {
         );
         assert!(amp("inf").unwrap_err().to_string().contains("finite"));
         assert!(amp("").unwrap_err().to_string().contains("type a number"));
-        assert_eq!(parse(PromptKind::Jump, "1e3", 16), Ok(Request::Jump(1000)));
+        assert_eq!(
+            parse(PromptKind::Jump, "1e3", 16, Preset::default()),
+            Ok(Request::Jump(1000))
+        );
         assert!(
-            parse(PromptKind::Jump, "-1", 16)
+            parse(PromptKind::Jump, "-1", 16, Preset::default())
                 .unwrap_err()
                 .to_string()
                 .contains("from 0")
         );
         assert!(
-            parse(PromptKind::Jump, "2.5", 16)
+            parse(PromptKind::Jump, "2.5", 16, Preset::default())
                 .unwrap_err()
                 .to_string()
                 .contains("whole")
         );
         assert_eq!(
-            parse(PromptKind::Readout, "0.06", 16),
+            parse(PromptKind::Readout, "0.06", 16, Preset::default()),
             Ok(Request::Sim(Step::SetReadout {
                 max: 0.06,
                 points: 16
             }))
         );
         assert_eq!(
-            parse(PromptKind::Readout, "6e-2 5", 16),
+            parse(PromptKind::Readout, "6e-2 5", 16, Preset::default()),
             Ok(Request::Sim(Step::SetReadout {
                 max: 0.06,
                 points: 5
             }))
         );
         assert!(
-            parse(PromptKind::Readout, "0.06 5 7", 16)
+            parse(PromptKind::Readout, "0.06 5 7", 16, Preset::default())
                 .unwrap_err()
                 .to_string()
                 .contains("two numbers")
         );
         assert_eq!(
-            parse(PromptKind::Budget, "2000", 16),
+            parse(PromptKind::Budget, "2000", 16, Preset::default()),
             Ok(Request::Sim(Step::SetMaxCycles(2000)))
         );
-        assert!(parse(PromptKind::Budget, "0", 16).is_err());
+        assert!(parse(PromptKind::Budget, "0", 16, Preset::default()).is_err());
     }
 
     #[test]
     fn sample_prompts_refuse_what_is_not_a_sample() {
-        let p = |k, t| parse(k, t, 16);
+        let p = |k, t| parse(k, t, 16, Preset::default());
         assert_eq!(
             p(PromptKind::Seed, "18446744073709551615"),
             Ok(Request::Sample(SampleChange::Seed(u64::MAX)))
@@ -347,6 +373,20 @@ mod tests {
             Ok(Request::Sample(SampleChange::Preparation(
                 crate::model::Preset::default().preparation()
             )))
+        );
+        // With the physical preset in the settings, pa is its glass (1.2 sweeps), not the
+        // paper preset's: the prompt reads pa as the command line and the settings do.
+        assert_eq!(
+            parse(PromptKind::Preparation, "pa", 16, Preset::Physical),
+            Ok(Request::Sample(SampleChange::Preparation(
+                Preparation::POORLY_AGED
+            )))
+        );
+        assert!(
+            p(PromptKind::Preparation, "aged:x")
+                .unwrap_err()
+                .to_string()
+                .contains("the number of sweeps `x` must be a number"),
         );
         assert!(matches!(
             p(PromptKind::Preparation, "aged:1.5:0.5"),
