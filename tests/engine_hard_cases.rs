@@ -170,3 +170,32 @@ fn invalid_parameters_are_refused_before_any_work() {
         ));
     }
 }
+
+#[test]
+fn a_self_term_above_two_loops_and_is_refused_before_a_run() {
+    // `sin` with the paper preset's strength: η|G(0,0)| ≈ 2.09 at 16 × 16, so a slipping cell
+    // whose increment is drawn near its largest value is unstable the other way at once, and
+    // its back-slip closes a loop. The engine runs such a kernel into the loop it reports;
+    // every entry point refuses it first (ModelParams::runnable).
+    let p = params(|p| p.kernel.discretization = Discretization::Sin);
+    assert!(matches!(p.runnable(), Err(ModelError::SelfTerm { .. })));
+    let mut looped = 0;
+    for seed in 0..30 {
+        let (mut lat, _) = build(p, seed, Preparation::default()).unwrap();
+        match cycle(&mut lat, 0.05, 100) {
+            Err(ModelError::AvalancheLoop { .. } | ModelError::AvalancheCap { .. }) => looped += 1,
+            other => panic!("seed {seed}: {other:?}"),
+        }
+    }
+    assert_eq!(looped, 30);
+    // Just below the strength the refusal names, the same glasses train.
+    let ok = params(|p| {
+        p.kernel.discretization = Discretization::Sin;
+        p.kernel.strength = Strength::Factor(1.55);
+    });
+    ok.runnable().unwrap();
+    for seed in 0..5 {
+        let (mut lat, _) = build(ok, seed, Preparation::default()).unwrap();
+        cycle(&mut lat, 0.05, 100).unwrap();
+    }
+}

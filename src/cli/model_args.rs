@@ -166,7 +166,7 @@ impl ModelArgs {
     }
 
     /// The model: the preset with the flags on top ([`ModelSpec::resolve`]), every value
-    /// checked.
+    /// checked, and a kernel the engine can run.
     pub fn spec(&self) -> Result<ModelSpec, CliError> {
         if !(4..=MAX_SIZE as i64).contains(&self.size) {
             return Err(invalid(
@@ -383,6 +383,26 @@ mod tests {
             .unwrap();
             assert_eq!(p.rule.to_string(), rule.word);
         }
+    }
+
+    #[test]
+    fn a_kernel_the_engine_cannot_run_is_refused() {
+        let m = msg(ModelArgs {
+            discretization: Some("sin".into()),
+            ..ModelArgs::default()
+        }
+        .params());
+        assert!(
+            m.contains("self term") && m.contains("at most 1.577"),
+            "{m}"
+        );
+        ModelArgs {
+            discretization: Some("sin".into()),
+            preset: Some("physical".into()),
+            ..ModelArgs::default()
+        }
+        .params()
+        .unwrap();
     }
 
     #[test]

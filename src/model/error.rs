@@ -59,6 +59,15 @@ pub enum ModelError {
     },
     /// An operation that needs a stable configuration was called mid-avalanche.
     Unstable,
+    /// A kernel too strong for its self term: c = η·|G(0,0)|/2 > 1, so a slipping cell can slip
+    /// straight back and its avalanche never ends (docs/model.md §2.3). Refused before a run.
+    SelfTerm {
+        /// η·|G(0,0)|, above 2.
+        self_term: f64,
+        /// The largest kernel-strength factor that runs with this lattice, discretization,
+        /// bulk modulus and η (≤ 0: none, η itself is too large).
+        max_strength: f64,
+    },
 }
 
 impl fmt::Display for ModelError {
@@ -115,6 +124,28 @@ impl fmt::Display for ModelError {
                 f,
                 "the configuration is mid-avalanche; relax it before driving the strain"
             ),
+            ModelError::SelfTerm {
+                self_term,
+                max_strength,
+            } => {
+                write!(
+                    f,
+                    "the kernel's self term η·|G(0,0)| = {self_term:.2} is above 2, so a slipping \
+                     cell can slip straight back and its avalanche never ends (docs/model.md \
+                     §2.3); "
+                )?;
+                if *max_strength > 0.0 {
+                    // Rounded down, so that the strength named runs.
+                    let a = (max_strength * 1000.0).floor() / 1000.0;
+                    write!(
+                        f,
+                        "with this lattice, discretization, bulk modulus and η the kernel \
+                         strength can be at most {a}: lower it, or lower η"
+                    )
+                } else {
+                    write!(f, "lower η")
+                }
+            }
         }
     }
 }

@@ -213,21 +213,57 @@ pub struct Kernel {
     table32: Vec<f32>,
 }
 
-impl Kernel {
-    /// Computes the propagator of an N×N bi-periodic lattice (N ≥ 2).
-    pub fn new(n: usize, p: &KernelParams) -> Kernel {
+/// The pieces of the propagator's spectrum: μ*, the unit-strength symbol at every q, its sum
+/// over q ≠ 0 times μ* (which the full-release normalization needs) and the strength factor a.
+struct Symbol {
+    mu_star: f64,
+    shape: Vec<f64>,
+    sum: f64,
+    factor: f64,
+}
+
+impl Symbol {
+    fn of(n: usize, p: &KernelParams) -> Symbol {
         let mu_star = match p.bulk {
             Bulk::Incompressible => 1.0,
             Bulk::Ratio(k) => k / (k + 1.0),
         };
         let shape = shape_table(n, p.discretization);
         // Σ_{q≠0} of the unit-strength symbol, needed by the full-release normalization.
-        let s: f64 = shape.iter().sum::<f64>() * mu_star;
+        let sum: f64 = shape.iter().sum::<f64>() * mu_star;
         let factor = match p.strength {
             Strength::Physical => 1.0,
             Strength::Factor(a) => a,
-            Strength::FullRelease => (2.0 - 2.0 * (n * n) as f64) / s,
+            Strength::FullRelease => (2.0 - 2.0 * (n * n) as f64) / sum,
         };
+        Symbol {
+            mu_star,
+            shape,
+            sum,
+            factor,
+        }
+    }
+}
+
+impl KernelParams {
+    /// The self term G(0,0) of the exact N×N propagator (μ = 1): the mean of its spectrum,
+    /// (−2 + a·Σ_{q≠0} Ĝ₁(q))/N², without building the table. A slipping cell's own stress
+    /// drops by |G(0,0)| times its plastic strain (docs/model.md §2.3).
+    pub fn self_term(&self, n: usize) -> f64 {
+        let s = Symbol::of(n, self);
+        (-2.0 + s.factor * s.sum) / (n * n) as f64
+    }
+}
+
+impl Kernel {
+    /// Computes the propagator of an N×N bi-periodic lattice (N ≥ 2).
+    pub fn new(n: usize, p: &KernelParams) -> Kernel {
+        let Symbol {
+            mu_star,
+            shape,
+            factor,
+            ..
+        } = Symbol::of(n, p);
         let mut spec: Vec<Complex64> = shape
             .iter()
             .map(|&v| Complex64::new(factor * mu_star * v, 0.0))
@@ -539,5 +575,30 @@ mod tests {
         );
         let q0 = -2.0 / 256.0;
         assert!((k.self_term() - (q0 + 1.5 * (base.self_term() - q0))).abs() < 1e-12);
+    }
+
+    /// The self term read off the spectrum, without a table, is the table's G(0,0).
+    #[test]
+    fn self_term_without_a_table_is_the_tables() {
+        for n in [4, 5, 16, 33] {
+            for discretization in [Discretization::Cont, Discretization::Sin] {
+                for strength in [
+                    Strength::Physical,
+                    Strength::FullRelease,
+                    Strength::Factor(1.65),
+                ] {
+                    for bulk in [Bulk::Incompressible, Bulk::Ratio(3.0)] {
+                        let p = KernelParams {
+                            discretization,
+                            strength,
+                            bulk,
+                            ..KernelParams::default()
+                        };
+                        let (a, b) = (p.self_term(n), Kernel::new(n, &p).self_term());
+                        assert!((a - b).abs() < 1e-12, "N={n} {p:?}: {a} vs {b}");
+                    }
+                }
+            }
+        }
     }
 }

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::ModelError;
 use super::fixed::Scale;
-use super::kernel::KernelParams;
+use super::kernel::{KernelParams, Strength};
 use super::words::{Choice, WordError, Words, word_of};
 
 /// How an avalanche at fixed strain is relaxed (docs/model.md §6.2, our choice).
@@ -167,6 +167,32 @@ impl ModelParams {
             );
         }
         Ok(())
+    }
+
+    /// [`ModelParams::validate`], and a kernel the engine can run: c = η·|G(0,0)|/2 ≤ 1
+    /// (docs/model.md §2.3). Beyond it a slipping cell can slip straight back off its own
+    /// redistribution and the avalanche never ends, as every run of `sin` with the `paper`
+    /// strength did. Every entry point (command line, settings, scenario and state files, the
+    /// explorer) checks this before anything runs; the engine itself accepts such kernels, so
+    /// that its tests can drive it into the loops it reports.
+    pub fn runnable(&self) -> Result<(), ModelError> {
+        self.validate()?;
+        let g = self.kernel.self_term(self.size).abs();
+        // Full release at η = 1 is c = 1 exactly, up to rounding: it runs (the marginal case).
+        if self.eta * g <= 2.0 * (1.0 + 1e-9) {
+            return Ok(());
+        }
+        let n2 = self.cells() as f64;
+        let unit = KernelParams {
+            strength: Strength::Physical,
+            ..self.kernel
+        }
+        .self_term(self.size)
+        .abs();
+        Err(ModelError::SelfTerm {
+            self_term: self.eta * g,
+            max_strength: (2.0 / self.eta - 2.0 / n2) / (unit - 2.0 / n2),
+        })
     }
 
     /// Number of cells N².

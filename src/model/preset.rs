@@ -1,6 +1,6 @@
 //! Named model presets, and the one way a model named by a user becomes parameters:
 //! [`ModelSpec::resolve`] puts the choices a user made ([`Overrides`]) on top of a [`Preset`]
-//! and checks every value. The command line, the settings file and the
+//! and checks that the engine can run the result. The command line, the settings file and the
 //! explorer's prompts all go through it; it is the only place that reads `pa`, "the preset's
 //! poorly aged glass" (docs/model.md §13).
 //!
@@ -220,17 +220,19 @@ pub struct Overrides {
     pub preparation: Option<PrepChoice>,
 }
 
-/// A model: its parameters and the preparation of its glasses.
+/// A model the engine can run: its parameters and the preparation of its glasses.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModelSpec {
-    /// The parameters, valid.
+    /// The parameters, valid and runnable ([`ModelParams::runnable`]).
     pub params: ModelParams,
     /// The preparation, valid.
     pub preparation: Preparation,
 }
 
 impl ModelSpec {
-    /// `preset` with `overrides` on top: every value in range and the preparation valid. `pa`, or no preparation given, is `preset`'s preparation.
+    /// `preset` with `overrides` on top: every value in range, the preparation valid, and a
+    /// kernel the engine can run (refused otherwise with a message that says why and what to
+    /// change). `pa`, or no preparation given, is `preset`'s preparation.
     pub fn resolve(preset: Preset, overrides: &Overrides) -> Result<ModelSpec, ModelError> {
         let o = overrides;
         let base = preset.params(o.size.unwrap_or(ModelParams::default().size));
@@ -249,7 +251,7 @@ impl ModelSpec {
             branch_cap: o.branch_cap.unwrap_or(base.branch_cap),
             ..base
         };
-        params.validate()?;
+        params.runnable()?;
         let preparation = match o.preparation {
             None | Some(PrepChoice::Preset) => preset.preparation(),
             Some(PrepChoice::Given(p)) => p,
@@ -293,7 +295,7 @@ mod tests {
     #[test]
     fn presets_are_valid_and_distinct() {
         for p in Preset::ALL {
-            p.params(16).validate().unwrap();
+            p.params(16).runnable().unwrap();
             p.preparation().validate().unwrap();
             assert_eq!(Preset::matching(&p.params(16), &p.preparation()), Some(p));
         }
@@ -357,5 +359,43 @@ mod tests {
                 ..
             })
         ));
+    }
+
+    #[test]
+    fn a_kernel_that_cannot_run_is_refused_before_anything_runs() {
+        // The paper preset's strength with the `sin` discretization: η|G(0,0)| ≈ 2.09 > 2.
+        let sin = Overrides {
+            discretization: Some(Discretization::Sin),
+            ..Overrides::default()
+        };
+        let e = ModelSpec::resolve(Preset::Paper, &sin).unwrap_err();
+        let ModelError::SelfTerm { max_strength, .. } = e else {
+            panic!("{e:?}");
+        };
+        assert!((max_strength - 1.5774).abs() < 1e-3, "{max_strength}");
+        let m = e.to_string();
+        assert!(m.contains("2.09") && m.contains("1.577"), "{m}");
+        // Below that strength it runs, and so does the physical preset with `sin`.
+        let ok = Overrides {
+            strength: Some(Strength::Factor(1.55)),
+            ..sin
+        };
+        ModelSpec::resolve(Preset::Paper, &ok).unwrap();
+        ModelSpec::resolve(Preset::Physical, &sin).unwrap();
+        // Full release is the marginal case, c = 1 exactly: allowed at η = 1, not above.
+        let full = Overrides {
+            strength: Some(Strength::FullRelease),
+            ..Overrides::default()
+        };
+        ModelSpec::resolve(Preset::Paper, &full).unwrap();
+        let e = ModelSpec::resolve(
+            Preset::Paper,
+            &Overrides {
+                eta: Some(1.2),
+                ..full
+            },
+        )
+        .unwrap_err();
+        assert!(matches!(e, ModelError::SelfTerm { .. }), "{e:?}");
     }
 }

@@ -305,7 +305,7 @@ impl Scenario {
         if sc.format_version != FORMAT_VERSION {
             return Err(at(Problem::Version(sc.format_version)));
         }
-        sc.params.validate().map_err(|e| at(Problem::Params(e)))?;
+        sc.params.runnable().map_err(|e| at(Problem::Params(e)))?;
         sc.preparation
             .validate()
             .map_err(|e| at(Problem::Preparation(e)))?;

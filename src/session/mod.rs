@@ -119,7 +119,7 @@ pub struct Session {
 impl Session {
     /// Prepares the glass and an empty history.
     pub fn new(setup: Setup) -> Result<Session, SessionError> {
-        setup.params.validate()?;
+        setup.params.runnable()?;
         setup.preparation.validate()?;
         setup.protocol.validate("protocol.", setup.params.scale())?;
         let phys = Physics::new(setup.params)?;

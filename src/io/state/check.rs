@@ -216,7 +216,7 @@ const MAX_BRANCHES_PER_CELL: i64 = 1 << 24;
 /// Schema checks that need no lattice: parameter ranges, array lengths, value ranges and the
 /// agreement of every float with its exact integer.
 pub fn validate(st: &StateFile) -> Result<(), StateError> {
-    st.params.validate().map_err(StateError::Params)?;
+    st.params.runnable().map_err(StateError::Params)?;
     st.preparation.validate().map_err(StateError::Preparation)?;
     if st.units != Units::CURRENT {
         return Err(StateError::Units {

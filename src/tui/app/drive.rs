@@ -135,7 +135,7 @@ impl App {
         setup.protocol = *self.session.protocol();
         setup
             .params
-            .validate()
+            .runnable()
             .and_then(|()| setup.preparation.validate())?;
         self.play.stop();
         self.status = format!("preparing {}…", c.label());

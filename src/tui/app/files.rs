@@ -35,7 +35,7 @@ impl App {
         let setup = scenario.setup();
         let checked = setup
             .params
-            .validate()
+            .runnable()
             .and_then(|()| setup.preparation.validate())
             .map_err(SessionError::from)
             .and_then(|()| {
