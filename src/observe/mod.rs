@@ -58,7 +58,7 @@ impl BranchMeans {
 }
 
 /// The fractions of the cells of one state whose plastic strengths lie below a level x (the
-/// paper's gap at T: P(x⁻[T] < x_T) with x_T = 2ε_T, Fig. 4E and the section on return-point
+/// paper's gap at T: P(x⁻\[T\] < x_T) with x_T = 2ε_T, Fig. 4E and the section on return-point
 /// memory), per glass so that an ensemble can give them an error.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct WeakSites {
@@ -195,10 +195,9 @@ impl Histogram {
         }
         let full = (pos.floor() as usize).min(self.counts.len());
         acc += self.counts[..full].iter().sum::<u64>() as f64;
+        // Values above the range lie beyond every x the bins cover: none of them counts.
         if full < self.counts.len() {
             acc += self.counts[full] as f64 * (pos - full as f64);
-        } else {
-            acc += self.above as f64 * 0.0;
         }
         acc / t as f64
     }
