@@ -787,12 +787,13 @@ impl Lattice {
 
 /// Exact access for saving and restoring a state (the fixed-point integers behind the floats).
 impl Lattice {
-    /// Local stress σ_i at the current strain, in engine stress units.
+    /// Local stress σ_i at the current strain, in engine stress units: [`Lattice::stress`]
+    /// before the conversion, the cutoff's far-field shift included.
     pub fn stress_fixed(&self, i: usize) -> i64 {
         self.branch(i)
             .sp
             .wrapping_sub(self.a(i))
-            .wrapping_add(self.e)
+            .wrapping_add(self.uniform_stress())
     }
 
     /// The frozen residual stress s⁰ of the prepared glass, in engine stress units.
@@ -847,5 +848,20 @@ mod tests {
         lat.drive_to(-0.3, &mut NoObserver).unwrap();
         assert!(lat.lead.iter().all(|l| l.unsigned_abs() < 1 << 30));
         assert!(lat.recompute().unwrap());
+    }
+
+    /// With a cutoff kernel the uniform far-field shift is part of every local stress, in engine
+    /// units as in floats.
+    #[test]
+    fn the_exact_stress_includes_the_cutoff_shift() {
+        let mut p = ModelParams::with_size(32);
+        p.kernel.cutoff = Some(4.0);
+        let (mut lat, _) = build(p, 3, Preparation::POORLY_AGED).unwrap();
+        lat.drive_to(0.02, &mut NoObserver).unwrap();
+        assert_ne!(lat.shift, 0, "a cutoff this short shifts the far field");
+        let sc = lat.scale();
+        for i in 0..lat.cells() {
+            assert_eq!(sc.stress_of(lat.stress_fixed(i)), lat.stress(i), "cell {i}");
+        }
     }
 }
