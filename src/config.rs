@@ -63,7 +63,7 @@ pub struct Defaults {
     pub preset: Option<String>,
     /// "pa" (the preset's poorly aged glass, the default), "fresh", "aged:SWEEPS" or
     /// "aged:SWEEPS:RELAX" (RELAX: the fraction of aging steps without slip), "law:AGE",
-    /// "law:AGE:SWEEPS[:RELAX]" (an aged threshold law), "cut:CUT[:SWEEPS[:RELAX]]" (the law cut
+    /// "law:AGE:SWEEPS\[:RELAX\]" (an aged threshold law), "cut:CUT\[:SWEEPS\[:RELAX\]\]" (the law cut
     /// below CUT·λ), each optionally after "thermal:T:"
     /// (docs/model.md §5).
     pub preparation: Option<String>,

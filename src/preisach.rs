@@ -1,10 +1,10 @@
 //! The paper's Preisach-like prediction of read-out distances from the distribution of forward
-//! plastic strengths x⁺[T] at the trained state (Eqs. for d_st^out, d_st^in), with x_R = 2ε_R and
+//! plastic strengths x⁺\[T\] at the trained state (Eqs. for d_st^out, d_st^in), with x_R = 2ε_R and
 //! x_T = 2ε_T (strains map to stresses with 2μ, μ = 1):
 //!
-//! * out of phase: d_out = P(x⁺[T] ≤ x_R);
-//! * in phase, ε_R ≤ ε_T: d_in = P(x⁺[T] ≤ x_R) · P(x_R < x⁺[T] ≤ x_T | x⁺[T] ≤ x_T);
-//! * in phase, ε_R > ε_T: d_in = P(x_T < x⁺[T] ≤ x_R).
+//! * out of phase: d_out = P(x⁺\[T\] ≤ x_R);
+//! * in phase, ε_R ≤ ε_T: d_in = P(x⁺\[T\] ≤ x_R) · P(x_R < x⁺\[T\] ≤ x_T | x⁺\[T\] ≤ x_T);
+//! * in phase, ε_R > ε_T: d_in = P(x_T < x⁺\[T\] ≤ x_R).
 
 use serde::{Deserialize, Serialize};
 
@@ -12,7 +12,7 @@ use crate::model::Lattice;
 use crate::observe::Histogram;
 use crate::protocol::Phase;
 
-/// A predictor built on the cumulative distribution of x⁺[T].
+/// A predictor built on the cumulative distribution of x⁺\[T\].
 #[derive(Debug, Clone)]
 pub struct Preisach<'a> {
     xplus: &'a Histogram,
@@ -20,7 +20,7 @@ pub struct Preisach<'a> {
 }
 
 impl<'a> Preisach<'a> {
-    /// The predictor for training amplitude `eps_t`, from the (pooled) histogram of x⁺[T].
+    /// The predictor for training amplitude `eps_t`, from the (pooled) histogram of x⁺\[T\].
     pub fn new(xplus: &'a Histogram, eps_t: f64) -> Self {
         Preisach { xplus, eps_t }
     }
@@ -49,7 +49,7 @@ impl<'a> Preisach<'a> {
 
 /// The prediction for one sample: read-outs of `state` at each of `eps_r` whose first drive is
 /// `first` (+ or −), trained at `eps_t`. `forward` is the direction the training drove first
-/// from `state`: + at T, − at T′ (the mid-cycle zero after the + half). By the parity x±[T] ↔
+/// from `state`: + at T, − at T′ (the mid-cycle zero after the + half). By the parity x±\[T\] ↔
 /// x∓[T′] the predictor then uses the strengths in the forward direction (x⁺ at T, x⁻ at T′)
 /// and calls a read-out in phase when its first drive is forward.
 pub fn predict_state(

@@ -51,7 +51,7 @@ pub enum Variant {
     Realizations(usize),
     /// A lower cycle cap.
     Cycles(usize),
-    /// The Preisach predictor from x⁺[T] in place of read-out runs.
+    /// The Preisach predictor from x⁺\[T\] in place of read-out runs.
     Preisach,
 }
 

@@ -149,8 +149,8 @@ pub struct ReadoutMinimum {
 /// The memory minimum of the mean of read-out curves `curves` (one row per glass, each sampled at
 /// the increasing amplitudes `x`), or None when it has none.
 ///
-/// Every local minimum i of the mean curve d (d[i] ≤ d[i − 1] and d[i] < d[i + 1]) gets a depth
-/// below the chord of its neighbours h grid steps away, ½(d[i − h] + d[i + h]) − d[i], for h = 1
+/// Every local minimum i of the mean curve d (d\[i\] ≤ d\[i − 1\] and d\[i\] < d\[i + 1\]) gets a depth
+/// below the chord of its neighbours h grid steps away, ½(d\[i − h\] + d\[i + h\]) − d\[i\], for h = 1
 /// and 2, and the standard error of that depth over the glasses (computed per glass, so the
 /// correlation of one glass's points is kept). Its significance is the larger of depth / error
 /// over the two stencils (the deeper on a tie), and that stencil's depth is its depth. A dip is a memory minimum when it

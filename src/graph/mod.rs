@@ -4,7 +4,7 @@
 //! transition. [`Graph::build`] explores them breadth first, [`Explorer`] on demand (a protocol
 //! walk first, then breadth first); [`scc`] finds the strongly connected
 //! components; [`analyse`] reads training cycles and return-point-memory tests off the graph and
-//! checks them against direct simulation; [`export`] writes DOT and JSON; [`preview`] shows what
+//! checks them against direct simulation; [`export`] writes DOT and JSON; [`preview`](mod@preview) shows what
 //! an avalanche would do without changing the state.
 
 pub mod analyse;

@@ -149,7 +149,7 @@ pub(crate) fn zobrist(cell: usize, ell: i32) -> u64 {
     mix64(((cell as u64) << 32) ^ (ell as u32 as u64))
 }
 
-/// The hash of a whole configuration: XOR over cells of [`zobrist`]. Equal configurations have
+/// The hash of a whole configuration: XOR over cells of `zobrist`. Equal configurations have
 /// equal hashes; the engine keeps it up to date in O(1) per slip.
 pub fn config_hash(ell: &[i32]) -> u64 {
     ell.iter()

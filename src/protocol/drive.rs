@@ -12,8 +12,8 @@
 //! avalanche is reported with the same error.
 //!
 //! Because a tick is small (one slip), a caller can stop after any tick and resume later: the
-//! explorer gives each frame a few milliseconds ([`Budget::Time`]), a replay an exact tick count
-//! ([`Budget::Ticks`]), a headless run no limit; a [`Meter`] spends the budget and also watches a
+//! explorer gives each frame a few milliseconds (`Budget::Time`), a replay an exact tick count
+//! (`Budget::Ticks`), a headless run no limit; a [`Meter`] spends the budget and also watches a
 //! stop flag (Ctrl-C), see [`super::budget`]. Where a run stops never changes what it computes.
 
 use super::budget::{Meter, Status};

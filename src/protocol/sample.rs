@@ -50,7 +50,7 @@ pub struct TrainSummary {
 /// Prepares sample `seed` of the model `params` with `prep`, trains it at amplitude `amp` for
 /// at most `max_cycles` cycles and summarizes it; `prep_label` is the preparation as its user
 /// wrote it (it is reported, not parsed). The amplitude is checked; the parameters and the
-/// preparation are validated by [`Physics::new`] and [`prepare`].
+/// preparation are validated by [`Physics::new`] and [`prepare`](fn@prepare).
 pub fn train_sample(
     params: ModelParams,
     seed: u64,

@@ -150,7 +150,7 @@ impl FigureRun {
         }
     }
 
-    /// Runs it ([`FigureRun::ensemble`]), then writes the figures, or the shard file of a
+    /// Runs it (`FigureRun::ensemble`), then writes the figures, or the shard file of a
     /// sharded run, and removes the journal. The files written are noted to `note`.
     pub fn run(
         &self,
@@ -182,7 +182,7 @@ impl FigureRun {
 
 /// A sweep over model variants (`qmep figure calibration`, `qmep figure scorecard`): each
 /// variant's ensemble runs in turn through its own journal, labelled `label`, in `out` (as
-/// [`FigureRun::ensemble`]: resumed, journaled, stopped at `stop`), announced first to
+/// `FigureRun::ensemble`: resumed, journaled, stopped at `stop`), announced first to
 /// `announce`; its outcome goes to `done`, which writes the sweep's files so far, and only then
 /// is its journal removed. So a long sweep leaves its finished variants behind, and a rerun
 /// resumes the one it stopped in.

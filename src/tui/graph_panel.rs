@@ -9,7 +9,7 @@
 //!
 //! Neither runs inside a draw or the event loop: the neighbourhood takes seconds at 128×128 (it
 //! explores thousands of states and trains a replica), so each runs on a helper thread on a copy
-//! of the lattice, started by [`refresh`] when the panel (or the what-if map) is on screen and the
+//! of the lattice, started by `refresh` when the panel (or the what-if map) is on screen and the
 //! state, ε_T or cursor changed while nothing runs; the panel says "computing…" meanwhile and
 //! keeps the last result, marked as old. The graph explorer has no stop flag, so Esc abandons a
 //! computation (its thread finishes and its answer is dropped) and at most one abandoned thread

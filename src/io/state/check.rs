@@ -7,7 +7,7 @@ use crate::io::diag::num;
 use crate::model::{ModelError, config_hash};
 
 /// Why the contents of a state file cannot be used: a schema check ([`validate`]) or the
-/// rebuilt lattice disagreeing with the file ([`restore`]).
+/// rebuilt lattice disagreeing with the file (`restore`).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StateError {
     /// Invalid model parameters.

@@ -489,7 +489,7 @@ pub fn sum(isa: Isa, v: &[i32]) -> i64 {
     }
 }
 
-/// The lowest index i where w[i] − lead[i] (wrapping, lane frame) equals `v`, which must occur:
+/// The lowest index i where w\[i\] − lead\[i\] (wrapping, lane frame) equals `v`, which must occur:
 /// where a pass left the trailing minimum unlocated (see [`Lazy`]) and someone needs its cell.
 /// Per ISA like the pass; every variant gives the lowest index.
 pub fn first_trail(isa: Isa, lead: &[i32], w: &[i32], v: i32) -> usize {

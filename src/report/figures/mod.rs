@@ -1,7 +1,7 @@
 //! The figures of the paper as data, one file per figure (as `cli/` has one per subcommand): for
 //! each, what an ensemble must measure, its default amplitudes, and how its panels (CSV + PNG) and
-//! `summary.json` are built from an [`Outcome`]. [`summary`] holds what every summary carries,
-//! [`readouts`] the read-out statistics and panels several figures share.
+//! `summary.json` are built from an [`Outcome`]. `summary` holds what every summary carries,
+//! `readouts` the read-out statistics and panels several figures share.
 //!
 //! Names follow the paper: fig2 (memory of the training amplitude: regimes, sequential and
 //! parallel read-outs, d_min, ε_R^min), fig3 (read-out variance), fig4 (polarization, threshold

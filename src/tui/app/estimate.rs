@@ -54,7 +54,7 @@ impl Speed {
 /// otherwise (or before any cycle) what plastic flow at `eps` forces: the plastic strain follows
 /// the applied strain, 4 ε a cycle, in increments of η λ Γ(1 + 1/κ) / 2 per slip of one cell (the
 /// mean of the model's U[0, η (σ⁺ + σ⁻)/2]) over N² cells, a fraction min(1, (ε/λ)^1.2) of it
-/// below yielding. That fraction is fitted to the same runs as [`DEFAULT_SECS_PER_TICK`]: the
+/// below yielding. That fraction is fitted to the same runs as `DEFAULT_SECS_PER_TICK`: the
 /// ticks of a cycle averaged over the first 200 (transient included) came within 10 % of it at
 /// ε_T = 0.03 and 0.06 and within 25 % at 0.5, from 16×16 to 128×128.
 pub fn ticks_per_cycle(s: &Session, eps: f64) -> f64 {

@@ -2,7 +2,7 @@
 //! measured on one ensemble, with the paper's value, ours with a 95 % interval, the pass rule
 //! written down before any variant was scored, and the verdict.
 //!
-//! Each claim is a statistic of a set of glasses ([`View`]), so the same code gives the point
+//! Each claim is a statistic of a set of glasses (`View`), so the same code gives the point
 //! value (all glasses) and its bootstrap interval (resamples of whole glasses, seeded by the
 //! master seed: deterministic at any thread count).
 
