@@ -110,10 +110,16 @@ impl Picker {
         }
     }
 
-    /// Moves the highlight by `d` lines (wrapping).
+    /// Moves the highlight by `d` lines: one line wraps around, a page (or Home, End) stops at
+    /// the first or the last entry.
     pub fn step(&mut self, d: i32) {
         let n = self.entries.len().max(1) as i64;
-        self.selected = (self.selected as i64 + d as i64).rem_euclid(n) as usize;
+        let to = self.selected as i64 + d as i64;
+        self.selected = if d.abs() == 1 {
+            to.rem_euclid(n)
+        } else {
+            to.clamp(0, n - 1)
+        } as usize;
     }
 }
 
@@ -139,5 +145,20 @@ mod tests {
             .unwrap();
         assert!(broken.scenario.is_err());
         assert!(broken.label().contains("cannot be opened"));
+    }
+
+    #[test]
+    fn a_line_wraps_and_end_and_home_stop_at_the_ends() {
+        let tmp = tempfile::tempdir().unwrap();
+        let mut p = Picker::new(tmp.path());
+        let last = p.entries.len() - 1;
+        p.step(-1);
+        assert_eq!(p.selected, last, "up from the first wraps to the last");
+        p.step(1);
+        assert_eq!(p.selected, 0);
+        p.step(10_000);
+        assert_eq!(p.selected, last, "End (it used to wrap to 10000 mod n)");
+        p.step(-10);
+        assert_eq!(p.selected, 0);
     }
 }
