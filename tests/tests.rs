@@ -33,6 +33,7 @@ mod protocol_effects;
 mod replay_divergence;
 mod replay_scenarios;
 mod train_parity;
+mod tui_author;
 mod tui_render;
 mod tui_tmux;
 mod tui_update;

@@ -422,3 +422,53 @@ fn in_tmux_q_asks_and_undo_gives_back_a_discarded_glass() {
     e.wait("PAUSED", 10);
     e.quit();
 }
+
+#[test]
+fn in_tmux_a_three_step_tour_is_written_saved_reopened_and_replayed() {
+    let Some(e) = Explorer::start("author", 80, 24, "") else {
+        return;
+    };
+    e.wait("PAUSED", 30);
+    e.keys(&["a", "a", "3"]);
+    e.wait("cycle 1", 20);
+    e.keys(&["W"]);
+    e.wait("writing a tour · 3 steps", 10);
+    // A caption before step 1 that watches the slips, one at the end; a title.
+    e.keys(&[
+        "Up",
+        "Up",
+        "Up",
+        "c",
+        "Two avalanches, then a cycle.",
+        "Enter",
+        "Watch slips.",
+    ]);
+    e.keys(&["Escape", "4"]);
+    let s = e.wait("watches slips", 10);
+    assert!(s.contains("4 ■ slips"), "{s}");
+    e.keys(&["Down", "Down", "Down", "c", "One cycle later.", "Escape"]);
+    e.keys(&["t", "Tmux tour", "Enter", "s"]);
+    let s = e.wait("saved the tour to", 30);
+    assert!(s.contains("3 steps, 2 captions"), "{s}");
+    // It opens from the picker as a tour, with its first caption and what it watches.
+    e.keys(&["Escape", "O"]);
+    e.wait("tmux-tour.tour.ron", 10);
+    e.keys(&["End", "Enter"]);
+    let s = e.wait("Two avalanches, then a cycle.", 30);
+    assert!(s.contains("tour step 0/3"), "{s}");
+    assert!(s.contains("slips"), "{s}");
+    e.keys(&["n", "n", "n"]);
+    e.wait("One cycle later.", 20);
+    e.quit();
+    let file = e.dir.path().join("tmux-tour.tour.ron");
+    let out = Command::new(env!("CARGO_BIN_EXE_qmep"))
+        .args(["replay".as_ref(), file.as_os_str()])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

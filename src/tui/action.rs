@@ -55,6 +55,39 @@ pub enum Typed {
     Other,
 }
 
+/// A key of the tour editor (`W`; see [`super::app::Author`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AuthorKey {
+    /// Open the editor on the tour or the session (`W`).
+    Open,
+    /// The position one step up.
+    Up,
+    /// The position one step down.
+    Down,
+    /// Write or edit the caption at the position.
+    Caption,
+    /// Set the title.
+    Title,
+    /// Set the description.
+    Description,
+    /// Whether the caption at the position pauses the tour.
+    Pause,
+    /// Watch (or stop watching) this quantity of [`crate::scenario::Watch::ALL`].
+    Watch(u8),
+    /// Delete the step after the position.
+    DeleteStep,
+    /// Move the step after the position one up.
+    MoveUp,
+    /// Move it one down.
+    MoveDown,
+    /// Take back the last edit of the draft.
+    Undo,
+    /// Replace the draft's steps by the session's (title, description, captions kept).
+    Retake,
+    /// Save the draft as a tour file.
+    Save,
+}
+
 /// An explorer command.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Action {
@@ -153,6 +186,8 @@ pub enum Action {
     Redo,
     /// A mouse click at a terminal position.
     Click(u16, u16),
-    /// A key typed into the open prompt.
+    /// A key typed into the open prompt (or the tour editor's text).
     Type(Typed),
+    /// A key of the tour editor.
+    Author(AuthorKey),
 }

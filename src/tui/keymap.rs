@@ -3,7 +3,7 @@
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
-use super::action::{Action, Typed};
+use super::action::{Action, AuthorKey, Typed};
 use crate::session::Step;
 
 /// A key name that is not a key.
@@ -64,6 +64,10 @@ pub enum Context {
     Help,
     /// The scenario picker is open.
     Picker,
+    /// The tour editor is open (its keys are fixed: see [`author_key`]).
+    Author,
+    /// Text is typed in the tour editor: keys type, Esc finishes.
+    AuthorText,
 }
 
 /// One binding.
@@ -106,6 +110,7 @@ const DEFAULTS: &[Row] = &[
     ("tour-next",         A::TourNext,                &["n"],              "tour",     "next tour step (after a detour: back to the tour)"),
     ("tour-back",         A::TourBack,                &["N"],              "tour",     "previous tour step"),
     ("open",              A::OpenPicker,              &["O"],              "tour",     "open a scenario: the tours and your saves…"),
+    ("write-tour",        A::Author(AuthorKey::Open), &["W"],              "tour",     "write a tour here: captions, what to watch, steps, title; s saves it"),
     ("faster",            A::Faster,                  &[">"],              "step",     "faster: play, read-out points"),
     ("slower",            A::Slower,                  &["<"],              "step",     "slower: play, read-out points"),
     ("cancel",            A::Cancel,                  &["esc"],            "step",     "cancel a running step, close popup"),
@@ -254,8 +259,9 @@ impl Keymap {
             .map(|b| b.action);
         match ctx {
             Context::Main => bound,
+            Context::Author => author_key(k),
             // In a prompt every key types, but Esc cancels and Ctrl+C quits.
-            Context::Prompt => {
+            Context::Prompt | Context::AuthorText => {
                 let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
                 Some(match k.code {
                     KeyCode::Esc => Action::Cancel,
@@ -329,6 +335,35 @@ impl Keymap {
         }
         out
     }
+}
+
+/// The tour editor's keys (fixed, as the prompt's are; the editor lists them): ↑↓ or k j move
+/// the position, c or Enter writes the caption, p pauses, 1…9 and 0 toggle what it watches, d
+/// deletes a step, K J move it, u undoes, t and D set title and description, r retakes the
+/// session's steps, s saves, Esc (or W) closes; q and Ctrl+C quit as everywhere.
+pub fn author_key(k: KeyEvent) -> Option<Action> {
+    use AuthorKey as K;
+    let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
+    let key = match k.code {
+        KeyCode::Char('c') if ctrl => return Some(Action::QuitNow),
+        KeyCode::Esc | KeyCode::Char('W') => return Some(Action::Cancel),
+        KeyCode::Char('q') => return Some(Action::Quit),
+        KeyCode::Up | KeyCode::Char('k') => K::Up,
+        KeyCode::Down | KeyCode::Char('j') => K::Down,
+        KeyCode::Enter | KeyCode::Char('c') => K::Caption,
+        KeyCode::Char('p') => K::Pause,
+        KeyCode::Char(d @ '0'..='9') => K::Watch((d as u8 - b'0' + 9) % 10),
+        KeyCode::Char('d') | KeyCode::Delete => K::DeleteStep,
+        KeyCode::Char('K') => K::MoveUp,
+        KeyCode::Char('J') => K::MoveDown,
+        KeyCode::Char('u') => K::Undo,
+        KeyCode::Char('t') => K::Title,
+        KeyCode::Char('D') => K::Description,
+        KeyCode::Char('r') => K::Retake,
+        KeyCode::Char('s') => K::Save,
+        _ => return None,
+    };
+    Some(Action::Author(key))
 }
 
 fn same_key(a: &KeyEvent, b: &KeyEvent) -> bool {

@@ -410,6 +410,9 @@ impl App {
     /// Does up to `budget` of pending work (a rebuild, a running step, the next played step).
     pub fn tick(&mut self, budget: Duration, now: Instant) {
         self.poll_export();
+        if let Some(super::Effect::Say(s)) = self.author.poll() {
+            self.status = s;
+        }
         if self.jobs.rebuild.is_some() {
             self.work_rebuild(budget);
             return;
@@ -522,6 +525,9 @@ impl App {
                 Ok(dir) => format!("exported to {}", dir.display()),
                 Err(e) => format!("export failed: {e}"),
             };
+        }
+        if let Some(super::Effect::Say(s)) = self.author.wait() {
+            self.status = s;
         }
     }
 }

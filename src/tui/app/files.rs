@@ -3,11 +3,12 @@
 
 use std::path::PathBuf;
 
-use super::App;
 use super::messages::plural;
 use super::tour::Tour;
+use super::{App, Effect};
 use crate::scenario::Scenario;
 use crate::session::{Rebuild, SessionError};
+use crate::tui::action::AuthorKey;
 use crate::tui::export::ExportJob;
 use crate::tui::picker::Picker;
 
@@ -84,6 +85,43 @@ impl App {
                 self.picker = Some(p);
             }
         }
+    }
+
+    /// The tour editor's keys that need more than the editor: `W` opens it on the tour (when
+    /// the session follows one) or on the session, `r` takes the session's steps.
+    pub(super) fn author_key(&mut self, k: AuthorKey) -> Option<Effect> {
+        match k {
+            AuthorKey::Open => {
+                let (from, pos) = match &self.tour {
+                    Some(t) if self.on_tour() => (t.scenario.clone(), t.pos),
+                    _ => {
+                        let sc = self.session_draft();
+                        let n = sc.actions.len();
+                        (sc, n)
+                    }
+                };
+                self.author.open(from, pos).or_else(|| {
+                    Some(Effect::Say(
+                        "writing a tour: c writes the caption at the position, s saves; esc \
+                         closes (the draft stays)"
+                            .into(),
+                    ))
+                })
+            }
+            AuthorKey::Retake => {
+                let from = self.session_draft();
+                self.author.retake(from)
+            }
+            k => self.author.key(k, &self.opts.out_dir),
+        }
+    }
+
+    /// The session as a draft tour: its glass and steps, no captions, no checkpoints (a save
+    /// records them).
+    fn session_draft(&self) -> Scenario {
+        let mut sc = Scenario::record(&self.session, "", "", Vec::new());
+        sc.checkpoints.clear();
+        sc
     }
 
     /// `x`: starts writing an export on a helper thread.

@@ -2,12 +2,14 @@
 //!
 //! The state is split into components that own their part and their keys, as gitui's are:
 //! [`Look`] (field, panel, cursor, zoom), [`Help`], [`Input`] (the prompt), the
-//! [`Picker`], the [`Tour`], [`Play`] and the background [`Jobs`]. `update` is a dispatcher: it
+//! [`Picker`], the [`Tour`] and the tour editor ([`Author`]), [`Play`] and the background
+//! [`Jobs`]. `update` is a dispatcher: it
 //! hands each action to the component it belongs to, and a component answers with an
 //! [`Effect`] (a message to show, a follow-up action, a prompt to submit) instead of calling back
 //! into `update`. What drives the session lives in `drive.rs`, files (save, open, export) in
 //! `files.rs`, the tour's navigation in `tour.rs`.
 
+mod author;
 mod confirm;
 mod drive;
 pub mod estimate;
@@ -27,6 +29,7 @@ use std::path::{Path, PathBuf};
 
 use ratatui::buffer::Buffer;
 
+pub use author::{Author, Editing};
 pub use confirm::{Confirm, Question};
 pub use help::Help;
 pub use input::Input;
@@ -103,6 +106,7 @@ pub struct App {
     saved: Option<(usize, u64)>,
     picker: Option<Picker>,
     tour: Option<Tour>,
+    author: Author,
     play: Play,
     jobs: Jobs,
     graph: GraphPanel,
@@ -140,6 +144,7 @@ impl App {
             saved: None,
             picker: None,
             tour: None,
+            author: Author::default(),
             play: Play::default(),
             jobs: Jobs::default(),
             graph: GraphPanel::default(),
@@ -250,6 +255,11 @@ impl App {
         self.tour.as_ref()
     }
 
+    /// The tour editor and its draft.
+    pub fn author(&self) -> &Author {
+        &self.author
+    }
+
     /// Play and its pace.
     pub fn play(&self) -> &Play {
         &self.play
@@ -316,6 +326,10 @@ impl App {
             Context::Confirm
         } else if self.input.is_open() {
             Context::Prompt
+        } else if self.author.typing() {
+            Context::AuthorText
+        } else if self.author.is_open() {
+            Context::Author
         } else if self.help.is_open() {
             Context::Help
         } else if self.picker.is_some() {
@@ -332,6 +346,7 @@ impl App {
             || self.jobs.rebuild.is_some()
             || self.jobs.export.is_some()
             || self.graph.pending()
+            || self.author.saving()
     }
 
     /// Collects what the helper threads computed and starts what the screen needs (the graph
@@ -369,9 +384,14 @@ impl App {
             Action::ToggleHelp => self.help.toggle(),
             Action::Scroll(d) if self.help.is_open() => self.help.scroll_by(d),
             Action::Scroll(d) => self.picker.as_mut().map_or((), |p| p.step(d)),
+            Action::Type(t) if self.author.typing() => return self.author.typed(t),
             Action::Type(t) => return self.input.key(t),
+            Action::Author(k) => return self.author_key(k),
             Action::OpenPicker => self.toggle_picker(),
             Action::Confirm => self.confirm_picker(),
+            Action::Cancel if self.author.is_open() && !self.confirm.is_open() => {
+                return self.author.cancel();
+            }
             Action::Cancel => self.cancel(),
             Action::Sim(step) => self.sim(step),
             Action::TogglePlay => self.toggle_play(),
@@ -444,6 +464,14 @@ impl App {
         {
             return self.confirm.yes();
         }
+        let draft = if self.author.unsaved() {
+            format!(
+                " The tour being written is not saved ({}, then s saves it).",
+                self.keymap.key_of("write-tour")
+            )
+        } else {
+            String::new()
+        };
         let lost = if self.unsaved() {
             let n = self.session.log().len() as u64;
             format!(
@@ -456,7 +484,7 @@ impl App {
             "Nothing is lost: the session has no unsaved steps.".into()
         };
         self.confirm
-            .ask(format!("Quit qmep? {lost}"), Action::QuitNow);
+            .ask(format!("Quit qmep? {lost}{draft}"), Action::QuitNow);
         None
     }
 

@@ -19,7 +19,8 @@ const NOTES: [&str; 3] = [
 
 /// The key lines; a description longer than the column goes on under itself, never cut.
 fn lines(app: &App, key_w: usize, col_w: usize) -> Vec<Line<'static>> {
-    let room = col_w.saturating_sub(key_w + 3).max(12);
+    // One column is left free, so a description never touches the next column's text.
+    let room = col_w.saturating_sub(key_w + 4).max(12);
     let mut out: Vec<Line> = Vec::new();
     let mut last = "";
     for (g, keys, desc) in app.keymap().help() {

@@ -7,6 +7,7 @@
 //! map at the largest zoom that fits; the presentation layout (`z`) gives the map and one plot
 //! the whole screen.
 
+mod author;
 mod caption;
 mod confirm;
 mod distances;
@@ -85,6 +86,15 @@ impl App {
         hints::draw(self, hints, buf);
         prompt::draw(self, area, buf);
         picker::draw(self, area, buf);
+        // The editor leaves the message line and the hints in sight: they answer its keys.
+        author::draw(
+            self,
+            area.intersection(Rect {
+                height: message.y - area.y,
+                ..area
+            }),
+            buf,
+        );
         if self.help().is_open() {
             help::draw(self, area, buf);
         }
