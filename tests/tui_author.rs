@@ -336,3 +336,28 @@ fn the_editor_is_drawn_at_80x24() {
     }
     insta::assert_snapshot!("author_80x24", text);
 }
+
+#[test]
+fn a_session_save_keeps_the_captions_written_for_its_steps() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut a = app(dir.path());
+    key(&mut a, 'a');
+    key(&mut a, 'W');
+    code(&mut a, KeyCode::Up);
+    key(&mut a, 'c');
+    type_text(&mut a, "Watch the first avalanche.");
+    code(&mut a, KeyCode::Esc);
+    key(&mut a, 't');
+    type_text(&mut a, "Mine\n");
+    code(&mut a, KeyCode::Esc);
+    // More steps after the draft's: the session's save still carries the captions.
+    key(&mut a, 'a');
+    key(&mut a, 's');
+    let path = dir.path().join("session-001.run.ron");
+    assert!(a.status().contains("session-001.run.ron"), "{}", a.status());
+    let sc = Scenario::load(&path).unwrap();
+    assert_eq!(sc.name, "Mine");
+    assert_eq!(sc.actions.len(), 2);
+    assert_eq!(sc.captions.len(), 1);
+    assert_eq!(sc.captions[0].text, "Watch the first avalanche.");
+}

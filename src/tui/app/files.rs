@@ -155,17 +155,28 @@ impl App {
 
     /// `s`: saves the session as a scenario beside the others (`NAME-001.run.ron`, …).
     pub(super) fn save(&mut self) {
-        let (captions, desc) = match &self.tour {
-            Some(t) if self.on_tour() => {
+        // A tour being written for these steps lends its captions, title and description.
+        let draft = self.author.draft().filter(|d| {
+            d.setup() == *self.session.setup() && self.session.log().starts_with(&d.actions)
+        });
+        let mut title = self.title.clone();
+        let (captions, desc) = match (&self.tour, draft) {
+            (_, Some(d)) => {
+                if !d.name.is_empty() {
+                    title = d.name.clone();
+                }
+                (d.captions.clone(), d.description.clone())
+            }
+            (Some(t), None) if self.on_tour() => {
                 (t.scenario.captions.clone(), t.scenario.description.clone())
             }
-            Some(t) => (
+            (Some(t), None) => (
                 Vec::new(),
                 format!("a detour from the tour \"{}\"", t.scenario.name),
             ),
-            None => (Vec::new(), "recorded in the qmep explorer".into()),
+            (None, None) => (Vec::new(), "recorded in the qmep explorer".into()),
         };
-        let sc = Scenario::record(&self.session, &self.title, &desc, captions);
+        let sc = Scenario::record(&self.session, &title, &desc, captions);
         let stem = self
             .source
             .as_ref()

@@ -186,6 +186,7 @@ pub fn finished(b: &Before, s: &Session, event: Option<Event>) -> String {
             }
             None => "read-out done".into(),
         },
+        Step::PinReference => "pinned this state as the reference of the Δℓ map".into(),
         _ => format!("set {}", b.step.label()),
     }
 }

@@ -85,7 +85,23 @@ pub fn fit(fields: &[(u8, String)], width: usize) -> String {
             return s;
         }
     }
-    join(0).chars().take(width).collect()
+    // The fields that must stay do not fit: their short forms (the mode without the play
+    // speed, "limit" for "limit cycle:"), cut only if even those are too long.
+    let parts: Vec<String> = fields
+        .iter()
+        .filter(|f| f.0 == 0)
+        .map(|f| compact(&f.1))
+        .collect();
+    format!(" {} ", parts.join(" │ "))
+        .chars()
+        .take(width)
+        .collect()
+}
+
+/// A field's short form, for a status bar too narrow for the fields that must stay.
+fn compact(field: &str) -> String {
+    let mode = field.split(" · ").next().unwrap_or(field);
+    mode.replacen("limit cycle: ", "limit ", 1)
 }
 
 pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
@@ -96,4 +112,32 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     };
     buf.set_style(area, style);
     Line::from(Span::styled(text, style)).render(area, buf);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fields_that_must_stay_shorten_before_they_are_cut() {
+        let f = |r: u8, s: &str| (r, s.to_string());
+        let fields = [
+            f(0, "PAUSED · play 10/s"),
+            f(0, "ε +0.0000"),
+            f(0, "cycle 2 ↗"),
+            f(0, "slips 8"),
+            f(0, "limit cycle: elastic, period 1, after 1"),
+            f(1, "ε_T 0.0240+"),
+        ];
+        let s = fit(&fields, 80);
+        assert_eq!(
+            s,
+            " PAUSED │ ε +0.0000 │ cycle 2 ↗ │ slips 8 │ limit elastic, period 1, after 1 "
+        );
+        let wide = fit(&fields, 120);
+        assert!(
+            wide.contains("PAUSED · play 10/s") && wide.contains("ε_T"),
+            "{wide}"
+        );
+    }
 }
