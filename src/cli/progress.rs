@@ -1,6 +1,6 @@
 //! The command line's progress bar (indicatif, on stderr with a time estimate): what the headless
 //! layers report through their progress traits ([`crate::ensemble::Progress`] for ensembles,
-//! [`crate::protocol::Progress`] for training) is drawn here. Hidden when asked, and by indicatif
+//! [`crate::protocol::TrainProgress`] for training) is drawn here. Hidden when asked, and by indicatif
 //! itself when stderr is not a terminal.
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -44,7 +44,7 @@ impl crate::ensemble::Progress for Bar {
     }
 }
 
-impl crate::protocol::Progress for Bar {
+impl crate::protocol::TrainProgress for Bar {
     fn cycles(&mut self, cycles: usize, budget: usize) {
         self.0.set_length(budget as u64);
         self.0.set_position(cycles as u64);

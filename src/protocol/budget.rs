@@ -121,16 +121,16 @@ pub enum Status {
 }
 
 /// Receives a training run's progress (the CLI draws a bar, the explorer a counter).
-pub trait Progress {
+pub trait TrainProgress {
     /// `cycles` of at most `budget` training cycles are done.
     fn cycles(&mut self, _cycles: usize, _budget: usize) {}
 }
 
 /// No progress report.
-impl Progress for () {}
+impl TrainProgress for () {}
 
 /// A closure `|cycles, budget|` is a progress report.
-impl<F: FnMut(usize, usize)> Progress for F {
+impl<F: FnMut(usize, usize)> TrainProgress for F {
     fn cycles(&mut self, cycles: usize, budget: usize) {
         self(cycles, budget)
     }

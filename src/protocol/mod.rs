@@ -17,7 +17,7 @@ pub mod train;
 pub mod trained;
 
 pub use amplitude::{AmplitudeError, check_amplitude};
-pub use budget::{Budget, Meter, Progress, Status};
+pub use budget::{Budget, Meter, Status, TrainProgress};
 pub use cycle::{CycleStats, LegStats, Phase, full_cycle, half_cycle, quarter_cycle};
 pub use drive::{AvalancheEnd, AvalancheStart, CycleDriver, Step, Tick};
 pub use error::ProtocolError;

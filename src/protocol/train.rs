@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::ProtocolError;
 use super::amplitude::check_amplitude;
-use super::budget::{Meter, Progress, Status};
+use super::budget::{Meter, Status, TrainProgress};
 use super::cycle::Phase;
 use super::drive::{CycleDriver, Step, Tick};
 use super::limit::{LimitCycle, LimitSearch};
@@ -117,7 +117,7 @@ impl Training {
 
     /// Trains until done or until `meter` runs out, reporting every finished cycle to
     /// `progress`. It takes light ticks ([`Training::step`]): nothing here reads Σ.
-    pub fn run<O: Observer, P: Progress + ?Sized>(
+    pub fn run<O: Observer, P: TrainProgress + ?Sized>(
         &mut self,
         lat: &mut Lattice,
         obs: &mut O,
