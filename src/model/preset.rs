@@ -165,31 +165,17 @@ impl FromStr for PrepChoice {
 const PREP_WORDS: &[&str] = &["fresh", "pa", "aged", "law", "cut", "thermal"];
 
 impl Words for PrepChoice {
+    /// `pa`, then the forms of [`Preparation`], taken from its own list so the two cannot drift.
     const CHOICES: &'static [Choice] = &[
         Choice {
             word: "pa",
             means: "the preset's poorly aged glass (default)",
         },
-        Choice {
-            word: "fresh",
-            means: "stress free, the raw Weibull thresholds",
-        },
-        Choice {
-            word: "aged:SWEEPS[:RELAX]",
-            means: "SWEEPS aging sweeps, a fraction RELAX of the steps without slip",
-        },
-        Choice {
-            word: "law:AGE[:SWEEPS[:RELAX]]",
-            means: "thresholds of an aged law (Weibull scale AGE·λ), then aging",
-        },
-        Choice {
-            word: "cut:CUT[:SWEEPS[:RELAX]]",
-            means: "thresholds of the law cut below CUT·λ (no weak tail), then aging",
-        },
-        Choice {
-            word: "thermal:T:PREP",
-            means: "T randomizing sweeps before the preparation PREP",
-        },
+        <Preparation as Words>::CHOICES[0],
+        <Preparation as Words>::CHOICES[1],
+        <Preparation as Words>::CHOICES[2],
+        <Preparation as Words>::CHOICES[3],
+        <Preparation as Words>::CHOICES[4],
     ];
 }
 
@@ -267,6 +253,16 @@ impl ModelSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn prep_choices_are_pa_then_every_preparation_form() {
+        assert_eq!(PrepChoice::CHOICES[0].word, "pa");
+        assert_eq!(
+            &PrepChoice::CHOICES[1..],
+            <Preparation as Words>::CHOICES,
+            "a new Preparation form must be listed in PrepChoice::CHOICES too"
+        );
+    }
 
     #[test]
     fn names_round_trip() {
