@@ -66,7 +66,8 @@ fn run_once(exe: &Path, args: &[String]) -> Result<Vec<(u64, String, f64)>, Comp
         .collect()
 }
 
-fn median(v: &[f64]) -> f64 {
+/// The median of `v` (not empty).
+pub(crate) fn median(v: &[f64]) -> f64 {
     let mut s = v.to_vec();
     s.sort_by(f64::total_cmp);
     let m = s.len() / 2;

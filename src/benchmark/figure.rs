@@ -16,6 +16,8 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use super::compare::median;
+
 /// The master seed of fig2 at the paper's settings.
 pub const SEED: u64 = 2024;
 /// The training budget 𝒩_T of the paper.
@@ -203,18 +205,6 @@ fn figure_data(dir: &Path) -> Result<FigureData, FigureBenchError> {
     Ok(data)
 }
 
-/// The median of `v` (not empty).
-pub fn median(v: &[f64]) -> f64 {
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    let m = s.len() / 2;
-    if s.len() % 2 == 1 {
-        s[m]
-    } else {
-        0.5 * (s[m - 1] + s[m])
-    }
-}
-
 /// Measures `fraction` with every binary of `binaries` (this one first), `rounds` rounds, the
 /// order flipping every round (the other binary first in round 0), in scratch directories under
 /// `work`. `progress` hears of every run before it starts and after it ends.
@@ -357,11 +347,5 @@ mod tests {
         ]);
         assert_eq!(differing(&a, &b), ["b.csv", "c.csv"]);
         assert!(differing(&a, &a).is_empty());
-    }
-
-    #[test]
-    fn medians() {
-        assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
-        assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), 2.5);
     }
 }
