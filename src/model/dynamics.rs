@@ -90,6 +90,27 @@ impl Observer for Recorder {
     }
 }
 
+/// Forwards every event to the observer it wraps and keeps the cells that slipped (for the
+/// error of a confirmed loop).
+struct Tee<'a, O> {
+    inner: &'a mut O,
+    cells: Vec<usize>,
+}
+
+impl<O: Observer> Observer for Tee<'_, O> {
+    fn slip(&mut self, e: &SlipEvent) {
+        self.cells.push(e.cell);
+        if O::ACTIVE {
+            self.inner.slip(e);
+        }
+    }
+    fn avalanche(&mut self, a: &Avalanche) {
+        if O::ACTIVE {
+            self.inner.avalanche(a);
+        }
+    }
+}
+
 /// What [`Lattice::advance`] did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Advance {
@@ -117,6 +138,13 @@ impl DriveStats {
         self.avalanches += 1;
         self.slips += a.slips;
         self.largest = self.largest.max(a.slips);
+    }
+
+    /// Adds the totals of another drive.
+    pub fn merge(&mut self, o: &DriveStats) {
+        self.avalanches += o.avalanches;
+        self.slips += o.slips;
+        self.largest = self.largest.max(o.largest);
     }
 }
 
@@ -605,7 +633,7 @@ impl Lattice {
             }
             lam += 1;
             if self.hash == saved {
-                self.confirm_drive_loop(lam, target_fixed)?;
+                st.merge(&self.confirm_drive_loop(lam, target_fixed, obs)?);
             }
             if lam == power {
                 saved = self.hash;
@@ -617,29 +645,44 @@ impl Lattice {
     }
 
     /// `period` avalanches at one strain came back to a hashed configuration: run as many more
-    /// and compare whole configurations. Public for step-at-a-time drivers, like
-    /// [`Lattice::confirm_loop`].
+    /// and compare whole configurations. Every slip and avalanche of the repeat reaches `obs`
+    /// (it happened, loop or not); its totals are returned. Public for step-at-a-time drivers,
+    /// like [`Lattice::confirm_loop`].
     #[cold]
-    pub fn confirm_drive_loop(&mut self, period: u64, target_fixed: i64) -> Result<(), ModelError> {
+    pub fn confirm_drive_loop<O: Observer>(
+        &mut self,
+        period: u64,
+        target_fixed: i64,
+        obs: &mut O,
+    ) -> Result<DriveStats, ModelError> {
         let start = self.ell.clone();
         let e0 = self.e;
-        let mut rec = Recorder::default();
+        let mut tee = Tee {
+            inner: obs,
+            cells: Vec::new(),
+        };
+        let mut st = DriveStats::default();
         for _ in 0..period {
-            if self.avalanche(target_fixed, &mut rec)?.is_none() || self.e != e0 {
-                return Ok(());
+            match self.avalanche(target_fixed, &mut tee)? {
+                Some(av) => st.add(&av),
+                None => return Ok(st),
+            }
+            if self.e != e0 {
+                return Ok(st);
             }
         }
         if self.ell == start {
-            let mut cells: Vec<usize> = rec.slips.iter().map(|s| s.cell).collect();
+            let mut cells = tee.cells;
+            let period = cells.len() as u64;
             cells.sort_unstable();
             cells.dedup();
             return Err(ModelError::AvalancheLoop {
                 strain: self.strain(),
-                period: rec.slips.len() as u64,
+                period,
                 cells,
             });
         }
-        Ok(())
+        Ok(st)
     }
 
     /// Drives the strain monotonically to `eps`, relaxing every avalanche.
@@ -650,5 +693,31 @@ impl Lattice {
     ) -> Result<DriveStats, ModelError> {
         let t = self.strain_target(eps)?;
         self.drive_to_fixed(t, obs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{ModelParams, Preparation, build};
+
+    #[test]
+    fn a_drive_repeat_that_is_no_loop_reports_its_avalanche() {
+        // Brent's detector asks for a confirmation; the first avalanche of the repeat moves the
+        // strain, so it is no loop. That avalanche happened: its slips and its end reach the
+        // caller's observer, exactly as a plain avalanche reports them, and count in the totals.
+        let (mut lat, _) = build(ModelParams::with_size(8), 2, Preparation::POORLY_AGED).unwrap();
+        let target = lat.strain_target(0.05).unwrap();
+        let mut plain = lat.clone();
+        let mut want = Recorder::default();
+        let av = plain.avalanche(target, &mut want).unwrap().unwrap();
+        assert_ne!(plain.strain_fixed(), lat.strain_fixed());
+        let mut got = Recorder::default();
+        let st = lat.confirm_drive_loop(3, target, &mut got).unwrap();
+        assert!(!want.slips.is_empty());
+        assert_eq!(got.slips, want.slips);
+        assert_eq!(got.avalanches, vec![av]);
+        assert_eq!((st.avalanches, st.slips), (1, av.slips));
+        assert_eq!(lat.configuration(), plain.configuration());
     }
 }

@@ -289,7 +289,7 @@ impl CycleDriver {
                 return Err(lat.cap_error(open.relax_slips, obs));
             }
             let settled = if lat.is_stable() {
-                Some(self.close::<MEASURE>(lat)?)
+                Some(self.close::<O, MEASURE>(lat, obs)?)
             } else {
                 None
             };
@@ -332,7 +332,7 @@ impl CycleDriver {
                     loops: Brent::new(lat.hash()),
                 });
                 let settled = if lat.is_stable() {
-                    Some(self.close::<MEASURE>(lat)?)
+                    Some(self.close::<O, MEASURE>(lat, obs)?)
                 } else {
                     None
                 };
@@ -344,9 +344,10 @@ impl CycleDriver {
     /// Closes the settled avalanche and watches for avalanches that loop at one strain; Σ after
     /// it when `MEASURE` (else NaN).
     #[inline(always)]
-    fn close<const MEASURE: bool>(
+    fn close<O: Observer, const MEASURE: bool>(
         &mut self,
         lat: &mut Lattice,
+        obs: &mut O,
     ) -> Result<AvalancheEnd, ModelError> {
         let open = self.open.take().expect("an avalanche is open");
         let end = AvalancheEnd {
@@ -362,7 +363,8 @@ impl CycleDriver {
             self.at_strain = lat.strain_fixed();
             self.drive_loops = Brent::new(lat.hash());
         } else if let Some(period) = self.drive_loops.step(lat.hash()) {
-            lat.confirm_drive_loop(period, self.target())?;
+            // The repeat's avalanches reach `obs` (slips and all) but are not ticks of their own.
+            lat.confirm_drive_loop(period, self.target(), obs)?;
         }
         Ok(end)
     }
