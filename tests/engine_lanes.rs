@@ -3,7 +3,8 @@
 //! lanes' base has to move (long drives at small λ) and when increments are huge (large η).
 //! And every instruction set against the portable pass.
 
-use qmep::model::pass::Isa;
+use qmep::model::pass::{Isa, IsaKind};
+use qmep::model::rng::weibull2_variant;
 use qmep::model::*;
 
 type Script = dyn Fn(&mut Lattice, &mut Recorder) -> Result<(), ModelError>;
@@ -74,6 +75,39 @@ fn the_lanes_equal_the_64_bit_path_and_every_isa_the_portable_pass() {
             }
         }
     }
+}
+
+#[test]
+fn the_landscape_draws_in_the_physics_instruction_set() {
+    // `--isa portable` reaches the threshold sampler: a portable Physics prepares a landscape
+    // that draws in the portable variant, and its glass is the native one, bit for bit (the
+    // aged ℓ = 0 thresholds and the branches drawn later by a drive).
+    let p = ModelParams::with_size(16);
+    let glass = |isa| {
+        let phys = Physics::with_isa(p, isa).unwrap();
+        let (mut lat, _) = prepare(&phys, 9, Preparation::POORLY_AGED).unwrap();
+        lat.drive_to(0.08, &mut NoObserver).unwrap();
+        lat
+    };
+    let (portable, native) = (glass(Isa::PORTABLE), glass(Isa::detect()));
+    assert_eq!(portable.landscape().isa(), Isa::PORTABLE);
+    assert_eq!(native.landscape().isa(), Isa::detect());
+    assert_eq!(
+        weibull2_variant(portable.landscape().isa()),
+        IsaKind::Portable
+    );
+    for i in 0..portable.cells() {
+        assert_eq!(
+            portable.sigma_plus(i).to_bits(),
+            native.sigma_plus(i).to_bits()
+        );
+        assert_eq!(
+            portable.sigma_minus(i).to_bits(),
+            native.sigma_minus(i).to_bits()
+        );
+    }
+    assert_eq!(portable.configuration(), native.configuration());
+    assert_eq!(portable.hash(), native.hash());
 }
 
 #[test]

@@ -2,13 +2,14 @@
 //! stop with a typed error and a clear message, instead of exhausting memory or running on.
 
 use qmep::model::landscape::Landscape;
+use qmep::model::pass::Isa;
 use qmep::model::{ModelError, ModelParams, NoObserver, Preparation, build};
 
 #[test]
 fn a_far_jump_in_the_landscape_stops_at_the_cap() {
     // 10⁸ branches would be ~3 GB; the cap of 10⁴ must stop the growth early.
     // (An untouched cell draws lazily around any ℓ; a cell already drawn near 0 must grow.)
-    let mut land = Landscape::new(1, 4, 2.0, 1.0, 10_000);
+    let mut land = Landscape::new(1, 4, 2.0, 1.0, 10_000, Isa::PORTABLE);
     land.get(2, 0).unwrap();
     land.get(3, 0).unwrap();
     let e = land.get(2, 100_000_000).unwrap_err();

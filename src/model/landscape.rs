@@ -18,6 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::Rng;
 
 use super::error::ModelError;
+use super::pass::Isa;
 use super::rng::{Domain, keyed_rng, open01_u32, thresholds_u32};
 
 /// How many branches are drawn at once when a stack grows.
@@ -59,6 +60,7 @@ pub struct Landscape {
     seed: u64,
     kappa: f64,
     eta: f64,
+    isa: Isa,
     rng: ChaCha8Rng,
     aged0: Option<Arc<Vec<(i64, i64)>>>,
     stacks: Vec<Stack>,
@@ -67,18 +69,25 @@ pub struct Landscape {
 }
 
 impl Landscape {
-    /// A fresh landscape for `cells` cells; nothing is drawn until asked for.
-    pub fn new(seed: u64, cells: usize, kappa: f64, eta: f64, cap: u64) -> Landscape {
+    /// A fresh landscape for `cells` cells; nothing is drawn until asked for. Its thresholds are
+    /// drawn in the instruction set `isa` (the Physics' one; the values are the same in all).
+    pub fn new(seed: u64, cells: usize, kappa: f64, eta: f64, cap: u64, isa: Isa) -> Landscape {
         Landscape {
             seed,
             kappa,
             eta,
+            isa,
             rng: keyed_rng(seed, Domain::Landscape),
             aged0: None,
             stacks: vec![Stack::default(); cells],
             held: 0,
             cap,
         }
+    }
+
+    /// The instruction set its thresholds are drawn in.
+    pub fn isa(&self) -> Isa {
+        self.isa
     }
 
     /// The seed the landscape is keyed by.
@@ -140,7 +149,7 @@ impl Landscape {
         }
         let mut thr = [0i64; 2 * MAX_RUN as usize];
         let thr = &mut thr[..2 * count as usize];
-        thresholds_u32(tw, self.kappa, thr);
+        thresholds_u32(self.isa, tw, self.kappa, thr);
         let mut out = Vec::with_capacity(count as usize);
         for (pair, t) in thr.chunks_exact(2).zip(words.chunks_exact(3)) {
             let u = open01_u32(t[2]);
@@ -312,7 +321,7 @@ mod tests {
     use super::*;
 
     fn land() -> Landscape {
-        Landscape::new(11, 4, 2.0, 1.0, 1 << 30)
+        Landscape::new(11, 4, 2.0, 1.0, 1 << 30, Isa::detect())
     }
 
     #[test]
@@ -339,7 +348,7 @@ mod tests {
         let x = a.get(0, 0).unwrap();
         let y = a.get(1, 0).unwrap();
         assert_ne!(x.sp, y.sp);
-        let mut other = Landscape::new(12, 4, 2.0, 1.0, 1 << 30);
+        let mut other = Landscape::new(12, 4, 2.0, 1.0, 1 << 30, Isa::detect());
         assert_ne!(other.get(0, 0).unwrap().sp, x.sp);
     }
 
@@ -388,7 +397,7 @@ mod tests {
 
     #[test]
     fn memory_grows_with_visits_and_stops_at_cap() {
-        let mut a = Landscape::new(1, 2, 2.0, 1.0, 200);
+        let mut a = Landscape::new(1, 2, 2.0, 1.0, 200, Isa::PORTABLE);
         a.get(0, 0).unwrap();
         let h = a.branches_held();
         assert!(h <= 2 * CHUNK as u64 + 1);

@@ -464,7 +464,14 @@ pub fn prepare(
     prep.validate()?;
     let p = *phys.params();
     let n2 = p.cells();
-    let mut land = Landscape::new(seed, n2, p.kappa, p.eta, p.effective_branch_cap());
+    let mut land = Landscape::new(
+        seed,
+        n2,
+        p.kappa,
+        p.eta,
+        p.effective_branch_cap(),
+        phys.isa(),
+    );
     let mut report = PrepReport::default();
     let s0 = match prep {
         Preparation::Fresh => vec![0i64; n2],

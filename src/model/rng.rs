@@ -8,6 +8,8 @@
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 
+use super::pass::{Isa, IsaKind};
+
 /// SplitMix64 finaliser: a cheap bijective mixer used to derive keys and hash configurations.
 #[inline]
 pub fn mix64(mut z: u64) -> u64 {
@@ -151,8 +153,9 @@ fn units_of(v: f64) -> i64 {
 
 /// [`threshold_units`] of `open01_u32(w)` for every word, in a form the compiler vectorizes
 /// (the values are those of the one-at-a-time function, bit for bit: the same IEEE operations
-/// on each element, which no instruction set changes).
-pub fn thresholds_u32(words: &[u32], kappa: f64, out: &mut [i64]) {
+/// on each element, which no instruction set changes). The κ = 2 law runs in the instruction set
+/// [`weibull2_variant`] picks for `isa` (the Physics' one, so `--isa portable` reaches it).
+pub fn thresholds_u32(isa: Isa, words: &[u32], kappa: f64, out: &mut [i64]) {
     assert_eq!(words.len(), out.len());
     if kappa != 2.0 {
         for (o, &w) in out.iter_mut().zip(words) {
@@ -160,18 +163,29 @@ pub fn thresholds_u32(words: &[u32], kappa: f64, out: &mut [i64]) {
         }
         return;
     }
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512dq") {
-            // SAFETY: the processor has AVX-512 F and DQ (detected just above).
-            return unsafe { weibull2_avx512(words, out) };
-        }
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor has AVX2 (detected just above).
-            return unsafe { weibull2_avx2(words, out) };
-        }
+    match weibull2_variant(isa) {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: weibull2_variant gives Avx512 only if the processor has AVX-512 F and DQ.
+        IsaKind::Avx512 => unsafe { weibull2_avx512(words, out) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: weibull2_variant gives Avx2 only if the processor has AVX2.
+        IsaKind::Avx2 => unsafe { weibull2_avx2(words, out) },
+        _ => weibull2(words, out),
     }
-    weibull2(words, out);
+}
+
+/// The instruction set the κ = 2 thresholds of [`thresholds_u32`] run in for `isa`: the same,
+/// except that AVX-512 also needs DQ (for the conversions) and falls back to AVX2 without it.
+/// The portable variant stays portable.
+pub fn weibull2_variant(isa: Isa) -> IsaKind {
+    match isa.kind() {
+        IsaKind::Portable => IsaKind::Portable,
+        #[cfg(target_arch = "x86_64")]
+        IsaKind::Avx512 if std::is_x86_feature_detected!("avx512dq") => IsaKind::Avx512,
+        #[cfg(target_arch = "x86_64")]
+        IsaKind::Avx512 | IsaKind::Avx2 if std::is_x86_feature_detected!("avx2") => IsaKind::Avx2,
+        _ => IsaKind::Portable,
+    }
 }
 
 /// The κ = 2 thresholds of [`thresholds_u32`].
@@ -252,17 +266,44 @@ mod tests {
             .map(|k| (k.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 29) as u32)
             .chain([0, 1, u32::MAX, u32::MAX - 1])
             .collect();
-        for kappa in [2.0, 1.0, 0.5, 3.7] {
-            let mut out = vec![0i64; words.len()];
-            thresholds_u32(&words, kappa, &mut out);
-            for (&w, &o) in words.iter().zip(&out) {
-                assert_eq!(o, threshold_units(open01_u32(w), kappa), "κ={kappa} w={w}");
+        for isa in Isa::all_supported() {
+            for kappa in [2.0, 1.0, 0.5, 3.7] {
+                let mut out = vec![0i64; words.len()];
+                thresholds_u32(isa, &words, kappa, &mut out);
+                for (&w, &o) in words.iter().zip(&out) {
+                    assert_eq!(
+                        o,
+                        threshold_units(open01_u32(w), kappa),
+                        "{} κ={kappa} w={w}",
+                        isa.name()
+                    );
+                }
             }
         }
         // The clamp: κ = 0.5 reaches 128 λ in the far tail.
         let mut out = [0i64; 1];
-        thresholds_u32(&[0], 0.5, &mut out);
+        thresholds_u32(Isa::PORTABLE, &[0], 0.5, &mut out);
         assert_eq!(out[0], crate::model::fixed::MAX_THRESHOLD);
+    }
+
+    #[test]
+    fn the_thresholds_run_in_the_instruction_set_they_are_given() {
+        // `--isa portable` reaches the sampler: the portable variant is the one taken, and the
+        // native one (the best this processor has) gives the same thresholds, bit for bit.
+        assert_eq!(weibull2_variant(Isa::PORTABLE), IsaKind::Portable);
+        let native = Isa::detect();
+        let picked = weibull2_variant(native);
+        assert!(picked.supported());
+        if native.kind() == IsaKind::Avx2 {
+            assert_eq!(picked, IsaKind::Avx2);
+        }
+        let words: Vec<u32> = (0..4096u64)
+            .map(|k| (k.wrapping_mul(0xD1B5_4A32_D192_ED03) >> 32) as u32)
+            .collect();
+        let (mut portable, mut fast) = (vec![0i64; words.len()], vec![0i64; words.len()]);
+        thresholds_u32(Isa::PORTABLE, &words, 2.0, &mut portable);
+        thresholds_u32(native, &words, 2.0, &mut fast);
+        assert_eq!(portable, fast, "{} against portable", native.name());
     }
 
     #[test]
