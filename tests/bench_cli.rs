@@ -1,14 +1,9 @@
 //! `qmep bench engine`: the JSON the speed tables of docs/performance.md are made from (a smoke test of the
 //! format and the flags, with tiny budgets; speed itself is never asserted here).
 
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn qmep(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_qmep"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use crate::common::{QMEP, qmep};
 
 fn rows(o: &Output) -> Vec<serde_json::Value> {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -77,7 +72,7 @@ fn a_bad_budget_is_refused_with_a_message() {
 fn compare_runs_both_binaries_alternately_and_prints_ratios() {
     // The binary against itself: every row is there, with one value per round on each side
     // and the ratio of the medians.
-    let me = env!("CARGO_BIN_EXE_qmep");
+    let me = QMEP;
     let o = qmep(&[
         "bench",
         "engine",

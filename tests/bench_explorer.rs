@@ -1,14 +1,7 @@
 //! `qmep bench explorer`, run tiny: it measures what it says (memory and frame time at each
 //! count, a rate against the replay on the same final state) and refuses bad counts.
 
-use std::process::Command;
-
-fn qmep(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_qmep"))
-        .args(args)
-        .output()
-        .expect("qmep runs")
-}
+use crate::common::qmep;
 
 #[test]
 fn bench_explorer_reports_memory_frames_and_rate() {

@@ -1,13 +1,7 @@
 //! `qmep bench figure`: the time-to-figure runner, on a fraction shortened to a few cycles (the
 //! hidden `--cycles`) so that it takes a second; speed itself is never asserted here.
 
-use std::process::{Command, Output};
-
-const QMEP: &str = env!("CARGO_BIN_EXE_qmep");
-
-fn qmep(args: &[&str]) -> Output {
-    Command::new(QMEP).args(args).output().unwrap()
-}
+use crate::common::{QMEP, qmep};
 
 #[test]
 fn compare_alternates_both_binaries_and_checks_their_figure_data() {

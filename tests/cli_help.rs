@@ -1,11 +1,11 @@
 //! `--help` of every command that builds a sample lists the values of every model option, in
 //! the model's own words (each type's `Words::CHOICES`, the words its `FromStr` reads).
 
-use std::process::Command;
-
 use qmep::model::{
     AvalancheRule, Bulk, Choice, Discretization, PrepChoice, Preset, Strength, Words,
 };
+
+use crate::common::command;
 
 #[test]
 fn help_lists_the_choices_of_every_model_option() {
@@ -18,10 +18,7 @@ fn help_lists_the_choices_of_every_model_option() {
         ("--prep", PrepChoice::CHOICES),
     ];
     for sub in ["train", "state", "figure", "graph"] {
-        let out = Command::new(env!("CARGO_BIN_EXE_qmep"))
-            .args([sub, "--help"])
-            .output()
-            .expect("qmep runs");
+        let out = command().args([sub, "--help"]).output().expect("qmep runs");
         assert!(out.status.success(), "qmep {sub} --help");
         let help = String::from_utf8(out.stdout).unwrap();
         for (flag, choices) in options {

@@ -2,9 +2,10 @@
 //! files hold (both preparations, both bulk moduli, every strength and rule, every field of the preparation) is named on it.
 
 use std::collections::BTreeSet;
-use std::process::Command;
 
 use serde_json::Value;
+
+use crate::common::command;
 
 /// Object keys, and string values that are names (enum variants such as `cont`), of `v`.
 fn names(v: &Value, out: &mut BTreeSet<String>) {
@@ -24,7 +25,7 @@ fn names(v: &Value, out: &mut BTreeSet<String>) {
 }
 
 fn state(args: &[&str]) -> Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_qmep"))
+    let out = command()
         .args(["state", "--size", "4", "--seed", "3"])
         .args(args)
         .output()

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const QMEP: &str = env!("CARGO_BIN_EXE_qmep");
+use crate::common::command;
 
 /// Slow enough per realization (amplitudes beyond ε_irr run all their cycles) that the run is
 /// still going when the test interrupts it.
@@ -56,7 +56,7 @@ fn csvs(dir: &Path) -> Vec<(String, String)> {
 
 /// `qmep figure ARGS EXTRA --out DIR`, ready to run.
 fn figure(dir: &Path, extra: &[&str]) -> Command {
-    let mut c = Command::new(QMEP);
+    let mut c = command();
     c.args(ARGS).args(extra).arg("--out").arg(dir);
     c
 }

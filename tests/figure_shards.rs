@@ -2,11 +2,8 @@
 //! input is refused with a message and exit code 2.
 
 use std::path::Path;
-use std::process::Command;
 
-fn qmep() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_qmep"))
-}
+use crate::common::command;
 
 const SMALL: [&str; 10] = [
     "--size",
@@ -22,7 +19,7 @@ const SMALL: [&str; 10] = [
 ];
 
 fn run_ok(args: &[&str]) {
-    let out = qmep().args(args).arg("--no-progress").output().unwrap();
+    let out = command().args(args).arg("--no-progress").output().unwrap();
     assert!(
         out.status.success(),
         "{args:?}: {}",
@@ -67,7 +64,7 @@ fn sharded_figure_equals_unsharded() {
                 .to_string()
         })
         .collect();
-    let mut cmd = qmep();
+    let mut cmd = command();
     cmd.arg("merge")
         .args(&files)
         .args(["--out", merged.to_str().unwrap()]);
@@ -97,7 +94,7 @@ fn sharded_figure_equals_unsharded() {
         assert!(s.get(k).is_some(), "summary lacks {k}");
     }
     // A missing shard is refused.
-    let out = qmep()
+    let out = command()
         .arg("merge")
         .args(&files[..2])
         .args(["--out", merged.to_str().unwrap()])
@@ -126,7 +123,7 @@ fn bad_input_is_refused_clearly() {
         (vec!["train", "--amp", "0", "--size", "8"], "--amp"),
         (vec!["train", "--amp", "0.05", "--size", "2"], "size"),
     ] {
-        let out = qmep().args(&args).output().unwrap();
+        let out = command().args(&args).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(needle), "{args:?}: {err}");
@@ -135,7 +132,7 @@ fn bad_input_is_refused_clearly() {
 
 #[test]
 fn train_json_reports_the_limit_cycle() {
-    let out = qmep()
+    let out = command()
         .args([
             "train", "--size", "8", "--seed", "3", "--amp", "0.03", "--cycles", "500", "--json",
         ])
@@ -187,7 +184,7 @@ fn the_first_shards_of_a_run_merge_into_the_shorter_run() {
         run_ok(&a.iter().map(String::as_str).collect::<Vec<_>>());
     }
     let file = |k: usize| shards.join(format!("shard-{k}-of-3.json"));
-    let out = qmep()
+    let out = command()
         .arg("merge")
         .args([file(1), file(2)])
         .args(["--partial", "--out", merged.to_str().unwrap()])
@@ -211,7 +208,7 @@ fn the_first_shards_of_a_run_merge_into_the_shorter_run() {
         strip(&short.join("summary.json")),
         strip(&merged.join("summary.json"))
     );
-    let out = qmep()
+    let out = command()
         .arg("merge")
         .args([file(1), file(3)])
         .args(["--partial", "--out", merged.to_str().unwrap()])

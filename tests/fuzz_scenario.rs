@@ -6,11 +6,10 @@
 //! Bounded for CI; `QMEP_FUZZ_CASES=100000 cargo test --release --test integration fuzz_scenario` for a long
 //! run.
 
-use proptest::prelude::*;
 use qmep::scenario::Scenario;
 use qmep::session::Session;
 
-use crate::fuzz_common::{cases, corpus, edit, mutate, truncate};
+use crate::common::fuzz::{corpus, text_loader_fuzz};
 
 fn seeds() -> Vec<Vec<u8>> {
     let mut v: Vec<Vec<u8>> = corpus("tests/valid", "scenario-")
@@ -40,27 +39,9 @@ fn check(bytes: Vec<u8>) {
     }
 }
 
-proptest! {
-    #![proptest_config(cases(256))]
-
-    #[test]
-    fn random_bytes(bytes in prop::collection::vec(any::<u8>(), 0..1024)) {
-        check(bytes);
-    }
-
-    #[test]
-    fn random_ron_like_text(text in "[()\\[\\]:,\"a-z_0-9 .\\-\n]{0,300}") {
-        check(text.into_bytes());
-    }
-
-    #[test]
-    fn mutated_seeds(which in any::<prop::sample::Index>(),
-                     edits in prop::collection::vec(edit(), 1..6)) {
-        check(mutate(&seeds(), which, &edits));
-    }
-
-    #[test]
-    fn truncations(which in any::<prop::sample::Index>(), cut in any::<prop::sample::Index>()) {
-        check(truncate(&seeds(), which, cut));
-    }
-}
+text_loader_fuzz!(
+    check,
+    seeds,
+    random_ron_like_text,
+    "[()\\[\\]:,\"a-z_0-9 .\\-\n]{0,300}"
+);

@@ -12,7 +12,7 @@ use qmep::io::Format;
 use qmep::io::diag::text_from_bytes;
 use qmep::io::state::{StateFile, load_str, parse_state};
 
-use crate::fuzz_common::{apply, cases, edit};
+use crate::common::fuzz::{apply, cases, edit};
 
 /// The seed corpus: every valid state file, with its format.
 fn corpus() -> Vec<(String, Format)> {

@@ -1,9 +1,9 @@
 //! DOT and JSON export of a transition graph, and the `qmep graph` command line.
 
-use std::process::Command;
-
 use qmep::graph::{BuildOptions, Dir, Graph, Target, components, export};
 use qmep::model::{ModelParams, Preparation, build};
+
+use crate::common::qmep;
 
 fn small_graph() -> Graph {
     let (lat, _) = build(ModelParams::with_size(6), 3, Preparation::POORLY_AGED).unwrap();
@@ -76,13 +76,6 @@ fn dot_draws_the_graph_edges() {
         .filter(|l| l.trim_start().starts_with('n') && l.contains("[label="))
         .count();
     assert_eq!(nodes, g.len());
-}
-
-fn qmep(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_qmep"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 #[test]

@@ -7,9 +7,8 @@
 //! Run with `QMEP_BLESS=1` to rewrite the `.expected` files after reviewing a wording change.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-const QMEP: &str = env!("CARGO_BIN_EXE_qmep");
+use crate::common::command;
 
 fn files(dir: &str) -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
@@ -49,7 +48,7 @@ fn refusal(p: &Path) -> String {
     } else if n.starts_with("cli-") {
         let text = std::fs::read_to_string(p).unwrap();
         let args: Vec<&str> = text.lines().filter(|l| !l.is_empty()).collect();
-        let out = Command::new(QMEP).args(&args).output().unwrap();
+        let out = command().args(&args).output().unwrap();
         assert!(!out.status.success(), "{n}: qmep {args:?} succeeded");
         let code = out.status.code().expect("an exit code, not a signal");
         format!(
@@ -108,7 +107,7 @@ fn every_valid_file_loads() {
         } else if n.starts_with("cli-") {
             let text = std::fs::read_to_string(&p).unwrap();
             let args: Vec<&str> = text.lines().filter(|l| !l.is_empty()).collect();
-            let out = Command::new(QMEP).args(&args).output().unwrap();
+            let out = command().args(&args).output().unwrap();
             assert!(
                 out.status.success(),
                 "{n}: {}",

@@ -4,13 +4,13 @@
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-const QMEP: &str = env!("CARGO_BIN_EXE_qmep");
+use crate::common::command;
 
 #[test]
 fn ctrl_c_stops_training_cleanly() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("never.json");
-    let mut child = Command::new(QMEP)
+    let mut child = command()
         .args(["state", "--size", "16", "--prep", "fresh", "--amp", "0.2"])
         .args(["--cycles", "100000000", "--out"])
         .arg(&out)

@@ -2,10 +2,9 @@
 //! previous FILE intact and loadable.
 
 use std::path::Path;
-use std::process::Command;
 use std::time::{Duration, Instant};
 
-const QMEP: &str = env!("CARGO_BIN_EXE_qmep");
+use crate::common::command;
 
 /// The temporary file of a save in progress, if there is one with some bytes in it.
 fn temp_in_progress(dir: &Path) -> Option<u64> {
@@ -20,7 +19,7 @@ fn temp_in_progress(dir: &Path) -> Option<u64> {
 fn kill_mid_save_keeps_the_previous_file() {
     let dir = tempfile::tempdir().unwrap();
     let target = dir.path().join("state.json");
-    let ok = Command::new(QMEP)
+    let ok = command()
         .args([
             "state", "--size", "8", "--prep", "fresh", "--seed", "3", "--out",
         ])
@@ -34,7 +33,7 @@ fn kill_mid_save_keeps_the_previous_file() {
     // race, try a bigger one.
     let mut killed_mid_write = false;
     for size in ["320", "512"] {
-        let mut child = Command::new(QMEP)
+        let mut child = command()
             .args(["state", "--size", size, "--prep", "fresh", "--out"])
             .arg(&target)
             .spawn()

@@ -2,10 +2,12 @@
 //! quietly with exit code 0, never with the panic `println!` raises on a broken pipe; a closed
 //! stderr loses only the diagnostics.
 
-use std::process::{Command, Stdio};
+use std::process::Stdio;
+
+use crate::common::command;
 
 fn closed_reader(args: &[&str]) -> (Option<i32>, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_qmep"))
+    let mut child = command()
         .args(args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -41,7 +43,7 @@ fn a_reader_that_goes_away_ends_the_command_quietly() {
 /// Runs `qmep ARGS` with its stderr closed before it writes anything; returns the exit code and
 /// stdout.
 fn closed_stderr(args: &[&str]) -> (Option<i32>, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_qmep"))
+    let mut child = command()
         .args(args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

@@ -1,12 +1,8 @@
 //! `qmep replay` names the first divergence and exits non-zero; bad files get clear errors.
 
-use std::process::Command;
-
 use qmep::scenario::{Scenario, replay};
 
-fn qmep() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_qmep"))
-}
+use crate::common::command;
 
 #[test]
 fn a_changed_hash_is_reported_at_its_step() {
@@ -22,7 +18,7 @@ fn a_changed_hash_is_reported_at_its_step() {
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("bad.ron");
     sc.save(&f).unwrap();
-    let out = qmep().arg("replay").arg(&f).output().unwrap();
+    let out = command().arg("replay").arg(&f).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
@@ -33,7 +29,7 @@ fn a_changed_hash_is_reported_at_its_step() {
 
 #[test]
 fn shipped_scenarios_pass_the_cli() {
-    let out = qmep()
+    let out = command()
         .arg("replay")
         .arg("scenarios/01-first-plastic-event.ron")
         .output()
@@ -56,13 +52,13 @@ fn bad_input_is_a_clear_error_not_a_panic() {
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("typo.ron");
     std::fs::write(&f, "(\n  format_version: 1,\n  sed: 3,\n)\n").unwrap();
-    let out = qmep().arg("replay").arg(&f).output().unwrap();
+    let out = command().arg("replay").arg(&f).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("typo.ron:3:"), "{err}");
     assert!(err.contains("seed"), "{err}");
 
-    let out = qmep()
+    let out = command()
         .arg("replay")
         .arg(dir.path().join("missing.ron"))
         .output()
@@ -119,7 +115,7 @@ fn a_changed_seed_or_kappa_fails_at_step_0_and_names_the_cells() {
         );
     }
     let (_dir, f) = edited(|sc| sc.seed += 1);
-    let out = qmep().arg("replay").arg(&f).output().unwrap();
+    let out = command().arg("replay").arg(&f).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
@@ -151,7 +147,7 @@ fn a_divergence_names_what_differs() {
 #[test]
 fn old_files_without_checkpoint_0_load_and_say_step_0_is_unchecked() {
     let (_dir, f) = edited(|sc| sc.checkpoints.retain(|c| c.after > 0));
-    let out = qmep().arg("replay").arg(&f).output().unwrap();
+    let out = command().arg("replay").arg(&f).output().unwrap();
     assert_eq!(out.status.code(), Some(0));
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
@@ -163,13 +159,13 @@ fn old_files_without_checkpoint_0_load_and_say_step_0_is_unchecked() {
 #[test]
 fn no_checkpoints_is_unverified_and_fails_unless_allowed() {
     let (_dir, f) = edited(|sc| sc.checkpoints.clear());
-    let out = qmep().arg("replay").arg(&f).output().unwrap();
+    let out = command().arg("replay").arg(&f).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("UNVERIFIED"), "{text}");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--allow-unverified"), "{err}");
-    let out = qmep()
+    let out = command()
         .args(["replay", "--allow-unverified"])
         .arg(&f)
         .output()
@@ -179,7 +175,7 @@ fn no_checkpoints_is_unverified_and_fails_unless_allowed() {
 
 #[test]
 fn the_summary_is_plain_text_and_json_is_available() {
-    let out = qmep()
+    let out = command()
         .args(["replay", "scenarios/02-elastic-limit-cycle.ron"])
         .output()
         .unwrap();
@@ -189,7 +185,7 @@ fn the_summary_is_plain_text_and_json_is_available() {
     for debug in ["Limit {", "Training(", "NoLimit(", "Some(", "class:"] {
         assert!(!text.contains(debug), "Rust debug text {debug:?} in {text}");
     }
-    let out = qmep()
+    let out = command()
         .args(["replay", "--json", "scenarios/02-elastic-limit-cycle.ron"])
         .output()
         .unwrap();

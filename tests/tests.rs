@@ -1,6 +1,9 @@
-//! The integration tests, one crate (ripgrep style): each file beside this one is a module,
-//! `fuzz_common` holds the shared fuzz fixtures. One crate links the library once instead of once
-//! per file, which was most of the test build time.
+//! The integration tests, one crate (ripgrep style): each file beside this one is a module, and
+//! `common/` holds what several share (the binary, the explorer's test app and keys, the tmux
+//! harness, the fuzz fixtures). One crate links the library once instead of once per file,
+//! which was most of the test build time.
+
+mod common;
 
 mod bench_cli;
 mod bench_explorer;
@@ -14,7 +17,6 @@ mod engine_lazy_trail;
 mod engine_stability;
 mod figure_resume;
 mod figure_shards;
-mod fuzz_common;
 mod fuzz_config;
 mod fuzz_scenario;
 mod fuzz_state;

@@ -2,12 +2,10 @@
 //! training loop: on the same sample they find the same transient, period and class, and end on
 //! the same T-state.
 
-use std::process::Command;
-
 use qmep::model::{ModelParams, Preparation};
 use qmep::session::{CycleState, Protocol, Session, Setup, Step};
 
-const QMEP: &str = env!("CARGO_BIN_EXE_qmep");
+use crate::common::command;
 
 fn field<'a>(v: &'a serde_json::Value, k: &str) -> &'a serde_json::Value {
     v.get(k).unwrap_or_else(|| panic!("no {k} in {v}"))
@@ -22,7 +20,7 @@ fn explorer_training_equals_qmep_train() {
         (16, 4, 0.07, 1000),
         (16, 2, 0.12, 40),
     ] {
-        let out = Command::new(QMEP)
+        let out = command()
             .args(["train", "--json", "--size", &size.to_string()])
             .args(["--seed", &seed.to_string(), "--amp", &amp.to_string()])
             .args(["--cycles", &cycles.to_string()])

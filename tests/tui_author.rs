@@ -3,54 +3,18 @@
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
-use qmep::model::{Preparation, Preset};
 use qmep::scenario::replay::replay;
 use qmep::scenario::{Scenario, Watch};
-use qmep::session::{Protocol, Session, Setup};
 use qmep::tui::action::{AuthorKey, Typed};
-use qmep::tui::app::Options;
 use qmep::tui::theme::Theme;
 use qmep::tui::{Action, App, Context, Keymap};
 
+use crate::common;
+use crate::common::tui::{code, in_dir, key, press};
+
+/// The test app saving into `dir`.
 fn app(dir: &std::path::Path) -> App {
-    let setup = Setup {
-        params: Preset::Physical.params(8),
-        seed: 7,
-        preparation: Preparation::POORLY_AGED,
-        protocol: Protocol {
-            amplitude: 0.03,
-            readout_points: 4,
-            max_cycles: 100,
-            ..Protocol::default()
-        },
-    };
-    App::new(
-        Session::new(setup).unwrap(),
-        Keymap::default(),
-        Theme::default(),
-    )
-    .with_options(Options {
-        out_dir: dir.to_path_buf(),
-        ..Options::default()
-    })
-}
-
-/// Presses `k` as the keymap maps it in the app's context.
-fn press(app: &mut App, k: KeyEvent) {
-    let a = app
-        .keymap()
-        .lookup(app.context(), k)
-        .unwrap_or_else(|| panic!("{k:?} does nothing in {:?}", app.context()));
-    app.update(a);
-    app.settle();
-}
-
-fn key(app: &mut App, c: char) {
-    press(app, KeyEvent::from(KeyCode::Char(c)));
-}
-
-fn code(app: &mut App, c: KeyCode) {
-    press(app, KeyEvent::from(c));
+    common::tui::app(8, 4).with_options(in_dir(dir))
 }
 
 /// Types `text` (a newline is Enter).

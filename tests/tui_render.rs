@@ -4,28 +4,15 @@
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 
-use qmep::model::{Preparation, Preset};
-use qmep::session::{Protocol, Session, Setup, Step};
+use qmep::session::Step;
 use qmep::tui::theme::{ColorMode, Theme};
 use qmep::tui::{Action, App, Field, Keymap, View};
 
+use crate::common;
+
+/// The test app on an `n`² glass, with read-outs of 6 points.
 fn app(n: usize) -> App {
-    let setup = Setup {
-        params: Preset::Physical.params(n), // the model these were written for (docs/model.md §13.1)
-        seed: 7,
-        preparation: Preparation::POORLY_AGED,
-        protocol: Protocol {
-            amplitude: 0.03,
-            readout_points: 6,
-            max_cycles: 100,
-            ..Protocol::default()
-        },
-    };
-    App::new(
-        Session::new(setup).unwrap(),
-        Keymap::default(),
-        Theme::default(),
-    )
+    common::tui::app(n, 6)
 }
 
 fn screen(app: &App, w: u16, h: u16) -> String {

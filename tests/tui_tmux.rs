@@ -2,108 +2,40 @@
 //! save, quit with exit code 0, terminal restored. Skipped, with a message, only without tmux.
 //! Also: without a terminal the explorer says so and exits non-zero.
 
-use std::path::Path;
 use std::process::{Command, Stdio};
-use std::thread::sleep;
-use std::time::{Duration, Instant};
 
-fn tmux(args: &[&str]) -> String {
-    let out = Command::new("tmux").args(args).output().expect("tmux runs");
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn wait_for(session: &str, what: &str, secs: u64) -> String {
-    let t0 = Instant::now();
-    loop {
-        let screen = tmux(&["capture-pane", "-t", session, "-p"]);
-        if screen.contains(what) {
-            return screen;
-        }
-        if t0.elapsed() > Duration::from_secs(secs) {
-            panic!("waited {secs}s for {what:?}; the screen was:\n{screen}");
-        }
-        sleep(Duration::from_millis(100));
-    }
-}
-
-struct Kill(String);
-impl Drop for Kill {
-    fn drop(&mut self) {
-        let _ = Command::new("tmux")
-            .args(["kill-session", "-t", &self.0])
-            .output();
-    }
-}
+use crate::common::command;
+use crate::common::tmux::{Explorer, tmux};
 
 #[test]
 fn explorer_in_tmux_start_step_help_save_quit() {
-    if Command::new("tmux").arg("-V").output().is_err() {
-        eprintln!("SKIPPED: tmux is not installed, so the end-to-end explorer test cannot run");
+    let Some(e) = Explorer::start("e2e", 110, 34, "") else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    let cfg = dir.path().join("qmep.toml");
-    std::fs::write(
-        &cfg,
-        format!(
-            "[defaults]\nsize = 16\n[ui]\noutput_dir = \"{}\"\n",
-            dir.path().display()
-        ),
-    )
-    .unwrap();
-    let session = format!("qmep-e2e-{}", std::process::id());
-    let _kill = Kill(session.clone());
-    let cmd = format!(
-        "{} tui --config {}; echo EXIT=$?; sleep 30",
-        env!("CARGO_BIN_EXE_qmep"),
-        cfg.display()
-    );
-    let st = Command::new("tmux")
-        .args([
-            "new-session",
-            "-d",
-            "-s",
-            &session,
-            "-x",
-            "110",
-            "-y",
-            "34",
-            &cmd,
-        ])
-        .env("COLORTERM", "truecolor")
-        .status()
-        .unwrap();
-    assert!(st.success());
-    wait_for(&session, "PAUSED", 20);
-    assert_eq!(
-        tmux(&["display", "-p", "-t", &session, "#{alternate_on}"]).trim(),
-        "1"
-    );
-    tmux(&["send-keys", "-t", &session, "?"]);
-    wait_for(&session, "esc closes", 10);
-    tmux(&["send-keys", "-t", &session, "Escape"]);
-    tmux(&["send-keys", "-t", &session, "a"]);
-    wait_for(&session, "avalanche of", 10);
-    tmux(&["send-keys", "-t", &session, "s"]);
-    wait_for(&session, "saved 1 step to", 10);
+    };
+    e.wait("PAUSED", 20);
+    let alternate = || tmux(&["display", "-p", "-t", &e.session, "#{alternate_on}"]);
+    assert_eq!(alternate().trim(), "1");
+    e.keys(&["?"]);
+    e.wait("esc closes", 10);
+    e.keys(&["Escape", "a"]);
+    e.wait("avalanche of", 10);
+    e.keys(&["s"]);
+    e.wait("saved 1 step to", 10);
     // q asks first (nothing is lost: the step was saved); y quits.
-    tmux(&["send-keys", "-t", &session, "q"]);
-    let screen = wait_for(&session, "Quit qmep?", 10);
+    e.keys(&["q"]);
+    let screen = e.wait("Quit qmep?", 10);
     assert!(screen.contains("Nothing is lost"), "{screen}");
-    tmux(&["send-keys", "-t", &session, "y"]);
-    let screen = wait_for(&session, "EXIT=", 10);
+    e.keys(&["y"]);
+    let screen = e.wait("EXIT=", 10);
     assert!(screen.contains("EXIT=0"), "{screen}");
-    assert_eq!(
-        tmux(&["display", "-p", "-t", &session, "#{alternate_on}"]).trim(),
-        "0"
-    );
+    assert_eq!(alternate().trim(), "0");
     // The saved scenario replays.
-    let saved = std::fs::read_dir(dir.path())
+    let saved = std::fs::read_dir(e.dir.path())
         .unwrap()
         .filter_map(|e| e.ok().map(|e| e.path()))
         .find(|p| p.to_string_lossy().ends_with(".run.ron"))
         .expect("a saved scenario");
-    let out = Command::new(env!("CARGO_BIN_EXE_qmep"))
+    let out = command()
         .args(["replay".as_ref(), saved.as_os_str()])
         .output()
         .unwrap();
@@ -113,13 +45,12 @@ fn explorer_in_tmux_start_step_help_save_quit() {
         "{}",
         String::from_utf8_lossy(&out.stdout)
     );
-    let _ = Path::new(&saved);
 }
 
 #[test]
 fn without_a_terminal_it_says_so_and_exits_non_zero() {
     for args in [&[][..], &["tui"][..]] {
-        let out = Command::new(env!("CARGO_BIN_EXE_qmep"))
+        let out = command()
             .args(args)
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
@@ -136,7 +67,7 @@ fn a_bad_config_is_reported_before_anything_else() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = dir.path().join("bad.toml");
     std::fs::write(&cfg, "[theme]\npalete = \"cividis\"\n").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_qmep"))
+    let out = command()
         .args(["tui".as_ref(), "--config".as_ref(), cfg.as_os_str()])
         .stdin(Stdio::null())
         .output()
@@ -145,87 +76,6 @@ fn a_bad_config_is_reported_before_anything_else() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("bad.toml:2:1"), "{err}");
     assert!(err.contains("palete") && err.contains("palette"), "{err}");
-}
-
-/// A tmux session running the explorer with `args`, at `w`×`h`, in an empty output folder.
-struct Explorer {
-    session: String,
-    _kill: Kill,
-    dir: tempfile::TempDir,
-}
-
-impl Explorer {
-    fn start(name: &str, w: u16, h: u16, args: &str) -> Option<Explorer> {
-        Explorer::start_sized(name, w, h, 16, args)
-    }
-
-    fn start_sized(name: &str, w: u16, h: u16, size: usize, args: &str) -> Option<Explorer> {
-        if Command::new("tmux").arg("-V").output().is_err() {
-            eprintln!("SKIPPED: tmux is not installed");
-            return None;
-        }
-        let dir = tempfile::tempdir().unwrap();
-        let cfg = dir.path().join("qmep.toml");
-        std::fs::write(
-            &cfg,
-            format!(
-                "[defaults]\nsize = {size}\n[ui]\noutput_dir = \"{}\"\n",
-                dir.path().display()
-            ),
-        )
-        .unwrap();
-        let session = format!("qmep-{name}-{}", std::process::id());
-        let cmd = format!(
-            "{} tui --config {} {args}; echo EXIT=$?; sleep 30",
-            env!("CARGO_BIN_EXE_qmep"),
-            cfg.display()
-        );
-        let st = Command::new("tmux")
-            .args([
-                "new-session",
-                "-d",
-                "-s",
-                &session,
-                "-x",
-                &w.to_string(),
-                "-y",
-                &h.to_string(),
-                &cmd,
-            ])
-            .env("COLORTERM", "truecolor")
-            .status()
-            .unwrap();
-        assert!(st.success());
-        Some(Explorer {
-            _kill: Kill(session.clone()),
-            session,
-            dir,
-        })
-    }
-
-    fn keys(&self, keys: &[&str]) {
-        for k in keys {
-            // "--" so that keys such as "-1" are not read as options.
-            tmux(&["send-keys", "-t", &self.session, "--", k]);
-            sleep(Duration::from_millis(150));
-        }
-    }
-
-    fn wait(&self, what: &str, secs: u64) -> String {
-        wait_for(&self.session, what, secs)
-    }
-
-    fn screen(&self) -> String {
-        tmux(&["capture-pane", "-t", &self.session, "-p"])
-    }
-
-    /// q, which asks, then y: the explorer ends with code 0.
-    fn quit(&self) {
-        self.keys(&["q"]);
-        self.wait("Quit qmep?", 10);
-        self.keys(&["y"]);
-        self.wait("EXIT=0", 10);
-    }
 }
 
 #[test]
@@ -334,7 +184,7 @@ fn sigterm_restores_the_terminal_and_exits_143() {
 
 #[test]
 fn a_scenario_file_as_the_command_names_qmep_tui() {
-    let out = Command::new(env!("CARGO_BIN_EXE_qmep"))
+    let out = command()
         .arg("scenarios/01-first-plastic-event.ron")
         .stdin(Stdio::null())
         .output()
@@ -461,7 +311,7 @@ fn in_tmux_a_three_step_tour_is_written_saved_reopened_and_replayed() {
     e.wait("One cycle later.", 20);
     e.quit();
     let file = e.dir.path().join("tmux-tour.tour.ron");
-    let out = Command::new(env!("CARGO_BIN_EXE_qmep"))
+    let out = command()
         .args(["replay".as_ref(), file.as_os_str()])
         .output()
         .unwrap();

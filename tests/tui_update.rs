@@ -2,48 +2,14 @@
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
-use qmep::model::{Preparation, Preset};
+use qmep::model::Preparation;
 use qmep::scenario::Scenario;
-use qmep::session::{Protocol, Session, Setup, Step};
+use qmep::session::{Session, Step};
 use qmep::tui::action::Typed;
-use qmep::tui::app::Options;
 use qmep::tui::theme::Theme;
+
+use crate::common::tui::{app, in_dir, key};
 use qmep::tui::{Action, App, Context, Field, Keymap, View};
-
-fn app() -> App {
-    let setup = Setup {
-        params: Preset::Physical.params(8), // the model these were written for (docs/model.md §13.1)
-        seed: 7,
-        preparation: Preparation::POORLY_AGED,
-        protocol: Protocol {
-            amplitude: 0.03,
-            readout_points: 4,
-            max_cycles: 100,
-            ..Protocol::default()
-        },
-    };
-    App::new(
-        Session::new(setup).unwrap(),
-        Keymap::default(),
-        Theme::default(),
-    )
-}
-
-fn in_dir(dir: &std::path::Path) -> Options {
-    Options {
-        out_dir: dir.to_path_buf(),
-        ..Options::default()
-    }
-}
-
-fn key(app: &mut App, c: char) {
-    let a = app
-        .keymap()
-        .lookup(app.context(), KeyEvent::from(KeyCode::Char(c)))
-        .unwrap_or_else(|| panic!("{c} is not bound"));
-    app.update(a);
-    app.settle();
-}
 
 #[test]
 fn keys_map_to_the_documented_actions() {
@@ -81,7 +47,7 @@ fn keys_map_to_the_documented_actions() {
 
 #[test]
 fn stepping_training_readout_and_back() {
-    let mut a = app();
+    let mut a = app(8, 4);
     key(&mut a, 'e');
     assert_eq!(a.session().lattice().slips(), 1);
     key(&mut a, 'a');
@@ -147,7 +113,7 @@ fn stepping_training_readout_and_back() {
 
 #[test]
 fn parameters_change_from_inside() {
-    let mut a = app();
+    let mut a = app(8, 4);
     key(&mut a, ']');
     assert!((a.session().protocol().amplitude - 0.035).abs() < 1e-12);
     key(&mut a, 'p');
@@ -188,7 +154,7 @@ fn type_in(a: &mut App, text: &str) {
 
 #[test]
 fn prompts_take_numbers_as_rust_parses_them_and_never_drop_characters() {
-    let mut a = app();
+    let mut a = app(8, 4);
     key(&mut a, 'A');
     type_in(&mut a, "4e-2");
     assert_eq!(a.prompt().unwrap().text, "4e-2");
@@ -241,7 +207,7 @@ fn prompts_take_numbers_as_rust_parses_them_and_never_drop_characters() {
 
 #[test]
 fn messages_read_as_english() {
-    let mut a = app();
+    let mut a = app(8, 4);
     key(&mut a, 'e');
     assert!(a.status().starts_with("one slip at ε"), "{}", a.status());
     key(&mut a, 'a');
@@ -284,7 +250,7 @@ fn messages_read_as_english() {
 
 #[test]
 fn view_actions() {
-    let mut a = app();
+    let mut a = app(8, 4);
     key(&mut a, 'f');
     assert_eq!(a.look().field(), Field::Delta);
     key(&mut a, 'F');
@@ -304,13 +270,13 @@ fn view_actions() {
 
 #[test]
 fn q_asks_and_says_what_is_lost() {
-    let mut a = app();
+    let mut a = app(8, 4);
     key(&mut a, 'q');
     assert_eq!(a.context(), Context::Confirm);
     let q = a.question().unwrap().text.clone();
     assert!(q.contains("Nothing is lost"), "{q}");
     // n (or esc) stays; stray keys do nothing while it asks.
-    press(&mut a, KeyCode::Char('a'));
+    press_if_bound(&mut a, KeyCode::Char('a'));
     a.settle();
     assert_eq!(a.session().log().len(), 0, "a stray key runs nothing");
     assert!(a.question().is_some());
@@ -320,18 +286,18 @@ fn q_asks_and_says_what_is_lost() {
     key(&mut a, 'q');
     let q = a.question().unwrap().text.clone();
     assert!(q.contains("1 step of this session is not saved"), "{q}");
-    press(&mut a, KeyCode::Esc);
+    press_if_bound(&mut a, KeyCode::Esc);
     assert!(!a.quitting() && a.question().is_none());
     // q q quits, and so does y.
     key(&mut a, 'q');
     key(&mut a, 'q');
     assert!(a.quitting());
-    let mut b = app();
+    let mut b = app(8, 4);
     key(&mut b, 'q');
     key(&mut b, 'y');
     assert!(b.quitting());
     // ctrl+c quits at once.
-    let mut c = app();
+    let mut c = app(8, 4);
     c.update(
         c.keymap()
             .lookup(
@@ -345,7 +311,7 @@ fn q_asks_and_says_what_is_lost() {
 
 #[test]
 fn esc_cancels_a_long_step_and_the_partial_step_replays() {
-    let mut a = app();
+    let mut a = app(8, 4);
     a.update(Action::Sim(Step::Cycles(50)));
     assert!(a.running());
     a.tick(std::time::Duration::ZERO, std::time::Instant::now());
@@ -408,7 +374,8 @@ fn tour(name: &str) -> App {
     App::with_scenario(sc, Keymap::default(), Theme::default()).unwrap()
 }
 
-fn press(a: &mut App, code: KeyCode) {
+/// Presses `code` if the keymap binds it in the app's context (a stray key), without settling.
+fn press_if_bound(a: &mut App, code: KeyCode) {
     let act = a.keymap().lookup(a.context(), KeyEvent::from(code));
     if let Some(act) = act {
         a.update(act);
@@ -428,7 +395,7 @@ fn a_tour_survives_every_stray_key() {
         assert!(a.tour().is_some(), "{c} ended the tour");
     }
     for code in [KeyCode::Enter, KeyCode::Esc, KeyCode::Backspace] {
-        press(&mut a, code);
+        press_if_bound(&mut a, code);
         a.settle();
         assert!(a.tour().is_some(), "{code:?} ended the tour");
     }
@@ -444,7 +411,7 @@ fn a_tour_survives_every_stray_key() {
     }
     a.update(Action::Cancel);
     a.update(Action::Cancel);
-    press(&mut a, KeyCode::Home);
+    press_if_bound(&mut a, KeyCode::Home);
     a.settle();
     let t = a.tour().unwrap();
     assert_eq!(t.pos, 0, "home restarts the tour");
@@ -467,7 +434,7 @@ fn a_tour_survives_every_stray_key() {
 #[test]
 fn the_picker_opens_a_shipped_tour() {
     let dir = tempfile::tempdir().unwrap();
-    let mut a = app().with_options(in_dir(dir.path()));
+    let mut a = app(8, 4).with_options(in_dir(dir.path()));
     key(&mut a, 'a');
     let mine = (a.session().state_hash(), a.session().log().to_vec());
     key(&mut a, 'O');
@@ -479,9 +446,9 @@ fn the_picker_opens_a_shipped_tour() {
         .position(|e| e.file.starts_with("06-"))
         .unwrap();
     for _ in 0..k {
-        press(&mut a, KeyCode::Down);
+        press_if_bound(&mut a, KeyCode::Down);
     }
-    press(&mut a, KeyCode::Enter);
+    press_if_bound(&mut a, KeyCode::Enter);
     assert!(a.picker().is_none());
     // Its glass is prepared beside the screen; then the session and the tour are the scenario's.
     assert!(a.jobs().rebuild().is_some());
@@ -513,7 +480,7 @@ fn the_picker_opens_a_shipped_tour() {
 #[test]
 fn esc_then_a_key_typed_fast_is_both_keys() {
     use ratatui::crossterm::event::Event;
-    let mut a = app();
+    let mut a = app(8, 4);
     key(&mut a, '?');
     // The terminal reports "Esc a" typed fast as Alt+a.
     qmep::tui::run::handle(
@@ -527,16 +494,16 @@ fn esc_then_a_key_typed_fast_is_both_keys() {
 
 #[test]
 fn help_scrolls_within_its_bounds() {
-    let mut a = app();
+    let mut a = app(8, 4);
     key(&mut a, '?');
     a.help().set_max_scroll(12);
-    press(&mut a, KeyCode::Down);
-    press(&mut a, KeyCode::Down);
+    press_if_bound(&mut a, KeyCode::Down);
+    press_if_bound(&mut a, KeyCode::Down);
     assert_eq!(a.help().scroll(), 2);
-    press(&mut a, KeyCode::PageDown);
+    press_if_bound(&mut a, KeyCode::PageDown);
     assert_eq!(a.help().scroll(), 12);
-    press(&mut a, KeyCode::PageUp);
-    press(&mut a, KeyCode::PageUp);
+    press_if_bound(&mut a, KeyCode::PageUp);
+    press_if_bound(&mut a, KeyCode::PageUp);
     assert_eq!(a.help().scroll(), 0);
     // Any other key closes it.
     key(&mut a, 'a');
@@ -546,7 +513,7 @@ fn help_scrolls_within_its_bounds() {
 #[test]
 fn mouse_clicks_reach_every_row_and_the_wheel_zooms() {
     use ratatui::crossterm::event::{Event, MouseButton, MouseEvent, MouseEventKind};
-    let mut a = app();
+    let mut a = app(8, 4);
     // As the map was drawn: at (1, 1), zoom ×1, so one terminal row holds two lattice rows.
     a.look()
         .set_map_area((ratatui::layout::Rect::new(1, 1, 8, 4), 1, 0, 0));
@@ -591,7 +558,7 @@ fn mouse_clicks_reach_every_row_and_the_wheel_zooms() {
 
 #[test]
 fn c_offers_diverging_maps_on_signed_fields() {
-    let mut a = app();
+    let mut a = app(8, 4);
     assert!(a.look().field().signed());
     let seq = a.theme().palette;
     key(&mut a, 'c');
@@ -607,7 +574,7 @@ fn c_offers_diverging_maps_on_signed_fields() {
 #[test]
 fn export_writes_every_panel_a_png_and_the_screen() {
     let dir = tempfile::tempdir().unwrap();
-    let mut a = app().with_options(in_dir(dir.path()));
+    let mut a = app(8, 4).with_options(in_dir(dir.path()));
     key(&mut a, 't');
     key(&mut a, 'r');
     let mut term = ratatui::Terminal::new(ratatui::backend::TestBackend::new(100, 30)).unwrap();
@@ -655,7 +622,7 @@ fn export_writes_every_panel_a_png_and_the_screen() {
 #[test]
 fn a_read_out_grows_point_by_point_at_the_pace() {
     use std::time::{Duration, Instant};
-    let mut a = app();
+    let mut a = app(8, 4);
     a.update(Action::Sim(Step::SetReadout {
         max: 0.08,
         points: 6,
@@ -701,7 +668,7 @@ fn a_read_out_grows_point_by_point_at_the_pace() {
     );
     assert_eq!(a.session().readouts()[0].points.len(), 6);
     // Paced or not, the points are the same: only when they come changes.
-    let mut b = app();
+    let mut b = app(8, 4);
     b.update(Action::Sim(Step::SetReadout {
         max: 0.08,
         points: 6,
@@ -718,7 +685,7 @@ fn a_read_out_grows_point_by_point_at_the_pace() {
 #[test]
 fn a_new_sample_from_inside_is_recorded_in_the_saved_scenario() {
     let dir = tempfile::tempdir().unwrap();
-    let mut a = app().with_options(in_dir(dir.path()));
+    let mut a = app(8, 4).with_options(in_dir(dir.path()));
     key(&mut a, ']');
     key(&mut a, 'a');
     // S: another seed. The glass is prepared beside the screen; the protocol settings stay.
@@ -830,7 +797,7 @@ fn a_new_sample_in_a_tour_is_a_detour() {
         seed + 1,
     )));
     a.settle();
-    press(&mut a, KeyCode::Home);
+    press_if_bound(&mut a, KeyCode::Home);
     a.settle();
     assert_eq!(a.session().setup().seed, seed);
     assert_eq!(a.tour().unwrap().pos, 0);
@@ -839,7 +806,7 @@ fn a_new_sample_in_a_tour_is_a_detour() {
 #[test]
 fn undo_gives_back_the_trained_glass_after_a_new_sample() {
     // The trial of issue 24: t, G fresh, then undo; the trained glass was gone.
-    let mut a = app();
+    let mut a = app(8, 4);
     key(&mut a, 't');
     key(&mut a, 'r');
     let trained = (
@@ -889,7 +856,7 @@ fn undo_gives_back_the_trained_glass_after_a_new_sample() {
 
 #[test]
 fn absurd_requests_ask_first_with_the_estimated_time() {
-    let mut a = app();
+    let mut a = app(8, 4);
     key(&mut a, '3');
     // g 1e9: about a billion cycles; it asks, says how long, and n runs nothing.
     key(&mut a, 'g');
@@ -924,7 +891,7 @@ fn absurd_requests_ask_first_with_the_estimated_time() {
     type_in(&mut a, "0.6");
     a.update(Action::Type(Typed::Enter));
     assert!(a.question().is_some());
-    press(&mut a, KeyCode::Esc);
+    press_if_bound(&mut a, KeyCode::Esc);
     assert_eq!(a.session().protocol().amplitude, 0.5);
     // Ordinary requests do not ask.
     key(&mut a, 'A');
@@ -984,7 +951,7 @@ fn n_pauses_play_and_no_caption_is_skipped() {
 
 #[test]
 fn a_forward_jump_after_a_rewind_goes_back_into_the_history_and_esc_undoes_a_rewind() {
-    let mut a = app();
+    let mut a = app(8, 4);
     a.update(Action::JumpToCycle(30));
     a.settle();
     let at30 = a.session().state_hash();
@@ -1031,7 +998,7 @@ fn a_forward_jump_after_a_rewind_goes_back_into_the_history_and_esc_undoes_a_rew
 
 #[test]
 fn step_back_says_where_it_goes() {
-    let mut a = app();
+    let mut a = app(8, 4);
     key(&mut a, 'u');
     assert!(
         a.status().starts_with("already at the prepared glass"),

@@ -141,3 +141,45 @@ pub fn truncate(
     let b = &seeds[which.index(seeds.len())];
     b[..cut.index(b.len() + 1)].to_vec()
 }
+
+/// The fuzz tests of a loader of text files: random bytes, random text `$text` of the format's
+/// characters (`$alphabet`, a proptest regex), and mutations and truncations of the seed files
+/// `$seeds()`; each input is handed to `$check(Vec<u8>)`, which must not panic. Cases:
+/// [`cases`]`(256)`.
+macro_rules! text_loader_fuzz {
+    ($check:ident, $seeds:ident, $text:ident, $alphabet:literal) => {
+        ::proptest::proptest! {
+            #![proptest_config($crate::common::fuzz::cases(256))]
+
+            #[test]
+            fn random_bytes(
+                bytes in ::proptest::collection::vec(::proptest::prelude::any::<u8>(), 0..1024),
+            ) {
+                $check(bytes);
+            }
+
+            #[test]
+            fn $text(text in $alphabet) {
+                $check(text.into_bytes());
+            }
+
+            #[test]
+            fn mutated_seeds(
+                which in ::proptest::prelude::any::<::proptest::sample::Index>(),
+                edits in ::proptest::collection::vec($crate::common::fuzz::edit(), 1..6),
+            ) {
+                $check($crate::common::fuzz::mutate(&$seeds(), which, &edits));
+            }
+
+            #[test]
+            fn truncations(
+                which in ::proptest::prelude::any::<::proptest::sample::Index>(),
+                cut in ::proptest::prelude::any::<::proptest::sample::Index>(),
+            ) {
+                $check($crate::common::fuzz::truncate(&$seeds(), which, cut));
+            }
+        }
+    };
+}
+
+pub(crate) use text_loader_fuzz;
