@@ -218,3 +218,86 @@ fn the_first_shards_of_a_run_merge_into_the_shorter_run() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("realization 2 is missing"), "{err}");
 }
+
+#[test]
+fn the_multiple_memory_figure_shards_and_merges_and_refuses_its_option_elsewhere() {
+    let d = tempfile::tempdir().unwrap();
+    let whole = d.path().join("whole");
+    let shards = d.path().join("shards");
+    let merged = d.path().join("merged");
+    let mem = |out: &Path, extra: &[&str]| {
+        let mut a = vec!["figure", "memories", "--out", out.to_str().unwrap()];
+        a.extend_from_slice(&SMALL);
+        a.extend_from_slice(&["--alternate", "0.015"]);
+        a.extend_from_slice(extra);
+        run_ok(&a);
+    };
+    mem(&whole, &[]);
+    for k in ["1/2", "2/2"] {
+        mem(&shards, &["--shard", k]);
+    }
+    let files: Vec<String> = ["shard-1-of-2.json", "shard-2-of-2.json"]
+        .iter()
+        .map(|f| shards.join(f).to_string_lossy().into_owned())
+        .collect();
+    let out = qmep()
+        .arg("merge")
+        .args(&files)
+        .arg("--out")
+        .arg(&merged)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in [
+        "memoriesA_sequential.csv",
+        "memoriesB_parallel.csv",
+        "memoriesC_dips.csv",
+    ] {
+        assert_eq!(read(&whole.join(f)), read(&merged.join(f)), "{f}");
+    }
+    let s = read(&merged.join("summary.json"));
+    assert!(
+        s.contains("\"eps_2\": 0.015") && s.contains("verdict"),
+        "{s}"
+    );
+    // The option belongs to this figure only.
+    let out = qmep()
+        .args([
+            "figure",
+            "fig2",
+            "--out",
+            d.path().join("x").to_str().unwrap(),
+        ])
+        .args(SMALL)
+        .args(["--alternate", "0.015", "--no-progress"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--alternate applies to `qmep figure memories` only"),
+        "{err}"
+    );
+    // And is a driving amplitude.
+    let out = qmep()
+        .args([
+            "figure",
+            "memories",
+            "--out",
+            d.path().join("y").to_str().unwrap(),
+        ])
+        .args(SMALL)
+        .args(["--alternate", "-0.01", "--no-progress"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -28,6 +28,7 @@ fn experiment(amps: Vec<f64>, realizations: usize, cycles: usize, needs: Needs) 
         amps,
         readout_amps: (1..=16).map(|k| k as f64 * 0.005).collect(),
         readout_at_eps_t: false,
+        alternate: None,
         t_state: qmep::protocol::TState::Entry,
         needs,
     };

@@ -135,6 +135,7 @@ fn config(
         amps: spec.amps.clone(),
         readout_amps: spec.readout_amps.clone(),
         readout_at_eps_t: false,
+        alternate: None,
         t_state: crate::protocol::TState::Entry,
         needs: Needs {
             readouts: if readouts {

@@ -16,14 +16,14 @@ use crate::io::interrupt::EXIT_INTERRUPTED;
 use crate::model::ModelParams;
 use crate::protocol::TState;
 use crate::report::calibration::{Calibration, DEFAULT_AMPS, DEFAULT_VARIANTS};
-use crate::report::figures::{self, NAMES};
+use crate::report::figures::{self, BEYOND_NAMES, NAMES};
 use crate::report::run::{FigureError, FigureRun};
 
 /// Arguments of `qmep figure`.
 #[derive(Debug, Args, Clone)]
 pub struct FigureArgs {
-    /// fig2, fig3, fig4, fig5, fig6, s1, s2, s3, s4, all, calibration or scorecard
-    /// (docs/scorecard.md).
+    /// fig2, fig3, fig4, fig5, fig6, s1, s2, s3, s4, all (the paper's), memories (multiple
+    /// memories, beyond the paper), calibration or scorecard (docs/scorecard.md).
     pub name: String,
     /// Output directory (created if needed).
     #[arg(long)]
@@ -55,6 +55,10 @@ pub struct FigureArgs {
     /// cycles only (docs/model.md §7.2).
     #[arg(long, default_value = "budget", value_parser = parse_t_state)]
     pub t_state: TState,
+    /// `memories` only: the second training amplitude ε₂; each training round is one cycle at
+    /// ε_T (ε₁) and one at ε₂ (default 0.025; docs/model.md §9.3).
+    #[arg(long, value_name = "EPS2")]
+    pub alternate: Option<f64>,
     /// Run only shard K of N and write DIR/shard-K-of-N.json (combine with `qmep merge`).
     #[arg(long)]
     pub shard: Option<String>,
@@ -102,12 +106,14 @@ pub fn figure_list(name: &str) -> Result<Vec<&'static str>, CliError> {
     }
     NAMES
         .iter()
+        .chain(&BEYOND_NAMES)
         .find(|n| **n == name)
         .map(|n| vec![*n])
         .ok_or_else(|| {
             CliError::input(format!(
-                "unknown figure {name:?}: expected one of {}, all, calibration or scorecard",
-                NAMES.join(", ")
+                "unknown figure {name:?}: expected one of {}, all, {}, calibration or scorecard",
+                NAMES.join(", "),
+                BEYOND_NAMES.join(", ")
             ))
         })
 }
@@ -143,6 +149,21 @@ pub fn config_for(args: &FigureArgs, names: &[&str]) -> Result<Config, CliError>
     if cycles == 0 {
         return Err(CliError::input("--cycles must be at least 1"));
     }
+    let memories = names.contains(&"memories");
+    let alternate = match (memories, args.alternate) {
+        (true, a) => {
+            let a = a.unwrap_or(figures::MEMORIES_SECOND);
+            check_amps("alternate", &[a], &params)?;
+            Some(a)
+        }
+        (false, None) => None,
+        (false, Some(_)) => {
+            return Err(CliError::input(
+                "--alternate applies to `qmep figure memories` only: the paper's figures train \
+                 at one amplitude",
+            ));
+        }
+    };
     Ok(Config {
         params,
         prep,
@@ -153,6 +174,7 @@ pub fn config_for(args: &FigureArgs, names: &[&str]) -> Result<Config, CliError>
         amps,
         readout_amps,
         readout_at_eps_t: true,
+        alternate,
         needs,
     })
 }

@@ -15,7 +15,7 @@ use crate::model::{Lattice, ModelError, NoObserver, Physics, prepare};
 use crate::observe::{AvalancheSizes, BranchMeans, LoopTrace, StateHistograms, WeakSites};
 use crate::protocol::{
     AmplitudeError, Phase, check_amplitude, full_cycle, half_cycle, named_states, readout::readout,
-    train_to,
+    train_alternating, train_to,
 };
 
 pub use super::record::{AmpRecord, Outcome, Pool, Record};
@@ -83,6 +83,9 @@ pub fn run_resumable(
     }
     for &a in &cfg.readout_amps {
         check_amplitude("read-out amplitude", a, cfg.params.scale())?;
+    }
+    if let Some(a) = cfg.alternate {
+        check_amplitude("second training amplitude", a, cfg.params.scale())?;
     }
     let range = shard.range(cfg.realizations);
     let (journal, mut done) = match journal {
@@ -187,7 +190,14 @@ fn realization(
                     .collect();
                 let a = sc.strain_to_fixed(cfg.amps[i]);
                 let mut lat = glass.clone();
-                let tr = train_to(&mut lat, a, cfg.cycles, cfg.t_state, &mut NoObserver)?;
+                let obs = &mut NoObserver;
+                let tr = match cfg.alternate {
+                    None => train_to(&mut lat, a, cfg.cycles, cfg.t_state, obs)?,
+                    Some(e2) => {
+                        let b = sc.strain_to_fixed(e2);
+                        train_alternating(&mut lat, a, b, cfg.cycles, cfg.t_state, obs)?
+                    }
+                };
                 let mut loops = Vec::new();
                 let (rec, pool) = measure(cfg, &lat, a, &r_amps, tr, k == 0, &mut loops)?;
                 Ok((rec, pool, loops))
@@ -340,6 +350,7 @@ mod tests {
             amps: vec![0.02, 0.05],
             readout_amps: vec![0.01, 0.02, 0.04],
             readout_at_eps_t: false,
+            alternate: None,
             needs,
         }
     }

@@ -115,6 +115,12 @@ pub struct Config {
     /// Left out of the serialized form when false, the only behaviour before the option existed.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub readout_at_eps_t: bool,
+    /// ε₂ of multiple-memory training: when set, every ε_T of `amps` (ε₁) trains in rounds of
+    /// one cycle at ε₁ and one at ε₂ ([`crate::protocol::train_alternating`]), `cycles` counts
+    /// rounds, and T is the state after a round. Left out of the serialized form when unset, the
+    /// only training before the option existed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alternate: Option<f64>,
     /// Measurements.
     pub needs: Needs,
 }
@@ -122,13 +128,16 @@ pub struct Config {
 impl Config {
     /// The read-out amplitudes of training amplitude `a` (an index into `amps`): `readout_amps`,
     /// with `amps[a]` inserted in order when [`Config::readout_at_eps_t`] is set and it is not on
-    /// the grid already (to 10⁻⁹).
+    /// the grid already (to 10⁻⁹); so is ε₂ of multiple-memory training ([`Config::alternate`]).
     pub fn readout_grid(&self, a: usize) -> Vec<f64> {
         let mut g = self.readout_amps.clone();
-        let e = self.amps[a];
-        if self.readout_at_eps_t && !g.iter().any(|&x| (x - e).abs() < 1e-9) {
-            let at = g.partition_point(|&x| x < e);
-            g.insert(at, e);
+        if self.readout_at_eps_t {
+            for e in std::iter::once(self.amps[a]).chain(self.alternate) {
+                if !g.iter().any(|&x| (x - e).abs() < 1e-9) {
+                    let at = g.partition_point(|&x| x < e);
+                    g.insert(at, e);
+                }
+            }
         }
         g
     }
@@ -150,6 +159,7 @@ mod tests {
             amps: vec![0.01, 0.015, 0.03],
             readout_amps: vec![0.01, 0.02, 0.03],
             readout_at_eps_t: at,
+            alternate: None,
             needs: Needs::default(),
         }
     }
@@ -161,6 +171,11 @@ mod tests {
         assert_eq!(c.readout_grid(1), vec![0.01, 0.015, 0.02, 0.03]);
         assert_eq!(c.readout_grid(2), vec![0.01, 0.02, 0.03]);
         assert_eq!(cfg(false).readout_grid(1), vec![0.01, 0.02, 0.03]);
+        let mut two = cfg(true);
+        two.alternate = Some(0.025);
+        assert_eq!(two.readout_grid(1), vec![0.01, 0.015, 0.02, 0.025, 0.03]);
+        two.readout_at_eps_t = false;
+        assert_eq!(two.readout_grid(1), vec![0.01, 0.02, 0.03]);
     }
 
     #[test]
@@ -170,7 +185,9 @@ mod tests {
         let c = cfg(false);
         let txt = serde_json::to_string(&c).unwrap();
         assert!(
-            !txt.contains("t_state") && !txt.contains("readout_at_eps_t"),
+            !txt.contains("t_state")
+                && !txt.contains("readout_at_eps_t")
+                && !txt.contains("alternate"),
             "{txt}"
         );
         assert_eq!(serde_json::from_str::<Config>(&txt).unwrap(), c);

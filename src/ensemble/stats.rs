@@ -163,6 +163,41 @@ pub fn readout_minimum(x: &[f64], curves: &[Vec<f64>], k: f64) -> Option<Readout
     if n == 0 || curves.is_empty() {
         return None;
     }
+    let dips = readout_minima(x, curves, k);
+    // The deepest; of equally deep ones, the first.
+    let best = dips
+        .into_iter()
+        .fold(None, |b: Option<ReadoutMinimum>, m| match b {
+            Some(b) if m.depth <= b.depth => Some(b),
+            _ => Some(m),
+        });
+    let d0 = curves.iter().map(|c| c[0]).sum::<f64>() / curves.len() as f64;
+    if best.is_some() || d0 != 0.0 {
+        return best;
+    }
+    let g = curves.len() as f64;
+    let mean = |j: usize| curves.iter().map(|c| c[j]).sum::<f64>() / g;
+    let mut j = 0;
+    while j + 1 < n && mean(j + 1) == 0.0 {
+        j += 1;
+    }
+    Some(ReadoutMinimum {
+        eps: x[j],
+        d: mean(j),
+        depth: 0.0,
+        sigmas: f64::NAN,
+    })
+}
+
+/// Every memory minimum of the mean of read-out curves `curves` (one row per glass, sampled at
+/// the increasing amplitudes `x`), in the order of `x`: each local minimum at least `k` standard
+/// errors deep, by the rule of [`readout_minimum`] (which returns the deepest of them). A curve
+/// trained at two amplitudes can have two (multiple memories, docs/model.md §9.3).
+pub fn readout_minima(x: &[f64], curves: &[Vec<f64>], k: f64) -> Vec<ReadoutMinimum> {
+    let n = x.len();
+    if n == 0 || curves.is_empty() {
+        return Vec::new();
+    }
     assert!(
         curves.iter().all(|c| c.len() == n),
         "one value per amplitude"
@@ -171,7 +206,7 @@ pub fn readout_minimum(x: &[f64], curves: &[Vec<f64>], k: f64) -> Option<Readout
     let d: Vec<f64> = (0..n)
         .map(|j| curves.iter().map(|c| c[j]).sum::<f64>() / g)
         .collect();
-    let mut best: Option<ReadoutMinimum> = None;
+    let mut out = Vec::new();
     for i in 1..n.saturating_sub(1) {
         if !(d[i] <= d[i - 1] && d[i] < d[i + 1]) {
             continue;
@@ -202,8 +237,8 @@ pub fn readout_minimum(x: &[f64], curves: &[Vec<f64>], k: f64) -> Option<Readout
         let Some((depth, sigmas)) = cand else {
             continue;
         };
-        if depth > 0.0 && sigmas >= k && best.is_none_or(|b| depth > b.depth) {
-            best = Some(ReadoutMinimum {
+        if depth > 0.0 && sigmas >= k {
+            out.push(ReadoutMinimum {
                 eps: x[i],
                 d: d[i],
                 depth,
@@ -211,19 +246,7 @@ pub fn readout_minimum(x: &[f64], curves: &[Vec<f64>], k: f64) -> Option<Readout
             });
         }
     }
-    if best.is_some() || d[0] != 0.0 {
-        return best;
-    }
-    let mut j = 0;
-    while j + 1 < n && d[j + 1] == 0.0 {
-        j += 1;
-    }
-    Some(ReadoutMinimum {
-        eps: x[j],
-        d: d[j],
-        depth: 0.0,
-        sigmas: f64::NAN,
-    })
+    out
 }
 
 #[cfg(test)]
@@ -280,6 +303,25 @@ mod tests {
                     .collect()
             })
             .collect()
+    }
+
+    #[test]
+    fn readout_minima_lists_every_dip_and_the_minimum_is_the_deepest() {
+        let x = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0];
+        // Two dips: at 2 (depth ½(0.1 + 0.3) − 0 = 0.2 on the one-step chord) and at 6.
+        let d = [0.1, 0.0, 0.3, 0.4, 0.5, 0.3, 0.7, 0.8];
+        let all = readout_minima(&x, &[d.to_vec()], MINIMUM_SIGMAS);
+        let at: Vec<f64> = all.iter().map(|m| m.eps).collect();
+        assert_eq!(at, vec![2.0, 6.0]);
+        let deepest = all.iter().fold(0.0, |b: f64, m| b.max(m.depth));
+        let m = readout_minimum(&x, &[d.to_vec()], MINIMUM_SIGMAS).unwrap();
+        assert_eq!(m.depth, deepest);
+        // Noisy glasses: a dip within its noise is not listed, a deep one is.
+        let g = glasses(&d, 0.05, 40);
+        assert_eq!(readout_minima(&x, &g, MINIMUM_SIGMAS).len(), 2);
+        let g = glasses(&d, 2.0, 4);
+        assert!(readout_minima(&x, &g, MINIMUM_SIGMAS).is_empty());
+        assert!(readout_minima(&[], &[], MINIMUM_SIGMAS).is_empty());
     }
 
     #[test]

@@ -4,6 +4,7 @@
 //! Everything here drives a [`crate::model::Lattice`] through its public API; nothing knows about
 //! terminals or files.
 
+pub mod alternate;
 pub mod amplitude;
 pub mod budget;
 pub mod cycle;
@@ -16,6 +17,7 @@ pub mod states;
 pub mod train;
 pub mod trained;
 
+pub use alternate::{alternating_round, train_alternating};
 pub use amplitude::{AmplitudeError, check_amplitude};
 pub use budget::{Budget, Meter, Status, TrainProgress};
 pub use cycle::{CycleStats, LegStats, Phase, full_cycle, half_cycle, quarter_cycle};

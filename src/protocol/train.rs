@@ -142,7 +142,12 @@ impl Training {
 }
 
 /// The outcome of a training at amplitude `amp` (engine units) whose search is `search`.
-fn outcome_of(search: &LimitSearch, amp: i64, max_cycles: usize, lat: &Lattice) -> TrainOutcome {
+pub(super) fn outcome_of(
+    search: &LimitSearch,
+    amp: i64,
+    max_cycles: usize,
+    lat: &Lattice,
+) -> TrainOutcome {
     let cycle_slips = search.cycle_slips().to_vec();
     let cycles_run = search.cycles();
     TrainOutcome {

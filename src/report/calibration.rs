@@ -165,6 +165,7 @@ mod tests {
             amps: vec![0.02, 0.05],
             readout_amps: Vec::new(),
             readout_at_eps_t: false,
+            alternate: None,
             t_state: crate::protocol::TState::Entry,
             needs: Needs::default(),
         }

@@ -43,6 +43,8 @@ pub struct Series {
     pub rgb: Option<(u8, u8, u8)>,
     /// Kept out of the legend (its name still labels its CSV rows).
     pub unlabelled: bool,
+    /// Markers only, no line through them (points that are not a curve, e.g. several per x).
+    pub scatter: bool,
 }
 
 impl Series {
@@ -95,6 +97,13 @@ impl Series {
     /// In the colour `rgb`.
     pub fn rgb(mut self, rgb: (u8, u8, u8)) -> Series {
         self.rgb = Some(rgb);
+        self
+    }
+
+    /// Markers only, with no line joining them.
+    pub fn scatter(mut self) -> Series {
+        self.points = true;
+        self.scatter = true;
         self
     }
 
@@ -391,7 +400,7 @@ fn draw_on(area: &Area, panel: &Panel) -> Result<(), DrawError> {
         } else {
             marker(0)
         };
-        for run in runs(&s.x, &y) {
+        for run in runs(&s.x, &y).into_iter().filter(|_| !s.scatter) {
             if s.dashed {
                 chart.draw_series(DashedLineSeries::new(run, 8, 5, style))?;
             } else {
@@ -399,12 +408,18 @@ fn draw_on(area: &Area, panel: &Panel) -> Result<(), DrawError> {
             }
         }
         if legend_by_series && !s.name.is_empty() && !s.unlabelled {
-            let (dashed, points, shape) = (s.dashed, s.points, shape.clone());
+            let (dashed, points, scatter, shape) = (s.dashed, s.points, s.scatter, shape.clone());
             chart
                 .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
                 .label(s.name.as_str())
                 .legend(move |(x, y)| {
-                    let seg = if dashed { 8 } else { 20 };
+                    let seg = if scatter {
+                        0
+                    } else if dashed {
+                        8
+                    } else {
+                        20
+                    };
                     let dot = if points { shape.clone() } else { Vec::new() };
                     EmptyElement::at((x, y))
                         + PathElement::new(vec![(0, 0), (seg, 0)], c.stroke_width(2))

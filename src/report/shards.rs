@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::figures::NAMES;
+use super::figures::{BEYOND_NAMES, NAMES};
 use super::run::{FigureError, Produced, ShardFile, write_figures};
 use crate::ensemble::experiment::{MergeError, Outcome, merge};
 
@@ -28,6 +28,15 @@ pub enum ShardsError {
         path: PathBuf,
         /// What the JSON reader said.
         source: serde_json::Error,
+    },
+    /// The shards are of a figure this binary does not draw.
+    #[error(
+        "the shards are of figure {figure:?}, which this qmep does not know; merge them with \
+         the qmep that wrote them"
+    )]
+    UnknownFigure {
+        /// The shards' figure.
+        figure: String,
     },
     /// Shards of different figures.
     #[error("{} is a shard of figure {figure}, the others of {others}", path.display())]
@@ -155,10 +164,18 @@ pub fn merge_into(
     note: &dyn Fn(&str),
 ) -> Result<Produced, ShardsError> {
     let (figure, o) = combine(files, partial, note)?;
-    let names: Vec<&str> = NAMES
-        .iter()
-        .copied()
-        .filter(|n| figure == "all" || *n == figure)
-        .collect();
+    let names: Vec<&str> = if figure == "all" {
+        NAMES.to_vec()
+    } else {
+        NAMES
+            .iter()
+            .chain(&BEYOND_NAMES)
+            .copied()
+            .filter(|n| *n == figure)
+            .collect()
+    };
+    if names.is_empty() {
+        return Err(ShardsError::UnknownFigure { figure });
+    }
     Ok(Produced::Figures(write_figures(&names, &o, out, note)?))
 }

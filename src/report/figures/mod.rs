@@ -14,6 +14,7 @@ mod fig3;
 mod fig4;
 mod fig5;
 mod fig6;
+mod memories;
 mod readouts;
 mod s1;
 mod s2;
@@ -53,8 +54,17 @@ const FIGURES: [Figure; 9] = [
     s4::FIGURE,
 ];
 
-/// Every figure name, read off the table of figures (a figure added there is named here by
-/// itself).
+/// The figures beyond the paper: run by name, never by `all` (which is the paper's figures).
+const BEYOND: [Figure; 1] = [memories::FIGURE];
+
+/// The names of the figures beyond the paper ([`BEYOND`]).
+pub const BEYOND_NAMES: [&str; BEYOND.len()] = [BEYOND[0].name];
+
+/// The default second training amplitude ε₂ of the multiple-memory figure.
+pub const MEMORIES_SECOND: f64 = memories::SECOND;
+
+/// Every figure name of the paper, read off the table of figures (a figure added there is named
+/// here by itself).
 pub const NAMES: [&str; FIGURES.len()] = {
     let mut names = [""; FIGURES.len()];
     let mut k = 0;
@@ -66,7 +76,7 @@ pub const NAMES: [&str; FIGURES.len()] = {
 };
 
 fn figure(name: &str) -> Option<&'static Figure> {
-    FIGURES.iter().find(|f| f.name == name)
+    FIGURES.iter().chain(&BEYOND).find(|f| f.name == name)
 }
 
 /// The training amplitudes of the figures against ε_T: the paper's grid (`quick`: a coarser one).
@@ -152,6 +162,7 @@ mod tests {
             amps: vec![0.02, 0.04],
             readout_amps: vec![0.01, 0.02, 0.03, 0.04, 0.05],
             readout_at_eps_t: false,
+            alternate: None,
             t_state: crate::protocol::TState::Entry,
             needs,
         };
@@ -183,6 +194,47 @@ mod tests {
             }
         }
         assert!(write_figure("fig9", &o, d.path()).is_err());
+    }
+
+    #[test]
+    fn the_multiple_memory_figure_writes_its_panels_and_verdicts() {
+        let cfg = Config {
+            params: ModelParams::with_size(8),
+            prep: Preparation::POORLY_AGED,
+            seed: 5,
+            realizations: 4,
+            cycles: 100,
+            amps: vec![0.02, 0.04],
+            readout_amps: vec![0.01, 0.02, 0.03, 0.04, 0.05],
+            readout_at_eps_t: true,
+            alternate: Some(0.015),
+            t_state: crate::protocol::TState::Budget,
+            needs: needs("memories").unwrap(),
+        };
+        let o = run_experiment(&cfg, Shard::WHOLE, &()).unwrap();
+        // ε₂ is read out on every curve, though it is not on the grid.
+        assert!(
+            o.records[0].amps[1].readouts[0]
+                .iter()
+                .any(|p| (p.amp - 0.015).abs() < 1e-7)
+        );
+        let d = tempfile::tempdir().unwrap();
+        let s = write_figure("memories", &o, d.path()).unwrap();
+        assert_eq!(s["eps_2"], 0.015);
+        for k in ["sequential", "parallel"] {
+            let v = s[k].as_array().unwrap();
+            assert_eq!(v.len(), 2, "{k}");
+            assert!(v.iter().all(|e| e["verdict"].is_string()), "{k}");
+        }
+        for f in [
+            "memories.png",
+            "memoriesA_sequential.csv",
+            "memoriesC_dips.png",
+        ] {
+            assert!(d.path().join(f).exists(), "{f}");
+        }
+        assert!(!NAMES.contains(&"memories"), "`all` is the paper's figures");
+        assert_eq!(BEYOND_NAMES, ["memories"]);
     }
 
     #[test]

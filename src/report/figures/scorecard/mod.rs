@@ -244,6 +244,7 @@ mod tests {
             amps: vec![0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08],
             readout_amps: vec![0.01, 0.02, 0.03, 0.04, 0.05, 0.06],
             readout_at_eps_t: true,
+            alternate: None,
             needs: needs(),
         };
         run_experiment(&cfg, Shard::WHOLE, &()).unwrap()
