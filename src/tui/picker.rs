@@ -36,6 +36,10 @@ pub const SHIPPED: &[(&str, &str)] = &[
         "07-directional-memory.ron",
         include_str!("../../scenarios/07-directional-memory.ron"),
     ),
+    (
+        "08-multiple-memories.ron",
+        include_str!("../../scenarios/08-multiple-memories.ron"),
+    ),
 ];
 
 /// Most saved files listed.
