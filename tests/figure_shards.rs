@@ -240,7 +240,7 @@ fn the_multiple_memory_figure_shards_and_merges_and_refuses_its_option_elsewhere
         .iter()
         .map(|f| shards.join(f).to_string_lossy().into_owned())
         .collect();
-    let out = qmep()
+    let out = command()
         .arg("merge")
         .args(&files)
         .arg("--out")
@@ -265,7 +265,7 @@ fn the_multiple_memory_figure_shards_and_merges_and_refuses_its_option_elsewhere
         "{s}"
     );
     // The option belongs to this figure only.
-    let out = qmep()
+    let out = command()
         .args([
             "figure",
             "fig2",
@@ -283,7 +283,7 @@ fn the_multiple_memory_figure_shards_and_merges_and_refuses_its_option_elsewhere
         "{err}"
     );
     // And is a driving amplitude.
-    let out = qmep()
+    let out = command()
         .args([
             "figure",
             "memories",

@@ -57,7 +57,7 @@ const FIGURES: [Figure; 9] = [
 /// The figures beyond the paper: run by name, never by `all` (which is the paper's figures).
 const BEYOND: [Figure; 1] = [memories::FIGURE];
 
-/// The names of the figures beyond the paper ([`BEYOND`]).
+/// The names of the figures beyond the paper, run by name and never by `all`.
 pub const BEYOND_NAMES: [&str; BEYOND.len()] = [BEYOND[0].name];
 
 /// The default second training amplitude ε₂ of the multiple-memory figure.
