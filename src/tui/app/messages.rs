@@ -164,8 +164,9 @@ pub fn finished(b: &Before, s: &Session, event: Option<Event>) -> String {
             plural(avalanches, "avalanche"),
             plural(slips, "slip")
         ),
+        // The training state counts the whole epoch; the parenthesis what this step ran.
         Step::UntilLimitCycle => format!(
-            "{} ({} run, {})",
+            "{} (this step: {}, {})",
             cycle_state_text(s.cycle_state()),
             plural(s.cycle() - b.cycle, "cycle"),
             plural(slips, "slip")
