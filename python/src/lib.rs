@@ -1,0 +1,33 @@
+//! `qmep._qmep`: the compiled half of the `qmep` Python package (python/qmep/ is the rest).
+//!
+//! A thin layer, like the command line: every rule (parameters and their checks, preparation,
+//! driving, training, read-outs, ensembles, journals, figures) is the `qmep` library's, and
+//! where the command line has a function for a job (`qmep train`'s summary, `qmep figure`'s run)
+//! this calls the same one, so a Python call and the command with the same arguments give the
+//! same result, bit for bit, with the same error messages.
+//!
+//! Errors: bad input (what the command line rejects with exit code 2) is a `ValueError`, a wrong
+//! type or an unknown keyword a `TypeError`, a failed run a `RuntimeError`, Ctrl-C during a
+//! figure a `KeyboardInterrupt`.
+
+mod args;
+mod events;
+mod figure;
+mod glass;
+mod run;
+
+use pyo3::prelude::*;
+
+/// The compiled module.
+#[pymodule]
+fn _qmep(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<glass::Glass>()?;
+    m.add_class::<events::Events>()?;
+    m.add_function(wrap_pyfunction!(run::train, m)?)?;
+    m.add_function(wrap_pyfunction!(run::readout, m)?)?;
+    m.add_function(wrap_pyfunction!(run::readout_minimum, m)?)?;
+    m.add_function(wrap_pyfunction!(figure::figure, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("FIGURES", qmep::report::figures::NAMES.to_vec())?;
+    Ok(())
+}
