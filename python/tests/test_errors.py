@@ -13,7 +13,7 @@ import qmep
         (dict(kappa=-1.0), ValueError, "invalid --kappa -1"),
         (dict(lambda_=0.0), ValueError, "invalid --lambda 0"),
         (dict(strength="strong"), ValueError, "invalid --strength strong"),
-        (dict(rule="async"), ValueError, "invalid --rule async: expected sequential or synchronous"),
+        (dict(rule="async"), ValueError, "invalid --rule async: expected sequential"),
         (dict(prep="frsh"), ValueError, "did you mean `fresh`"),
         (dict(prep="aged:x"), ValueError, "the number of sweeps `x` must be a number"),
         (dict(preset="papr"), ValueError, "did you mean `paper`"),
