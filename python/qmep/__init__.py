@@ -14,16 +14,20 @@ bit for bit:
 
 Keywords are the command line's flags without dashes (``--avalanche-cap`` is ``avalanche_cap``,
 ``--lambda`` is ``lambda_``), with the command line's defaults; bad values raise ValueError with
-the command line's message, unknown keywords and wrong types TypeError.
+the command line's message, unknown keywords and wrong types TypeError. Worded keywords take
+the command line's words, listed in ``CHOICES`` (``rule="synchronous"``,
+``strength="full-release"``, ``bulk="incompressible"``; ``bulk=float("inf")`` is refused as
+``--bulk inf`` is), and the model is resolved by the library code the command line uses.
 """
 
 import os
 
-from ._qmep import FIGURES, Events, Glass, __version__, readout, readout_minimum, train
+from ._qmep import CHOICES, FIGURES, Events, Glass, __version__, readout, readout_minimum, train
 from ._qmep import _figure
 
 __all__ = [
-    "Glass", "Events", "train", "readout", "readout_minimum", "figure", "FIGURES", "__version__"
+    "Glass", "Events", "train", "readout", "readout_minimum", "figure", "FIGURES", "CHOICES",
+    "__version__",
 ]
 
 

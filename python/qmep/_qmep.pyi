@@ -7,6 +7,18 @@ import numpy.typing as npt
 
 __version__: str
 FIGURES: list[str]
+CHOICES: dict[str, list[tuple[str, str]]]
+"""The words of each worded keyword (preset, prep, strength, discretization, bulk, rule), with
+what each means: the library's own lists, as ``qmep train --help`` prints them."""
+
+Preset = Literal["paper", "physical"]
+Rule = Literal["sequential", "synchronous", "hybrid"]
+Discretization = Literal["cont", "sin"]
+# "physical", "full-release", or a kernel strength a as a number (or its text).
+StrengthValue = Union[Literal["physical", "full-release"], float, str]
+# "incompressible", or a finite bulk modulus K/μ > 0; float("inf") is refused as `--bulk inf`
+# is: "expected incompressible or a positive K/μ such as 3".
+BulkValue = Union[Literal["incompressible"], float, str]
 
 class Events:
     """What one step of a Glass did (``slip``, ``avalanche``, ``drive_to``, ``cycle``)."""
@@ -37,8 +49,12 @@ class Events:
 class Glass:
     """One prepared realization of the QMEP lattice, prepared as ``qmep state`` prepares it.
 
-    Keywords are the command line's model flags without dashes, with its defaults; a bad value
-    raises ValueError with the command line's message, an unknown keyword TypeError.
+    Keywords are the command line's model flags without dashes, with its defaults, and take its
+    words (``CHOICES``): ``rule="synchronous"``, ``strength="full-release"``,
+    ``bulk="incompressible"``. The model is resolved by the same library code as the command
+    line's (the preset, then the keywords on top). A bad value raises ValueError with the command
+    line's message (``bulk=float("inf")``: "invalid --bulk inf: expected incompressible or a
+    positive K/μ such as 3"), an unknown keyword TypeError.
     """
 
     def __init__(
@@ -46,15 +62,15 @@ class Glass:
         size: int = 16,
         seed: int = 1,
         *,
-        preset: Optional[str] = None,
+        preset: Optional[Preset] = None,
         prep: Optional[str] = None,
         kappa: float = 2.0,
         lambda_: float = 0.1,
         eta: float = 1.0,
-        strength: Union[str, float, None] = None,
-        discretization: Optional[str] = None,
-        bulk: Union[str, float, None] = None,
-        rule: Optional[str] = None,
+        strength: Optional[StrengthValue] = None,
+        discretization: Optional[Discretization] = None,
+        bulk: Optional[BulkValue] = None,
+        rule: Optional[Rule] = None,
         avalanche_cap: int = 0,
         branch_cap: int = 0,
     ) -> None: ...
@@ -134,15 +150,15 @@ def train(
     size: int = 16,
     seed: int = 1,
     cycles: int = 10000,
-    preset: Optional[str] = None,
+    preset: Optional[Preset] = None,
     prep: Optional[str] = None,
     kappa: float = 2.0,
     lambda_: float = 0.1,
     eta: float = 1.0,
-    strength: Union[str, float, None] = None,
-    discretization: Optional[str] = None,
-    bulk: Union[str, float, None] = None,
-    rule: Optional[str] = None,
+    strength: Optional[StrengthValue] = None,
+    discretization: Optional[Discretization] = None,
+    bulk: Optional[BulkValue] = None,
+    rule: Optional[Rule] = None,
     avalanche_cap: int = 0,
     branch_cap: int = 0,
 ) -> dict[str, Any]:
@@ -179,7 +195,7 @@ def _figure(
     fresh: bool = False,
     t_state: Optional[Literal["entry", "budget"]] = None,
     size: int = 16,
-    preset: Optional[str] = None,
+    preset: Optional[Preset] = None,
     prep: Optional[str] = None,
     **model: Any,
 ) -> dict[str, Any]: ...

@@ -4,7 +4,12 @@
 //! The model keywords are the flags of `qmep train`/`state`/`figure` without their dashes
 //! (`--avalanche-cap` is `avalanche_cap`; `--lambda` is `lambda_`, `lambda` being a Python
 //! keyword, or `lambda` through `**{"lambda": …}`), with the same defaults: they fill a
-//! [`ModelArgs`], whose own checks then run, so a bad value gets the command line's message.
+//! [`ModelArgs`], and [`ModelArgs::spec`] reads the words with each type's `FromStr` and puts
+//! the model together with `ModelSpec::resolve` (the preset, then the keywords on top), as the
+//! command line does: the same words (`rule="synchronous"`, `strength="full-release"`,
+//! `bulk="incompressible"`), the same checks, the same messages. A number for `strength` or
+//! `bulk` is written as Rust writes it and read by the same `FromStr`, so `bulk=float("inf")` is
+//! refused as `--bulk inf` is ("expected incompressible or a positive K/μ such as 3").
 
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -48,7 +53,8 @@ where
 }
 
 /// A value that the command line takes as text (a kernel strength, a bulk modulus): a string, or
-/// a number written the way Rust writes it (1.5 → "1.5").
+/// a number written the way Rust writes it (1.5 → "1.5", infinity → "inf"), for the model's own
+/// `FromStr` to read or refuse.
 fn text_or_number(key: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
     if v.is_instance_of::<PyString>() {
         return v.extract::<String>();

@@ -21,10 +21,15 @@ use crate::events::{Events, Parts, Watch};
 /// ``qmep state --size SIZE --seed SEED ...`` does. The keywords are the command line's model
 /// flags without their dashes, with the same defaults: ``preset`` (None: the command line's
 /// default, ``paper``), ``prep`` (None or ``"pa"``: the preset's poorly aged glass; ``"fresh"``,
-/// ``"aged:SWEEPS"``, ``"aged:SWEEPS:RELAX"``), and in ``model``: ``kappa``, ``lambda_`` (or
-/// ``"lambda"``), ``eta``, ``strength``, ``discretization``, ``bulk``, ``rule``,
-/// ``avalanche_cap``, ``branch_cap``. A bad value raises ValueError with the command line's
-/// message, an unknown keyword TypeError.
+/// ``"aged:SWEEPS[:RELAX]"``, ``"law:AGE[:SWEEPS[:RELAX]]"``, ``"cut:CUT[:SWEEPS[:RELAX]]"``,
+/// ``"thermal:T:PREP"``), and in ``model``: ``kappa``, ``lambda_`` (or ``"lambda"``), ``eta``,
+/// ``strength`` (``"physical"``, ``"full-release"`` or a number), ``discretization``
+/// (``"cont"``, ``"sin"``), ``bulk`` (``"incompressible"`` or a finite K/μ > 0;
+/// ``float("inf")`` is refused, as ``--bulk inf`` is), ``rule`` (``"sequential"``,
+/// ``"synchronous"``, ``"hybrid"``), ``avalanche_cap``, ``branch_cap``. ``qmep.CHOICES`` lists
+/// the words. The model is resolved by the library's ``ModelSpec::resolve``, as the command
+/// line resolves it. A bad value raises ValueError with the command line's message, an unknown
+/// keyword TypeError.
 ///
 /// The fields (``ell``, ``stress``, ``sigma_plus``, ``sigma_minus``, ``x_plus``, ``x_minus``)
 /// are read-only (N, N) numpy arrays, row y, column x: snapshots of the glass when read.

@@ -17,6 +17,30 @@ mod glass;
 mod run;
 
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use qmep::model::{
+    AvalancheRule, Bulk, Choice, Discretization, PrepChoice, Preset, Strength, Words,
+};
+
+/// The words each worded keyword takes, from the library's own lists ([`Words::CHOICES`], the
+/// ones `qmep train --help` prints): keyword → [(word, what it means)].
+fn choices<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let lists: [(&str, &[Choice]); 6] = [
+        ("preset", Preset::CHOICES),
+        ("prep", PrepChoice::CHOICES),
+        ("strength", Strength::CHOICES),
+        ("discretization", Discretization::CHOICES),
+        ("bulk", Bulk::CHOICES),
+        ("rule", AvalancheRule::CHOICES),
+    ];
+    for (key, list) in lists {
+        let words: Vec<(&str, &str)> = list.iter().map(|c| (c.word, c.means)).collect();
+        d.set_item(key, words)?;
+    }
+    Ok(d)
+}
 
 /// The compiled module.
 #[pymodule]
@@ -29,5 +53,6 @@ fn _qmep(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(figure::figure, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("FIGURES", qmep::report::figures::NAMES.to_vec())?;
+    m.add("CHOICES", choices(m.py())?)?;
     Ok(())
 }

@@ -34,5 +34,12 @@ def cli():
         assert r.returncode == 0, f"qmep {' '.join(map(str, args))}: {r.stderr}"
         return r.stdout
 
+    def fails(*args):
+        """Runs `qmep ARGS...`, which must fail, and returns (exit code, stderr)."""
+        r = subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True)
+        assert r.returncode != 0, f"qmep {' '.join(map(str, args))} succeeded"
+        return r.returncode, r.stderr
+
     run.json = lambda *args: json.loads(run(*args))
+    run.fails = fails
     return run

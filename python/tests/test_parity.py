@@ -12,6 +12,10 @@ TRAIN_SAMPLES = [
     dict(size=12, seed=2, amp=0.02, cycles=200, prep="fresh"),
     dict(size=10, seed=5, amp=0.08, cycles=100, strength=1.3, rule="sequential"),
     dict(size=8, seed=11, amp=0.05, cycles=500, prep="aged:2:0.25", lambda_=0.12),
+    # The model's words, as the command line spells them.
+    dict(size=8, seed=2, amp=0.05, cycles=200, rule="synchronous", strength="full-release",
+         bulk="incompressible", discretization="sin"),
+    dict(size=8, seed=6, amp=0.05, cycles=200, rule="hybrid", bulk=3.0, prep="cut:0.5:0.5"),
 ]
 
 
@@ -64,3 +68,36 @@ def test_glass_trained_by_cycles_reaches_the_train_hash():
     for _ in range(t["cycles_run"]):
         g.cycle(0.03)
     assert f"{g.state_hash:016x}" == t["hash"]
+
+
+# Words the command line refuses, refused by Python with the command line's message: the words
+# of before the one vocabulary (sync, full, inf), a float infinity, a kernel whose self term is
+# above 2.
+REFUSED = [
+    (dict(rule="sync"), ["--rule", "sync"]),
+    (dict(strength="full"), ["--strength", "full"]),
+    (dict(bulk="inf"), ["--bulk", "inf"]),
+    (dict(bulk=float("inf")), ["--bulk", "inf"]),
+    (dict(strength=3.0), ["--strength", "3"]),
+    (dict(discretization="sine"), ["--discretization", "sine"]),
+]
+
+
+@pytest.mark.parametrize("kw, args", REFUSED, ids=lambda v: str(v))
+def test_refused_as_the_command_line_refuses(cli, kw, args):
+    with pytest.raises(ValueError) as e:
+        qmep.train(size=8, seed=1, amp=0.05, cycles=10, **kw)
+    code, stderr = cli.fails("train", "--size", 8, "--amp", 0.05, "--cycles", 10, *args)
+    assert code == 2
+    assert str(e.value) in stderr, (str(e.value), stderr)
+
+
+def test_choices_are_the_command_line_words(cli):
+    """qmep.CHOICES lists what `qmep train --help` lists for each worded flag."""
+    help_text = " ".join(cli("train", "--help").split())  # as one line, however it wraps
+    for key in ("preset", "prep", "strength", "discretization", "bulk", "rule"):
+        words = [w for w, _ in qmep.CHOICES[key]]
+        assert words, key
+        for w, means in qmep.CHOICES[key]:
+            assert f"{w}: {' '.join(means.split())}" in help_text, (key, w)
+    assert [w for w, _ in qmep.CHOICES["rule"]] == ["sequential", "synchronous", "hybrid"]
