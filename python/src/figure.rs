@@ -3,7 +3,7 @@
 //! included), on every core with the GIL released.
 //!
 //! The run goes on in a thread of its own (its realizations on rayon's pool, one thread per
-//! core); the calling thread waits with the GIL released, and every few milliseconds takes it
+//! core); the calling thread waits with the GIL released, and every 20 ms takes it
 //! back to report progress to the callback and to look for KeyboardInterrupt. On Ctrl-C (or an
 //! exception from the callback) the stop flag is set: the running realizations finish and are
 //! journaled, no new one starts, and the exception is raised; the next call with the same
@@ -167,8 +167,9 @@ pub fn figure<'py>(
         });
         let mut shown = (u64::MAX, u64::MAX);
         loop {
+            // Up to 20 ms without the GIL, then a report and a look for Ctrl-C.
             py.detach(|| {
-                for _ in 0..25 {
+                for _ in 0..5 {
                     if finished.load(Ordering::Acquire) {
                         break;
                     }

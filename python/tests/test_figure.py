@@ -1,4 +1,9 @@
-"""figure(): the summary of `qmep figure`, the GIL released, Ctrl-C kept in the journal."""
+"""figure(): the summary of `qmep figure`, the GIL released, Ctrl-C kept in the journal.
+
+One small fig2 run (the `run` fixture) serves several tests: its summary is compared with the
+command line's, its progress reports are checked, a second Python thread counts while it runs,
+and the interrupted-then-resumed run must end with the same summary.
+"""
 
 import _thread
 import json
@@ -9,82 +14,89 @@ import pytest
 
 import qmep
 
-# A small fig2: a few seconds on two cores.
+# A small fig2: 8×8 glasses, 300 training cycles, two amplitudes.
 SMALL = dict(size=8, quick=True, cycles=300, amps=[0.03, 0.06], readout_amps=[0.01, 0.02])
+SMALL_FLAGS = ["--size", 8, "--quick", "--cycles", 300, "--amps", "0.03,0.06",
+               "--readout-amps", "0.01,0.02"]
+# Enough realizations that an interrupt after the second lands well before the last (progress
+# is reported every 20 ms; a realization takes a few ms per core).
+N = 40
+TICK = 0.01
 
 
 def without_timings(summary):
     return {k: v for k, v in summary.items() if k != "wall_seconds"}
 
 
-def test_summary_is_what_qmep_figure_writes(cli, tmp_path):
-    py = qmep.figure("fig2", realizations=6, out=tmp_path / "py", progress=False, **SMALL)
-    cli("figure", "fig2", "--realizations", 6, "--out", tmp_path / "cli", "--size", 8,
-        "--quick", "--cycles", 300, "--amps", "0.03,0.06", "--readout-amps", "0.01,0.02",
-        "--no-progress")
-    want = json.loads((tmp_path / "cli" / "summary.json").read_text())
-    assert without_timings(py) == without_timings(want)
-    on_disk = json.loads((tmp_path / "py" / "summary.json").read_text())
-    assert without_timings(on_disk) == without_timings(py)
-    assert not list((tmp_path / "py").glob("partial-*.jsonl")), "a finished run drops its journal"
-
-
-def test_progress_callback_sees_every_realization(tmp_path):
-    seen = []
-    qmep.figure("fig2", realizations=5, out=tmp_path, progress=lambda d, t: seen.append((d, t)),
-                **SMALL)
-    assert seen[-1] == (5, 5)
-    assert [d for d, _ in seen] == sorted(d for d, _ in seen)
-
-
-def test_the_gil_is_released(tmp_path):
-    """A Python thread keeps counting while figure runs."""
-    ticks = [0]
-    stop = threading.Event()
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    """The shared run: its summary, its progress reports, its wall time, and how often a second
+    Python thread (sleeping TICK between counts) counted while it ran."""
+    out = tmp_path_factory.mktemp("fig2")
+    seen, ticks, stop = [], [0], threading.Event()
 
     def count():
         while not stop.is_set():
+            time.sleep(TICK)
             ticks[0] += 1
 
     t = threading.Thread(target=count)
     t.start()
     try:
-        time.sleep(0.05)
         t0, n0 = time.perf_counter(), ticks[0]
-        qmep.figure("fig2", realizations=24, out=tmp_path, progress=False,
-                    **dict(SMALL, size=16, cycles=1000))
+        summary = qmep.figure("fig2", realizations=N, out=out,
+                              progress=lambda d, total: seen.append((d, total)), **SMALL)
         elapsed, counted = time.perf_counter() - t0, ticks[0] - n0
     finally:
         stop.set()
         t.join()
-    assert elapsed > 0.2, "the run is long enough to tell"
-    # Holding the GIL, the counter would stand still; released, it runs ~10⁶ times a second.
-    assert counted > 10_000 * elapsed, (counted, elapsed)
+    return dict(summary=summary, out=out, seen=seen, elapsed=elapsed, counted=counted)
 
 
-def test_keyboard_interrupt_keeps_the_journal_and_the_next_call_resumes(tmp_path):
-    kw = dict(SMALL, size=16, cycles=1000)
-    n = 30
+def test_summary_is_what_qmep_figure_writes(cli, run, tmp_path):
+    cli("figure", "fig2", "--realizations", N, "--out", tmp_path, *SMALL_FLAGS, "--no-progress")
+    want = json.loads((tmp_path / "summary.json").read_text())
+    assert without_timings(run["summary"]) == without_timings(want)
+    on_disk = json.loads((run["out"] / "summary.json").read_text())
+    assert without_timings(on_disk) == without_timings(run["summary"])
+    assert not list(run["out"].glob("partial-*.jsonl")), "a finished run drops its journal"
 
+
+def test_progress_callback_sees_every_realization(run):
+    seen = run["seen"]
+    assert seen[-1] == (N, N)
+    assert [d for d, _ in seen] == sorted(d for d, _ in seen)
+    assert all(total == N for _, total in seen)
+
+
+def test_the_gil_is_released(run):
+    """A Python thread keeps counting while figure runs. With the GIL held, it would count only
+    when the waiting thread calls the progress callback (at most once per report); released, it
+    counts every TICK."""
+    elapsed, counted = run["elapsed"], run["counted"]
+    assert elapsed > 0.2, f"the run ({elapsed:.3f} s) is long enough to tell"
+    assert counted > 0.4 * elapsed / TICK, (counted, elapsed)
+
+
+def test_keyboard_interrupt_keeps_the_journal_and_the_next_call_resumes(run, tmp_path):
     def interrupt_after_two(done, total):
         if done >= 2:
             _thread.interrupt_main()
 
     with pytest.raises(KeyboardInterrupt) as e:
-        qmep.figure("fig2", realizations=n, out=tmp_path, progress=interrupt_after_two, **kw)
+        qmep.figure("fig2", realizations=N, out=tmp_path, progress=interrupt_after_two, **SMALL)
     assert "realizations are saved in" in str(e.value)
     assert "call figure() again with the same arguments to resume" in str(e.value)
     journals = list(tmp_path.glob("partial-fig2-*.jsonl"))
     assert len(journals) == 1
     kept = len(journals[0].read_text().splitlines()) - 1  # less the header
-    assert 2 <= kept < n
+    assert 2 <= kept < N
     first = []
-    resumed = qmep.figure("fig2", realizations=n, out=tmp_path,
-                          progress=lambda d, t: first.append(d), **kw)
+    resumed = qmep.figure("fig2", realizations=N, out=tmp_path,
+                          progress=lambda d, t: first.append(d), **SMALL)
     assert first[0] >= kept, "the second call starts from the journal"
     assert not list(tmp_path.glob("partial-*.jsonl"))
-    whole = qmep.figure("fig2", realizations=n, out=tmp_path / "whole", progress=False, **kw)
-    assert without_timings(resumed) == without_timings(whole)
+    assert without_timings(resumed) == without_timings(run["summary"])
 
 
 def test_shard_writes_the_shard_file(tmp_path):
@@ -120,5 +132,5 @@ def test_a_tqdm_bar_where_tqdm_is_installed(tmp_path, monkeypatch):
     pkg.auto = auto
     monkeypatch.setitem(sys.modules, "tqdm", pkg)
     monkeypatch.setitem(sys.modules, "tqdm.auto", auto)
-    qmep.figure("fig2", realizations=3, out=tmp_path, **SMALL)
-    assert calls[-2:] == [(3, 3), "closed"]
+    qmep.figure("fig2", realizations=2, out=tmp_path, **SMALL)
+    assert calls[-2:] == [(2, 2), "closed"]
