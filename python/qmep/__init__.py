@@ -62,7 +62,8 @@ def _tqdm_progress(name):
 def figure(name, realizations=None, out=None, shard=None, progress=None, **kwargs):
     """Runs figure ``name`` of the paper as ``qmep figure NAME`` does and returns its summary.
 
-    ``name``: one of ``FIGURES`` (fig2, fig3, fig4, fig5, fig6, s1, s2, s3, s4) or ``"all"``.
+    ``name``: one of ``FIGURES`` (the paper's fig2, fig3, fig4, fig5, fig6, s1, s2, s3, s4, and
+    ``memories``, beyond the paper) or ``"all"`` (the paper's).
     ``realizations``: the ensemble size (default 1000, ``quick=True``: 40).
     ``out``: the directory for the panels (CSV + PNG), ``summary.json`` and the journal of
     finished realizations (default: ``default_out(name)``, a per-user cache directory).
@@ -71,7 +72,8 @@ def figure(name, realizations=None, out=None, shard=None, progress=None, **kwarg
     ``progress``: a callable ``progress(done, total)`` called from this thread as realizations
     finish; None draws a tqdm bar where tqdm is installed; False reports nothing.
     Other keywords are ``qmep figure``'s flags: ``quick``, ``cycles``, ``amps``,
-    ``readout_amps``, ``seed`` (2024), ``fresh`` (discard an earlier run's journal),
+    ``readout_amps``, ``alternate`` (``memories`` only: the second training amplitude),
+    ``seed`` (2024), ``fresh`` (discard an earlier run's journal),
     ``t_state`` ("budget" or "entry"), and the
     model's (``size``, ``preset``, ``prep``, ``strength``, ...).
 

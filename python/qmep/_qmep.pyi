@@ -191,6 +191,7 @@ def _figure(
     cycles: Optional[int] = None,
     amps: Optional[Sequence[float]] = None,
     readout_amps: Optional[Sequence[float]] = None,
+    alternate: Optional[float] = None,
     seed: int = 2024,
     fresh: bool = False,
     t_state: Optional[Literal["entry", "budget"]] = None,

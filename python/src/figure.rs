@@ -73,8 +73,8 @@ fn python_words(message: String) -> String {
 #[pyfunction]
 #[pyo3(name = "_figure", signature = (
     name, *, out, realizations=None, shard=None, progress=None, quick=false, cycles=None,
-    amps=None, readout_amps=None, seed=Seed(2024), fresh=false, t_state=None, size=16, preset=None, prep=None,
-    **model
+    amps=None, readout_amps=None, alternate=None, seed=Seed(2024), fresh=false, t_state=None,
+    size=16, preset=None, prep=None, **model
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn figure<'py>(
@@ -88,6 +88,7 @@ pub fn figure<'py>(
     cycles: Option<i64>,
     amps: Option<Vec<f64>>,
     readout_amps: Option<Vec<f64>>,
+    alternate: Option<f64>,
     seed: Seed,
     fresh: bool,
     t_state: Option<String>,
@@ -111,6 +112,7 @@ pub fn figure<'py>(
         "cycles",
         "amps",
         "readout_amps",
+        "alternate",
         "fresh",
         "t_state",
     ];
@@ -133,6 +135,7 @@ pub fn figure<'py>(
         cycles: count("cycles", cycles)?,
         amps,
         readout_amps,
+        alternate,
         seed: seed.0,
         shard,
         variants: None,

@@ -52,7 +52,13 @@ fn _qmep(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::readout_minimum, m)?)?;
     m.add_function(wrap_pyfunction!(figure::figure, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("FIGURES", qmep::report::figures::NAMES.to_vec())?;
+    // The paper's figures (what "all" runs), then those beyond the paper (run by name).
+    let figures = qmep::report::figures::NAMES
+        .iter()
+        .chain(&qmep::report::figures::BEYOND_NAMES)
+        .copied()
+        .collect::<Vec<_>>();
+    m.add("FIGURES", figures)?;
     m.add("CHOICES", choices(m.py())?)?;
     Ok(())
 }

@@ -81,6 +81,8 @@ def test_bad_figure(tmp_path):
         qmep.figure("fig2", shard="3/2", out=tmp_path, progress=False)
     with pytest.raises(ValueError, match="amplitudes must be increasing"):
         qmep.figure("fig2", amps=[0.05, 0.03], out=tmp_path, progress=False)
+    with pytest.raises(ValueError, match="--alternate applies to `qmep figure memories` only"):
+        qmep.figure("fig2", alternate=0.03, out=tmp_path, progress=False)
     with pytest.raises(TypeError, match="did you mean `realizations`"):
         qmep.figure("fig2", realisations=3, out=tmp_path, progress=False)
     with pytest.raises(TypeError, match="progress"):

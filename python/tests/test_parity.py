@@ -101,3 +101,13 @@ def test_choices_are_the_command_line_words(cli):
         for w, means in qmep.CHOICES[key]:
             assert f"{w}: {' '.join(means.split())}" in help_text, (key, w)
     assert [w for w, _ in qmep.CHOICES["rule"]] == ["sequential", "synchronous", "hybrid"]
+
+
+def test_figures_are_the_command_lines(cli):
+    """qmep.FIGURES: the paper's figures, then those beyond it, as `qmep figure --help` names
+    them; "all" runs the paper's."""
+    help_text = " ".join(cli("figure", "--help").split())
+    assert qmep.FIGURES[:9] == ["fig2", "fig3", "fig4", "fig5", "fig6", "s1", "s2", "s3", "s4"]
+    assert "memories" in qmep.FIGURES and "all" not in qmep.FIGURES
+    for name in qmep.FIGURES:
+        assert name in help_text, name
