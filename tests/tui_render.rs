@@ -81,14 +81,27 @@ fn at_80x24_the_hints_keep_help_and_quit_and_the_help_scrolls() {
     let first = screen(&a, 80, 24);
     assert!(first.contains("↓ for more"), "{first}");
     assert!(first.contains("one whole avalanche"));
+    // Every line is reachable by scrolling: the last group of keys, the notes, and the
+    // glossary after them, its last term at the end of the list.
+    let mut seen = first.clone();
+    for _ in 0..80 {
+        a.update(Action::Scroll(3));
+        seen.push_str(&screen(&a, 80, 24));
+    }
+    for want in [
+        "quit",
+        "Rebind keys",
+        "on the screen now",
+        "d_st",
+        "U and D edges",
+    ] {
+        assert!(seen.contains(want), "{want} never shown");
+    }
     a.update(Action::Scroll(10_000));
     let last = screen(&a, 80, 24);
     assert!(last.contains("end of the list"), "{last}");
-    // The last group and the notes are reachable.
-    assert!(
-        last.contains("quit") && last.contains("Rebind keys"),
-        "{last}"
-    );
+    // The default lower panel is the histograms: the graph's term is among "more terms", last.
+    assert!(last.contains("U and D edges"), "{last}");
 }
 
 #[test]

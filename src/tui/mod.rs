@@ -13,6 +13,7 @@ pub mod app;
 pub mod bench;
 pub mod data;
 pub mod export;
+pub mod glossary;
 pub mod graph_panel;
 pub mod heatmap;
 pub mod picker;

@@ -2,7 +2,7 @@
 //! enough and scrolls (↑↓, PgUp/PgDn) when it does not fit, so every group can be read at 80×24.
 
 use ratatui::buffer::Buffer;
-use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::layout::Rect;
 use ratatui::style::{Modifier, Style, Stylize};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Widget};
@@ -89,6 +89,37 @@ fn notes(width: usize) -> Vec<Line<'static>> {
     out
 }
 
+/// The glossary, wrapped to `width`: the terms of what the screen shows now, then the others.
+fn glossary(app: &App, width: usize) -> Vec<Line<'static>> {
+    let (here, rest) = crate::tui::glossary::for_screen(app.look().field(), app.look().view());
+    let mut out = Vec::new();
+    for (title, terms) in [("on the screen now", here), ("more terms", rest)] {
+        out.push(Line::from(Span::styled(
+            title,
+            Style::default().add_modifier(Modifier::BOLD | Modifier::UNDERLINED),
+        )));
+        for t in terms {
+            let mut parts = wrap(&format!("{}: {}", t.name, t.text), width.saturating_sub(3));
+            let first = parts.remove(0);
+            // The name leads the first line (a name longer than the line is drawn whole there).
+            let cut = first
+                .char_indices()
+                .nth(t.name.chars().count())
+                .map_or(first.len(), |(i, _)| i);
+            let (name, rest_of) = first.split_at(cut);
+            out.push(Line::from(vec![
+                Span::raw("  "),
+                Span::styled(name.to_string(), app.theme().key()),
+                Span::raw(rest_of.to_string()),
+            ]));
+            for p in parts {
+                out.push(Line::from(format!("   {p}")));
+            }
+        }
+    }
+    out
+}
+
 pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     let w = area.width.saturating_sub(2).min(160);
     let h = area.height.saturating_sub(2);
@@ -100,20 +131,36 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     let two = w >= 100;
     let col_w = if two { (w - 2) / 2 } else { w - 2 } as usize;
     let key_w = if col_w >= 60 { 16 } else { 12 };
-    let mut all = lines(app, key_w, col_w);
-    all.extend(notes(col_w.saturating_sub(1)));
-    let block = Block::bordered().title(" keys · ↑↓ pgup pgdn scroll · esc closes ");
+    let mut keys = lines(app, key_w, col_w);
+    keys.extend(notes(col_w.saturating_sub(1)));
+    let block =
+        Block::bordered().title(" keys, then a glossary · ↑↓ pgup pgdn scroll · esc closes ");
     let list = block.inner(r);
     let cap = list.height as usize;
-    let cols: Vec<Vec<Line>> = if two {
-        let half = all.len().div_ceil(2);
-        let mut a = all;
-        let b = a.split_off(half);
-        vec![a, b]
+    // The keys in two columns when wide enough, side by side on each row; the glossary below
+    // them at the full width.
+    let mut all: Vec<Line> = if two {
+        let half = keys.len().div_ceil(2);
+        let right = keys.split_off(half);
+        let left_w = (list.width / 2) as usize;
+        let mut rows = Vec::with_capacity(half);
+        let mut right = right.into_iter();
+        for l in keys {
+            let pad = left_w.saturating_sub(l.width());
+            let mut spans = l.spans;
+            spans.push(Span::raw(" ".repeat(pad)));
+            if let Some(r) = right.next() {
+                spans.extend(r.spans);
+            }
+            rows.push(Line::from(spans));
+        }
+        rows
     } else {
-        vec![all]
+        keys
     };
-    let longest = cols.iter().map(|c| c.len()).max().unwrap_or(0);
+    all.push(Line::default());
+    all.extend(glossary(app, (list.width as usize).saturating_sub(1)));
+    let longest = all.len();
     let max_scroll = longest.saturating_sub(cap) as u16;
     app.help().set_max_scroll(max_scroll);
     let scroll = app.help().scroll().min(max_scroll);
@@ -132,14 +179,5 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     block
         .title_bottom(Line::from(title_bottom).right_aligned())
         .render(r, buf);
-    let areas: Vec<Rect> = if two {
-        Layout::horizontal([Constraint::Percentage(50), Constraint::Percentage(50)])
-            .split(list)
-            .to_vec()
-    } else {
-        vec![list]
-    };
-    for (c, a) in cols.into_iter().zip(areas) {
-        Paragraph::new(c).scroll((scroll, 0)).render(a, buf);
-    }
+    Paragraph::new(all).scroll((scroll, 0)).render(list, buf);
 }
