@@ -11,8 +11,11 @@ the same commit (`cargo build --release`). Three measurements, each as alternati
    per second of each, and the cost of one call, (Python loop − Rust loop) / avalanches.
 2. The Python loop's slips per second against `qmep bench engine`'s cycling row (the same
    protocol: the `physical` preset, cycles 0 → 0.05 → −0.05 → 0, one thread).
-3. `qmep.train(...)` against `qmep train ... --json`, wall time of the call against wall time of
-   the process.
+3. `qmep.train(...)` against `qmep train ... --json` (the `physical` preset, at ε_T = 0.1 where
+   the glass never locks in), wall time of the call against wall time of the process, and the
+   slips per second of each (the call's with its preparation, the command's from its own
+   `seconds`, the training alone). Wall times on a shared machine are noisy: instruction
+   counts settle it (bench/runs/2026-12-23-amd-epyc/python.md, callgrind).
 """
 
 import argparse
@@ -99,9 +102,11 @@ def main():
               f"{statistics.median(eng_mean) / 1e6:.2f} M slips/s; Python loop / bench mean "
               f"{slips / t_py / statistics.median(eng_mean):.3f}")
         # qmep.train against qmep train.
-        kw = dict(size=n, seed=3, amp=0.1, cycles=3000 if n == 16 else 200)
+        # The model of `qmep bench engine` (the `physical` preset), at an amplitude where the
+        # glass does not lock in, so that every cycle of the budget runs.
+        kw = dict(size=n, seed=3, amp=0.1, cycles=3000 if n == 16 else 200, preset="physical")
         flags = [f"--{k}={v}" for k, v in kw.items()]
-        tp, tc = [], []
+        tp, tc, tc_in = [], [], []
         for r in range(a.rounds):
             for k in ([0, 1] if r % 2 == 0 else [1, 0]):
                 t = time.perf_counter()
@@ -113,12 +118,17 @@ def main():
                                          capture_output=True, text=True, check=True).stdout
                     tc.append(time.perf_counter() - t)
                     s_cli = json.loads(out)
+                    tc_in.append(s_cli["seconds"])
         del s_cli["seconds"]
         assert s_py == s_cli, "the same summary"
         ratios = sorted(c / p for p, c in zip(tp, tc))
         print(f"  train {kw}: qmep.train {statistics.median(tp):.3f} s, qmep train "
               f"{statistics.median(tc):.3f} s (process); CLI/Python per round: "
               f"{', '.join(f'{x:.3f}' for x in ratios)} (median {statistics.median(ratios):.3f})")
+        slips = s_py["total_slips"]
+        print(f"  train slips/s: qmep.train {slips / statistics.median(tp) / 1e6:.2f} M (whole "
+              f"call, preparation included), qmep train {slips / statistics.median(tc_in) / 1e6:.2f}"
+              f" M (its own `seconds`, the training alone), {slips} slips")
 
 
 if __name__ == "__main__":
