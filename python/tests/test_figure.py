@@ -14,13 +14,14 @@ import pytest
 
 import qmep
 
-# A small fig2: 8×8 glasses, 300 training cycles, two amplitudes.
+# A small fig2: 8×8 glasses, 300 training cycles, two amplitudes (about 0.5 s for N of them on
+# a loaded 2-core machine, half of it writing the panels).
 SMALL = dict(size=8, quick=True, cycles=300, amps=[0.03, 0.06], readout_amps=[0.01, 0.02])
 SMALL_FLAGS = ["--size", 8, "--quick", "--cycles", 300, "--amps", "0.03,0.06",
                "--readout-amps", "0.01,0.02"]
 # Enough realizations that an interrupt after the second lands well before the last (progress
 # is reported every 20 ms; a realization takes a few ms per core).
-N = 40
+N = 60
 TICK = 0.01
 
 
@@ -74,8 +75,8 @@ def test_the_gil_is_released(run):
     when the waiting thread calls the progress callback (at most once per report); released, it
     counts every TICK."""
     elapsed, counted = run["elapsed"], run["counted"]
-    assert elapsed > 0.2, f"the run ({elapsed:.3f} s) is long enough to tell"
-    assert counted > 0.4 * elapsed / TICK, (counted, elapsed)
+    assert elapsed > 0.1, f"the run ({elapsed:.3f} s) is long enough to tell"
+    assert counted >= 5 and counted > 0.4 * elapsed / TICK, (counted, elapsed)
 
 
 def test_keyboard_interrupt_keeps_the_journal_and_the_next_call_resumes(run, tmp_path):
