@@ -5,7 +5,9 @@
 //! figures compared in docs/paper-comparison.md.
 
 use qmep::ensemble::Shard;
-use qmep::ensemble::experiment::{Config, Needs, Outcome, ReadoutSpec, Start, run_experiment};
+use qmep::ensemble::experiment::{
+    ExperimentSpec, Needs, Outcome, ReadoutSpec, Start, run_experiment,
+};
 use qmep::ensemble::stats::{MINIMUM_SIGMAS, Moments, readout_minimum};
 use qmep::model::{Preparation, Preset};
 use qmep::protocol::{Phase, ReadoutKind};
@@ -19,7 +21,7 @@ fn spec(from: Start, phase: Phase) -> ReadoutSpec {
 }
 
 fn experiment(amps: Vec<f64>, realizations: usize, cycles: usize, needs: Needs) -> Outcome {
-    let cfg = Config {
+    let cfg = ExperimentSpec {
         params: Preset::Physical.params(16), // the model these were written for (docs/model.md §13.1)
         prep: Preparation::POORLY_AGED,
         seed: 99,

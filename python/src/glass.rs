@@ -10,7 +10,7 @@ use pyo3::types::PyDict;
 use qmep::io::Format;
 use qmep::io::state::{self, Training, Visited};
 use qmep::model::{Advance, Lattice, ModelError, Physics, PrepReport, Preparation, prepare};
-use qmep::protocol::{CycleDriver, Phase, Step, check_amplitude, train};
+use qmep::protocol::{CycleDriver, LightTick, Phase, check_amplitude, train};
 
 use crate::args::{Seed, lib_err, model_args, py_err};
 use crate::events::{Events, Parts, Watch};
@@ -441,9 +441,9 @@ impl Glass {
                 let before = self.lat.slips();
                 let was_open = driver.mid_avalanche();
                 match driver.step(&mut self.lat, &mut w)? {
-                    Step::LegEnd { quarter: 3 } => break,
-                    Step::LegEnd { .. } => {}
-                    Step::Avalanche { settled } => {
+                    LightTick::LegEnd { quarter: 3 } => break,
+                    LightTick::LegEnd { .. } => {}
+                    LightTick::Avalanche { settled } => {
                         if !was_open {
                             start = before;
                         }

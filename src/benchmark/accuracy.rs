@@ -15,7 +15,7 @@ use serde::Serialize;
 use crate::ensemble::Progress;
 use crate::ensemble::Shard;
 use crate::ensemble::experiment::{
-    Config, Needs, Outcome, ReadoutSpec, RunError, Start, run_experiment,
+    ExperimentSpec, Needs, Outcome, ReadoutSpec, RunError, Start, run_experiment,
 };
 use crate::ensemble::stats::{Crossing, crossing_with_ci};
 use crate::model::{ModelParams, Preparation};
@@ -125,8 +125,8 @@ fn config(
     realizations: usize,
     cycles: usize,
     readouts: bool,
-) -> Config {
-    Config {
+) -> ExperimentSpec {
+    ExperimentSpec {
         params,
         prep: Preparation::POORLY_AGED,
         seed: spec.seed,

@@ -9,7 +9,7 @@ use clap::Args;
 use super::CliError;
 use super::model_args::ModelArgs;
 use super::validate::amplitude;
-use crate::ensemble::experiment::{Config, Needs};
+use crate::ensemble::experiment::{ExperimentSpec, Needs};
 use crate::ensemble::{Progress, Shard};
 use crate::io::Interrupt;
 use crate::io::interrupt::EXIT_INTERRUPTED;
@@ -119,7 +119,7 @@ pub fn figure_list(name: &str) -> Result<Vec<&'static str>, CliError> {
 }
 
 /// Builds the experiment for the figures in `names`.
-pub fn config_for(args: &FigureArgs, names: &[&str]) -> Result<Config, CliError> {
+pub fn config_for(args: &FigureArgs, names: &[&str]) -> Result<ExperimentSpec, CliError> {
     let params = args.model.params()?;
     let prep = args.model.preparation()?;
     let mut needs = Needs::default();
@@ -164,7 +164,7 @@ pub fn config_for(args: &FigureArgs, names: &[&str]) -> Result<Config, CliError>
             ));
         }
     };
-    Ok(Config {
+    Ok(ExperimentSpec {
         params,
         prep,
         seed: args.seed,

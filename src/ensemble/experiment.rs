@@ -1,4 +1,4 @@
-//! Running an ensemble experiment ([`Config`]): prepare each realization, train it at every
+//! Running an ensemble experiment ([`ExperimentSpec`]): prepare each realization, train it at every
 //! amplitude, and measure at the trained state only what the figures asked for ([`Needs`]).
 //! Per-realization records are kept in realization order; integer histograms are pooled per
 //! amplitude. Shards of an experiment merge into exactly the unsharded result.
@@ -19,11 +19,11 @@ use crate::protocol::{
 };
 
 pub use super::record::{AmpRecord, Outcome, Pool, Record};
-pub use super::spec::{Config, Needs, ReadoutSpec, Start};
+pub use super::spec::{ExperimentSpec, Needs, ReadoutSpec, Start};
 
 /// Runs the realizations of `shard` of the experiment in parallel.
 pub fn run_experiment(
-    cfg: &Config,
+    cfg: &ExperimentSpec,
     shard: Shard,
     progress: &dyn Progress,
 ) -> Result<Outcome, RunError> {
@@ -71,7 +71,7 @@ pub enum MergeError {
 /// already had (from [`Journal::open`]). The result equals [`run_experiment`]'s bit for bit
 /// (except `seconds`, which counts this run only), however often the run was interrupted.
 pub fn run_resumable(
-    cfg: &Config,
+    cfg: &ExperimentSpec,
     shard: Shard,
     progress: &dyn Progress,
     journal: Option<(&Journal, BTreeMap<usize, Entry>)>,
@@ -165,7 +165,7 @@ pub fn merge(mut parts: Vec<Outcome>) -> Result<Outcome, MergeError> {
 type AmpResult = (AmpRecord, Pool, Vec<LoopTrace>);
 
 fn realization(
-    cfg: &Config,
+    cfg: &ExperimentSpec,
     phys: &Arc<Physics>,
     k: usize,
 ) -> Result<(Record, Vec<Pool>), ModelError> {
@@ -240,7 +240,7 @@ fn realization(
 }
 
 fn measure(
-    cfg: &Config,
+    cfg: &ExperimentSpec,
     t: &Lattice,
     a: i64,
     r_amps: &[i64],
@@ -339,8 +339,8 @@ mod tests {
     use crate::model::{ModelParams, Preparation};
     use crate::protocol::ReadoutKind;
 
-    pub(crate) fn small(needs: Needs) -> Config {
-        Config {
+    pub(crate) fn small(needs: Needs) -> ExperimentSpec {
+        ExperimentSpec {
             params: ModelParams::with_size(8),
             prep: Preparation::POORLY_AGED,
             seed: 11,

@@ -8,7 +8,7 @@
 //! and drops; every line before it was flushed with `fsync` and is kept.
 //!
 //! The format is JSON lines. The first line is a header naming the experiment (its label, shard
-//! and full [`Config`]); each further line holds one realization's [`Record`] and its pooled
+//! and full [`ExperimentSpec`]); each further line holds one realization's [`Record`] and its pooled
 //! counts. A journal is only resumed by the experiment it was written for: its file name carries a
 //! hash of the header, and the header itself is compared in full.
 
@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 
 use super::Shard;
 use super::record::{Pool, Record};
-use super::spec::Config;
+use super::spec::ExperimentSpec;
 
 /// Version of the journal format.
 pub const JOURNAL_VERSION: u32 = 1;
@@ -34,7 +34,7 @@ struct Header {
     qmep_journal: u32,
     label: String,
     shard: Shard,
-    config: Config,
+    config: ExperimentSpec,
 }
 
 /// One finished realization.
@@ -97,7 +97,7 @@ pub struct Journal {
 /// The file name of the journal of an experiment: `partial-LABEL-K-of-N-HASH.jsonl`, where the
 /// hash covers the label, the shard and the whole configuration, so different experiments sharing
 /// an output directory never pick up each other's work.
-pub fn journal_name(label: &str, cfg: &Config, shard: Shard) -> String {
+pub fn journal_name(label: &str, cfg: &ExperimentSpec, shard: Shard) -> String {
     let header = header_line(label, cfg, shard);
     let safe: String = label
         .chars()
@@ -118,7 +118,7 @@ pub fn is_journal_file(path: &Path) -> bool {
         .is_some_and(|n| n.starts_with("partial-") && n.ends_with(".jsonl"))
 }
 
-fn header_line(label: &str, cfg: &Config, shard: Shard) -> String {
+fn header_line(label: &str, cfg: &ExperimentSpec, shard: Shard) -> String {
     let h = Header {
         qmep_journal: JOURNAL_VERSION,
         label: label.to_string(),
@@ -142,7 +142,7 @@ impl Journal {
     pub fn open(
         path: &Path,
         label: &str,
-        cfg: &Config,
+        cfg: &ExperimentSpec,
         shard: Shard,
     ) -> Result<(Journal, BTreeMap<usize, Entry>), JournalError> {
         let io = |what: &'static str| {
@@ -235,7 +235,7 @@ fn parse(
     path: &Path,
     bytes: &[u8],
     header: &str,
-    cfg: &Config,
+    cfg: &ExperimentSpec,
     shard: Shard,
     done: &mut BTreeMap<usize, Entry>,
 ) -> Result<usize, JournalError> {

@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::spec::Config;
+use super::spec::ExperimentSpec;
 use crate::observe::{AvalancheSizes, BranchMeans, LoopTrace, StateHistograms, WeakSites};
 use crate::protocol::{CycleClass, ReadoutPoint, RpmDistances};
 
@@ -85,7 +85,7 @@ impl Pool {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {
     /// The experiment.
-    pub config: Config,
+    pub config: ExperimentSpec,
     /// Records, in realization order.
     pub records: Vec<Record>,
     /// Pooled counts per amplitude.

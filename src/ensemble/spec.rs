@@ -1,6 +1,6 @@
 //! What an ensemble experiment is: the model, the preparation, the seeds, the training budget and
 //! amplitudes, and what to measure at each trained state ([`Needs`]). Everything that determines
-//! its result is in [`Config`], which the journal keys its file by.
+//! its result is in [`ExperimentSpec`], which the journal keys its file by.
 
 use serde::{Deserialize, Serialize};
 
@@ -90,7 +90,7 @@ impl Needs {
 
 /// Everything that determines an experiment's result.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Config {
+pub struct ExperimentSpec {
     /// Model parameters.
     pub params: ModelParams,
     /// Preparation.
@@ -111,7 +111,7 @@ pub struct Config {
     /// Read-out amplitudes ε_R, increasing.
     pub readout_amps: Vec<f64>,
     /// Whether every ε_T is also read out at ε_R = ε_T: the read-out grid of ε_T is
-    /// `readout_amps` with ε_T inserted in order when it is not on it ([`Config::readout_grid`]).
+    /// `readout_amps` with ε_T inserted in order when it is not on it ([`ExperimentSpec::readout_grid`]).
     /// Left out of the serialized form when false, the only behaviour before the option existed.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub readout_at_eps_t: bool,
@@ -125,10 +125,10 @@ pub struct Config {
     pub needs: Needs,
 }
 
-impl Config {
+impl ExperimentSpec {
     /// The read-out amplitudes of training amplitude `a` (an index into `amps`): `readout_amps`,
-    /// with `amps[a]` inserted in order when [`Config::readout_at_eps_t`] is set and it is not on
-    /// the grid already (to 10⁻⁹); so is ε₂ of multiple-memory training ([`Config::alternate`]).
+    /// with `amps[a]` inserted in order when [`ExperimentSpec::readout_at_eps_t`] is set and it is not on
+    /// the grid already (to 10⁻⁹); so is ε₂ of multiple-memory training ([`ExperimentSpec::alternate`]).
     pub fn readout_grid(&self, a: usize) -> Vec<f64> {
         let mut g = self.readout_amps.clone();
         if self.readout_at_eps_t {
@@ -148,8 +148,8 @@ mod tests {
     use super::*;
     use crate::model::ModelParams;
 
-    fn cfg(at: bool) -> Config {
-        Config {
+    fn cfg(at: bool) -> ExperimentSpec {
+        ExperimentSpec {
             params: ModelParams::with_size(8),
             prep: Preparation::POORLY_AGED,
             seed: 1,
@@ -190,13 +190,13 @@ mod tests {
                 && !txt.contains("alternate"),
             "{txt}"
         );
-        assert_eq!(serde_json::from_str::<Config>(&txt).unwrap(), c);
+        assert_eq!(serde_json::from_str::<ExperimentSpec>(&txt).unwrap(), c);
         let mut d = cfg(true);
         d.t_state = TState::Budget;
         let txt = serde_json::to_string(&d).unwrap();
         assert!(
             txt.contains("\"t_state\":\"budget\"") && txt.contains("\"readout_at_eps_t\":true")
         );
-        assert_eq!(serde_json::from_str::<Config>(&txt).unwrap(), d);
+        assert_eq!(serde_json::from_str::<ExperimentSpec>(&txt).unwrap(), d);
     }
 }

@@ -10,7 +10,7 @@ use std::collections::HashMap;
 use super::scc::Components;
 use super::{Dir, Explorer, Graph, GraphError, Target};
 use crate::model::{Lattice, NoObserver};
-use crate::protocol::{Step, Training, check_amplitude};
+use crate::protocol::{LightTick, TrainingRun, check_amplitude};
 
 /// Something a protocol can be walked on: a finished [`Graph`] (through [`Fixed`]) or an
 /// [`Explorer`], which computes the edges it is asked for.
@@ -209,7 +209,7 @@ pub struct SimCycle {
 }
 
 /// Trains a replica of `lat` (driven first to ε = 0) by direct simulation, through the one
-/// training loop ([`Training`]), until the stroboscopic configuration repeats, for at most
+/// training loop ([`TrainingRun`]), until the stroboscopic configuration repeats, for at most
 /// `max_cycles` cycles.
 pub fn simulate_training(
     lat: &Lattice,
@@ -220,12 +220,12 @@ pub fn simulate_training(
     let a = l
         .scale()
         .strain_to_fixed(check_amplitude("amplitude", amp, l.scale())?);
-    let mut training = Training::new(&mut l, a, max_cycles, &mut NoObserver)?;
+    let mut training = TrainingRun::new(&mut l, a, max_cycles, &mut NoObserver)?;
     let mut strobes = vec![l.configuration().to_vec()];
     let mut turning = Vec::new();
     let mut legs: Vec<Vec<i32>> = Vec::with_capacity(3);
     while let Some(s) = training.step(&mut l, &mut NoObserver)? {
-        if let Step::LegEnd { quarter } = s {
+        if let LightTick::LegEnd { quarter } = s {
             let c = l.configuration().to_vec();
             if quarter < 3 {
                 legs.push(c);

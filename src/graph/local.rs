@@ -9,7 +9,7 @@ use crate::model::Lattice;
 
 /// One transition out of the current state.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Step {
+pub struct Transition {
     /// Trigger strain.
     pub strain: f64,
     /// The cell that becomes unstable first.
@@ -59,9 +59,9 @@ pub struct Neighbourhood {
     /// [ε⁻, ε⁺] of the current state.
     pub interval: (f64, f64),
     /// The U transition (None when outside the window or not settled).
-    pub up: Option<Step>,
+    pub up: Option<Transition>,
     /// The D transition.
-    pub down: Option<Step>,
+    pub down: Option<Transition>,
     /// The training cycle at the amplitude asked for, if it fits in the budget.
     pub cycle: Option<LocalCycle>,
     /// Why the cycle is missing, if it is.
@@ -112,14 +112,14 @@ pub fn neighbourhood(
         }
     }
     let g = ex.finish_within(max_nodes)?;
-    let step = |dir: Dir| -> Option<Step> {
+    let step = |dir: Dir| -> Option<Transition> {
         let e = g.edge(0, dir);
         let Target::Node(t) = e.to else { return None };
         let back = match dir {
             Dir::Up => Dir::Down,
             Dir::Down => Dir::Up,
         };
-        Some(Step {
+        Some(Transition {
             strain: g.strain_of(e.strain),
             trigger: e.trigger,
             slips: e.slips,

@@ -25,7 +25,7 @@ pub use analyse::{
 };
 pub use build::{BuildOptions, Explorer};
 pub use error::GraphError;
-pub use local::{LocalCycle, Neighbourhood, Step, neighbourhood};
+pub use local::{LocalCycle, Neighbourhood, Transition, neighbourhood};
 pub use nodes::{Dir, Edge, Graph, GraphStats, Node, Target};
 pub use preview::{Preview, What, preview};
 pub use scc::{Components, components};

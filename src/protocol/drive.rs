@@ -118,7 +118,7 @@ impl Tick {
 
 /// What a light tick ([`CycleDriver::step`]) did: a [`Tick`] without the avalanche's details.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Step {
+pub enum LightTick {
     /// The strain reached the end of quarter `quarter` (as [`Tick::LegEnd`]).
     LegEnd {
         /// The quarter just completed.
@@ -132,10 +132,10 @@ pub enum Step {
     },
 }
 
-impl Step {
+impl LightTick {
     /// Whether this step completed a whole cycle.
     pub fn ends_cycle(self) -> bool {
-        self == Step::LegEnd { quarter: 3 }
+        self == LightTick::LegEnd { quarter: 3 }
     }
 }
 
@@ -261,12 +261,14 @@ impl CycleDriver {
         &mut self,
         lat: &mut Lattice,
         obs: &mut O,
-    ) -> Result<Step, ModelError> {
+    ) -> Result<LightTick, ModelError> {
         Ok(match self.tick_as::<O, false>(lat, obs)? {
-            Tick::LegEnd { quarter } => Step::LegEnd { quarter },
-            Tick::Triggered { settled, .. } | Tick::Relaxed { settled, .. } => Step::Avalanche {
-                settled: settled.is_some(),
-            },
+            Tick::LegEnd { quarter } => LightTick::LegEnd { quarter },
+            Tick::Triggered { settled, .. } | Tick::Relaxed { settled, .. } => {
+                LightTick::Avalanche {
+                    settled: settled.is_some(),
+                }
+            }
         })
     }
 
@@ -376,7 +378,7 @@ impl CycleDriver {
         lat: &mut Lattice,
         obs: &mut O,
         meter: &mut Meter,
-        mut done: impl FnMut(&CycleDriver, &Lattice, Step) -> bool,
+        mut done: impl FnMut(&CycleDriver, &Lattice, LightTick) -> bool,
     ) -> Result<Status, ModelError> {
         while meter.allow() {
             let s = self.step(lat, obs)?;
@@ -487,9 +489,9 @@ mod tests {
                 let t = da.tick(&mut a, &mut ra).unwrap();
                 let s = db.step(&mut b, &mut rb).unwrap();
                 let want = match t {
-                    Tick::LegEnd { quarter } => Step::LegEnd { quarter },
+                    Tick::LegEnd { quarter } => LightTick::LegEnd { quarter },
                     Tick::Triggered { settled, .. } | Tick::Relaxed { settled, .. } => {
-                        Step::Avalanche {
+                        LightTick::Avalanche {
                             settled: settled.is_some(),
                         }
                     }

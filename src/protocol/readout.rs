@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::budget::{Meter, Status};
 use super::cycle::Phase;
-use super::drive::{CycleDriver, Step};
+use super::drive::{CycleDriver, LightTick};
 use crate::model::{Lattice, ModelError, NoObserver, distance};
 
 /// Sequential or parallel.
@@ -72,10 +72,10 @@ impl ReadoutCycle {
             self.driver
                 .run_steps_until(&mut self.lat, &mut NoObserver, meter, |_, lat, s| {
                     match s {
-                        Step::LegEnd { quarter: 1 } => {
+                        LightTick::LegEnd { quarter: 1 } => {
                             *d_m = distance(reference, lat.configuration())
                         }
-                        Step::LegEnd { quarter: 3 } => return true,
+                        LightTick::LegEnd { quarter: 3 } => return true,
                         _ => {}
                     }
                     false

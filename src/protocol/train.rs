@@ -7,7 +7,7 @@ use super::ProtocolError;
 use super::amplitude::check_amplitude;
 use super::budget::{Meter, Status, TrainProgress};
 use super::cycle::Phase;
-use super::drive::{CycleDriver, Step, Tick};
+use super::drive::{CycleDriver, LightTick, Tick};
 use super::limit::{LimitCycle, LimitSearch};
 use crate::model::{Lattice, ModelError, Observer};
 
@@ -33,15 +33,15 @@ pub struct TrainOutcome {
 /// A training run that can stop after any tick and resume: cycles 0 → ε_T → 0 → −ε_T → 0 from
 /// T_0 (the state it starts from) until the T-state repeats or the cycle budget is spent. It is
 /// [`train_fixed`] taken apart, so the explorer can slice it into frames and the CLI can stop it
-/// on Ctrl-C; [`Training::run`] with an unlimited [`Meter`] is [`train_fixed`].
+/// on Ctrl-C; [`TrainingRun::run`] with an unlimited [`Meter`] is [`train_fixed`].
 #[derive(Debug, Clone)]
-pub struct Training {
+pub struct TrainingRun {
     driver: CycleDriver,
     search: LimitSearch,
     max_cycles: usize,
 }
 
-impl Training {
+impl TrainingRun {
     /// Starts training `lat` at amplitude `amp` (engine units) for at most `max_cycles` cycles.
     /// A lattice away from ε = 0 is first driven there (in one go); its state at ε = 0 is T_0.
     pub fn new<O: Observer>(
@@ -49,11 +49,11 @@ impl Training {
         amp: i64,
         max_cycles: usize,
         obs: &mut O,
-    ) -> Result<Training, ModelError> {
+    ) -> Result<TrainingRun, ModelError> {
         if lat.strain_fixed() != 0 {
             lat.drive_to_fixed(0, obs)?;
         }
-        Ok(Training {
+        Ok(TrainingRun {
             driver: CycleDriver::new(lat, amp, Phase::In),
             search: LimitSearch::start(lat),
             max_cycles,
@@ -97,14 +97,14 @@ impl Training {
         Ok(Some(t))
     }
 
-    /// One light tick (see [`CycleDriver::step`]: the same dynamics as [`Training::tick`],
+    /// One light tick (see [`CycleDriver::step`]: the same dynamics as [`TrainingRun::tick`],
     /// without Σ); at a cycle end the T-state is recorded. Returns `None` once training is over.
     #[inline]
     pub fn step<O: Observer>(
         &mut self,
         lat: &mut Lattice,
         obs: &mut O,
-    ) -> Result<Option<Step>, ModelError> {
+    ) -> Result<Option<LightTick>, ModelError> {
         if self.is_done() {
             return Ok(None);
         }
@@ -116,7 +116,7 @@ impl Training {
     }
 
     /// Trains until done or until `meter` runs out, reporting every finished cycle to
-    /// `progress`. It takes light ticks ([`Training::step`]): nothing here reads Σ.
+    /// `progress`. It takes light ticks ([`TrainingRun::step`]): nothing here reads Σ.
     pub fn run<O: Observer, P: TrainProgress + ?Sized>(
         &mut self,
         lat: &mut Lattice,
@@ -128,7 +128,7 @@ impl Training {
             if !meter.allow() {
                 return Ok(Status::Paused);
             }
-            if self.step(lat, obs)?.is_some_and(Step::ends_cycle) {
+            if self.step(lat, obs)?.is_some_and(LightTick::ends_cycle) {
                 progress.cycles(self.cycles(), self.max_cycles);
             }
         }
@@ -180,7 +180,7 @@ pub fn train<O: Observer>(
 }
 
 /// [`train`] with the amplitude in engine units, run to the end. The same training as
-/// [`Training::run`] with an unlimited meter, driven a whole leg at a time by the engine's own
+/// [`TrainingRun::run`] with an unlimited meter, driven a whole leg at a time by the engine's own
 /// loop ([`Lattice::drive_to_fixed`], which makes the same engine calls as the cycle driver's
 /// ticks and runs the same loop detectors) rather than one tick at a time: the headless path of
 /// ensembles, figures and `qmep train`, where nothing stops a run between ticks.
@@ -194,7 +194,7 @@ pub fn train_fixed<O: Observer>(
 }
 
 /// [`train_fixed`], calling `at_minus` with the lattice at every −ε_T turning point (the end of
-/// quarter 2 of each cycle, where [`Training::step`] reports `Step::LegEnd { quarter: 2 }`).
+/// quarter 2 of each cycle, where [`TrainingRun::step`] reports `LightTick::LegEnd { quarter: 2 }`).
 pub(crate) fn train_legs<O: Observer>(
     lat: &mut Lattice,
     amp: i64,
@@ -283,7 +283,7 @@ mod tests {
             let mut b = a.clone();
             let amp = a.strain_target(eps).unwrap();
             let whole = train_fixed(&mut a, amp, 300, &mut NoObserver).unwrap();
-            let mut t = Training::new(&mut b, amp, 300, &mut NoObserver).unwrap();
+            let mut t = TrainingRun::new(&mut b, amp, 300, &mut NoObserver).unwrap();
             let mut seen = Vec::new();
             let mut slices = 0;
             loop {

@@ -12,7 +12,7 @@ use super::figures::{class_fractions, headline};
 use super::run::{FigureError, sweep};
 use super::{write_atomic, write_csv, write_json};
 use crate::ensemble::Progress;
-use crate::ensemble::experiment::Config;
+use crate::ensemble::experiment::ExperimentSpec;
 use crate::io::Interrupt;
 
 /// The training amplitudes of a sweep when none are given: both transitions of the default
@@ -43,7 +43,7 @@ const CSV_HEADER: [&str; 8] = [
 pub struct Calibration {
     /// Each variant as the user wrote it (its row's label) with its experiment, which trains
     /// only (no read-outs).
-    pub variants: Vec<(String, Config)>,
+    pub variants: Vec<(String, ExperimentSpec)>,
     /// The output directory (created if needed): the three tables and the journals.
     pub out: PathBuf,
     /// Discard the journals of earlier, interrupted runs of the same variants first.
@@ -153,10 +153,10 @@ mod tests {
     use crate::ensemble::experiment::Needs;
     use crate::model::{ModelParams, Preparation, Strength};
 
-    fn config(strength: Strength) -> Config {
+    fn config(strength: Strength) -> ExperimentSpec {
         let mut params = ModelParams::with_size(8);
         params.kernel.strength = strength;
-        Config {
+        ExperimentSpec {
             params,
             prep: Preparation::POORLY_AGED,
             seed: 3,

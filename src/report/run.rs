@@ -10,7 +10,7 @@ use serde_json::Value;
 
 use super::figures;
 use super::{WriteError, ensure_dir, write_json};
-use crate::ensemble::experiment::{Config, Outcome, RunError, run_resumable};
+use crate::ensemble::experiment::{ExperimentSpec, Outcome, RunError, run_resumable};
 use crate::ensemble::journal::{Journal, JournalError, is_journal_file, journal_name};
 use crate::ensemble::{Progress, Shard};
 use crate::io::Interrupt;
@@ -36,7 +36,7 @@ pub struct FigureRun {
     /// What the run is called in its journal and shard file: the figure's name, or "all".
     pub label: String,
     /// The experiment.
-    pub config: Config,
+    pub config: ExperimentSpec,
     /// The shard to run, whose results go to a shard file; None: all of it, and write the
     /// figures.
     pub shard: Option<Shard>,
@@ -189,13 +189,13 @@ impl FigureRun {
 #[allow(clippy::too_many_arguments)]
 pub fn sweep(
     label: &str,
-    variants: &[(String, Config)],
+    variants: &[(String, ExperimentSpec)],
     out: &Path,
     fresh: bool,
     progress: &dyn Progress,
     stop: &Interrupt,
     note: &dyn Fn(&str),
-    announce: &dyn Fn(&str, &Config),
+    announce: &dyn Fn(&str, &ExperimentSpec),
     mut done: impl FnMut(&str, Outcome) -> Result<(), FigureError>,
 ) -> Result<(), FigureError> {
     ensure_dir(out).map_err(FigureError::Directory)?;

@@ -28,7 +28,7 @@ use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 
 use super::app::{App, Field, Look, plural};
 use crate::graph::local::NoCycle;
-use crate::graph::{GraphError, Neighbourhood, Preview, Step, What, neighbourhood, preview};
+use crate::graph::{GraphError, Neighbourhood, Preview, Transition, What, neighbourhood, preview};
 use crate::model::{Lattice, ModelError};
 use crate::session::Session;
 
@@ -283,7 +283,7 @@ fn xy(cell: usize, n: usize) -> String {
     format!("({}, {})", cell % n, cell / n)
 }
 
-fn step_line(name: &str, s: &Option<Step>, n: usize) -> Line<'static> {
+fn step_line(name: &str, s: &Option<Transition>, n: usize) -> Line<'static> {
     match s {
         None => Line::from(format!("{name}: outside the window, or it never settles")).dim(),
         Some(s) => Line::from(format!(

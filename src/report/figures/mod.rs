@@ -144,7 +144,7 @@ pub fn write_figure(name: &str, o: &Outcome, dir: &Path) -> Result<Value, WriteE
 mod tests {
     use super::*;
     use crate::ensemble::Shard;
-    use crate::ensemble::experiment::{Config, run_experiment};
+    use crate::ensemble::experiment::{ExperimentSpec, run_experiment};
     use crate::model::{ModelParams, Preparation};
 
     #[test]
@@ -153,7 +153,7 @@ mod tests {
         for n in NAMES {
             needs = needs.union(&super::needs(n).unwrap());
         }
-        let cfg = Config {
+        let cfg = ExperimentSpec {
             params: ModelParams::with_size(8),
             prep: Preparation::POORLY_AGED,
             seed: 5,
@@ -198,7 +198,7 @@ mod tests {
 
     #[test]
     fn the_multiple_memory_figure_writes_its_panels_and_verdicts() {
-        let cfg = Config {
+        let cfg = ExperimentSpec {
             params: ModelParams::with_size(8),
             prep: Preparation::POORLY_AGED,
             seed: 5,

@@ -24,7 +24,7 @@ pub(super) const PAR_TT_IN: ReadoutSpec = ro(Start::TTilde, ReadoutKind::Paralle
 pub(super) const PAR_TT_OUT: ReadoutSpec = ro(Start::TTilde, ReadoutKind::Parallel, Phase::Out);
 
 /// Mean and variance curves of one read-out, per training amplitude: (d_st, d_m) moments per ε_R
-/// of that amplitude's grid ([`crate::ensemble::experiment::Config::readout_grid`]).
+/// of that amplitude's grid ([`crate::ensemble::experiment::ExperimentSpec::readout_grid`]).
 pub(super) fn readout_stats(
     o: &Outcome,
     spec: &ReadoutSpec,

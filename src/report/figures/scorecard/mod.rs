@@ -229,12 +229,12 @@ pub fn json_one(variant: &str, o: &Outcome, claims: &[Claim], cpu_seconds: f64) 
 mod tests {
     use super::*;
     use crate::ensemble::Shard;
-    use crate::ensemble::experiment::{Config, run_experiment};
+    use crate::ensemble::experiment::{ExperimentSpec, run_experiment};
     use crate::model::{ModelParams, Preparation};
     use crate::protocol::TState;
 
     fn small(seed: u64) -> Outcome {
-        let cfg = Config {
+        let cfg = ExperimentSpec {
             params: ModelParams::with_size(8),
             prep: Preparation::POORLY_AGED,
             seed,
