@@ -9,7 +9,7 @@
 use std::time::Duration;
 
 use qmep::benchmark::engine::{CYCLE_AMPLITUDE, Protocol, measure};
-use qmep::model::pass::Isa;
+use qmep::model::Isa;
 use qmep::model::{NoObserver, Physics, Preparation, Preset, prepare};
 
 fn main() {

@@ -3,6 +3,10 @@
 //! Layers, arrows pointing one way: [`model`] is the physics core and uses nothing of ours;
 //! protocols and observables sit on it; [`cli`] (and the explorer) are thin layers over both.
 
+// The surface is deliberate: every public item is documented, and an item `pub` in a module
+// that is not reachable from here is `pub(crate)` instead.
+#![warn(missing_docs, unreachable_pub)]
+
 pub mod benchmark;
 pub mod cli;
 pub mod config;

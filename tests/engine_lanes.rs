@@ -3,9 +3,9 @@
 //! lanes' base has to move (long drives at small λ) and when increments are huge (large η).
 //! And every instruction set against the portable pass.
 
-use qmep::model::pass::{Isa, IsaKind};
-use qmep::model::rng::weibull2_variant;
+use qmep::model::internals::weibull2_variant;
 use qmep::model::*;
+use qmep::model::{Isa, IsaKind};
 
 type Script = dyn Fn(&mut Lattice, &mut Recorder) -> Result<(), ModelError>;
 

@@ -2,8 +2,8 @@
 //! the same order, the same stresses, on protocols chosen to put cells near their trailing
 //! thresholds (reversals, large amplitudes, strong kernels, large η, strains set by hand).
 
-use qmep::model::pass::{Isa, IsaKind};
 use qmep::model::*;
+use qmep::model::{Isa, IsaKind};
 
 /// Runs `script` on a lazy and an exact engine prepared alike and compares every slip, the
 /// final stresses and the configuration; the lazy one must also pass its self-check.

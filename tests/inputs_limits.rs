@@ -1,8 +1,8 @@
 //! Resource limits: a landscape excursion past the branch cap and an avalanche past its cap
 //! stop with a typed error and a clear message, instead of exhausting memory or running on.
 
+use qmep::model::Isa;
 use qmep::model::landscape::Landscape;
-use qmep::model::pass::Isa;
 use qmep::model::{ModelError, ModelParams, NoObserver, Preparation, build};
 
 #[test]

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
-use crate::model::pass::Isa;
+use crate::model::Isa;
 use crate::model::{ModelError, NoObserver, Physics, Preparation, prepare};
 
 /// The loading protocol of one measurement.

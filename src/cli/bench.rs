@@ -6,7 +6,7 @@ use clap::{Args, Subcommand};
 
 use super::CliError;
 use crate::benchmark::engine::{EngineRow, Protocol, cpu_model, measure, pass_ns};
-use crate::model::pass::{Isa, IsaKind};
+use crate::model::{Isa, IsaKind};
 
 /// Arguments of `qmep bench`.
 #[derive(Debug, Args)]
@@ -98,7 +98,7 @@ pub struct EngineArgs {
 }
 
 /// Runs `qmep bench`.
-pub fn run(args: BenchArgs) -> Result<(), CliError> {
+pub(super) fn run(args: BenchArgs) -> Result<(), CliError> {
     match args.what {
         BenchWhat::Engine(a) => engine(a),
         BenchWhat::Pass(a) => pass(a),

@@ -40,7 +40,7 @@ pub struct ExplorerArgs {
 }
 
 /// Runs `qmep bench explorer`.
-pub fn run(a: ExplorerArgs) -> Result<(), CliError> {
+pub(super) fn run(a: ExplorerArgs) -> Result<(), CliError> {
     if !(4..=256).contains(&a.size) {
         return Err(CliError::input("--size must be from 4 to 256"));
     }

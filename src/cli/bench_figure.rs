@@ -36,7 +36,7 @@ pub struct FigureBenchArgs {
 }
 
 /// Runs `qmep bench figure`.
-pub fn run(a: FigureBenchArgs) -> Result<(), CliError> {
+pub(super) fn run(a: FigureBenchArgs) -> Result<(), CliError> {
     if !(1..=FULL).contains(&a.realizations) {
         return Err(CliError::input(format!(
             "--realizations {}: expected 1 to {FULL}",

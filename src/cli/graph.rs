@@ -87,7 +87,7 @@ fn graph_error(e: GraphError) -> CliError {
 }
 
 /// Runs `qmep graph`.
-pub fn run(args: GraphArgs) -> Result<(), CliError> {
+pub(super) fn run(args: GraphArgs) -> Result<(), CliError> {
     let params = args.model.params()?;
     let prep = args.model.preparation()?;
     if let Some(a) = args.amp {

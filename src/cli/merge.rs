@@ -29,7 +29,7 @@ pub struct MergeArgs {
 }
 
 /// Runs `qmep merge`.
-pub fn run(args: MergeArgs) -> Result<(), CliError> {
+pub(super) fn run(args: MergeArgs) -> Result<(), CliError> {
     match merge_into(&args.shards, args.partial, &args.out, &|m| errln!("{m}")) {
         Ok(_) => Ok(()),
         Err(ShardsError::Figure(e)) => Err(figure_error(e)),

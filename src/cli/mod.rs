@@ -24,19 +24,19 @@ macro_rules! outln {
     }};
 }
 
-pub mod bench;
-pub mod bench_explorer;
-pub mod bench_figure;
+mod bench;
+mod bench_explorer;
+mod bench_figure;
 pub mod figure;
-pub mod graph;
-pub mod merge;
+mod graph;
+mod merge;
 pub mod model_args;
-pub mod progress;
-pub mod replay;
-pub mod scorecard;
-pub mod state;
-pub mod train;
-pub mod tui;
+mod progress;
+mod replay;
+mod scorecard;
+mod state;
+mod train;
+mod tui;
 pub mod validate;
 
 /// qmep: memory formation under cyclic shear in the quenched mesoscopic elasto-plastic model.

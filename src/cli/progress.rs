@@ -7,11 +7,11 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// A progress bar with a label.
 #[derive(Debug, Clone)]
-pub struct Bar(ProgressBar);
+pub(super) struct Bar(ProgressBar);
 
 impl Bar {
     /// A bar labelled `label`; drawn only when `show` is true.
-    pub fn new(label: &str, show: bool) -> Bar {
+    pub(super) fn new(label: &str, show: bool) -> Bar {
         let target = if show {
             ProgressDrawTarget::stderr()
         } else {

@@ -45,7 +45,7 @@ struct FileReport<'a> {
 
 /// Runs `qmep replay`: exit 0 only when every checkpoint of every file matches (and every file
 /// has checkpoints, unless `--allow-unverified`).
-pub fn run(args: ReplayArgs) -> Result<(), CliError> {
+pub(super) fn run(args: ReplayArgs) -> Result<(), CliError> {
     let mut diverged = Vec::new();
     let mut unverified = Vec::new();
     let mut reports = Vec::new();

@@ -16,7 +16,11 @@ use crate::report::{ensure_dir, write_atomic, write_json};
 const DEFAULT_REALIZATIONS: usize = 200;
 
 /// Runs `qmep figure scorecard`.
-pub fn run(args: &FigureArgs, progress: &dyn Progress, stop: &Interrupt) -> Result<(), CliError> {
+pub(super) fn run(
+    args: &FigureArgs,
+    progress: &dyn Progress,
+    stop: &Interrupt,
+) -> Result<(), CliError> {
     if args.shard.is_some() {
         return Err(CliError::input(
             "--shard: the scorecard runs whole ensembles (give --realizations instead)",

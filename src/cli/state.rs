@@ -62,7 +62,7 @@ fn parse_format(s: &str) -> Result<Format, CliError> {
 }
 
 /// Runs `qmep state`.
-pub fn run(args: StateArgs) -> Result<(), CliError> {
+pub(super) fn run(args: StateArgs) -> Result<(), CliError> {
     let format = match (&args.format, &args.out) {
         (Some(f), _) => parse_format(f)?,
         (None, Some(out)) => match Format::from_path(out) {

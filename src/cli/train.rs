@@ -41,7 +41,7 @@ impl Default for TrainArgs {
 
 /// Runs `qmep train`: the flags checked here, the work and its summary
 /// ([`train_sample`], which the Python package's `qmep.train` calls too).
-pub fn run(args: TrainArgs) -> Result<(), CliError> {
+pub(super) fn run(args: TrainArgs) -> Result<(), CliError> {
     let params = args.model.params()?;
     let prep = args.model.preparation()?;
     amplitude("--amp", args.amp, &params)?;

@@ -49,7 +49,7 @@ fn load_config(path: Option<&PathBuf>) -> Result<Config, CliError> {
 }
 
 /// Builds the explorer from the arguments (everything but the terminal).
-pub fn build_app(args: &TuiArgs) -> Result<(App, u32), CliError> {
+pub(super) fn build_app(args: &TuiArgs) -> Result<(App, u32), CliError> {
     let mut cfg = load_config(args.config.as_ref())?;
     if let Some(c) = &args.colors {
         cfg.theme.colors = Some(c.clone());
@@ -88,7 +88,7 @@ pub fn build_app(args: &TuiArgs) -> Result<(App, u32), CliError> {
 }
 
 /// Runs `qmep tui`.
-pub fn run(args: TuiArgs) -> Result<(), CliError> {
+pub(super) fn run(args: TuiArgs) -> Result<(), CliError> {
     // Settings and scenario errors come first (they are the user's to fix, terminal or not).
     let (mut app, fps) = build_app(&args)?;
     if !crate::tui::run::have_terminal() {

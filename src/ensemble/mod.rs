@@ -5,8 +5,8 @@
 
 pub mod experiment;
 pub mod journal;
-pub mod record;
-pub mod spec;
+mod record;
+mod spec;
 pub mod stats;
 
 use std::ops::Range;

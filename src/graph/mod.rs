@@ -2,21 +2,21 @@
 //!
 //! Nodes are stable configurations ℓ with their stability interval; each has one U and one D
 //! transition. [`Graph::build`] explores them breadth first, [`Explorer`] on demand (a protocol
-//! walk first, then breadth first); [`scc`] finds the strongly connected
-//! components; [`analyse`] reads training cycles and return-point-memory tests off the graph and
+//! walk first, then breadth first); `scc` finds the strongly connected
+//! components; `analyse` reads training cycles and return-point-memory tests off the graph and
 //! checks them against direct simulation; [`export`] writes DOT and JSON; [`preview`](mod@preview) shows what
 //! an avalanche would do without changing the state.
 
-pub mod analyse;
-pub mod build;
+mod analyse;
+mod build;
 mod cursor;
-pub mod error;
+mod error;
 pub mod export;
 pub mod local;
-pub mod nodes;
+mod nodes;
 pub mod preview;
-pub mod scc;
-pub mod store;
+mod scc;
+mod store;
 
 pub use analyse::{
     ComponentInfo, CycleStates, Fixed, GraphCycle, RpmCheck, SimCycle, SubLoop, Walk,

@@ -48,7 +48,7 @@ pub fn components(g: &Graph) -> Components {
 }
 
 /// Tarjan's algorithm on any graph of out-degree ≤ 2 given by `succ`.
-pub fn components_of(n: usize, succ: impl Fn(u32) -> [Option<u32>; 2]) -> Components {
+pub(super) fn components_of(n: usize, succ: impl Fn(u32) -> [Option<u32>; 2]) -> Components {
     const UNSEEN: u32 = u32::MAX;
     let mut index = vec![UNSEEN; n];
     let mut low = vec![0u32; n];

@@ -170,7 +170,7 @@ impl ConfigArena {
 
 /// A hasher for keys that are already well-mixed 64-bit hashes: passes them through.
 #[derive(Debug, Default, Clone, Copy)]
-pub struct PassThrough(u64);
+pub(super) struct PassThrough(u64);
 
 impl Hasher for PassThrough {
     fn finish(&self) -> u64 {
@@ -188,7 +188,7 @@ impl Hasher for PassThrough {
 
 /// Node numbers by configuration hash; nodes sharing a hash are chained.
 #[derive(Debug, Clone, Default)]
-pub struct HashIndex {
+pub(super) struct HashIndex {
     first: HashMap<u64, u32, BuildHasherDefault<PassThrough>>,
     next: Vec<u32>,
 }
@@ -198,12 +198,12 @@ const NONE: u32 = u32::MAX;
 
 impl HashIndex {
     /// An empty index.
-    pub fn new() -> HashIndex {
+    pub(super) fn new() -> HashIndex {
         HashIndex::default()
     }
 
     /// The node with hash `h` for which `same` holds, if any. Nodes are tried newest first.
-    pub fn find(&self, h: u64, mut same: impl FnMut(u32) -> bool) -> Option<u32> {
+    pub(super) fn find(&self, h: u64, mut same: impl FnMut(u32) -> bool) -> Option<u32> {
         let mut id = *self.first.get(&h)?;
         while id != NONE {
             if same(id) {
@@ -215,7 +215,7 @@ impl HashIndex {
     }
 
     /// Records node `id` (which must be the next number) under hash `h`.
-    pub fn insert(&mut self, h: u64, id: u32) {
+    pub(super) fn insert(&mut self, h: u64, id: u32) {
         assert_eq!(
             id as usize,
             self.next.len(),
@@ -226,13 +226,9 @@ impl HashIndex {
     }
 
     /// Number of nodes indexed.
-    pub fn len(&self) -> usize {
+    #[cfg(test)]
+    pub(super) fn len(&self) -> usize {
         self.next.len()
-    }
-
-    /// Whether the index is empty.
-    pub fn is_empty(&self) -> bool {
-        self.next.is_empty()
     }
 }
 

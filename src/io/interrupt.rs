@@ -70,12 +70,12 @@ impl Interrupt {
         }
     }
 
-    /// Requests an interrupt, as Ctrl-C would.
     /// The flag itself, for a [`crate::protocol::Meter`] that stops a run at its next tick.
     pub fn flag(&self) -> &AtomicBool {
         &self.flag
     }
 
+    /// Requests an interrupt, as Ctrl-C would.
     pub fn trigger(&self) {
         self.flag.store(true, Ordering::Relaxed);
     }

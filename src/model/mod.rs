@@ -2,29 +2,37 @@
 //! quasi-static dynamics. No terminal, no files, no threads.
 
 mod aligned;
-pub mod dynamics;
-pub mod error;
+mod dynamics;
+mod error;
 pub mod fixed;
 pub mod kernel;
 pub mod landscape;
-pub mod lattice;
-pub mod local;
+mod lattice;
+mod local;
 pub mod params;
-pub mod pass;
+pub(crate) mod pass;
 pub mod prepare;
-pub mod preset;
-pub mod rng;
-pub mod trail;
-pub mod words;
+mod preset;
+pub(crate) mod rng;
+mod trail;
+mod words;
 
 pub use dynamics::{Advance, Avalanche, DriveStats, NoObserver, Observer, Recorder, SlipEvent};
 pub use error::ModelError;
 pub use kernel::{Bulk, Discretization, Kernel, KernelParams, Strength};
 pub use lattice::{Lattice, Physics, config_hash};
 pub use params::{AvalancheRule, ModelParams};
+pub use pass::{Isa, IsaKind};
 pub use prepare::{PrepReport, Preparation, prepare};
 pub use preset::{ModelSpec, Overrides, PrepChoice, Preset};
 pub use words::{Choice, WordError, Words};
+
+/// What the benchmarks, the examples and the engine's integration tests reach inside the engine
+/// for: not part of the library's surface, and free to change with the engine.
+#[doc(hidden)]
+pub mod internals {
+    pub use super::rng::weibull2_variant;
+}
 
 /// The stroboscopic (Hamming) distance between two configurations: the fraction of cells on
 /// different branches (the paper's Eq. 1).

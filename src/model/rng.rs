@@ -12,7 +12,7 @@ use super::pass::{Isa, IsaKind};
 
 /// SplitMix64 finaliser: a cheap bijective mixer used to derive keys and hash configurations.
 #[inline]
-pub fn mix64(mut z: u64) -> u64 {
+pub(crate) fn mix64(mut z: u64) -> u64 {
     z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
@@ -21,7 +21,7 @@ pub fn mix64(mut z: u64) -> u64 {
 
 /// Purposes that get independent ChaCha keys from one user seed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Domain {
+pub(crate) enum Domain {
     /// The quenched branch stacks.
     Landscape = 1,
     /// The renewal draws of sample preparation.
@@ -29,7 +29,7 @@ pub enum Domain {
 }
 
 /// A ChaCha8 generator keyed by (seed, domain), positioned at the start of stream 0.
-pub fn keyed_rng(seed: u64, domain: Domain) -> ChaCha8Rng {
+pub(crate) fn keyed_rng(seed: u64, domain: Domain) -> ChaCha8Rng {
     let mut key = [0u8; 32];
     let mut z = seed ^ ((domain as u64) << 56);
     for chunk in key.chunks_exact_mut(8) {
@@ -40,7 +40,7 @@ pub fn keyed_rng(seed: u64, domain: Domain) -> ChaCha8Rng {
 }
 
 /// Draws from a generator through samplers whose values are fixed by this crate.
-pub trait Draw {
+pub(crate) trait Draw {
     /// The next raw 64-bit word.
     fn word(&mut self) -> u64;
     /// A uniform number in the open interval (0, 1), with 52 random bits.
@@ -59,7 +59,7 @@ impl Draw for ChaCha8Rng {
 /// Maps a raw word to (0, 1): the midpoint of one of 2^52 equal bins, never 0 or 1 (every
 /// midpoint is exactly representable, so none rounds up to 1).
 #[inline]
-pub fn open01(w: u64) -> f64 {
+pub(crate) fn open01(w: u64) -> f64 {
     ((w >> 12) as f64 + 0.5) * (1.0 / (1u64 << 52) as f64)
 }
 
@@ -67,7 +67,7 @@ pub fn open01(w: u64) -> f64 {
 /// A branch of the landscape takes three such words; 32 bits resolve the Weibull law down to a
 /// tail probability of 10⁻¹⁰ (κ = 2: thresholds up to 4.8 λ), far beyond what any run visits.
 #[inline]
-pub fn open01_u32(w: u32) -> f64 {
+pub(crate) fn open01_u32(w: u32) -> f64 {
     (w as f64 + 0.5) * (1.0 / (1u64 << 32) as f64)
 }
 
@@ -77,7 +77,7 @@ pub fn open01_u32(w: u32) -> f64 {
 /// omitted term is below 10⁻¹⁵ of ln m). Plain IEEE operations in a fixed order, no fused
 /// multiply-add (Rust never contracts), so every machine computes the same value.
 #[inline(always)]
-pub fn ln(x: f64) -> f64 {
+pub(crate) fn ln(x: f64) -> f64 {
     const SQRT2: f64 = std::f64::consts::SQRT_2;
     let bits = x.to_bits();
     // The exponent as i32 (exactly the same value as f64) so that the conversion vectorizes.
@@ -101,7 +101,7 @@ pub fn ln(x: f64) -> f64 {
 /// The logarithm is [`ln`]; κ = 2 (the paper's value) then uses `sqrt`, which IEEE 754 rounds
 /// correctly; other shapes use `libm::pow`, which is portable because it is plain Rust.
 #[inline]
-pub fn weibull_unit(u: f64, kappa: f64) -> f64 {
+pub(crate) fn weibull_unit(u: f64, kappa: f64) -> f64 {
     let t = -ln(u);
     if kappa == 2.0 {
         t.sqrt()
@@ -115,14 +115,14 @@ pub fn weibull_unit(u: f64, kappa: f64) -> f64 {
 /// A threshold in engine stress units from a uniform u: Weibull(κ, λ) rounded to nearest,
 /// clamped at [`MAX_THRESHOLD`](super::fixed::MAX_THRESHOLD).
 #[inline]
-pub fn threshold_units(u: f64, kappa: f64) -> i64 {
+pub(crate) fn threshold_units(u: f64, kappa: f64) -> i64 {
     units_of(weibull_unit(u, kappa))
 }
 
 /// [`threshold_units`] for a Weibull law of scale `scale`·λ conditioned on σ ≥ `cut`·λ (the
 /// aged laws of docs/model.md §5.7), by inversion: with w = (−ln U)^{1/κ}, the variate in units
 /// of λ is scale·(w^κ + (cut/scale)^κ)^{1/κ} (the plain scaled variate when `cut` is 0).
-pub fn scaled_threshold_units(u: f64, kappa: f64, scale: f64, cut: f64) -> i64 {
+pub(crate) fn scaled_threshold_units(u: f64, kappa: f64, scale: f64, cut: f64) -> i64 {
     let w = weibull_unit(u, kappa);
     if cut == 0.0 {
         return units_of(scale * w);
@@ -155,7 +155,7 @@ fn units_of(v: f64) -> i64 {
 /// (the values are those of the one-at-a-time function, bit for bit: the same IEEE operations
 /// on each element, which no instruction set changes). The κ = 2 law runs in the instruction set
 /// [`weibull2_variant`] picks for `isa` (the Physics' one, so `--isa portable` reaches it).
-pub fn thresholds_u32(isa: Isa, words: &[u32], kappa: f64, out: &mut [i64]) {
+pub(crate) fn thresholds_u32(isa: Isa, words: &[u32], kappa: f64, out: &mut [i64]) {
     assert_eq!(words.len(), out.len());
     if kappa != 2.0 {
         for (o, &w) in out.iter_mut().zip(words) {
@@ -174,9 +174,9 @@ pub fn thresholds_u32(isa: Isa, words: &[u32], kappa: f64, out: &mut [i64]) {
     }
 }
 
-/// The instruction set the κ = 2 thresholds of [`thresholds_u32`] run in for `isa`: the same,
-/// except that AVX-512 also needs DQ (for the conversions) and falls back to AVX2 without it.
-/// The portable variant stays portable.
+/// The instruction set the κ = 2 thresholds of `thresholds_u32` (the landscape's sampler) run
+/// in for `isa`: the same, except that AVX-512 also needs DQ (for the conversions) and falls
+/// back to AVX2 without it. The portable variant stays portable.
 pub fn weibull2_variant(isa: Isa) -> IsaKind {
     match isa.kind() {
         IsaKind::Portable => IsaKind::Portable,

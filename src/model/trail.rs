@@ -32,8 +32,9 @@ use super::pass::{MAX_BLOCKS, Minima, block_cells, block_of, blocks_of, scan};
 /// adds a term of at most |g·p|·(1 + 2⁻²⁴) + ½ (an `f32` product, then rounding), so the drop
 /// is at most reach·(1 + 2⁻²⁴)·|d| + ½ per piece, which ⌊reach_q·|d| / 2³²⌋ + 1 + pieces
 /// covers. Integer arithmetic (one 64×64 → 128-bit product), exact for every input.
+#[cfg(test)]
 #[inline]
-pub fn drop_bound(reach_q: u64, abs_d: u64, limit: u64) -> i64 {
+pub(crate) fn drop_bound(reach_q: u64, abs_d: u64, limit: u64) -> i64 {
     drop_bound_with(reach_q, abs_d, 1 + pieces_of(abs_d, limit))
 }
 
@@ -58,7 +59,7 @@ fn drop_bound_with(reach_q: u64, abs_d: u64, extra: i64) -> i64 {
 /// The trailing minimum after a pass: its value, and whether the value is exact (then `idx` is
 /// its lowest index) or only a lower bound (then `idx` is `usize::MAX`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Trail {
+pub(crate) struct Trail {
     /// min T, or a lower bound on it.
     pub value: i64,
     /// Lowest index attaining it (exact only).
@@ -69,7 +70,7 @@ pub struct Trail {
 
 /// Per-block lower bounds on the trailing distance T = w − L.
 #[derive(Debug, Clone, Default)]
-pub struct TrailBounds {
+pub(crate) struct TrailBounds {
     /// Lattice side.
     n: usize,
     /// Cells per block (`pass::block_cells`), so that a cell's block is one division (the
@@ -83,7 +84,7 @@ pub struct TrailBounds {
 
 impl TrailBounds {
     /// Bounds for an N×N lattice (all unknown until [`TrailBounds::reset_exact`]).
-    pub fn new(n: usize) -> TrailBounds {
+    pub(crate) fn new(n: usize) -> TrailBounds {
         let blocks = blocks_of(n);
         assert!(
             blocks <= MAX_BLOCKS,
@@ -98,12 +99,13 @@ impl TrailBounds {
     }
 
     /// Number of blocks.
-    pub fn blocks(&self) -> usize {
+    #[cfg(test)]
+    pub(crate) fn blocks(&self) -> usize {
         self.lb.len()
     }
 
     /// Sets every bound to its block's exact minimum and returns the global exact minimum.
-    pub fn reset_exact(&mut self, lead: &[i32], w: &[i32], base: i64) -> Trail {
+    pub(crate) fn reset_exact(&mut self, lead: &[i32], w: &[i32], base: i64) -> Trail {
         let mut best = (i64::MAX, usize::MAX);
         for b in 0..self.lb.len() {
             let (v, i) = self.block_min(lead, w, base, b);
@@ -120,13 +122,13 @@ impl TrailBounds {
     }
 
     /// The mask flagging every block.
-    pub fn all_blocks(&self) -> u64 {
+    pub(crate) fn all_blocks(&self) -> u64 {
         u64::MAX >> (64 - self.lb.len())
     }
 
     /// Takes the exact block minima a pass with [`TrailBounds::all_blocks`] left in `scratch`
     /// (lane frame, leads at `base`) as the bounds.
-    pub fn adopt_scratch(&mut self, base: i64) {
+    pub(crate) fn adopt_scratch(&mut self, base: i64) {
         for (lb, &s) in self.lb.iter_mut().zip(&self.scratch) {
             *lb = s - base;
         }
@@ -137,7 +139,7 @@ impl TrailBounds {
     /// and returns the mask of blocks whose bound
     /// is now below `cut`: the blocks the pass must compute exactly.
     #[inline]
-    pub fn loosen(&mut self, reach_q: &[u64], abs_d: u64, limit: u64, cut: i64) -> u64 {
+    pub(crate) fn loosen(&mut self, reach_q: &[u64], abs_d: u64, limit: u64, cut: i64) -> u64 {
         let extra = 1 + pieces_of(abs_d, limit);
         let mut need = 0u64;
         for (b, (lb, &r)) in self.lb.iter_mut().zip(reach_q).enumerate() {
@@ -154,7 +156,7 @@ impl TrailBounds {
     /// still be undecided against `cut` (only when the slipping cell itself lands below the
     /// cut), it is computed here from the lanes.
     #[allow(clippy::too_many_arguments)]
-    pub fn finish(
+    pub(crate) fn finish(
         &mut self,
         need: u64,
         exact_min: i64,
@@ -202,7 +204,7 @@ impl TrailBounds {
     /// below it (reading the lanes) and returns the trailing minimum as [`finish`] would.
     ///
     /// [`finish`]: TrailBounds::finish
-    pub fn refine(&mut self, lead: &[i32], w: &[i32], base: i64, cut: i64) -> Trail {
+    pub(crate) fn refine(&mut self, lead: &[i32], w: &[i32], base: i64, cut: i64) -> Trail {
         let mut best = (i64::MAX, usize::MAX);
         let mut skipped_min = i64::MAX;
         for b in 0..self.lb.len() {
@@ -221,7 +223,7 @@ impl TrailBounds {
 
     /// Whether every bound is at most its block's exact minimum (for the self-check of
     /// `Lattice::recompute`).
-    pub fn valid(&self, lead: &[i32], w: &[i32], base: i64) -> bool {
+    pub(crate) fn valid(&self, lead: &[i32], w: &[i32], base: i64) -> bool {
         (0..self.lb.len()).all(|b| self.lb[b] <= self.block_min(lead, w, base, b).0)
     }
 
@@ -255,7 +257,7 @@ fn decide(best: (i64, usize), skipped_min: i64) -> Trail {
 }
 
 /// Puts a (lead, trail) pair in the physical a/b slots: when `flipped` the lead is b.
-pub fn to_minima(lead: i64, lead_idx: usize, trail: Trail, flipped: bool) -> Minima {
+pub(super) fn to_minima(lead: i64, lead_idx: usize, trail: Trail, flipped: bool) -> Minima {
     if flipped {
         Minima {
             a: trail.value,

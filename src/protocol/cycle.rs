@@ -78,7 +78,7 @@ impl LegStats {
 }
 
 /// One leg: drive monotonically to `target` (engine units).
-pub fn leg<O: Observer>(
+pub(super) fn leg<O: Observer>(
     lat: &mut Lattice,
     target: i64,
     obs: &mut O,

@@ -4,18 +4,18 @@
 //! Everything here drives a [`crate::model::Lattice`] through its public API; nothing knows about
 //! terminals or files.
 
-pub mod alternate;
-pub mod amplitude;
-pub mod budget;
-pub mod cycle;
-pub mod drive;
-pub mod error;
-pub mod limit;
+mod alternate;
+mod amplitude;
+mod budget;
+mod cycle;
+mod drive;
+mod error;
+mod limit;
 pub mod readout;
-pub mod sample;
-pub mod states;
+mod sample;
+mod states;
 pub mod train;
-pub mod trained;
+mod trained;
 
 pub use alternate::{alternating_round, train_alternating};
 pub use amplitude::{AmplitudeError, check_amplitude};

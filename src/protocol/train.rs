@@ -1,5 +1,5 @@
 //! Training: cycles 0 → ε_T → 0 → −ε_T → 0 until the T-state repeats or the cycle budget is
-//! spent, driven by the one cycle driver ([`super::drive`]) and resumable after any tick.
+//! spent, driven by the one cycle driver (`drive.rs`) and resumable after any tick.
 
 use serde::{Deserialize, Serialize};
 

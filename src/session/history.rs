@@ -62,16 +62,16 @@ pub struct LoopPoint {
 
 /// Cycles of the loop curve kept exactly: the current one and the ones before it (what the
 /// explorer draws).
-pub const EXACT_CYCLES: u64 = 5;
+pub(super) const EXACT_CYCLES: u64 = 5;
 
 /// Points of older cycles kept: when there are twice as many, every other one is dropped.
-pub const OLD_POINTS: usize = 2048;
+pub(super) const OLD_POINTS: usize = 2048;
 
 /// Avalanches kept: when there are twice as many, the older half is dropped.
-pub const KEEP_AVALANCHES: usize = 4096;
+pub(super) const KEEP_AVALANCHES: usize = 4096;
 
 /// Most checkpoints kept; past it every other one is dropped (rewinds re-simulate further).
-pub const MAX_CHECKPOINTS: usize = 96;
+pub(super) const MAX_CHECKPOINTS: usize = 96;
 
 /// Fewest checkpoints kept however large the lattice.
 const MIN_CHECKPOINTS: usize = 8;

@@ -10,9 +10,9 @@
 //! bit. Rewinding restores the nearest earlier checkpoint (a copy of the driven state) and
 //! re-runs the recorded commands up to the wanted tick, itself as resumable work.
 //!
-//! One idea per file: [`step`] the commands and the protocol settings they act on, `driven.rs` the
+//! One idea per file: `step.rs` the commands and the protocol settings they act on, `driven.rs` the
 //! driven state and what a tick records, `job.rs` what each command does and when it is complete,
-//! `history.rs` what the session remembers, `readout.rs` the read-out sweep, [`rebuild`] building
+//! `history.rs` what the session remembers, `readout.rs` the read-out sweep, `rebuild.rs` building
 //! a session beside another one in time slices; this file ties them into the [`Session`].
 //!
 //! A session knows nothing of files or terminals: scenarios ([`crate::scenario`]) record and
@@ -24,8 +24,8 @@ mod event;
 mod history;
 mod job;
 mod readout;
-pub mod rebuild;
-pub mod step;
+mod rebuild;
+mod step;
 
 use std::collections::VecDeque;
 use std::sync::Arc;
@@ -165,11 +165,6 @@ impl Session {
     /// The lattice (read only).
     pub fn lattice(&self) -> &Lattice {
         &self.driven.lat
-    }
-
-    /// The lattice, for drawing landscape branches to inspect (does not change the state).
-    pub fn lattice_mut(&mut self) -> &mut Lattice {
-        &mut self.driven.lat
     }
 
     /// Current protocol settings.

@@ -1,4 +1,4 @@
-//! Everything the explorer can be asked to do. Keys map to these (see [`super::keymap`]); only
+//! Everything the explorer can be asked to do. Keys map to these (see [`Keymap`](super::Keymap)); only
 //! [`super::App::update`] acts on them. Simulation commands are wrapped [`Step`]s, which is what a
 //! scenario records.
 

@@ -5,7 +5,7 @@ use super::app::{App, Field};
 use super::heatmap::FieldData;
 
 /// The values of a lattice field for the current state.
-pub fn field_data(app: &App, field: Field) -> FieldData {
+pub(super) fn field_data(app: &App, field: Field) -> FieldData {
     let s = app.session();
     let lat = s.lattice();
     let n = lat.size();
@@ -48,7 +48,7 @@ pub fn field_data(app: &App, field: Field) -> FieldData {
 }
 
 /// σ now minus σ before the last step, per cell (zeros when the lattice size changed).
-pub fn delta_stress(app: &App) -> Vec<f64> {
+pub(super) fn delta_stress(app: &App) -> Vec<f64> {
     let lat = app.session().lattice();
     let n2 = lat.cells();
     if app.stress_mark().len() != n2 {
@@ -60,11 +60,11 @@ pub fn delta_stress(app: &App) -> Vec<f64> {
 }
 
 /// Bins of the threshold and strength histograms.
-pub const HIST_BINS: usize = 24;
+pub(super) const HIST_BINS: usize = 24;
 
 /// Upper ends of the histogram panel's two x ranges: thresholds up to 3λ, strengths x± up to
 /// their largest value, between 3λ and 6λ.
-pub fn hist_tops(lambda: f64, x_plus: &[f64], x_minus: &[f64]) -> (f64, f64) {
+pub(super) fn hist_tops(lambda: f64, x_plus: &[f64], x_minus: &[f64]) -> (f64, f64) {
     let top = lambda * 3.0;
     let xtop = x_plus
         .iter()
@@ -76,12 +76,12 @@ pub fn hist_tops(lambda: f64, x_plus: &[f64], x_minus: &[f64]) -> (f64, f64) {
 
 /// Normalised histogram (density) as a step line: points at bin edges (the one histogram,
 /// [`crate::observe::Histogram`]).
-pub fn histogram(v: &[f64], lo: f64, hi: f64, bins: usize) -> Vec<(f64, f64)> {
+pub(super) fn histogram(v: &[f64], lo: f64, hi: f64, bins: usize) -> Vec<(f64, f64)> {
     crate::observe::Histogram::of(v, lo, hi, bins).density_steps()
 }
 
 /// Keeps at most about `max` points, evenly strided, always including the last.
-pub fn decimate(it: impl Iterator<Item = (f64, f64)>, max: usize) -> Vec<(f64, f64)> {
+pub(super) fn decimate(it: impl Iterator<Item = (f64, f64)>, max: usize) -> Vec<(f64, f64)> {
     let v: Vec<(f64, f64)> = it.collect();
     if v.len() <= max {
         return v;

@@ -6,7 +6,7 @@ use crate::tui::app::{Field, View};
 
 /// Where a term is shown.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Shown {
+pub(super) enum Shown {
     /// On the lattice map with this field.
     Map(Field),
     /// On this lower panel.
@@ -19,7 +19,7 @@ pub enum Shown {
 
 /// One term and its definition.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Term {
+pub(super) struct Term {
     /// The term as the screen writes it.
     pub name: &'static str,
     /// Its definition, in the paper's terms (and where the paper has it).
@@ -31,7 +31,7 @@ pub struct Term {
 use Shown::{Loop, Map, Panel, Status};
 
 /// Every term, in reading order.
-pub const TERMS: &[Term] = &[
+pub(super) const TERMS: &[Term] = &[
     Term {
         name: "ℓ, branch",
         text: "The branch index of a cell: its net number of slips, forward (+) minus backward \
@@ -171,7 +171,7 @@ pub const TERMS: &[Term] = &[
 
 /// The terms of what is on the screen (map field `field`, lower panel `view`, the loop and the
 /// status), then all the others, each once.
-pub fn for_screen(field: Field, view: View) -> (Vec<&'static Term>, Vec<&'static Term>) {
+pub(super) fn for_screen(field: Field, view: View) -> (Vec<&'static Term>, Vec<&'static Term>) {
     let here = |t: &Term| {
         t.shown.iter().any(|s| match s {
             Map(f) => *f == field,

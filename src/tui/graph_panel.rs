@@ -33,13 +33,13 @@ use crate::model::{Lattice, ModelError};
 use crate::session::Session;
 
 /// States explored around the current one, breadth first.
-pub const NEIGHBOURHOOD_NODES: usize = 3000;
+pub(super) const NEIGHBOURHOOD_NODES: usize = 3000;
 /// States the walk of the training cycle may visit first.
-pub const WALK_NODES: usize = 30_000;
+pub(super) const WALK_NODES: usize = 30_000;
 
 /// Why the panel has no graph for the current state.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum PanelError {
+pub(super) enum PanelError {
     /// The state is between two stable states.
     #[error("mid-avalanche: finish it to see the graph")]
     MidAvalanche,
@@ -254,7 +254,7 @@ impl GraphPanel {
 
 /// The preview of triggering the cursor cell (in its weaker direction), if it has been computed
 /// for the current state and cursor.
-pub fn what_if(app: &App) -> Option<&Result<Preview, PanelError>> {
+pub(super) fn what_if(app: &App) -> Option<&Result<Preview, PanelError>> {
     let key = wi_key(app.session(), app.look());
     match &app.graph().wi.done {
         Some((k, r)) if *k == key => Some(r),
@@ -264,7 +264,7 @@ pub fn what_if(app: &App) -> Option<&Result<Preview, PanelError>> {
 
 /// Slips per cell in the what-if preview (zeros while it is computed or if it failed): the
 /// "what if" map field.
-pub fn what_if_field(app: &App) -> Vec<f64> {
+pub(super) fn what_if_field(app: &App) -> Vec<f64> {
     let mut v = vec![0.0; app.session().lattice().cells()];
     if let Some(Ok(p)) = what_if(app) {
         for s in &p.slips {
@@ -275,7 +275,7 @@ pub fn what_if_field(app: &App) -> Vec<f64> {
 }
 
 /// Whether the what-if map is still waiting for its preview.
-pub fn what_if_pending(app: &App) -> bool {
+pub(super) fn what_if_pending(app: &App) -> bool {
     what_if(app).is_none()
 }
 
@@ -357,7 +357,7 @@ fn neighbourhood_lines(nb: &Neighbourhood, lat: &Lattice, fresh: bool) -> Vec<Li
 }
 
 /// Draws the panel from what the helper threads have computed (nothing is computed here).
-pub fn draw(app: &App, area: Rect, buf: &mut Buffer) {
+pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     let lat = app.session().lattice();
     let n = lat.size();
     let slot = &app.graph().nb;

@@ -11,7 +11,7 @@ use super::theme::{ColorMode, SHADES, Theme};
 
 /// A scalar field on an N×N lattice, ready to draw.
 #[derive(Debug, Clone)]
-pub struct FieldData {
+pub(super) struct FieldData {
     /// Side N.
     pub n: usize,
     /// Values, row-major (y·N + x).
@@ -26,7 +26,7 @@ pub struct FieldData {
 
 impl FieldData {
     /// Builds the data and its scale (signed: symmetric about 0).
-    pub fn new(n: usize, values: Vec<f64>, signed: bool) -> FieldData {
+    pub(super) fn new(n: usize, values: Vec<f64>, signed: bool) -> FieldData {
         let mut lo = f64::INFINITY;
         let mut hi = f64::NEG_INFINITY;
         for &v in &values {
@@ -54,12 +54,12 @@ impl FieldData {
     }
 
     /// Value at lattice cell (x, y).
-    pub fn at(&self, x: usize, y: usize) -> f64 {
+    pub(super) fn at(&self, x: usize, y: usize) -> f64 {
         self.values[y * self.n + x]
     }
 
     /// Position of v on the scale: [−1, 1] for signed, [0, 1] otherwise.
-    pub fn unit(&self, v: f64) -> f64 {
+    pub(super) fn unit(&self, v: f64) -> f64 {
         if self.signed {
             if self.hi > 0.0 { v / self.hi } else { 0.0 }
         } else if self.hi > self.lo {
@@ -83,7 +83,7 @@ impl FieldData {
 }
 
 /// The heat-map widget.
-pub struct HeatMap<'a> {
+pub(super) struct HeatMap<'a> {
     /// The field.
     pub data: &'a FieldData,
     /// Colours.
@@ -99,7 +99,7 @@ pub struct HeatMap<'a> {
 }
 
 /// Relative luminance (0 dark, 1 light) of a terminal colour; unknown colours count as dark.
-pub fn luma(c: Color) -> f64 {
+pub(super) fn luma(c: Color) -> f64 {
     let (r, g, b) = match c {
         Color::Rgb(r, g, b) => (r, g, b),
         Color::Indexed(i) if (16..232).contains(&i) => {
@@ -122,7 +122,7 @@ pub fn luma(c: Color) -> f64 {
 }
 
 /// Black on light colours, white on dark ones.
-pub fn contrast(c: Color) -> Color {
+pub(super) fn contrast(c: Color) -> Color {
     if luma(c) > 0.5 {
         Color::Black
     } else {
@@ -261,7 +261,7 @@ impl Widget for HeatMap<'_> {
 }
 
 /// Half-block rows needed for the lattice at a zoom: (columns, terminal rows).
-pub fn extent(n: usize, zoom: i32, mono: bool) -> (usize, usize) {
+pub(super) fn extent(n: usize, zoom: i32, mono: bool) -> (usize, usize) {
     let cells = if zoom >= 1 {
         n * zoom as usize
     } else {
@@ -271,7 +271,7 @@ pub fn extent(n: usize, zoom: i32, mono: bool) -> (usize, usize) {
 }
 
 /// The largest zoom at which the lattice fits `w × h` terminal cells (negative: shrink).
-pub fn fit_zoom(n: usize, w: usize, h: usize, mono: bool) -> i32 {
+pub(super) fn fit_zoom(n: usize, w: usize, h: usize, mono: bool) -> i32 {
     for z in (1..=8).rev() {
         let (cw, ch) = extent(n, z, mono);
         if cw <= w && ch <= h {

@@ -64,7 +64,7 @@ pub enum Context {
     Help,
     /// The scenario picker is open.
     Picker,
-    /// The tour editor is open (its keys are fixed: see [`author_key`]).
+    /// The tour editor is open (its keys are fixed: see `author_key`).
     Author,
     /// Text is typed in the tour editor: keys type, Esc finishes.
     AuthorText,
@@ -154,7 +154,7 @@ const DEFAULTS: &[Row] = &[
 ];
 
 /// The help groups, in order.
-pub const GROUPS: [&str; 8] = [
+pub(super) const GROUPS: [&str; 8] = [
     "step", "tour", "time", "protocol", "sample", "view", "file", "app",
 ];
 
@@ -341,7 +341,7 @@ impl Keymap {
 /// the position, c or Enter writes the caption, p pauses, 1…9 and 0 toggle what it watches, d
 /// deletes a step, K J move it, u undoes, t and D set title and description, r retakes the
 /// session's steps, s saves, Esc (or W) closes; q and Ctrl+C quit as everywhere.
-pub fn author_key(k: KeyEvent) -> Option<Action> {
+pub(super) fn author_key(k: KeyEvent) -> Option<Action> {
     use AuthorKey as K;
     let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
     let key = match k.code {
@@ -380,7 +380,7 @@ fn same_key(a: &KeyEvent, b: &KeyEvent) -> bool {
 }
 
 /// Parses "a", "A", "?", "enter", "space", "ctrl+c", "f1", "left", …
-pub fn parse_key(s: &str) -> Result<KeyEvent, KeyError> {
+pub(super) fn parse_key(s: &str) -> Result<KeyEvent, KeyError> {
     let mut mods = KeyModifiers::NONE;
     let mut rest = s;
     loop {
@@ -431,7 +431,7 @@ pub fn parse_key(s: &str) -> Result<KeyEvent, KeyError> {
 }
 
 /// The text form of a key, the inverse of [`parse_key`].
-pub fn key_name(k: &KeyEvent) -> String {
+pub(super) fn key_name(k: &KeyEvent) -> String {
     let base = match k.code {
         KeyCode::Enter => "enter".to_string(),
         KeyCode::Char(' ') => "space".into(),

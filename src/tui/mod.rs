@@ -4,19 +4,19 @@
 //! `Esc` can cancel them and the screen stays live.
 
 pub mod action;
-pub mod keymap;
+mod keymap;
 pub mod theme;
 
 pub use action::Action;
 pub use keymap::{Context, Keymap};
 pub mod app;
 pub mod bench;
-pub mod data;
-pub mod export;
-pub mod glossary;
-pub mod graph_panel;
-pub mod heatmap;
-pub mod picker;
+mod data;
+mod export;
+mod glossary;
+mod graph_panel;
+mod heatmap;
+mod picker;
 pub mod run;
 pub mod settings;
 pub mod view;

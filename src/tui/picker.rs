@@ -7,7 +7,7 @@ use crate::scenario::Scenario;
 use crate::scenario::file::ScenarioError;
 
 /// The shipped teaching scenarios: (file name, RON text).
-pub const SHIPPED: &[(&str, &str)] = &[
+pub(super) const SHIPPED: &[(&str, &str)] = &[
     (
         "01-first-plastic-event.ron",
         include_str!("../../scenarios/01-first-plastic-event.ron"),

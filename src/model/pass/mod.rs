@@ -42,12 +42,12 @@ use super::fixed::{piece_limit, pieces, term};
 
 /// The largest number of blocks of the lazy trailing minimum: blocks are flagged in a 64-bit
 /// mask.
-pub const MAX_BLOCKS: usize = 64;
+pub(super) const MAX_BLOCKS: usize = 64;
 
 /// Largest N that uses the pre-shifted kernel copies (2N³ values, 256 kB at N = 32). Measured
 /// side by side: at N = 32 they are faster than doubled rows, at N = 64 (2 MB, the size of L2)
 /// slower by about 15 %.
-pub const SHIFTED_MAX: usize = 32;
+pub(super) const SHIFTED_MAX: usize = 32;
 
 /// The weakest cell in each direction after a pass or scan: min over i of the lead and of the
 /// trailing distance w − lead, with the lowest index among ties. Values are in the frame of the
@@ -81,7 +81,7 @@ impl Minima {
 /// both minima as it goes): a stable trailing minimum's index is rarely read, and locating it
 /// after a pass was a quarter of the pass at N = 16 (see `Lattice::locate_trail`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Lazy {
+pub(crate) struct Lazy {
     /// min of the lead over all cells.
     pub lead: i64,
     /// Its lowest index.
@@ -158,24 +158,24 @@ pub(crate) struct Pass<'a> {
 
 /// Rows per block of the lazy trailing minimum for side N: about 256 cells, and at most
 /// [`MAX_BLOCKS`] blocks.
-pub fn rows_per_block(n: usize) -> usize {
+pub(super) fn rows_per_block(n: usize) -> usize {
     256usize.div_ceil(n).max(n.div_ceil(MAX_BLOCKS)).max(1)
 }
 
 /// Number of blocks for side N.
-pub fn blocks_of(n: usize) -> usize {
+pub(super) fn blocks_of(n: usize) -> usize {
     n.div_ceil(rows_per_block(n))
 }
 
 /// The block of cell `i` for side N.
 #[inline]
-pub fn block_of(n: usize, i: usize) -> usize {
+pub(super) fn block_of(n: usize, i: usize) -> usize {
     i / n / rows_per_block(n)
 }
 
 /// The cells of block `b` for side N, as a range of indices.
 #[inline]
-pub fn block_cells(n: usize, b: usize) -> std::ops::Range<usize> {
+pub(super) fn block_cells(n: usize, b: usize) -> std::ops::Range<usize> {
     let r = rows_per_block(n);
     (b * r * n).min(n * n)..((b + 1) * r * n).min(n * n)
 }
@@ -183,7 +183,7 @@ pub fn block_cells(n: usize, b: usize) -> std::ops::Range<usize> {
 /// The kernel laid out so the update for any source cell is made of contiguous runs (see the
 /// module docs), with what the lazy pass needs.
 #[derive(Debug, Clone)]
-pub struct KernelLayout {
+pub(crate) struct KernelLayout {
     n: usize,
     shifted: bool,
     /// Doubled rows stored only for dy = 0..=N/2 (the kernel is even in dy, checked bit for
@@ -197,6 +197,8 @@ pub struct KernelLayout {
     blocks: usize,
     /// `[jy * blocks + b]`: max over the cells i of block b other than the source j (on row jy)
     /// of |G(r_i − r_j)|, how far a slip can lower the block's trailing minimum (see `trail`).
+    /// The engine uses only its fixed-point form; the tests check this one against the kernel.
+    #[cfg(test)]
     reach: Vec<f32>,
     /// The reach table in fixed point ([`reach_fixed`]), for the lazy pass's integer bounds.
     reach_q: Vec<u64>,
@@ -205,13 +207,13 @@ pub struct KernelLayout {
 impl KernelLayout {
     /// The layout for an N×N kernel table (index dy·N + dx): pre-shifted copies up to
     /// N = [`SHIFTED_MAX`], doubled rows beyond.
-    pub fn for_size(n: usize, g: &[f32]) -> KernelLayout {
+    pub(crate) fn for_size(n: usize, g: &[f32]) -> KernelLayout {
         KernelLayout::new(n, g, n <= SHIFTED_MAX)
     }
 
     /// Lays out an N×N kernel table (index dy·N + dx) with pre-shifted copies (`shifted`) or
     /// doubled rows. Both give the same results.
-    pub fn new(n: usize, g: &[f32], shifted: bool) -> KernelLayout {
+    pub(crate) fn new(n: usize, g: &[f32], shifted: bool) -> KernelLayout {
         assert_eq!(g.len(), n * n);
         let limit = piece_limit(g.iter().fold(0.0f32, |m, v| m.max(v.abs())));
         let even_in_dy = (0..n).all(|dy| g[dy * n..dy * n + n] == g[(n - dy) % n * n..][..n]);
@@ -249,6 +251,7 @@ impl KernelLayout {
             rows_per_block: rows_per_block(n),
             blocks: blocks_of(n),
             reach_q: reach.iter().map(|&r| reach_fixed(r)).collect(),
+            #[cfg(test)]
             reach,
         }
     }
@@ -297,7 +300,7 @@ impl KernelLayout {
     /// minimum is below `locate_below` (lane frame; `i64::MAX`: always).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    pub fn pass(
+    pub(crate) fn pass(
         &self,
         isa: Isa,
         lead: &mut [i32],
@@ -335,7 +338,7 @@ impl KernelLayout {
 
     /// Applies one piece of a slip (amplitude `d`, at most [`KernelLayout::limit`]) at cell `j`
     /// and returns both minima over all cells.
-    pub fn apply(&self, isa: Isa, lead: &mut [i32], w: &[i32], j: usize, d: f32) -> Minima {
+    pub(crate) fn apply(&self, isa: Isa, lead: &mut [i32], w: &[i32], j: usize, d: f32) -> Minima {
         let mut scratch = [0i64; MAX_BLOCKS];
         let r = self.pass(isa, lead, w, j, d, u64::MAX, i64::MAX, &mut scratch);
         Minima {
@@ -346,24 +349,12 @@ impl KernelLayout {
         }
     }
 
-    /// As [`KernelLayout::apply`] for any 64-bit amplitude, in the pieces of `fixed::pieces`
-    /// (the common case is one). An amplitude of 0 still returns the minima. The caller keeps
-    /// the lanes in range (see `fixed`).
-    pub fn apply_wide(&self, isa: Isa, lead: &mut [i32], w: &[i32], j: usize, d: i64) -> Minima {
-        if d.abs() <= self.limit {
-            return self.apply(isa, lead, w, j, d as f32);
-        }
-        let mut m = Minima::NONE;
-        for p in pieces(d, self.limit) {
-            m = self.apply(isa, lead, w, j, p);
-        }
-        m
-    }
-
-    /// As [`KernelLayout::pass`] for any 64-bit amplitude, in pieces.
+    /// As [`KernelLayout::pass`] for any 64-bit amplitude, in the pieces of `fixed::pieces`
+    /// (the common case is one).
+    #[cfg(test)]
     #[allow(clippy::too_many_arguments)]
     #[inline]
-    pub fn apply_lazy(
+    pub(crate) fn apply_lazy(
         &self,
         isa: Isa,
         lead: &mut [i32],
@@ -383,9 +374,10 @@ impl KernelLayout {
         r
     }
 
-    /// As [`KernelLayout::apply_wide`] on 64-bit leads, without minima: the engine's path for
+    /// As [`KernelLayout::apply`] for any 64-bit amplitude, in pieces, on 64-bit leads and
+    /// without minima: the engine's path for
     /// increments of several pieces, where 32-bit lanes could overflow (scalar code).
-    pub fn apply_i64(&self, lead: &mut [i64], j: usize, d: i64) {
+    pub(crate) fn apply_i64(&self, lead: &mut [i64], j: usize, d: i64) {
         let n = self.n;
         assert_eq!(lead.len(), n * n);
         let runs = self.runs(j);
@@ -402,39 +394,35 @@ impl KernelLayout {
 
     /// The largest increment one pass applies (`fixed::piece_limit` of this kernel).
     #[inline]
-    pub fn limit(&self) -> i64 {
+    pub(crate) fn limit(&self) -> i64 {
         self.limit
     }
 
     /// Number of blocks of the lazy trailing minimum.
-    pub fn lazy_blocks(&self) -> usize {
+    #[cfg(test)]
+    pub(crate) fn lazy_blocks(&self) -> usize {
         self.blocks
     }
 
     /// Whether the lazy trailing minimum is worth its bookkeeping with `isa` (measured with
     /// `qmep bench engine --exact-trail`): with one block (N = 16) the bound loosens with
     /// every slip and the pass is cheap, so the bookkeeping costs more than it saves.
-    pub fn lazy_pays(&self, isa: Isa) -> bool {
+    pub(crate) fn lazy_pays(&self, isa: Isa) -> bool {
         self.blocks >= 2 && isa.kind() != IsaKind::Portable
     }
 
     /// The row of the reach table for source cell `j` (one entry per block).
-    #[inline]
-    pub fn reach(&self, j: usize) -> &[f32] {
+    #[cfg(test)]
+    pub(crate) fn reach(&self, j: usize) -> &[f32] {
         let jy = j / self.n;
         &self.reach[jy * self.blocks..(jy + 1) * self.blocks]
     }
 
     /// The row of the fixed-point reach table for source cell `j` (see [`reach_fixed`]).
     #[inline]
-    pub fn reach_q(&self, j: usize) -> &[u64] {
+    pub(crate) fn reach_q(&self, j: usize) -> &[u64] {
         let jy = self.column_row(j).1;
         &self.reach_q[jy * self.blocks..(jy + 1) * self.blocks]
-    }
-
-    /// Bytes held by the layout.
-    pub fn bytes(&self) -> usize {
-        (self.data.len() + self.reach.len()) * 4 + self.reach_q.len() * 8
     }
 }
 
@@ -442,7 +430,7 @@ impl KernelLayout {
 /// reach·(1 + 2⁻²⁰)·(1 − 2⁻⁵³)·2³² ≥ reach·(1 + 2⁻²⁴)·2³² (the `f64` products round once each,
 /// then `ceil`; huge values saturate at `u64::MAX`, still an upper bound). The lazy pass's
 /// bounds (`trail::drop_bound`) multiply it by an amplitude in integers.
-pub fn reach_fixed(reach: f32) -> u64 {
+pub(super) fn reach_fixed(reach: f32) -> u64 {
     const SLACK: f64 = 1.0 + 1.0 / (1u64 << 20) as f64;
     (reach.abs() as f64 * SLACK * (1u64 << 32) as f64).ceil() as u64
 }
@@ -450,7 +438,7 @@ pub fn reach_fixed(reach: f32) -> u64 {
 /// The reach table of [`KernelLayout`]: for every source row jy and block b, the largest
 /// |G(r_i − r_j)| over the cells i ≠ j of block b. It does not depend on the source column:
 /// a block holds whole rows, so every column offset occurs in it.
-pub fn reach_table(n: usize, g: &[f32]) -> Vec<f32> {
+pub(super) fn reach_table(n: usize, g: &[f32]) -> Vec<f32> {
     let blocks = blocks_of(n);
     let rpb = rows_per_block(n);
     let row_max = |dy: usize, skip_self: bool| {
@@ -476,7 +464,7 @@ pub fn reach_table(n: usize, g: &[f32]) -> Vec<f32> {
 /// start and end (headless drives take the light tick and never read it). The
 /// explicit variants are the portable loop compiled with wider vectors (4 or 8 sign extensions
 /// and additions per instruction instead of 2 with the baseline's SSE2).
-pub fn sum(isa: Isa, v: &[i32]) -> i64 {
+pub(super) fn sum(isa: Isa, v: &[i32]) -> i64 {
     match isa.kind() {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: an `Isa` of kind Avx512 exists only if the processor supports AVX-512 F
@@ -492,7 +480,7 @@ pub fn sum(isa: Isa, v: &[i32]) -> i64 {
 /// The lowest index i where w\[i\] − lead\[i\] (wrapping, lane frame) equals `v`, which must occur:
 /// where a pass left the trailing minimum unlocated (see [`Lazy`]) and someone needs its cell.
 /// Per ISA like the pass; every variant gives the lowest index.
-pub fn first_trail(isa: Isa, lead: &[i32], w: &[i32], v: i32) -> usize {
+pub(super) fn first_trail(isa: Isa, lead: &[i32], w: &[i32], v: i32) -> usize {
     match isa.kind() {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: an `Isa` of kind Avx512 exists only if the processor supports AVX-512 F
@@ -506,7 +494,7 @@ pub fn first_trail(isa: Isa, lead: &[i32], w: &[i32], v: i32) -> usize {
 }
 
 /// The minima of the lead and of w − lead without changing them.
-pub fn scan(lead: &[i32], w: &[i32]) -> Minima {
+pub(super) fn scan(lead: &[i32], w: &[i32]) -> Minima {
     let mut m = Minima::NONE;
     for (i, (&x, &wi)) in lead.iter().zip(w).enumerate() {
         let (x, y) = (x as i64, wi.wrapping_sub(x) as i64);

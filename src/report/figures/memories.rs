@@ -27,7 +27,7 @@ pub(super) const FIGURE: Figure = Figure {
 
 /// The default ε₂: in the band where every glass of the default model reaches a period-1 cycle
 /// and holds its memory (d_m ≈ 0 for ε_R ≤ ε_T), below ε_hys.
-pub const SECOND: f64 = 0.025;
+pub(super) const SECOND: f64 = 0.025;
 
 /// How far a dip may sit from an amplitude and still be its memory: one step of the default
 /// read-out grid (and a little for rounding).

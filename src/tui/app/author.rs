@@ -14,9 +14,9 @@ use crate::scenario::{Caption, Scenario, Watch};
 use crate::tui::action::{AuthorKey, Typed};
 
 /// Longest caption text.
-pub const MAX_CAPTION: usize = 2000;
+pub(super) const MAX_CAPTION: usize = 2000;
 /// Longest title or description.
-pub const MAX_LINE: usize = 200;
+pub(super) const MAX_LINE: usize = 200;
 
 /// What is being typed.
 #[derive(Debug, Clone, PartialEq)]

@@ -13,14 +13,14 @@ use crate::session::Session;
 const DEFAULT_SECS_PER_TICK: (f64, f64) = (1e-6, 1e-9);
 
 /// Above this the explorer asks before it starts.
-pub const ASK_ABOVE: Duration = Duration::from_secs(120);
+pub(super) const ASK_ABOVE: Duration = Duration::from_secs(120);
 
 /// The largest training amplitude of the paper's figures is 0.1; beyond this the explorer asks.
-pub const PHYSICAL_AMPLITUDE: f64 = 0.25;
+pub(super) const PHYSICAL_AMPLITUDE: f64 = 0.25;
 
 /// The engine's measured speed on the current lattice.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct Speed {
+pub(super) struct Speed {
     ticks: u64,
     secs: f64,
     cells: usize,
@@ -28,7 +28,7 @@ pub struct Speed {
 
 impl Speed {
     /// Books `ticks` of work done in `secs` on a lattice of `cells` cells (a new size starts over).
-    pub fn book(&mut self, ticks: u64, secs: f64, cells: usize) {
+    pub(super) fn book(&mut self, ticks: u64, secs: f64, cells: usize) {
         if cells != self.cells {
             *self = Speed {
                 cells,
@@ -40,7 +40,7 @@ impl Speed {
     }
 
     /// Seconds per tick on a lattice of `cells` cells: measured once enough work was seen.
-    pub fn secs_per_tick(&self, cells: usize) -> f64 {
+    pub(super) fn secs_per_tick(&self, cells: usize) -> f64 {
         if cells == self.cells && self.ticks >= 1000 && self.secs > 0.01 {
             self.secs / self.ticks as f64
         } else {
@@ -57,7 +57,7 @@ impl Speed {
 /// below yielding. That fraction is fitted to the same runs as `DEFAULT_SECS_PER_TICK`: the
 /// ticks of a cycle averaged over the first 200 (transient included) came within 10 % of it at
 /// ε_T = 0.03 and 0.06 and within 25 % at 0.5, from 16×16 to 128×128.
-pub fn ticks_per_cycle(s: &Session, eps: f64) -> f64 {
+pub(super) fn ticks_per_cycle(s: &Session, eps: f64) -> f64 {
     let c = s.cycle();
     if c > 0 && eps == s.protocol().amplitude {
         let k = c.min(10);
@@ -88,7 +88,7 @@ fn gamma_1_plus(x: f64) -> f64 {
 }
 
 /// A duration in words: "40 s", "12 minutes", "3.5 hours", "2.3 days", "4 years".
-pub fn words(secs: f64) -> String {
+pub(super) fn words(secs: f64) -> String {
     let (v, unit) = match secs {
         s if s < 90.0 => return format!("{} s", s.round().max(1.0)),
         s if s < 5400.0 => (s / 60.0, "minutes"),

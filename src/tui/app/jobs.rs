@@ -22,7 +22,7 @@ pub struct Goal {
 /// The session as it was before the rewinds since the last own step: a forward jump goes back
 /// into it instead of simulating again, and Esc during a rewind returns to it.
 #[derive(Debug, Clone)]
-pub struct Future {
+pub(super) struct Future {
     /// The session before the rewinds.
     pub(super) session: Session,
     /// The explorer's edit count when the last rewind arrived ([`Future::PENDING`] while one

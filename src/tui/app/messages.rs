@@ -129,7 +129,7 @@ pub fn event_text(e: &Event) -> String {
 
 /// What a finished step did. `event` is the session's own report: an error or an elastic
 /// response is said as it is; otherwise the counters before and after tell.
-pub fn finished(b: &Before, s: &Session, event: Option<Event>) -> String {
+pub(super) fn finished(b: &Before, s: &Session, event: Option<Event>) -> String {
     if let Some(e) = &event
         && (e.is_error() || *e == Event::Elastic)
     {
@@ -193,7 +193,7 @@ pub fn finished(b: &Before, s: &Session, event: Option<Event>) -> String {
 }
 
 /// What a cancelled step had done.
-pub fn cancelled(b: &Before, s: &Session) -> String {
+pub(super) fn cancelled(b: &Before, s: &Session) -> String {
     let lat = s.lattice();
     match b.step {
         Step::Readout => {

@@ -2,7 +2,7 @@
 //!
 //! The state is split into components that own their part and their keys, as gitui's are:
 //! [`Look`] (field, panel, cursor, zoom), [`Help`], [`Input`] (the prompt), the
-//! [`Picker`], the [`Tour`] and the tour editor ([`Author`]), [`Play`] and the background
+//! `Picker`, the [`Tour`] and the tour editor ([`Author`]), [`Play`] and the background
 //! [`Jobs`]. `update` is a dispatcher: it
 //! hands each action to the component it belongs to, and a component answers with an
 //! [`Effect`] (a message to show, a follow-up action, a prompt to submit) instead of calling back
@@ -12,7 +12,7 @@
 mod author;
 mod confirm;
 mod drive;
-pub mod estimate;
+mod estimate;
 mod files;
 mod help;
 mod input;

@@ -7,7 +7,7 @@ use crate::session::Step;
 
 /// The largest lattice side the explorer prepares (the engine takes up to 1024; beyond 256 a
 /// single avalanche can outlast a frame many times over).
-pub const MAX_SIZE: u64 = 256;
+pub(super) const MAX_SIZE: u64 = 256;
 
 /// What a prompt asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -151,7 +151,7 @@ pub enum Request {
 }
 
 /// Parses a number as Rust does, with a message for anything else.
-pub fn number(t: &str) -> Result<f64, InputError> {
+pub(super) fn number(t: &str) -> Result<f64, InputError> {
     let t = t.trim();
     if t.is_empty() {
         return Err(InputError::Empty);
@@ -164,7 +164,7 @@ pub fn number(t: &str) -> Result<f64, InputError> {
 }
 
 /// A whole number in `lo..=hi`, written any way Rust parses a number (`1e3` is 1000).
-pub fn whole(t: &str, what: &'static str, lo: u64, hi: u64) -> Result<u64, InputError> {
+pub(super) fn whole(t: &str, what: &'static str, lo: u64, hi: u64) -> Result<u64, InputError> {
     let v = number(t)?;
     if v.fract() != 0.0 {
         return Err(InputError::NotWhole { what, value: v });
@@ -182,7 +182,7 @@ pub fn whole(t: &str, what: &'static str, lo: u64, hi: u64) -> Result<u64, Input
 
 /// Turns a prompt's text into a request, or says what is wrong with it. `points` is the current
 /// number of read-out points (kept when only ε_R is typed).
-pub fn parse(
+pub(super) fn parse(
     kind: PromptKind,
     text: &str,
     points: u32,

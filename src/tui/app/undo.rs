@@ -8,7 +8,7 @@ use super::tour::Tour;
 use crate::session::Session;
 
 /// Sessions kept for undo (each holds its history and checkpoints).
-pub const KEEP: usize = 4;
+pub(super) const KEEP: usize = 4;
 
 /// A session put aside, with what went with it on screen.
 #[derive(Debug)]
@@ -76,7 +76,7 @@ fn push(v: &mut Vec<Kept>, k: Kept) {
 }
 
 /// A session in words, for the undo messages.
-pub fn describe(s: &Session) -> String {
+pub(super) fn describe(s: &Session) -> String {
     format!(
         "{} after {}",
         super::sample_words(s.setup()),

@@ -33,7 +33,7 @@ fn colour(c: Color, fg: bool) -> Option<String> {
 
 /// The buffer, one line per row, each cell's colours and weight as SGR codes; every line ends
 /// with a reset.
-pub fn ansi_text(b: &Buffer) -> String {
+pub(crate) fn ansi_text(b: &Buffer) -> String {
     let mut out = String::new();
     for y in 0..b.area.height {
         let mut last: Option<(Color, Color, Modifier)> = None;

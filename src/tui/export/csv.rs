@@ -9,7 +9,7 @@ use crate::tui::data::{HIST_BINS, hist_tops, histogram};
 
 /// A grid value: the float rounded to 12 significant decimals, trailing zeros dropped. Grid
 /// points are computed (ε_R = max·k/n), so their last bits are noise, not data.
-pub fn grid(v: f64) -> String {
+pub(super) fn grid(v: f64) -> String {
     if !v.is_finite() {
         return v.to_string();
     }
@@ -33,7 +33,7 @@ fn value(v: f64) -> String {
 }
 
 /// Every map field, one row per cell.
-pub fn lattice(s: &Snapshot) -> String {
+pub(super) fn lattice(s: &Snapshot) -> String {
     let mut out = String::from("x,y");
     for (f, _) in &s.fields {
         out.push(',');
@@ -53,7 +53,7 @@ pub fn lattice(s: &Snapshot) -> String {
 }
 
 /// The stress–strain curve.
-pub fn curve(s: &Snapshot) -> String {
+pub(super) fn curve(s: &Snapshot) -> String {
     let mut out = String::from("strain,stress,cycle\n");
     for p in &s.curve {
         let _ = writeln!(out, "{},{},{}", value(p.strain), value(p.stress), p.cycle);
@@ -62,7 +62,7 @@ pub fn curve(s: &Snapshot) -> String {
 }
 
 /// The four histograms of the histogram panel.
-pub fn histograms(s: &Snapshot) -> String {
+pub(super) fn histograms(s: &Snapshot) -> String {
     let (top, xtop) = hist_tops(s.weibull.1, &s.thresholds[2], &s.thresholds[3]);
     let mut out = String::from("quantity,bin_lo,bin_hi,density\n");
     let names = ["sigma_plus", "sigma_minus", "x_plus", "x_minus"];
@@ -83,7 +83,7 @@ pub fn histograms(s: &Snapshot) -> String {
 }
 
 /// Every read-out, with the Preisach prediction beside each point.
-pub fn distances(s: &Snapshot) -> String {
+pub(super) fn distances(s: &Snapshot) -> String {
     let mut out = String::from("readout,from_cycle,start,phase,eps_r,d_st,d_m,d_st_preisach\n");
     for (k, r) in s.readouts.iter().enumerate() {
         for (j, p) in r.points.iter().enumerate() {
@@ -106,7 +106,7 @@ pub fn distances(s: &Snapshot) -> String {
 }
 
 /// The avalanche log, trigger cells as (x, y).
-pub fn avalanches(s: &Snapshot) -> String {
+pub(super) fn avalanches(s: &Snapshot) -> String {
     let mut out =
         String::from("index,cycle,strain,size,trigger_x,trigger_y,stress_before,stress_after\n");
     for (k, a) in s.avalanches.iter().enumerate() {
@@ -127,7 +127,7 @@ pub fn avalanches(s: &Snapshot) -> String {
 }
 
 /// The what-if preview of the cursor cell: the slips its trigger would set off.
-pub fn what_if(s: &Snapshot) -> String {
+pub(super) fn what_if(s: &Snapshot) -> String {
     let mut out = String::from("order,x,y,dir,ell_before,ell_after\n");
     if let Some(p) = &s.what_if {
         for (k, e) in p.slips.iter().enumerate() {

@@ -21,12 +21,11 @@ use crate::graph::{Preview, What, preview};
 use crate::model::Lattice;
 use crate::session::{AvalancheRecord, LoopPoint, Readout};
 
-pub use ansi::ansi_text;
-pub use csv::grid;
+pub(super) use ansi::ansi_text;
 
 /// Why an export failed.
 #[derive(Debug, thiserror::Error)]
-pub enum ExportError {
+pub(super) enum ExportError {
     /// Its folder could not be made.
     #[error("cannot create {}: {source}", path.display())]
     Create {
@@ -51,7 +50,7 @@ pub enum ExportError {
 
 /// Everything an export writes, copied out of the explorer.
 #[derive(Debug, Clone)]
-pub struct Snapshot {
+pub(super) struct Snapshot {
     /// The folder to create.
     pub dir: PathBuf,
     /// Lattice side.
@@ -93,7 +92,7 @@ pub struct Snapshot {
 
 impl Snapshot {
     /// Copies what the export needs from the explorer.
-    pub fn of(app: &App, dir: PathBuf) -> Snapshot {
+    pub(super) fn of(app: &App, dir: PathBuf) -> Snapshot {
         let s = app.session();
         let lat = s.lattice();
         let n2 = lat.cells();
@@ -134,7 +133,7 @@ impl Snapshot {
     }
 
     /// Computes what the explorer left to the export thread: the what-if preview and its map.
-    pub fn complete(mut self) -> Snapshot {
+    pub(super) fn complete(mut self) -> Snapshot {
         if let Some((lat, cell)) = self.what_if_todo.take()
             && let Ok(p) = preview(&lat, What::Trigger { cell, dir: 0 })
         {
@@ -153,7 +152,7 @@ impl Snapshot {
     }
 
     /// Writes every file into `self.dir` (which must not exist yet); returns the folder.
-    pub fn write(&self) -> Result<PathBuf, ExportError> {
+    pub(super) fn write(&self) -> Result<PathBuf, ExportError> {
         std::fs::create_dir_all(&self.dir).map_err(|source| ExportError::Create {
             path: self.dir.clone(),
             source,
@@ -176,7 +175,7 @@ impl Snapshot {
 }
 
 /// The next free `export-NNN` folder under `out`.
-pub fn next_dir(out: &Path) -> Result<PathBuf, ExportError> {
+pub(super) fn next_dir(out: &Path) -> Result<PathBuf, ExportError> {
     (1..10_000)
         .map(|k| out.join(format!("export-{k:03}")))
         .find(|p| !p.exists())
@@ -185,7 +184,7 @@ pub fn next_dir(out: &Path) -> Result<PathBuf, ExportError> {
 
 /// An export being written on a helper thread.
 #[derive(Debug)]
-pub struct ExportJob {
+pub(super) struct ExportJob {
     rx: Receiver<Result<PathBuf, ExportError>>,
     /// Where it writes.
     pub dir: PathBuf,
@@ -193,7 +192,7 @@ pub struct ExportJob {
 
 impl ExportJob {
     /// Takes the snapshot now and writes it on a thread.
-    pub fn start(app: &App) -> Result<ExportJob, ExportError> {
+    pub(super) fn start(app: &App) -> Result<ExportJob, ExportError> {
         let dir = next_dir(app.out_dir())?;
         // Reserve the name at once, so a second export does not pick it too.
         std::fs::create_dir_all(&dir).map_err(|source| ExportError::Create {
@@ -212,7 +211,7 @@ impl ExportJob {
     }
 
     /// The result, once the thread has finished.
-    pub fn poll(&self) -> Option<Result<PathBuf, ExportError>> {
+    pub(super) fn poll(&self) -> Option<Result<PathBuf, ExportError>> {
         match self.rx.try_recv() {
             Ok(r) => Some(r),
             Err(TryRecvError::Empty) => None,
@@ -221,7 +220,7 @@ impl ExportJob {
     }
 
     /// Waits for the result (tests, quitting).
-    pub fn wait(self) -> Result<PathBuf, ExportError> {
+    pub(super) fn wait(self) -> Result<PathBuf, ExportError> {
         self.rx.recv().unwrap_or(Err(ExportError::Stopped))
     }
 }

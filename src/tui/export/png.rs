@@ -18,7 +18,7 @@ type Coords =
 type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Coords>;
 
 /// Width and height of the picture.
-pub const SIZE: (u32, u32) = (1800, 1000);
+pub(super) const SIZE: (u32, u32) = (1800, 1000);
 
 fn rgb(c: ratatui::style::Color) -> RGBColor {
     match c {
@@ -36,7 +36,7 @@ fn series(k: usize) -> RGBColor {
 /// Why plotters could not draw (its message: the backend's errors are generic over it).
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
-pub struct PlotError(String);
+pub(super) struct PlotError(String);
 
 impl PlotError {
     fn of(e: impl std::fmt::Display) -> PlotError {
@@ -45,7 +45,7 @@ impl PlotError {
 }
 
 /// Draws the picture into `path`, saved atomically (the one atomic writer, [`crate::io`]).
-pub fn draw(s: &Snapshot, path: &Path) -> Result<(), crate::io::WriteError> {
+pub(super) fn draw(s: &Snapshot, path: &Path) -> Result<(), crate::io::WriteError> {
     crate::report::plot::register_font();
     crate::io::write_atomic_file(path, |tmp| draw_to(s, tmp).map_err(std::io::Error::other))
 }

@@ -99,7 +99,7 @@ enum Mode {
 /// Lines the caption needs at `width`, at most `max`: borders and text, or, `compact`, a
 /// state line over the text with no border. Counted as the wrap will break them, so no line
 /// is cut.
-pub fn caption_height(app: &App, width: u16, max: u16, compact: bool) -> u16 {
+pub(super) fn caption_height(app: &App, width: u16, max: u16, compact: bool) -> u16 {
     let inner = if compact {
         width
     } else {

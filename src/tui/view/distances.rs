@@ -16,7 +16,7 @@ use crate::tui::app::App;
 const MARKS: [(char, char, char); 3] = [('●', '○', '×'), ('■', '□', '+'), ('▲', '△', '*')];
 
 /// "T+", "T′−": the start state and the read-out's direction.
-pub fn tag(r: &Readout) -> String {
+pub(super) fn tag(r: &Readout) -> String {
     format!(
         "{}{}",
         if r.antipode { "T′" } else { "T" },

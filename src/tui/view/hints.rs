@@ -10,7 +10,7 @@ use ratatui::widgets::Widget;
 use crate::tui::app::App;
 
 /// One hint: (key, what it does).
-pub type Hint = (String, &'static str);
+pub(super) type Hint = (String, &'static str);
 
 /// The hints, most useful first, and the tail that always stays at the right end.
 pub fn hints(app: &App) -> (Vec<Hint>, Vec<Hint>) {

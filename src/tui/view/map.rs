@@ -99,7 +99,7 @@ pub(super) fn draw(app: &App, area: Rect, zoom: i32, cell_in_title: bool, buf: &
 }
 
 /// A value as it is: integers without decimals, others with four significant decimals.
-pub fn number(v: f64) -> String {
+pub(super) fn number(v: f64) -> String {
     let v = v + 0.0;
     if v.fract() == 0.0 && v.abs() < 1e6 {
         format!("{v:.0}")

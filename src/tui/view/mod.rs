@@ -1,6 +1,6 @@
 //! Drawing: `impl Widget for &App` lays the screen out and hands each region to its panel, one
 //! file per panel. Each panel computes only the observables it shows, and only when it is on
-//! screen; the numbers shared with the export live in [`super::data`].
+//! screen; the numbers shared with the export live in `tui/data.rs`.
 //!
 //! Layout, top to bottom: a header (title and sample), the panels, the tour caption, the status
 //! bar, the message line (with progress) and the hint bar. The map's column is as wide as the
@@ -19,11 +19,11 @@ mod log;
 mod loop_plot;
 mod map;
 mod picker;
-pub mod plot;
+mod plot;
 pub mod progress;
 mod prompt;
 mod status;
-pub mod watch;
+mod watch;
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};

@@ -12,7 +12,7 @@ use ratatui::widgets::{Block, Widget};
 
 /// One curve or set of points.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Series {
+pub(super) struct Series {
     /// Legend text.
     pub name: String,
     /// Points, in plot coordinates.
@@ -31,7 +31,7 @@ pub struct Series {
 
 impl Series {
     /// A line, with an optional marker at every point.
-    pub fn line(name: impl Into<String>, points: Vec<(f64, f64)>, color: Color) -> Series {
+    pub(super) fn line(name: impl Into<String>, points: Vec<(f64, f64)>, color: Color) -> Series {
         Series {
             name: name.into(),
             points,
@@ -44,7 +44,7 @@ impl Series {
     }
 
     /// Points only.
-    pub fn points(
+    pub(super) fn points(
         name: impl Into<String>,
         points: Vec<(f64, f64)>,
         color: Color,
@@ -62,14 +62,14 @@ impl Series {
     }
 
     /// Adds a marker glyph every `every` points.
-    pub fn marked(mut self, marker: char, every: usize) -> Series {
+    pub(super) fn marked(mut self, marker: char, every: usize) -> Series {
         self.marker = Some(marker);
         self.every = every.max(1);
         self
     }
 
     /// Adds a marker glyph at the given places instead of at the points.
-    pub fn marked_at(mut self, marker: char, at: Vec<(f64, f64)>) -> Series {
+    pub(super) fn marked_at(mut self, marker: char, at: Vec<(f64, f64)>) -> Series {
         self.marker = Some(marker);
         self.marker_at = at;
         self
@@ -83,7 +83,7 @@ impl Series {
 
 /// An axis: title (with its symbol), bounds and tick labels (spread evenly).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Axis {
+pub(super) struct Axis {
     /// e.g. "ε" or "density".
     pub title: String,
     /// (low, high).
@@ -94,7 +94,7 @@ pub struct Axis {
 
 impl Axis {
     /// An axis with `ticks` evenly spaced labels written by `fmt`.
-    pub fn new(
+    pub(super) fn new(
         title: impl Into<String>,
         bounds: (f64, f64),
         ticks: usize,
@@ -114,7 +114,7 @@ impl Axis {
 
 /// The chart.
 #[derive(Debug, Clone)]
-pub struct Plot<'a> {
+pub(super) struct Plot<'a> {
     /// The frame (title, border style).
     pub block: Block<'a>,
     /// Abscissa.
@@ -129,7 +129,7 @@ pub struct Plot<'a> {
 
 /// The legend laid out in at most `max_lines` lines of `width` columns: names are cut (never
 /// dropped) until it fits.
-pub fn legend_lines(
+pub(super) fn legend_lines(
     series: &[Series],
     width: usize,
     max_lines: usize,
@@ -374,7 +374,7 @@ impl Widget for Plot<'_> {
 
 /// A vertical line at `x` from `y0` to `y1` (markers such as ε_T), as a series whose legend
 /// glyph and end marks are `┆`.
-pub fn vline(name: impl Into<String>, x: f64, y0: f64, y1: f64, color: Color) -> Series {
+pub(super) fn vline(name: impl Into<String>, x: f64, y0: f64, y1: f64, color: Color) -> Series {
     Series::line(name, vec![(x, y0), (x, y1)], color).marked_at('┆', vec![(x, y1)])
 }
 

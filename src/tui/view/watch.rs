@@ -5,7 +5,7 @@ use crate::scenario::Watch;
 use crate::tui::app::{App, cycle_state_short, plural};
 
 /// `v` with `digits` decimals and a sign, never "-0.0000".
-pub fn signed(v: f64, digits: usize) -> String {
+pub(super) fn signed(v: f64, digits: usize) -> String {
     let s = format!("{v:+.digits$}");
     if s.trim_start_matches(['+', '-'])
         .chars()
@@ -18,7 +18,7 @@ pub fn signed(v: f64, digits: usize) -> String {
 }
 
 /// One quantity, e.g. "slips 12", "last avalanche 3 slips".
-pub fn value(app: &App, w: Watch) -> String {
+pub(super) fn value(app: &App, w: Watch) -> String {
     let s = app.session();
     let lat = s.lattice();
     let sign = |v: i8| if v > 0 { "+" } else { "−" };
@@ -57,12 +57,12 @@ pub fn value(app: &App, w: Watch) -> String {
 }
 
 /// The quantities the caption on screen points to.
-pub fn watched(app: &App) -> &[Watch] {
+pub(super) fn watched(app: &App) -> &[Watch] {
     app.caption().map_or(&[], |c| c.watch.as_slice())
 }
 
 /// "watch: slips 12 · limit cycle: elastic, period 1, after 3", or None.
-pub fn line(app: &App) -> Option<String> {
+pub(super) fn line(app: &App) -> Option<String> {
     let w = watched(app);
     (!w.is_empty()).then(|| {
         let v: Vec<String> = w.iter().map(|&q| value(app, q)).collect();
