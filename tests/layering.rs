@@ -30,8 +30,8 @@ const ALLOWED: &[(&str, &[&str])] = &[
     (
         "tui",
         &[
-            "model", "protocol", "observe", "graph", "io", "session", "scenario", "config",
-            "report",
+            "model", "protocol", "observe", "graph", "io", "ensemble", "session", "scenario",
+            "config", "report",
         ],
     ),
     (

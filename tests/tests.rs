@@ -37,5 +37,6 @@ mod replay_scenarios;
 mod train_parity;
 mod tui_author;
 mod tui_render;
+mod tui_sweep;
 mod tui_tmux;
 mod tui_update;

@@ -322,3 +322,33 @@ fn in_tmux_a_three_step_tour_is_written_saved_reopened_and_replayed() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn the_sweep_starts_takes_stray_keys_stops_goes_on_and_quits() {
+    let Some(e) = Explorer::start("sweep", 80, 24, "") else {
+        return;
+    };
+    e.wait("PAUSED", 20);
+    e.keys(&["E"]);
+    e.wait("sweep over 16 values of ε_T started", 10);
+    e.wait("esc stop the sweep", 10);
+    // Keys of the session work while it runs; the help opens and closes without stopping it.
+    e.keys(&["a"]);
+    e.wait("avalanche of", 10);
+    e.keys(&["?", "Escape"]);
+    e.wait("esc stop the sweep", 10);
+    e.keys(&["Escape"]);
+    e.wait("sweep stopped at", 10);
+    e.keys(&["E"]);
+    let s = e.wait("esc stops", 10);
+    assert!(
+        s.contains("sweep goes on from point") || s.contains("started"),
+        "{s}"
+    );
+    // q says that the sweep stops with it.
+    e.keys(&["q"]);
+    let s = e.wait("Quit qmep?", 10);
+    assert!(s.contains("sweep running stops"), "{s}");
+    e.keys(&["y"]);
+    e.wait("EXIT=0", 10);
+}

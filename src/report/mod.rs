@@ -4,6 +4,7 @@
 
 pub mod calibration;
 pub mod figures;
+pub mod live;
 pub mod plot;
 pub mod run;
 pub mod shards;

@@ -190,4 +190,6 @@ pub enum Action {
     Type(Typed),
     /// A key of the tour editor.
     Author(AuthorKey),
+    /// Start the in-app ε_T sweep of a small ensemble (or go on with a stopped one).
+    Sweep,
 }

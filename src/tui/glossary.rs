@@ -116,7 +116,7 @@ pub(super) const TERMS: &[Term] = &[
         text: "Transient: the cycles before the state first repeats. Period: the cycles between \
                repeats; 1 is monoperiodic (elastic if nothing slips on it), more is a \
                subharmonic, multiperiodic response (paper Fig. 2A).",
-        shown: &[Status],
+        shown: &[Status, Panel(View::Sweep)],
     },
     Term {
         name: "T, Y, T′, X",
@@ -136,8 +136,9 @@ pub(super) const TERMS: &[Term] = &[
         name: "d_st",
         text: "d_st(R, T): the fraction of cells whose branch ℓ differs between the start state \
                (T, T′ …) and the state R after the read-out cycle (paper Eq. 1). Its dip at \
-               ε_R = ε_T is the memory of the training amplitude (paper Fig. 2).",
-        shown: &[Panel(View::Distances)],
+               ε_R = ε_T is the memory of the training amplitude (paper Fig. 2); the sweep \
+               plots its depth d_st^min against ε_T (Fig. 2C).",
+        shown: &[Panel(View::Distances), Panel(View::Sweep)],
     },
     Term {
         name: "d_m",
@@ -165,7 +166,7 @@ pub(super) const TERMS: &[Term] = &[
         text: "Over an ensemble: ε_hys, the amplitude where half the glasses no longer reach an \
                elastic limit cycle; ε_irr, where half reach none within 𝒩_T (the paper: 0.025 \
                and 0.069 at 16×16).",
-        shown: &[Status],
+        shown: &[Status, Panel(View::Sweep)],
     },
 ];
 

@@ -31,6 +31,9 @@ use super::{WriteError, write_json};
 use crate::ensemble::experiment::{Needs, Outcome};
 
 pub use summary::{class_fractions, headline, transitions};
+// For the point-by-point reading of Fig. 2 (`report::live`).
+pub(in crate::report) use readouts::{PAR_T_IN, SEQ_T_IN, minima};
+pub(in crate::report) use summary::regimes;
 
 /// One figure: its name, what it needs measured, its default training amplitudes (`quick` thins
 /// them) and the writer of its panels, which returns the figure's own summary entries.

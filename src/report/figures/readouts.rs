@@ -12,9 +12,10 @@ use crate::report::{Panel, Series};
 const fn ro(from: Start, kind: ReadoutKind, phase: Phase) -> ReadoutSpec {
     ReadoutSpec { from, kind, phase }
 }
-pub(super) const PAR_T_IN: ReadoutSpec = ro(Start::T, ReadoutKind::Parallel, Phase::In);
+pub(in crate::report) const PAR_T_IN: ReadoutSpec = ro(Start::T, ReadoutKind::Parallel, Phase::In);
 pub(super) const PAR_T_OUT: ReadoutSpec = ro(Start::T, ReadoutKind::Parallel, Phase::Out);
-pub(super) const SEQ_T_IN: ReadoutSpec = ro(Start::T, ReadoutKind::Sequential, Phase::In);
+pub(in crate::report) const SEQ_T_IN: ReadoutSpec =
+    ro(Start::T, ReadoutKind::Sequential, Phase::In);
 pub(super) const SEQ_T_OUT: ReadoutSpec = ro(Start::T, ReadoutKind::Sequential, Phase::Out);
 pub(super) const PAR_TP_IN: ReadoutSpec = ro(Start::TPrime, ReadoutKind::Parallel, Phase::In);
 pub(super) const PAR_TP_OUT: ReadoutSpec = ro(Start::TPrime, ReadoutKind::Parallel, Phase::Out);
@@ -145,7 +146,7 @@ fn distance_axis(from: Start, mid: bool) -> &'static str {
 
 /// The memory minimum of the mean d_st curve per ε_T (None where the curve has none: no dip
 /// [`MINIMUM_SIGMAS`] standard errors deep, docs/model.md §9.2).
-pub(super) fn minima(o: &Outcome, spec: &ReadoutSpec) -> Vec<Option<ReadoutMinimum>> {
+pub(in crate::report) fn minima(o: &Outcome, spec: &ReadoutSpec) -> Vec<Option<ReadoutMinimum>> {
     let Some(idx) = o.config.needs.readout_index(spec) else {
         return Vec::new();
     };

@@ -102,18 +102,18 @@ pub(super) fn regime_rgb(bands: &[crate::report::plot::Band], e: f64) -> (u8, u8
 }
 
 /// Fractions of realizations per class at each amplitude.
-pub(super) struct Regimes {
-    pub(super) elastic: Vec<f64>,
-    pub(super) period1: Vec<f64>,
-    pub(super) multi: Vec<f64>,
-    pub(super) cycle: Vec<f64>,
-    pub(super) none: Vec<f64>,
+pub(in crate::report) struct Regimes {
+    pub(in crate::report) elastic: Vec<f64>,
+    pub(in crate::report) period1: Vec<f64>,
+    pub(in crate::report) multi: Vec<f64>,
+    pub(in crate::report) cycle: Vec<f64>,
+    pub(in crate::report) none: Vec<f64>,
     pub(super) transient: Vec<Moments>,
     pub(super) max_period: Vec<usize>,
 }
 
 /// The class fractions, transients and longest periods per ε_T.
-pub(super) fn regimes(o: &Outcome) -> Regimes {
+pub(in crate::report) fn regimes(o: &Outcome) -> Regimes {
     let na = o.config.amps.len();
     let n = o.records.len().max(1) as f64;
     let mut r = Regimes {

@@ -348,6 +348,8 @@ impl App {
         } else if self.play.playing() {
             self.play.stop();
             self.status = "paused".into();
+        } else if let Some(s) = self.sweep.stop(&self.keymap.key_of("sweep")) {
+            self.status = s;
         } else if self.graph.stop() {
             self.status = "stopped computing the graph".into();
         }
@@ -410,6 +412,9 @@ impl App {
     /// Does up to `budget` of pending work (a rebuild, a running step, the next played step).
     pub fn tick(&mut self, budget: Duration, now: Instant) {
         self.poll_export();
+        if let Some(super::Effect::Say(s)) = self.sweep.poll() {
+            self.status = s;
+        }
         if let Some(super::Effect::Say(s)) = self.author.poll() {
             self.status = s;
         }
@@ -495,7 +500,7 @@ impl App {
         if self.session.busy() || self.jobs.rebuild.is_some() {
             return Some(Duration::ZERO);
         }
-        if self.jobs.export.is_some() || self.graph.pending() {
+        if self.jobs.export.is_some() || self.graph.pending() || self.sweep.running() {
             return Some(Duration::from_millis(20));
         }
         if self.play.playing() {
@@ -527,6 +532,9 @@ impl App {
             };
         }
         if let Some(super::Effect::Say(s)) = self.author.wait() {
+            self.status = s;
+        }
+        if let Some(super::Effect::Say(s)) = self.sweep.wait() {
             self.status = s;
         }
     }

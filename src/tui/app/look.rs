@@ -108,11 +108,19 @@ pub enum View {
     Log,
     /// The transition graph around the current state and the what-if preview.
     Graph,
+    /// The in-app ε_T sweep: Fig. 2's limit-cycle fractions and d_st^min.
+    Sweep,
 }
 
 impl View {
     /// In `v` order.
-    pub const ALL: [View; 4] = [View::Histograms, View::Distances, View::Log, View::Graph];
+    pub const ALL: [View; 5] = [
+        View::Histograms,
+        View::Distances,
+        View::Log,
+        View::Graph,
+        View::Sweep,
+    ];
 }
 
 /// Where the lattice was drawn last: area, zoom and the lattice cell at its top left.
@@ -206,6 +214,15 @@ impl Look {
             self.present_view == Some(View::Graph)
         } else {
             self.view == View::Graph
+        }
+    }
+
+    /// Shows `v`: as the lower panel, or as the presentation's plot.
+    pub(super) fn show(&mut self, v: View) {
+        if self.present {
+            self.present_view = Some(v);
+        } else {
+            self.view = v;
         }
     }
 

@@ -2,8 +2,8 @@
 //!
 //! The state is split into components that own their part and their keys, as gitui's are:
 //! [`Look`] (field, panel, cursor, zoom), [`Help`], [`Input`] (the prompt), the
-//! `Picker`, the [`Tour`] and the tour editor ([`Author`]), [`Play`] and the background
-//! [`Jobs`]. `update` is a dispatcher: it
+//! `Picker`, the [`Tour`] and the tour editor ([`Author`]), [`Play`], the background
+//! [`Jobs`] and the ε_T [`Sweep`]. `update` is a dispatcher: it
 //! hands each action to the component it belongs to, and a component answers with an
 //! [`Effect`] (a message to show, a follow-up action, a prompt to submit) instead of calling back
 //! into `update`. What drives the session lives in `drive.rs`, files (save, open, export) in
@@ -21,6 +21,7 @@ mod look;
 mod messages;
 mod play;
 mod prompt;
+mod sweep;
 mod tour;
 mod undo;
 
@@ -41,6 +42,7 @@ pub use messages::{
 };
 pub use play::{Play, SPEEDS};
 pub use prompt::{InputError, MAX_PROMPT, Prompt, PromptKind, Request};
+pub use sweep::{Sweep, SweepPlan};
 pub use tour::Tour;
 pub use undo::{Kept, Undo};
 
@@ -76,6 +78,8 @@ pub struct Options {
     /// The preset in force (`[defaults] preset` of the settings): `pa` in the preparation
     /// prompt is its glass.
     pub preset: crate::model::Preset,
+    /// What the sweep (`E`) trains.
+    pub sweep: SweepPlan,
 }
 
 impl Default for Options {
@@ -85,6 +89,7 @@ impl Default for Options {
             out_dir: PathBuf::from("."),
             amplitude_step: 0.005,
             preset: crate::model::Preset::default(),
+            sweep: SweepPlan::default(),
         }
     }
 }
@@ -109,6 +114,7 @@ pub struct App {
     author: Author,
     play: Play,
     jobs: Jobs,
+    sweep: Sweep,
     graph: GraphPanel,
     /// The last message for the message line.
     status: String,
@@ -147,6 +153,7 @@ impl App {
             author: Author::default(),
             play: Play::default(),
             jobs: Jobs::default(),
+            sweep: Sweep::default(),
             graph: GraphPanel::default(),
             status: "welcome: ? lists the keys, a runs an avalanche, t trains".into(),
             quit: false,
@@ -270,6 +277,11 @@ impl App {
         &self.jobs
     }
 
+    /// The in-app ε_T sweep.
+    pub fn sweep(&self) -> &Sweep {
+        &self.sweep
+    }
+
     /// The graph panel's results and helper threads.
     pub fn graph(&self) -> &GraphPanel {
         &self.graph
@@ -347,6 +359,7 @@ impl App {
             || self.jobs.export.is_some()
             || self.graph.pending()
             || self.author.saving()
+            || self.sweep.running()
     }
 
     /// Collects what the helper threads computed and starts what the screen needs (the graph
@@ -426,6 +439,7 @@ impl App {
             a if Look::owns(a) => return self.look.handle(a, n, &mut self.theme, &self.keymap),
             Action::ToggleMouse => return Some(self.toggle_mouse()),
             Action::Export => self.start_export(),
+            Action::Sweep => return Some(self.start_sweep()),
             Action::Save => self.save(),
             // Every view key is handled above.
             _ => {}
@@ -483,9 +497,22 @@ impl App {
         } else {
             "Nothing is lost: the session has no unsaved steps.".into()
         };
+        let sweep = if self.sweep.running() {
+            " The sweep running stops (its points are not kept)."
+        } else {
+            ""
+        };
         self.confirm
-            .ask(format!("Quit qmep? {lost}{draft}"), Action::QuitNow);
+            .ask(format!("Quit qmep? {lost}{draft}{sweep}"), Action::QuitNow);
         None
+    }
+
+    /// `E`: the sweep of the session's model and preparation, on its panel.
+    fn start_sweep(&mut self) -> Effect {
+        let cfg = self.opts.sweep.config(self.session.setup());
+        let e = self.sweep.start(cfg, &self.keymap.key_of("cancel"));
+        self.look.show(View::Sweep);
+        e
     }
 
     fn toggle_mouse(&mut self) -> Effect {

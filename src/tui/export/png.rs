@@ -67,7 +67,7 @@ fn draw_to(s: &Snapshot, path: &Path) -> Result<(), PlotError> {
     match s.view {
         View::Histograms => histograms(s, &bottom)?,
         View::Distances => distances(s, &bottom)?,
-        View::Log | View::Graph => avalanche_sizes(s, &bottom)?,
+        View::Log | View::Graph | View::Sweep => avalanche_sizes(s, &bottom)?,
     }
     root.present().map_err(e)?;
     Ok(())

@@ -65,6 +65,9 @@ pub fn hints(app: &App) -> (Vec<Hint>, Vec<Hint>) {
         return (v, tail);
     }
     let mut v = Vec::new();
+    if app.sweep().running() && !app.play().playing() {
+        v.push((k("cancel"), "stop the sweep"));
+    }
     if let Some(t) = app.tour() {
         if app.detoured() {
             v.push((k("tour-next"), "back to the tour"));
@@ -103,6 +106,7 @@ pub fn hints(app: &App) -> (Vec<Hint>, Vec<Hint>) {
                 "play"
             },
         ),
+        (k("sweep"), "sweep ε_T"),
         (k("step-back"), "back"),
         (k("next-field"), "field"),
         (k("next-view"), "panel"),

@@ -23,6 +23,7 @@ mod plot;
 pub mod progress;
 mod prompt;
 mod status;
+mod sweep;
 mod watch;
 
 use ratatui::buffer::Buffer;
@@ -146,6 +147,7 @@ impl App {
             View::Distances => distances::draw(self, area, buf),
             View::Log => log::draw(self, area, buf),
             View::Graph => crate::tui::graph_panel::draw(self, area, buf),
+            View::Sweep => sweep::draw(self, area, buf),
         }
     }
 }
