@@ -40,6 +40,10 @@ pub(super) const SHIPPED: &[(&str, &str)] = &[
         "08-multiple-memories.ron",
         include_str!("../../scenarios/08-multiple-memories.ron"),
     ),
+    (
+        "09-memory-lost.ron",
+        include_str!("../../scenarios/09-memory-lost.ron"),
+    ),
 ];
 
 /// Most saved files listed.
