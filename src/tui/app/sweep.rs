@@ -33,7 +33,7 @@ pub struct SweepPlan {
 
 impl Default for SweepPlan {
     /// 24 glasses of 16×16, 𝒩_T = 2000, at 16 amplitudes from the elastic regime to beyond
-    /// ε_irr: about 40 CPU seconds, well under a minute on two cores.
+    /// ε_irr: about 40 CPU seconds (GUIDE.md "The sweep" gives measured times).
     fn default() -> SweepPlan {
         SweepPlan {
             size: 16,
