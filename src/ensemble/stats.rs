@@ -163,27 +163,24 @@ pub fn readout_minimum(x: &[f64], curves: &[Vec<f64>], k: f64) -> Option<Readout
     if n == 0 || curves.is_empty() {
         return None;
     }
-    let dips = readout_minima(x, curves, k);
+    let d = mean_curve(curves, n);
     // The deepest; of equally deep ones, the first.
-    let best = dips
+    let best = dips_of(x, curves, &d, k)
         .into_iter()
         .fold(None, |b: Option<ReadoutMinimum>, m| match b {
             Some(b) if m.depth <= b.depth => Some(b),
             _ => Some(m),
         });
-    let d0 = curves.iter().map(|c| c[0]).sum::<f64>() / curves.len() as f64;
-    if best.is_some() || d0 != 0.0 {
+    if best.is_some() || d[0] != 0.0 {
         return best;
     }
-    let g = curves.len() as f64;
-    let mean = |j: usize| curves.iter().map(|c| c[j]).sum::<f64>() / g;
     let mut j = 0;
-    while j + 1 < n && mean(j + 1) == 0.0 {
+    while j + 1 < n && d[j + 1] == 0.0 {
         j += 1;
     }
     Some(ReadoutMinimum {
         eps: x[j],
-        d: mean(j),
+        d: d[j],
         depth: 0.0,
         sigmas: f64::NAN,
     })
@@ -198,14 +195,24 @@ pub fn readout_minima(x: &[f64], curves: &[Vec<f64>], k: f64) -> Vec<ReadoutMini
     if n == 0 || curves.is_empty() {
         return Vec::new();
     }
+    dips_of(x, curves, &mean_curve(curves, n), k)
+}
+
+/// The mean over the glasses of curves of `n` points each (one per amplitude).
+fn mean_curve(curves: &[Vec<f64>], n: usize) -> Vec<f64> {
     assert!(
         curves.iter().all(|c| c.len() == n),
         "one value per amplitude"
     );
     let g = curves.len() as f64;
-    let d: Vec<f64> = (0..n)
+    (0..n)
         .map(|j| curves.iter().map(|c| c[j]).sum::<f64>() / g)
-        .collect();
+        .collect()
+}
+
+/// The memory minima of the mean curve `d` of `curves` (see [`readout_minima`]).
+fn dips_of(x: &[f64], curves: &[Vec<f64>], d: &[f64], k: f64) -> Vec<ReadoutMinimum> {
+    let n = x.len();
     let mut out = Vec::new();
     for i in 1..n.saturating_sub(1) {
         if !(d[i] <= d[i - 1] && d[i] < d[i + 1]) {

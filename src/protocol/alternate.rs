@@ -12,7 +12,7 @@
 use super::cycle::{Phase, quarter_cycle};
 use super::limit::LimitSearch;
 use super::train::outcome_of;
-use super::trained::{TState, Trained};
+use super::trained::{TState, Trained, keep};
 use crate::model::{Lattice, ModelError, Observer};
 
 /// One round: a full cycle at `first`, then one at `second` (engine units), calling `at_minus`
@@ -54,10 +54,7 @@ pub fn train_alternating<O: Observer>(
         lat.drive_to_fixed(0, obs)?;
     }
     let mut x: Option<Vec<i32>> = None;
-    let mut keep = |l: &Lattice| match &mut x {
-        Some(v) => v.copy_from_slice(l.configuration()),
-        None => x = Some(l.configuration().to_vec()),
-    };
+    let mut keep = |l: &Lattice| keep(&mut x, l);
     let mut search = LimitSearch::start(lat);
     while search.found().is_none() && search.cycles() < max_rounds {
         round(lat, first, second, obs, &mut keep)?;

@@ -96,7 +96,8 @@ pub fn train_to<O: Observer>(
     })
 }
 
-fn keep(x: &mut Option<Vec<i32>>, lat: &Lattice) {
+/// Keeps the configuration of `lat` in `x` (the switch-back state X), reusing its buffer.
+pub(super) fn keep(x: &mut Option<Vec<i32>>, lat: &Lattice) {
     match x {
         Some(v) => v.copy_from_slice(lat.configuration()),
         None => *x = Some(lat.configuration().to_vec()),

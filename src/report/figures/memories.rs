@@ -9,7 +9,7 @@ use std::path::Path;
 
 use serde_json::{Value, json};
 
-use super::readouts::{PAR_T_IN, SEQ_T_IN, readout_panel, readout_stats};
+use super::readouts::{PAR_T_IN, SEQ_T_IN, d_st_curves, readout_panel, readout_stats};
 use super::summary::{Regimes, binom_err, regimes};
 use super::{Figure, Outcome, WriteError};
 use crate::ensemble::experiment::{Needs, ReadoutSpec};
@@ -106,12 +106,11 @@ fn dips(o: &Outcome, spec: &ReadoutSpec) -> Vec<Vec<ReadoutMinimum>> {
     };
     (0..o.config.amps.len())
         .map(|a| {
-            let curves: Vec<Vec<f64>> = o
-                .records
-                .iter()
-                .map(|r| r.amps[a].readouts[idx].iter().map(|p| p.d_st).collect())
-                .collect();
-            readout_minima(&o.config.readout_grid(a), &curves, MINIMUM_SIGMAS)
+            readout_minima(
+                &o.config.readout_grid(a),
+                &d_st_curves(o, idx, a),
+                MINIMUM_SIGMAS,
+            )
         })
         .collect()
 }

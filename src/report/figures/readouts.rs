@@ -152,13 +152,21 @@ pub(in crate::report) fn minima(o: &Outcome, spec: &ReadoutSpec) -> Vec<Option<R
     };
     (0..o.config.amps.len())
         .map(|a| {
-            let curves: Vec<Vec<f64>> = o
-                .records
-                .iter()
-                .map(|r| r.amps[a].readouts[idx].iter().map(|p| p.d_st).collect())
-                .collect();
-            readout_minimum(&o.config.readout_grid(a), &curves, MINIMUM_SIGMAS)
+            readout_minimum(
+                &o.config.readout_grid(a),
+                &d_st_curves(o, idx, a),
+                MINIMUM_SIGMAS,
+            )
         })
+        .collect()
+}
+
+/// The d_st curve of read-out `idx` (an index into the records' read-outs) at training
+/// amplitude `a`, one row per glass.
+pub(super) fn d_st_curves(o: &Outcome, idx: usize, a: usize) -> Vec<Vec<f64>> {
+    o.records
+        .iter()
+        .map(|r| r.amps[a].readouts[idx].iter().map(|p| p.d_st).collect())
         .collect()
 }
 
