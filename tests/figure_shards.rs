@@ -301,3 +301,122 @@ fn the_multiple_memory_figure_shards_and_merges_and_refuses_its_option_elsewhere
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn shards_of_figure_all_count_toward_a_larger_run_of_one_figure() {
+    // `figure all` at 2 realizations, with the default amplitudes (fig2's are a subset of
+    // all's) and fig2 at 4 realizations: the all shard gives realizations 0-1 of fig2's run,
+    // fig2's shard 2/2 gives 2-3, and `merge --figure fig2` of the two is fig2 at 4 itself.
+    let d = tempfile::tempdir().unwrap();
+    let p = |s: &str| d.path().join(s).to_str().unwrap().to_string();
+    let base = ["--size", "8", "--cycles", "100"];
+    let go = |args: &[&str]| run_ok(&[args, &base[..]].concat());
+    go(&[
+        "figure",
+        "all",
+        "--realizations",
+        "2",
+        "--shard",
+        "1/1",
+        "--out",
+        &p("all"),
+    ]);
+    go(&[
+        "figure",
+        "fig2",
+        "--realizations",
+        "4",
+        "--shard",
+        "2/2",
+        "--out",
+        &p("tail"),
+    ]);
+    go(&[
+        "figure",
+        "fig2",
+        "--realizations",
+        "4",
+        "--out",
+        &p("whole"),
+    ]);
+    let all_shard = p("all/shard-1-of-1.json");
+    let fig2_shard = p("tail/shard-2-of-2.json");
+    let out = command()
+        .args([
+            "merge",
+            "--figure",
+            "fig2",
+            &all_shard,
+            &fig2_shard,
+            "--out",
+            &p("merged"),
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("2 realizations of the all run count toward fig2"),
+        "{err}"
+    );
+    let (whole, merged) = (d.path().join("whole"), d.path().join("merged"));
+    for f in [
+        "fig2_regimes.csv",
+        "fig2A_sequential.csv",
+        "fig2B_parallel.csv",
+        "fig2C_dmin.csv",
+        "fig2D_eps_min.csv",
+        "fig2_transient.csv",
+    ] {
+        assert_eq!(read(&whole.join(f)), read(&merged.join(f)), "{f}");
+    }
+    // Without a fig2 shard there is no fig2 run to count toward; without --figure the two
+    // figures do not mix.
+    for (args, needle) in [
+        (
+            vec!["merge", "--figure", "fig2", &all_shard],
+            "none of the files",
+        ),
+        (
+            vec!["merge", &all_shard, &fig2_shard],
+            "is a shard of figure",
+        ),
+    ] {
+        let out = command()
+            .args(&args)
+            .args(["--out", &p("refused")])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    // A run of another model does not count.
+    go(&[
+        "figure",
+        "all",
+        "--realizations",
+        "2",
+        "--shard",
+        "1/1",
+        "--seed",
+        "9",
+        "--out",
+        &p("other"),
+    ]);
+    let out = command()
+        .args([
+            "merge",
+            "--figure",
+            "fig2",
+            &p("other/shard-1-of-1.json"),
+            &fig2_shard,
+            "--out",
+            &p("refused"),
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("master seed"), "{err}");
+}

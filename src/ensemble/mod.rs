@@ -5,6 +5,7 @@
 
 pub mod experiment;
 pub mod journal;
+pub mod project;
 mod record;
 mod spec;
 pub mod stats;

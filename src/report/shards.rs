@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use super::figures::{BEYOND_NAMES, NAMES};
 use super::run::{FigureError, Produced, ShardFile, write_figures};
 use crate::ensemble::experiment::{MergeError, Outcome, merge};
+use crate::ensemble::project::{ProjectError, project};
 
 /// Why shard files cannot be merged.
 #[derive(Debug, thiserror::Error)]
@@ -58,6 +59,30 @@ pub enum ShardsError {
         /// That of the files before it.
         others: usize,
     },
+    /// `--figure NAME`, but no file is a shard of that figure.
+    #[error(
+        "--figure {figure}: none of the files is a shard of {figure}; give at least one (the \
+         other shards are seen as shards of its experiment), or leave out --figure"
+    )]
+    NoShardOf {
+        /// The figure asked for.
+        figure: String,
+    },
+    /// `--figure NAME`, and a shard of another run does not contain that figure's experiment.
+    #[error(
+        "{} (a shard of {figure}) cannot count toward the run of {target}: {source}",
+        path.display()
+    )]
+    Project {
+        /// The file.
+        path: PathBuf,
+        /// Its figure.
+        figure: String,
+        /// The figure asked for.
+        target: String,
+        /// What differs.
+        source: ProjectError,
+    },
     /// The outcomes cannot be combined (another experiment, a realization twice, none).
     #[error(transparent)]
     Merge(#[from] MergeError),
@@ -88,12 +113,20 @@ pub enum ShardsError {
 /// The shard files `files` combined: the figure they are shards of ("all" for every figure)
 /// and the outcome of the whole run, or with `partial` of its first realizations (the first
 /// shards of a run that is not finished; a note says how many).
+///
+/// With `only = Some(name)`, the files of other runs count toward the run of figure `name`:
+/// each is [`project`]ed onto the experiment of the `name` shards among the files (at least one),
+/// which it must contain (the same glasses trained the same way; see
+/// [`crate::ensemble::project`]). So the shards of a `figure all` run at 300 glasses give the
+/// first 300 realizations of a fig2 run at 1000.
 pub fn combine(
     files: &[PathBuf],
     partial: bool,
+    only: Option<&str>,
     note: &dyn Fn(&str),
 ) -> Result<(String, Outcome), ShardsError> {
-    let mut parts = Vec::new();
+    let mut direct = Vec::new();
+    let mut others = Vec::new();
     let mut figure: Option<String> = None;
     let mut count = None;
     for p in files {
@@ -105,6 +138,10 @@ pub fn combine(
             path: p.clone(),
             source,
         })?;
+        if only.is_some_and(|n| n != f.figure) {
+            others.push((p.clone(), f));
+            continue;
+        }
         if let Some(others) = figure.as_ref().filter(|g| **g != f.figure) {
             return Err(ShardsError::OtherFigure {
                 path: p.clone(),
@@ -121,9 +158,31 @@ pub fn combine(
         }
         figure = Some(f.figure);
         count = Some(f.shard.count);
-        parts.push(f.outcome);
+        direct.push(f.outcome);
     }
-    let mut o = merge(parts)?;
+    if let Some(name) = only {
+        let Some(target) = direct.first().map(|o| o.config.clone()) else {
+            return Err(ShardsError::NoShardOf {
+                figure: name.to_string(),
+            });
+        };
+        for (path, f) in others {
+            let seen = project(&f.outcome, &target).map_err(|source| ShardsError::Project {
+                path: path.clone(),
+                figure: f.figure.clone(),
+                target: name.to_string(),
+                source,
+            })?;
+            note(&format!(
+                "{}: {} realizations of the {} run count toward {name}",
+                path.display(),
+                seen.records.len(),
+                f.figure
+            ));
+            direct.push(seen);
+        }
+    }
+    let mut o = merge(direct)?;
     if partial {
         let first = o.records.len();
         if let Some(gap) = (first == 0)
@@ -155,15 +214,17 @@ pub fn combine(
     Ok((figure.unwrap_or_default(), o))
 }
 
-/// [`combine`]s the shard files and writes the figure(s) they are shards of into `out`, as the
-/// unsharded run would have; the files written are noted to `note`.
+/// [`combine`]s the shard files (with `only`, onto that figure's run) and writes the figure(s)
+/// they are shards of into `out`, as the unsharded run would have; the files written are noted
+/// to `note`.
 pub fn merge_into(
     files: &[PathBuf],
     partial: bool,
+    only: Option<&str>,
     out: &Path,
     note: &dyn Fn(&str),
 ) -> Result<Produced, ShardsError> {
-    let (figure, o) = combine(files, partial, note)?;
+    let (figure, o) = combine(files, partial, only, note)?;
     let names: Vec<&str> = if figure == "all" {
         NAMES.to_vec()
     } else {
