@@ -195,6 +195,9 @@ pub(crate) struct KernelLayout {
     limit: i64,
     rows_per_block: usize,
     blocks: usize,
+    /// N = 16 on pre-shifted copies: one run of 256 values per source cell and one block, the
+    /// case `KernelLayout::pass` sends straight to the AVX2 pass's N = 16 sweep.
+    direct16: bool,
     /// `[jy * blocks + b]`: max over the cells i of block b other than the source j (on row jy)
     /// of |G(r_i − r_j)|, how far a slip can lower the block's trailing minimum (see `trail`).
     /// The engine uses only its fixed-point form; the tests check this one against the kernel.
@@ -250,6 +253,7 @@ impl KernelLayout {
             limit,
             rows_per_block: rows_per_block(n),
             blocks: blocks_of(n),
+            direct16: n == 16 && shifted && rows_per_block(n) == n,
             reach_q: reach.iter().map(|&r| reach_fixed(r)).collect(),
             #[cfg(test)]
             reach,
@@ -313,6 +317,17 @@ impl KernelLayout {
     ) -> Lazy {
         let n = self.n;
         assert!(lead.len() == n * n && w.len() == n * n && block_min.len() >= self.blocks);
+        #[cfg(target_arch = "x86_64")]
+        if self.direct16 && isa.kind() == IsaKind::Avx2 {
+            // The commonest pass (every glass of the paper's figures), without building the
+            // general one's description: the run of source cell j in the pre-shifted copies
+            // (as `runs`), then `run16` directly.
+            let first = (j & 15) * 2 * 256 + (16 - (j >> 4)) * 16;
+            // SAFETY: an `Isa` of kind Avx2 exists only if the processor supports AVX2.
+            return unsafe {
+                x86_64::avx2::run16_direct(lead, w, &self.data[first..], d, need, block_min)
+            };
+        }
         let p = Pass {
             lead,
             w,

@@ -152,6 +152,30 @@ pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> 
     out
 }
 
+/// [`run16`] called directly, for the engine's path at N = 16 on pre-shifted copies
+/// (`KernelLayout::pass`): `g` is the run of 256 kernel values of the source cell, and the one
+/// block is flagged when bit 0 of `need` is set.
+///
+/// # Safety
+/// The processor must support AVX2.
+#[target_feature(enable = "avx2")]
+pub(in crate::model::pass) unsafe fn run16_direct(
+    lead: &mut [i32],
+    w: &[i32],
+    g: &[f32],
+    d: f32,
+    need: u64,
+    block_min: &mut [i64],
+) -> Lazy {
+    if need & 1 == 1 {
+        // SAFETY: AVX2 is available (this function's contract).
+        unsafe { run16::<true>(lead, w, g, d, block_min) }
+    } else {
+        // SAFETY: as above.
+        unsafe { run16::<false>(lead, w, g, d, block_min) }
+    }
+}
+
 /// [`run`] for N = 16 on pre-shifted copies (one run of 256 values `g`, one block), with the
 /// block flagged or not (`FLAGGED`).
 ///
@@ -185,35 +209,36 @@ unsafe fn run16<const FLAGGED: bool>(
     let (mut ma, mut ia) = (max, zero);
     let (mut mb, mut ib) = (max, zero);
     // Straight-line code, the 8 groups written out: with a loop around the vectors N = 16
-    // cycling was about 5 % slower (alternating runs, medians of 11 and 15).
+    // cycling was about 5 % slower (alternating runs, medians of 11 and 15). Each group's
+    // minima are taken vector by vector as the lanes are written, so that only two of them are
+    // live at a time: with the four vectors of a group kept for a tree of minima the compiler
+    // spilled about 20 of them per pass (2 to 3 % slower, a microbenchmark of this function).
     macro_rules! group {
         ($g:expr) => {{
             let at = $g * GROUP;
             // SAFETY: at + 32 ≤ 256 values of lead, w and the run of g (asserted above).
-            let (x, y) = unsafe {
-                let mut x = [max; 4];
-                let mut y = [max; 4];
+            let (gx, gy) = unsafe {
+                let (mut gx, mut gy) = (max, max);
                 for k in 0..4 {
                     let c = at + k * W;
                     let t = terms(pg.add(c), dv);
-                    x[k] = _mm256_sub_epi32(_mm256_loadu_si256(pl.add(c) as *const __m256i), t);
-                    _mm256_storeu_si256(pl.add(c) as *mut __m256i, x[k]);
+                    let x = _mm256_sub_epi32(_mm256_loadu_si256(pl.add(c) as *const __m256i), t);
+                    _mm256_storeu_si256(pl.add(c) as *mut __m256i, x);
+                    gx = _mm256_min_epi32(gx, x);
                     if FLAGGED {
-                        y[k] =
-                            _mm256_sub_epi32(_mm256_loadu_si256(pw.add(c) as *const __m256i), x[k]);
+                        let y =
+                            _mm256_sub_epi32(_mm256_loadu_si256(pw.add(c) as *const __m256i), x);
+                        gy = _mm256_min_epi32(gy, y);
                     }
                 }
-                (x, y)
+                (gx, gy)
             };
             let id = _mm256_set1_epi32(at as i32);
-            let gx = _mm256_min_epi32(_mm256_min_epi32(x[0], x[1]), _mm256_min_epi32(x[2], x[3]));
             // Strictly below: an equal value in a later group keeps the earlier group.
             let lt = _mm256_cmpgt_epi32(ma, gx);
             ma = _mm256_min_epi32(ma, gx);
             ia = _mm256_blendv_epi8(ia, id, lt);
             if FLAGGED {
-                let gy =
-                    _mm256_min_epi32(_mm256_min_epi32(y[0], y[1]), _mm256_min_epi32(y[2], y[3]));
                 let lt = _mm256_cmpgt_epi32(mb, gy);
                 mb = _mm256_min_epi32(mb, gy);
                 ib = _mm256_blendv_epi8(ib, id, lt);
