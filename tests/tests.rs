@@ -36,6 +36,7 @@ mod replay_divergence;
 mod replay_scenarios;
 mod train_parity;
 mod tui_author;
+mod tui_compare;
 mod tui_render;
 mod tui_sweep;
 mod tui_tmux;

@@ -7,7 +7,7 @@ use clap::Args;
 use serde::Serialize;
 
 use super::CliError;
-use crate::scenario::replay::{ReplayReport, Verdict, record_checkpoints};
+use crate::scenario::replay::{ReplayReport, Verdict, record_all};
 use crate::scenario::{Scenario, replay};
 
 /// Arguments of `qmep replay`.
@@ -53,17 +53,16 @@ pub(super) fn run(args: ReplayArgs) -> Result<(), CliError> {
         let name = f.display().to_string();
         let mut sc = Scenario::load(f).map_err(CliError::input)?;
         if args.update {
-            let (cps, notes) =
-                record_checkpoints(&sc).map_err(|e| CliError::run(format!("{name}: {e}")))?;
+            let notes = record_all(&mut sc).map_err(|e| CliError::run(format!("{name}: {e}")))?;
             if !args.json {
                 for n in &notes {
                     outln!("  {n}");
                 }
             }
-            sc.checkpoints = cps;
             sc.save(f).map_err(CliError::run)?;
             if !args.json {
-                outln!("{name}: wrote {} checkpoints", sc.checkpoints.len());
+                let b = sc.compare.as_ref().map_or(0, |b| b.checkpoints.len());
+                outln!("{name}: wrote {} checkpoints", sc.checkpoints.len() + b);
             }
         }
         let rep = replay(&sc).map_err(|e| CliError::run(format!("{name}: {e}")))?;
@@ -78,6 +77,9 @@ pub(super) fn run(args: ReplayArgs) -> Result<(), CliError> {
             if args.verbose {
                 for n in &rep.notes {
                     outln!("  {n}");
+                }
+                for n in rep.compare.iter().flat_map(|b| &b.notes) {
+                    outln!("  glass B {n}");
                 }
             }
             outln!("{name}: {}", rep.summary());

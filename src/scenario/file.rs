@@ -84,6 +84,9 @@ pub enum Problem {
         /// Cells of the lattice.
         cells: usize,
     },
+    /// A compare glass that has a compare glass of its own.
+    #[error("compare: the second glass cannot have a compare glass of its own")]
+    NestedCompare,
     /// A checkpoint hash that is not 16 hex digits.
     #[error("checkpoint after step {after}: hash {hash:?} is not 16 hex digits")]
     CheckpointHash {
@@ -255,6 +258,10 @@ pub struct Scenario {
     /// Tour captions.
     #[serde(default)]
     pub captions: Vec<Caption>,
+    /// The second glass of a compare-mode save (glass B; the file's own glass is A): its
+    /// setup, recorded steps and checkpoints, replayed and checked like the first.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compare: Option<Box<Scenario>>,
 }
 
 fn default_seed() -> u64 {
@@ -275,6 +282,7 @@ impl Scenario {
             actions: Vec::new(),
             checkpoints: Vec::new(),
             captions: Vec::new(),
+            compare: None,
         }
     }
 
@@ -302,6 +310,23 @@ impl Scenario {
         }
         let sc: Scenario = crate::io::diag::parse_ron(text, Some(Path::new(origin)))
             .map_err(ScenarioError::Syntax)?;
+        sc.check(origin)?;
+        if let Some(b) = &sc.compare {
+            if b.compare.is_some() {
+                return Err(at(Problem::NestedCompare));
+            }
+            b.check(&format!("{origin} (compare glass B)"))?;
+        }
+        Ok(sc)
+    }
+
+    /// The checks of a parsed scenario's values.
+    fn check(&self, origin: &str) -> Result<(), ScenarioError> {
+        let at = |problem| ScenarioError::Invalid {
+            origin: origin.to_string(),
+            problem,
+        };
+        let sc = self;
         if sc.format_version != FORMAT_VERSION {
             return Err(at(Problem::Version(sc.format_version)));
         }
@@ -339,7 +364,7 @@ impl Scenario {
                 }));
             }
         }
-        Ok(sc)
+        Ok(())
     }
 
     /// Reads a scenario file.

@@ -24,6 +24,9 @@ pub enum ReplayError {
         /// Why.
         source: SessionError,
     },
+    /// The compare glass (B) could not be replayed.
+    #[error("compare glass B: {0}")]
+    Compare(Box<ReplayError>),
 }
 
 /// How checkpoint 0 (the prepared glass) went.
@@ -90,22 +93,42 @@ pub struct ReplayReport {
     pub cycle_state: String,
     /// Messages the steps produced, in order.
     pub notes: Vec<String>,
+    /// The replay of the compare glass (B), when the file has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub compare: Option<Box<ReplayReport>>,
 }
 
 impl ReplayReport {
     /// Verified, unverified or diverged.
     pub fn verdict(&self) -> Verdict {
-        if self.divergence.is_some() {
+        let own = if self.divergence.is_some() {
             Verdict::Diverged
         } else if self.checkpoints == 0 {
             Verdict::Unverified
         } else {
             Verdict::Verified
+        };
+        match self.compare.as_ref().map(|b| b.verdict()) {
+            Some(Verdict::Diverged) => Verdict::Diverged,
+            Some(Verdict::Unverified) if own == Verdict::Verified => Verdict::Unverified,
+            _ => own,
         }
     }
 
-    /// A plain-English summary (one line, more lines for a divergence's differences).
+    /// A plain-English summary (one line, more lines for a divergence's differences); a
+    /// compare glass's on lines of its own.
     pub fn summary(&self) -> String {
+        let own = self.own_summary();
+        match &self.compare {
+            None => own,
+            Some(b) => format!(
+                "glass A {own}\n  glass B {}",
+                b.own_summary().replace('\n', "\n  ")
+            ),
+        }
+    }
+
+    fn own_summary(&self) -> String {
         let steps = plural(self.steps, "step");
         let end = format!(
             "{}, {}, state {}",
@@ -260,6 +283,7 @@ pub fn replay(sc: &Scenario) -> Result<ReplayReport, ReplayError> {
         final_hash: String::new(),
         cycle_state: String::new(),
         notes: Vec::new(),
+        compare: None,
     };
     let mut next = 0;
     while next < cps.len() && cps[next].after == 0 {
@@ -316,6 +340,10 @@ pub fn replay(sc: &Scenario) -> Result<ReplayReport, ReplayError> {
     rep.cycles = s.cycle();
     rep.final_hash = format!("{:016x}", s.state_hash());
     rep.cycle_state = s.cycle_state().to_string();
+    if let Some(b) = &sc.compare {
+        let r = replay(b).map_err(|e| ReplayError::Compare(Box::new(e)))?;
+        rep.compare = Some(Box::new(r));
+    }
     Ok(rep)
 }
 
@@ -362,6 +390,19 @@ pub fn note(e: &Event) -> String {
 
 /// What [`record_checkpoints`] returns: the checkpoints, and the notes of the steps.
 pub type Recorded = (Vec<Checkpoint>, Vec<String>);
+
+/// Writes full checkpoints into `sc` (and its compare glass): [`record_checkpoints`] for each;
+/// the notes of the steps, glass B's marked as such.
+pub fn record_all(sc: &mut Scenario) -> Result<Vec<String>, ReplayError> {
+    let (cps, mut notes) = record_checkpoints(sc)?;
+    sc.checkpoints = cps;
+    if let Some(b) = &mut sc.compare {
+        let (cps, more) = record_checkpoints(b).map_err(|e| ReplayError::Compare(Box::new(e)))?;
+        b.checkpoints = cps;
+        notes.extend(more.into_iter().map(|n| format!("glass B {n}")));
+    }
+    Ok(notes)
+}
 
 /// Runs `sc`'s steps and returns a full checkpoint (hash and everything a replay compares) for
 /// the prepared glass and after every step, with the steps' notes: what `qmep replay --update`

@@ -192,4 +192,13 @@ pub enum Action {
     Author(AuthorKey),
     /// Start the in-app ε_T sweep of a small ensemble (or go on with a stopped one).
     Sweep,
+    /// Open compare mode (glass B starts as a copy of the session), or leave it (asks first
+    /// when B has steps no save recorded).
+    Compare,
+    /// Leave compare mode at once: glass B is discarded, A stays.
+    LeaveCompare,
+    /// In compare mode: the step keys drive the other glass (A ↔ B).
+    CompareFocus,
+    /// In compare mode: lockstep on or off (every step drives both glasses).
+    CompareLockstep,
 }

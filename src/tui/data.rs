@@ -3,10 +3,24 @@
 
 use super::app::{App, Field};
 use super::heatmap::FieldData;
+use crate::model::Lattice;
+use crate::session::Session;
 
 /// The values of a lattice field for the current state.
 pub(super) fn field_data(app: &App, field: Field) -> FieldData {
-    let s = app.session();
+    field_data_of(app, app.session(), app.stress_mark(), field)
+}
+
+/// The values of a lattice field of session `s` (Δσ against `mark`): the other glass of compare
+/// mode. The what-if map is computed for the session the keys drive only; another glass shows
+/// its branches instead.
+pub(super) fn field_data_of(app: &App, s: &Session, mark: &[f64], field: Field) -> FieldData {
+    let own = std::ptr::eq(s, app.session());
+    let field = if field == Field::WhatIf && !own {
+        Field::Branch
+    } else {
+        field
+    };
     let lat = s.lattice();
     let n = lat.size();
     let n2 = n * n;
@@ -21,7 +35,7 @@ pub(super) fn field_data(app: &App, field: Field) -> FieldData {
                 .collect()
         }
         Field::Stress => (0..n2).map(|i| lat.stress(i)).collect(),
-        Field::DeltaStress => delta_stress(app),
+        Field::DeltaStress => delta_stress(lat, mark),
         Field::XPlus => (0..n2).map(|i| lat.x_plus(i)).collect(),
         Field::XMinus => (0..n2).map(|i| lat.x_minus(i)).collect(),
         Field::Footprint => s.footprint().iter().map(|&c| c as f64).collect(),
@@ -47,16 +61,13 @@ pub(super) fn field_data(app: &App, field: Field) -> FieldData {
     d
 }
 
-/// σ now minus σ before the last step, per cell (zeros when the lattice size changed).
-pub(super) fn delta_stress(app: &App) -> Vec<f64> {
-    let lat = app.session().lattice();
+/// σ now minus σ before the last step (`mark`), per cell (zeros when the lattice size changed).
+fn delta_stress(lat: &Lattice, mark: &[f64]) -> Vec<f64> {
     let n2 = lat.cells();
-    if app.stress_mark().len() != n2 {
+    if mark.len() != n2 {
         return vec![0.0; n2];
     }
-    (0..n2)
-        .map(|i| lat.stress(i) - app.stress_mark()[i])
-        .collect()
+    (0..n2).map(|i| lat.stress(i) - mark[i]).collect()
 }
 
 /// Bins of the threshold and strength histograms.

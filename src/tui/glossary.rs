@@ -168,6 +168,15 @@ pub(super) const TERMS: &[Term] = &[
                and 0.069 at 16×16).",
         shown: &[Status, Panel(View::Sweep)],
     },
+    Term {
+        name: "A, B, lockstep (compare)",
+        text: "Compare mode (C) shows two glasses: A, the session, and B, a copy of it made when \
+               compare opened, each driven on its own (d swaps which one the keys drive) or both \
+               by every step (lockstep, D). They start identical: train them at two ε_T, below \
+               and above ε_irr, and their loops and distances part. A save records both.",
+        // Listed with the others: the screen of compare mode names A and B itself.
+        shown: &[],
+    },
 ];
 
 /// The terms of what is on the screen (map field `field`, lower panel `view`, the loop and the

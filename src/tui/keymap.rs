@@ -108,6 +108,9 @@ const DEFAULTS: &[Row] = &[
     ("readout",           A::Sim(S::Readout),         &["r"],              "step",     "parallel read-out from here"),
     ("play",              A::TogglePlay,              &["space"],          "step",     "play / pause (a tour, if open)"),
     ("sweep",             A::Sweep,                   &["E"],              "step",     "sweep 24 glasses of 16×16 over ε_T: Fig. 2's regimes, d_st^min, ε_hys, ε_irr"),
+    ("compare",           A::Compare,                 &["C"],              "compare",  "compare two glasses side by side: B starts as a copy of this one; again: leave"),
+    ("compare-focus",     A::CompareFocus,            &["d"],              "compare",  "compare: the keys drive the other glass (A ↔ B)"),
+    ("lockstep",          A::CompareLockstep,         &["D"],              "compare",  "compare: lockstep on/off (every step drives both glasses)"),
     ("tour-next",         A::TourNext,                &["n"],              "tour",     "next tour step (after a detour: back to the tour)"),
     ("tour-back",         A::TourBack,                &["N"],              "tour",     "previous tour step"),
     ("open",              A::OpenPicker,              &["O"],              "tour",     "open a scenario: the tours and your saves…"),
@@ -155,8 +158,8 @@ const DEFAULTS: &[Row] = &[
 ];
 
 /// The help groups, in order.
-pub(super) const GROUPS: [&str; 8] = [
-    "step", "tour", "time", "protocol", "sample", "view", "file", "app",
+pub(super) const GROUPS: [&str; 9] = [
+    "step", "compare", "tour", "time", "protocol", "sample", "view", "file", "app",
 ];
 
 /// The bindings in force.

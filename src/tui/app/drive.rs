@@ -23,6 +23,9 @@ impl App {
         } else if self.session.busy() {
             self.status = "a step is running: esc stops it first".into();
             true
+        } else if self.compare.parked_busy() {
+            self.status = "the other glass is still running its step: esc stops it".into();
+            true
         } else {
             false
         }
@@ -85,7 +88,7 @@ impl App {
     /// Starts an own step (not the tour's): it makes a detour from a tour. An absurd one asks
     /// first (see [`App::absurd`]); the yes starts it.
     pub(super) fn start_own(&mut self, step: Step) -> Result<(), InputError> {
-        if self.session.busy() {
+        if self.session.busy() || self.compare.parked_busy() {
             return Err(InputError::Busy);
         }
         if let Some(why) = self.absurd(step)
@@ -100,6 +103,7 @@ impl App {
         let mark = step.drives().then(|| self.session.lattice().stresses());
         let before = Before::of(step, &self.session);
         self.session.start(step)?;
+        let other = self.lockstep_start(step);
         let was_on_tour = self.on_tour();
         self.edits += 1;
         if let Some(m) = mark {
@@ -110,6 +114,14 @@ impl App {
             self.status = format!("running: {}…", step.label());
         } else {
             self.after_step();
+        }
+        if let Some(g) = self.compare.focus()
+            && self.session.busy()
+        {
+            self.status = format!("{}: {}", g.label(), self.status);
+        }
+        if let Some(o) = other {
+            self.status = format!("{} · {o}", self.status);
         }
         if was_on_tour {
             self.status = format!(
@@ -165,7 +177,7 @@ impl App {
 
     /// Home: back to the prepared glass (in a tour: the tour's start).
     pub(super) fn rewind_start(&mut self) {
-        if self.tour.is_some() {
+        if self.tour.is_some() && !self.compare.is_open() {
             self.tour_restart();
         } else if !self.refuse_while_busy() {
             self.rewind(0, "back to the prepared glass");
@@ -258,7 +270,9 @@ impl App {
                 self.finish_rewind();
             }
         } else if n > now {
+            self.compare.jump = Some(n);
             self.sim(Step::Cycles((n - now).min(u32::MAX as u64) as u32));
+            self.compare.jump = None;
         } else {
             self.status = format!("already at the end of cycle {n}");
         }
@@ -271,6 +285,12 @@ impl App {
             self.status = messages::finished(&b, &self.session, event);
         } else if let Some(e) = event {
             self.status = messages::event_text(&e);
+        }
+        if let Some(g) = self.compare.focus() {
+            self.status = format!("{}: {}", g.label(), self.status);
+        }
+        if let Some(o) = self.compare.note.take() {
+            self.status = format!("{} · {o}", self.status);
         }
         self.tour_step_done();
     }
@@ -323,6 +343,9 @@ impl App {
                 }
             }
             self.stress_mark = self.session.lattice().stresses();
+        } else if self.compare.parked_busy() && !self.session.busy() {
+            self.play.stop();
+            self.status = self.compare.cancel_parked().unwrap_or_default();
         } else if self.session.busy() {
             self.play.stop();
             self.play.clear_point();
@@ -332,6 +355,12 @@ impl App {
                 Some(b) => messages::cancelled(b, &self.session),
                 None => "cancelled".into(),
             };
+            if let Some(g) = self.compare.focus() {
+                self.status = format!("{}: {}", g.label(), self.status);
+            }
+            if let Some(o) = self.compare.cancel_parked() {
+                self.status = format!("{} · {o}", self.status);
+            }
             self.jobs.before = None;
             // What ran of the step stays (and is recorded as a partial step): a detour.
             self.edits += 1;
@@ -422,6 +451,24 @@ impl App {
             self.work_rebuild(budget);
             return;
         }
+        // Lockstep: the parked glass works in the same slice (half of it while both run).
+        let parked = self.compare.parked_busy();
+        let budget = if parked && self.session.busy() {
+            budget / 2
+        } else {
+            budget
+        };
+        if parked && let Some(o) = self.compare.work_parked(budget) {
+            if self.session.busy() {
+                // Said when the focused glass's step ends too.
+                self.compare.note = Some(o);
+            } else {
+                self.status = format!("{} · {o}", self.status);
+            }
+        }
+        if parked && !self.session.busy() {
+            return;
+        }
         if self.session.busy() {
             let paced = self.play.paces_readouts()
                 && self.jobs.rewinding.is_none()
@@ -497,7 +544,7 @@ impl App {
         {
             return Some(t.saturating_duration_since(now));
         }
-        if self.session.busy() || self.jobs.rebuild.is_some() {
+        if self.session.busy() || self.jobs.rebuild.is_some() || self.compare.parked_busy() {
             return Some(Duration::ZERO);
         }
         if self.jobs.export.is_some() || self.graph.pending() || self.sweep.running() {
@@ -518,7 +565,9 @@ impl App {
     pub fn settle(&mut self) {
         let mut guard = 0;
         let pace = self.play.set_pace_readouts(false);
-        while (self.session.busy() || self.jobs.rebuild.is_some()) && guard < 1_000_000 {
+        while (self.session.busy() || self.jobs.rebuild.is_some() || self.compare.parked_busy())
+            && guard < 1_000_000
+        {
             self.tick(Duration::from_secs(3600), Instant::now());
             guard += 1;
         }

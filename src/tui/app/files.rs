@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use super::messages::plural;
 use super::tour::Tour;
-use super::{App, Effect};
+use super::{App, Effect, Glass};
 use crate::scenario::Scenario;
 use crate::session::{Rebuild, SessionError};
 use crate::tui::action::AuthorKey;
@@ -156,9 +156,12 @@ impl App {
     /// `s`: saves the session as a scenario beside the others (`NAME-001.run.ron`, …).
     pub(super) fn save(&mut self) {
         // A tour being written for these steps lends its captions, title and description.
-        let draft = self.author.draft().filter(|d| {
-            d.setup() == *self.session.setup() && self.session.log().starts_with(&d.actions)
-        });
+        // In compare mode the file's glass is A, and B goes beside it.
+        let a = self.glass(Glass::A);
+        let draft = self
+            .author
+            .draft()
+            .filter(|d| d.setup() == *a.setup() && a.log().starts_with(&d.actions));
         let mut title = self.title.clone();
         let (captions, desc) = match (&self.tour, draft) {
             (_, Some(d)) => {
@@ -176,7 +179,13 @@ impl App {
             ),
             (None, None) => (Vec::new(), "recorded in the qmep explorer".into()),
         };
-        let sc = Scenario::record(&self.session, &title, &desc, captions);
+        let mut sc = Scenario::record(a, &title, &desc, captions);
+        if self.compare.is_open() {
+            let b = self.glass(Glass::B);
+            let what = format!("glass B, compared with \"{title}\" in the qmep explorer");
+            sc.compare = Some(Box::new(Scenario::record(b, "glass B", &what, Vec::new())));
+        }
+        let saved = (a.log().len(), a.state_hash());
         let stem = self
             .source
             .as_ref()
@@ -190,9 +199,15 @@ impl App {
             .unwrap_or_else(|| out.join(format!("{stem}.run.ron")));
         match sc.save(&path) {
             Ok(()) => {
-                self.saved = Some((self.session.log().len(), self.session.state_hash()));
+                self.saved = Some(saved);
+                self.compare_saved();
+                let b = sc
+                    .compare
+                    .as_ref()
+                    .map(|b| format!(" and glass B's {}", plural(b.actions.len() as u64, "step")))
+                    .unwrap_or_default();
                 self.status = format!(
-                    "saved {} to {} (qmep replay checks it)",
+                    "saved {}{b} to {} (qmep replay checks it)",
                     plural(sc.actions.len() as u64, "step"),
                     path.display()
                 )

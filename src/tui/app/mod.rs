@@ -10,6 +10,7 @@
 //! `files.rs`, the tour's navigation in `tour.rs`.
 
 mod author;
+mod compare;
 mod confirm;
 mod drive;
 mod estimate;
@@ -31,6 +32,7 @@ use std::path::{Path, PathBuf};
 use ratatui::buffer::Buffer;
 
 pub use author::{Author, Editing};
+pub use compare::{Compare, Glass, GlassView};
 pub use confirm::{Confirm, Question};
 pub use help::Help;
 pub use input::Input;
@@ -115,6 +117,7 @@ pub struct App {
     play: Play,
     jobs: Jobs,
     sweep: Sweep,
+    compare: Compare,
     graph: GraphPanel,
     /// The last message for the message line.
     status: String,
@@ -154,6 +157,7 @@ impl App {
             play: Play::default(),
             jobs: Jobs::default(),
             sweep: Sweep::default(),
+            compare: Compare::default(),
             graph: GraphPanel::default(),
             status: "welcome: ? lists the keys, a runs an avalanche, t trains".into(),
             quit: false,
@@ -243,7 +247,8 @@ impl App {
 
     /// Whether the session has steps a save has not recorded.
     pub fn unsaved(&self) -> bool {
-        let s = &self.session;
+        // In compare mode a save records A (with B beside it).
+        let s = self.glass(Glass::A);
         !s.log().is_empty() && self.saved != Some((s.log().len(), s.state_hash()))
     }
 
@@ -360,6 +365,7 @@ impl App {
             || self.graph.pending()
             || self.author.saving()
             || self.sweep.running()
+            || self.compare.parked_busy()
     }
 
     /// Collects what the helper threads computed and starts what the screen needs (the graph
@@ -388,6 +394,9 @@ impl App {
 
     fn dispatch(&mut self, a: Action) -> Option<Effect> {
         let n = self.session.lattice().size();
+        if let Some(e) = self.refused_in_compare(a) {
+            return Some(e);
+        }
         match a {
             Action::Quit => return self.ask_quit(),
             Action::QuitNow => self.quit = true,
@@ -441,6 +450,10 @@ impl App {
             Action::Export => self.start_export(),
             Action::Sweep => return Some(self.start_sweep()),
             Action::Save => self.save(),
+            Action::Compare
+            | Action::LeaveCompare
+            | Action::CompareFocus
+            | Action::CompareLockstep => return self.compare_key(a),
             // Every view key is handled above.
             _ => {}
         }
@@ -487,7 +500,7 @@ impl App {
             String::new()
         };
         let lost = if self.unsaved() {
-            let n = self.session.log().len() as u64;
+            let n = self.glass(Glass::A).log().len() as u64;
             format!(
                 "{} of this session {} not saved (n, then {} saves).",
                 plural(n, "step"),
@@ -502,8 +515,18 @@ impl App {
         } else {
             ""
         };
-        self.confirm
-            .ask(format!("Quit qmep? {lost}{draft}{sweep}"), Action::QuitNow);
+        let b = if self.b_unsaved() {
+            format!(
+                " Glass B of compare mode has {} no save recorded.",
+                plural(self.glass(Glass::B).log().len() as u64, "step")
+            )
+        } else {
+            String::new()
+        };
+        self.confirm.ask(
+            format!("Quit qmep? {lost}{b}{draft}{sweep}"),
+            Action::QuitNow,
+        );
         None
     }
 

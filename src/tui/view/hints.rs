@@ -7,7 +7,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
-use crate::tui::app::App;
+use crate::tui::app::{App, Glass};
 
 /// One hint: (key, what it does).
 pub(super) type Hint = (String, &'static str);
@@ -55,7 +55,7 @@ pub fn hints(app: &App) -> (Vec<Hint>, Vec<Hint>) {
     if app.jobs().rebuild().is_some() {
         return (vec![(k("cancel"), "stop")], tail);
     }
-    if app.session().busy() {
+    if app.session().busy() || app.compare().parked_busy() {
         let mut v = vec![(k("cancel"), "cancel the step")];
         if app.play().playing() {
             v.push((k("play"), "pause"));
@@ -67,6 +67,32 @@ pub fn hints(app: &App) -> (Vec<Hint>, Vec<Hint>) {
     let mut v = Vec::new();
     if app.sweep().running() && !app.play().playing() {
         v.push((k("cancel"), "stop the sweep"));
+    }
+    if let Some(g) = app.compare().focus() {
+        // Compare mode: the tour waits; the keys of the two glasses first.
+        v.extend([
+            (
+                k("compare-focus"),
+                if g == Glass::A { "drive B" } else { "drive A" },
+            ),
+            (
+                k("lockstep"),
+                if app.compare().lockstep() {
+                    "lockstep off"
+                } else {
+                    "lockstep"
+                },
+            ),
+            (k("compare"), "leave"),
+            (k("cycle"), "cycle"),
+            (k("until-limit-cycle"), "train"),
+            (k("readout"), "read-out"),
+            (k("jump"), "jump"),
+            (k("amplitude"), "ε_T"),
+            (k("avalanche"), "avalanche"),
+            (k("save"), "save both"),
+        ]);
+        return (v, tail);
     }
     if let Some(t) = app.tour() {
         if app.detoured() {
@@ -109,6 +135,7 @@ pub fn hints(app: &App) -> (Vec<Hint>, Vec<Hint>) {
         (k("sweep"), "sweep ε_T"),
         (k("step-back"), "back"),
         (k("next-field"), "field"),
+        (k("compare"), "compare"),
         (k("next-view"), "panel"),
         (k("present"), "present"),
         (k("export"), "export"),

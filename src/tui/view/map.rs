@@ -108,7 +108,8 @@ pub(super) fn number(v: f64) -> String {
     }
 }
 
-fn colorbar(app: &App, d: &FieldData, zoom: i32, area: Rect, buf: &mut Buffer) {
+/// The colour bar under a map: low end, the colours, high end, the zoom.
+pub(super) fn colorbar(app: &App, d: &FieldData, zoom: i32, area: Rect, buf: &mut Buffer) {
     let fmt = |v: f64| {
         let v = v + 0.0;
         if v.fract() == 0.0 && v.abs() < 1e6 {

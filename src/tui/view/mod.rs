@@ -9,6 +9,7 @@
 
 mod author;
 mod caption;
+mod compare;
 mod confirm;
 mod distances;
 mod help;
@@ -76,7 +77,9 @@ impl App {
         ])
         .areas(area);
         caption::header(self, head, buf);
-        if self.look().present() {
+        if let Some(gs) = self.glasses() {
+            compare::panels(self, &gs, main, buf);
+        } else if self.look().present() {
             self.present_panels(main, buf);
         } else {
             self.panels(main, buf);

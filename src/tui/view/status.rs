@@ -26,6 +26,12 @@ pub fn fields(app: &App) -> Vec<(u8, String)> {
             "RUNNING {}",
             s.current().map(|c| c.label()).unwrap_or_default()
         )
+    } else if let Some(o) = app.compare().parked().filter(|o| o.busy()) {
+        let g = app.compare().focus().map_or("", |g| g.other().label());
+        format!(
+            "RUNNING {g}: {}",
+            o.current().map(|c| c.label()).unwrap_or_default()
+        )
     } else if app.play().playing() {
         format!("PLAYING {}", app.speed_label())
     } else {
@@ -37,8 +43,10 @@ pub fn fields(app: &App) -> Vec<(u8, String)> {
     // What the caption on screen talks about is never dropped.
     let watched = watch::watched(app);
     let rank = |r: u8, w: Watch| if watched.contains(&w) { 0 } else { r };
-    vec![
-        (0, mode),
+    let mut v = vec![(0, mode)];
+    // Compare mode: which glass the keys drive, and lockstep.
+    v.extend(app.compare().status_field().map(|f| (0, f)));
+    v.extend([
         (0, format!("ε {}", watch::signed(lat.strain(), 4))),
         (
             rank(1, Watch::Stress),
@@ -65,7 +73,8 @@ pub fn fields(app: &App) -> Vec<(u8, String)> {
             ),
         ),
         (6, format!("budget {}", p.max_cycles)),
-    ]
+    ]);
+    v
 }
 
 /// The fields that fit in `width` columns, joined.

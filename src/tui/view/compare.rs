@@ -1,0 +1,283 @@
+//! Compare mode's screen: the two glasses' maps side by side (A left, B right, each titled with
+//! its ε_T and cycle, the one the keys drive marked), their stress–strain loops overlaid in one
+//! plot and their last read-outs' distances overlaid in another. The glasses differ by colour
+//! and by marker (A ● ◆, B ■ ◇), so a NO_COLOR terminal tells them apart.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::widgets::Widget;
+
+use super::plot::{Axis, Plot, Series, vline};
+use super::{distances, inspector, map, panel};
+use crate::tui::app::{App, Glass, GlassView, View};
+use crate::tui::data::{decimate, field_data_of};
+use crate::tui::heatmap::{HeatMap, extent};
+use crate::tui::theme::ColorMode;
+
+/// Markers of a glass: (loop and d_st, d_m, now / Preisach).
+fn marks(g: Glass) -> (char, char, char) {
+    match g {
+        Glass::A => ('●', '○', '◆'),
+        Glass::B => ('■', '□', '◇'),
+    }
+}
+
+/// Colour index of a glass's series.
+fn tint(g: Glass) -> usize {
+    match g {
+        Glass::A => 0,
+        Glass::B => 1,
+    }
+}
+
+/// The compare layout: both maps (and the inspector of the driven glass when there is room)
+/// on the left, the overlaid loop and the lower panel on the right.
+pub(super) fn panels(app: &App, gs: &[GlassView; 2], main: Rect, buf: &mut Buffer) {
+    let insp_h = if main.height >= 30 { 8 } else { 0 };
+    let half = (main.width as usize * 31 / 100).max(20);
+    let (zoom, map_w) = map::fit(app, half, main.height.saturating_sub(insp_h) as usize);
+    let left_w = (2 * map_w as u16).max(40).min(main.width * 62 / 100);
+    let [left, right] =
+        Layout::horizontal([Constraint::Length(left_w), Constraint::Min(20)]).areas(main);
+    let [maps, insp] =
+        Layout::vertical([Constraint::Min(5), Constraint::Length(insp_h)]).areas(left);
+    let [ma, mb] =
+        Layout::horizontal([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(maps);
+    glass_map(app, &gs[0], ma, zoom, buf);
+    glass_map(app, &gs[1], mb, zoom, buf);
+    if insp_h > 0 {
+        inspector::draw(app, insp, buf);
+    }
+    let [top, lower] =
+        Layout::vertical([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(right);
+    loops(app, gs, top, buf);
+    match app.look().view() {
+        View::Distances => distances_both(app, gs, lower, buf),
+        v => app.lower(v, lower, buf),
+    }
+}
+
+/// The first title of `options` that fits in `w` columns (the last one otherwise).
+fn fitting(options: &[String], w: usize) -> String {
+    options
+        .iter()
+        .find(|t| t.chars().count() + 2 <= w)
+        .or(options.last())
+        .cloned()
+        .unwrap_or_default()
+}
+
+/// One glass's map: the chosen field, its ε_T and cycle in the title, "keys" under the one the
+/// keys drive (with the highlighted border).
+fn glass_map(app: &App, g: &GlassView, area: Rect, zoom: i32, buf: &mut Buffer) {
+    let field = app.look().field();
+    let data = field_data_of(app, g.session, g.stress_mark, field);
+    let n = data.n;
+    let mono = app.theme().mode == ColorMode::Mono;
+    let (l, amp, cyc) = (
+        g.glass.label(),
+        g.session.protocol().amplitude,
+        g.session.cycle(),
+    );
+    let w = area.width as usize;
+    let title = fitting(
+        &[
+            format!(" {l} · ε_T {amp:.4} · {} ", field.title()),
+            format!(" {l} · ε_T {amp:.4} "),
+            format!(" {l} {amp:.3} "),
+        ],
+        w,
+    );
+    let keys = if g.focused { " · keys" } else { "" };
+    let bottom = fitting(
+        &[
+            format!(" cycle {cyc}{keys} "),
+            format!(" c{cyc}{keys} "),
+            format!(" c{cyc} "),
+        ],
+        w,
+    );
+    let block = panel(app, title, g.focused).title_bottom(bottom);
+    let inner = block.inner(area);
+    block.render(area, buf);
+    if inner.height < 2 {
+        return;
+    }
+    let [mapr, bar] = Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(inner);
+    let (cw, ch) = extent(n, zoom, mono);
+    let cursor = app.look().cursor();
+    let cursor = (cursor.0.min(n - 1), cursor.1.min(n - 1));
+    // Zoomed in beyond the panel: the cursor's part, on both maps alike.
+    let per_col = if zoom >= 1 {
+        1.0 / zoom as f64
+    } else {
+        (-zoom) as f64
+    };
+    let rows = if mono { 1.0 } else { 2.0 };
+    let vis = (
+        ((mapr.width as f64) * per_col).floor() as usize,
+        ((mapr.height as f64) * per_col * rows).floor() as usize,
+    );
+    let pan = |c: usize, v: usize| {
+        if v >= n || v == 0 {
+            0
+        } else {
+            c.saturating_sub(v / 2).min(n - v)
+        }
+    };
+    let mut origin = if cw as u16 > mapr.width || ch as u16 > mapr.height {
+        (pan(cursor.0, vis.0), pan(cursor.1, vis.1))
+    } else {
+        (0, 0)
+    };
+    if zoom <= -2 {
+        let f = (-zoom) as usize;
+        origin = (origin.0 / f * f, origin.1 / f * f);
+    }
+    let mr = Rect::new(
+        mapr.x,
+        mapr.y,
+        (cw as u16).min(mapr.width),
+        (ch as u16).min(mapr.height),
+    );
+    let marks: Option<Vec<bool>> = field
+        .marks_avalanche()
+        .then(|| g.session.footprint().iter().map(|&c| c > 0).collect());
+    if g.focused {
+        app.look().set_map_area((mr, zoom, origin.0, origin.1));
+    }
+    HeatMap {
+        data: &data,
+        theme: app.theme(),
+        zoom,
+        origin,
+        cursor: Some(cursor),
+        marks: marks.as_deref(),
+    }
+    .render(mr, buf);
+    map::colorbar(app, &data, zoom, bar, buf);
+}
+
+/// The stress–strain loops of both glasses: each one's current and previous cycle, and where
+/// each is now.
+fn loops(app: &App, gs: &[GlassView; 2], area: Rect, buf: &mut Buffer) {
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, -0.01f64, 0.01f64);
+    let mut series = Vec::new();
+    let mut nows = Vec::new();
+    for g in gs {
+        let s = g.session;
+        let cyc = s.cycle();
+        // The current cycle and the one before it.
+        let pts = decimate(
+            s.curve()
+                .iter()
+                .filter(|p| p.cycle + 1 >= cyc)
+                .map(|p| (p.strain, p.stress)),
+            3000,
+        );
+        let lat = s.lattice();
+        let here = (lat.strain(), lat.macro_stress());
+        let a = s.protocol().amplitude;
+        for &(x, y) in pts.iter().chain(std::iter::once(&here)) {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+        x0 = x0.min(-a);
+        x1 = x1.max(a);
+        let (m, _, now) = marks(g.glass);
+        let c = app.theme().series(tint(g.glass));
+        let every = (pts.len() / 12).max(1);
+        let l = g.glass.label();
+        series.push(Series::line(l, pts, c).marked(m, every));
+        nows.push(Series::points(format!("{l} now"), vec![here], c, now));
+    }
+    series.extend(nows);
+    let pad = |a: f64, b: f64| ((b - a) * 0.05).max(1e-4);
+    let (px, py) = (pad(x0, x1), pad(y0, y1));
+    let lbl = |v: f64| format!("{v:+.3}");
+    Plot {
+        block: panel(app, " stress–strain loops of A and B ".into(), false),
+        x: Axis::new("ε (strain)", (x0 - px, x1 + px), 3, lbl),
+        y: Axis::new("Σ", (y0 - py, y1 + py), 3, lbl),
+        series,
+        note: None,
+    }
+    .render(area, buf);
+}
+
+/// The last read-out of each glass: d_st and d_m against ε_R (and the Preisach prediction when
+/// it is on), with each glass's ε_T.
+fn distances_both(app: &App, gs: &[GlassView; 2], area: Rect, buf: &mut Buffer) {
+    // A narrow panel keeps its one-line legend whole: the four distance curves only (the ε_T
+    // marks are in the maps' titles; the Preisach prediction needs the room).
+    let wide = area.width >= 90;
+    let mut series = Vec::new();
+    let mut xmax = 0.0f64;
+    let mut ymax = 0.05f64;
+    let mut refs = Vec::new();
+    for g in gs {
+        let s = g.session;
+        xmax = xmax.max(s.protocol().readout_max);
+        let Some(r) = s.readouts().last() else {
+            continue;
+        };
+        let l = g.glass.label();
+        let (ms, mm, _) = marks(g.glass);
+        let c = app.theme().series(tint(g.glass));
+        refs.push(format!("{l} #{} {}", s.readouts().len(), distances::tag(r)));
+        for p in &r.points {
+            xmax = xmax.max(p.0);
+            ymax = ymax.max(p.1).max(p.2);
+        }
+        let dst = r.points.iter().map(|p| (p.0, p.1)).collect();
+        let dm = r.points.iter().map(|p| (p.0, p.2)).collect();
+        series.push(Series::line(format!("{l} d_st"), dst, c).marked(ms, 1));
+        series.push(Series::line(format!("{l} d_m"), dm, c).marked(mm, 1));
+        if app.look().preisach() && wide {
+            for p in &r.preisach {
+                xmax = xmax.max(p.0);
+                ymax = ymax.max(p.1);
+            }
+            series.push(Series::points(
+                format!("{l} Preisach"),
+                r.preisach.clone(),
+                c,
+                if g.glass == Glass::A { '×' } else { '+' },
+            ));
+        }
+    }
+    let (a, b) = (
+        gs[0].session.protocol().amplitude,
+        gs[1].session.protocol().amplitude,
+    );
+    let name = |s: &str| if wide { s.to_string() } else { String::new() };
+    if a == b {
+        series.push(vline(name("ε_T"), a, 0.0, ymax, app.theme().faded()));
+    } else {
+        series.push(vline(name("ε_T A"), a, 0.0, ymax, app.theme().faded()));
+        series.push(vline(name("ε_T B"), b, 0.0, ymax, app.theme().faded()));
+    }
+    let title = if refs.is_empty() {
+        " distances d_st, d_m vs ε_R of A and B ".to_string()
+    } else {
+        format!(" d_st, d_m vs ε_R: {} ", refs.join(", "))
+    };
+    let note = refs.is_empty().then(|| {
+        format!(
+            "no read-out yet: {} runs one on the glass the keys drive ({} lockstep: both)",
+            app.keymap().key_of("readout"),
+            app.keymap().key_of("lockstep")
+        )
+    });
+    let lbl = |v: f64| format!("{v:.3}");
+    Plot {
+        block: panel(app, title, false),
+        x: Axis::new("ε_R", (0.0, xmax), 3, lbl),
+        y: Axis::new("d", (0.0, ymax * 1.05), 2, lbl),
+        series,
+        note,
+    }
+    .render(area, buf);
+}
