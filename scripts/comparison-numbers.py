@@ -79,6 +79,12 @@ def slope(curve, x0, x1):
     return None if a is None or b is None else (b - a) / (x1 - x0)
 
 
+def depth(curve, x, w=0.005):
+    """Mean of the curve at x - w and x + w, minus its value at x."""
+    a, b, c = at(curve, x - w), at(curve, x + w), at(curve, x)
+    return None if None in (a, b, c) else (a + b) / 2 - c
+
+
 def near(curve, x, w):
     """Mean y over the points of curve within w of x, x itself excluded."""
     ys = [cy for cx, cy, _ in curve if 1e-9 < abs(cx - x) <= w + 1e-9]
@@ -168,11 +174,9 @@ def main(root):
         + str([(e, argmin(par[key(e)])[0]) for e in eps if 0.0275 <= e <= 0.0675 + 1e-9 and abs(argmin(par[key(e)])[0] - e) > 1e-9])
     )
     print(
-        "row 7 depth (mean at eps_T +- 0.005 minus at eps_T) seq/par: "
+        "row 7 depth (mean of d_st at eps_T - 0.005 and eps_T + 0.005, minus at eps_T) seq/par: "
         + ", ".join(
-            f"{e} {f(near(seq[key(e)], e, 0.005) - at(seq[key(e)], e), 3)}/"
-            f"{f(near(par[key(e)], e, 0.005) - at(par[key(e)], e), 3)}"
-            for e in [0.03, 0.04, 0.05, 0.06]
+            f"{e} {f(depth(seq[key(e)], e), 3)}/{f(depth(par[key(e)], e), 3)}" for e in [0.03, 0.04, 0.05, 0.06]
         )
         + "; d_st(eps_T) seq/par: "
         + ", ".join(f"{e} {f(at(seq[key(e)], e), 4)}/{f(at(par[key(e)], e), 4)}" for e in [0.03, 0.05])
@@ -188,10 +192,12 @@ def main(root):
         name = m["kind"]
         have = [(e, d, dep) for e, d, dep in zip(eps, m["d_min"], m["depth"]) if d is not None]
         last = max((e for e, _, _ in have), default=None)
+        sig = dict(zip(eps, m["depth_sigmas"]))
         beyond = [(e, dep) for e, _, dep in have if e >= 0.0675]
         print(
-            f"row 8/9 memory minimum ({name}): last eps_T with one {last}; beyond 0.0675: "
-            + ", ".join(f"{e} depth {f(dep, 3)}" for e, dep in beyond)
+            f"row 8/9 memory minimum ({name}): at eps_T {[e for e, _, _ in have]}; last {last}; "
+            "from 0.0675 on: "
+            + ", ".join(f"{e} depth {f(dep, 3)} ({f(sig[e], 1)} s.e.)" for e, dep in beyond)
         )
     emin = curves(root / "fig2/fig2D_eps_min.csv")
     off = [
@@ -253,6 +259,7 @@ def main(root):
         f"at 0.12 {f(at(sp, 0.12))}/{f(at(sm, 0.12))}; dsigma turns >= 0 at {flip}; dsigma(0.08) "
         f"{f(at(ds, 0.08))} +- {f(err_at(ds, 0.08))}"
     )
+    print(f"row 15 Sigma_T at the hardening peak {argmax(hard)[0]}: {f(at(sig, argmax(hard)[0]))}")
     print(
         "row 15 hardening: "
         + ", ".join(f"{e} {f(at(hard, e))}" for e in [0.0275, 0.03, 0.04])
@@ -295,6 +302,21 @@ def main(root):
         if above and below and sum(below) > 0:
             parts.append(f"{e} {sum(above) / len(above) / (sum(below) / len(below)):.1f}")
     print("row 18 density of x-[T] just above 2eT over just below (0.02 wide): " + ", ".join(parts))
+    xp_h = curves(root / "fig4/fig4E_x_plus.csv")
+    xmp_h = curves(root / "fig4/fig4F_x_minus_Tprime.csv")
+    xpp_h = curves(root / "fig4/fig4F_inset_x_plus_Tprime.csv")
+    parts, worst = [], 0.0
+    for e in [0.03, 0.04, 0.05, 0.06, 0.08]:
+        k = f"εT={e:g} T"
+        kp = next((c for c in xmp_h if c.startswith(f"εT={e:g} ")), None)
+        kpp = next((c for c in xpp_h if c.startswith(f"εT={e:g} ")), None)
+        if k not in xp_h or kp is None or kpp is None:
+            continue
+        a, b = hist_stats(xp_h[k]), hist_stats(xmp_h[kp])
+        c_, d_ = hist_stats(xm_h[k]), hist_stats(xpp_h[kpp])
+        worst = max([worst] + [abs(u - v) for u, v in zip(a[2] + c_[2], b[2] + d_[2])])
+        parts.append(f"{e}: x+[T] q10 {a[2][0]:.3f} median {a[2][1]:.3f} / x-[T'] median {b[2][1]:.3f}")
+    print("row 18/19 " + "; ".join(parts) + f"; largest quantile difference (10/50/90 %) {worst:.3f}")
     print(
         "row 19 largest parity_mean_gap "
         f"{f(max(g['parity_mean_gap'] for g in s4['gap']))}; largest |P(x-[T]<2eT) - P(x+[T']<2eT)| "
@@ -372,7 +394,11 @@ def main(root):
             sim, pre = c[k], c[k.replace(" sim", " Preisach")]
             d_le = [p[1] - s_[1] for s_, p in zip(sim, pre) if s_[0] <= e + 1e-9]
             d_gt = [p[1] - s_[1] for s_, p in zip(sim, pre) if s_[0] > e + 1e-9]
-            parts.append(f"{e:g}: mean pred-sim <= eT {sum(d_le) / len(d_le):+.4f}, > eT {sum(d_gt) / len(d_gt):+.3f}")
+            agree = next((s_[0] for s_, p in zip(sim, pre) if abs(p[1] - s_[1]) > 0.01), None)
+            parts.append(
+                f"{e:g}: mean pred-sim <= eT {sum(d_le) / len(d_le):+.4f}, > eT {sum(d_gt) / len(d_gt):+.3f}, "
+                f"first eps_R off by > 0.01: {agree}"
+            )
         print(f"row 24/25 {ph}: " + "; ".join(parts))
 
     ss2 = json.loads((root / "s2/summary.json").read_text())
