@@ -315,19 +315,23 @@ impl KernelLayout {
         locate_below: i64,
         block_min: &mut [i64],
     ) -> Lazy {
-        let n = self.n;
-        assert!(lead.len() == n * n && w.len() == n * n && block_min.len() >= self.blocks);
         #[cfg(target_arch = "x86_64")]
         if self.direct16 && isa.kind() == IsaKind::Avx2 {
             // The commonest pass (every glass of the paper's figures), without building the
             // general one's description: the run of source cell j in the pre-shifted copies
-            // (as `runs`), then `run16` directly.
-            let first = (j & 15) * 2 * 256 + (16 - (j >> 4)) * 16;
+            // (as `runs`), then the N = 16 sweep directly (it checks the lengths itself).
+            let g = &self.data[(j & 15) * 2 * 256 + (16 - (j >> 4)) * 16..];
             // SAFETY: an `Isa` of kind Avx2 exists only if the processor supports AVX2.
             return unsafe {
-                x86_64::avx2::run16_direct(lead, w, &self.data[first..], d, need, block_min)
+                if need & 1 == 1 {
+                    x86_64::avx2::run16::<true>(lead, w, g, d, block_min)
+                } else {
+                    x86_64::avx2::run16::<false>(lead, w, g, d, block_min)
+                }
             };
         }
+        let n = self.n;
+        assert!(lead.len() == n * n && w.len() == n * n && block_min.len() >= self.blocks);
         let p = Pass {
             lead,
             w,

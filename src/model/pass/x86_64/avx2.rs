@@ -152,30 +152,6 @@ pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> 
     out
 }
 
-/// [`run16`] called directly, for the engine's path at N = 16 on pre-shifted copies
-/// (`KernelLayout::pass`): `g` is the run of 256 kernel values of the source cell, and the one
-/// block is flagged when bit 0 of `need` is set.
-///
-/// # Safety
-/// The processor must support AVX2.
-#[target_feature(enable = "avx2")]
-pub(in crate::model::pass) unsafe fn run16_direct(
-    lead: &mut [i32],
-    w: &[i32],
-    g: &[f32],
-    d: f32,
-    need: u64,
-    block_min: &mut [i64],
-) -> Lazy {
-    if need & 1 == 1 {
-        // SAFETY: AVX2 is available (this function's contract).
-        unsafe { run16::<true>(lead, w, g, d, block_min) }
-    } else {
-        // SAFETY: as above.
-        unsafe { run16::<false>(lead, w, g, d, block_min) }
-    }
-}
-
 /// [`run`] for N = 16 on pre-shifted copies (one run of 256 values `g`, one block), with the
 /// block flagged or not (`FLAGGED`).
 ///
@@ -188,11 +164,13 @@ pub(in crate::model::pass) unsafe fn run16_direct(
 /// searched for again by the driving loop at nearly every backward trigger. The trailing index
 /// is therefore returned whatever `locate_below` says (see [`Lazy`]).
 ///
+/// `KernelLayout::pass` calls it directly for the engine's glasses at N = 16.
+///
 /// # Safety
 /// The processor must support AVX2.
 #[target_feature(enable = "avx2")]
 #[inline]
-unsafe fn run16<const FLAGGED: bool>(
+pub(in crate::model::pass) unsafe fn run16<const FLAGGED: bool>(
     lead: &mut [i32],
     w: &[i32],
     g: &[f32],
