@@ -134,19 +134,23 @@ fn no_color_legends_tell_series_apart_by_marker() {
     assert_eq!(a.look().view(), View::Distances);
     let s = screen(&a, 120, 40);
     insta::assert_snapshot!("distances_mono", s);
-    // Every series in the legend, each with its own marker.
-    for (m, name) in [
-        ('●', "d_st #1 T+"),
-        ('○', "d_m #1 T+"),
-        ('■', "d_st #2 T′+"),
-        ('□', "d_m #2 T′+"),
-    ] {
+    // Every read-out in the legend, each with its own markers: the latest (highlighted) with
+    // one entry a series, the earlier one (dimmed) with one entry for both its markers.
+    for (m, name) in [('●', "○ #1 T+"), ('■', "d_st #2 T′+"), ('□', "d_m #2 T′+")] {
         assert!(s.contains(&format!("{m} {name}")), "{m} {name}:\n{s}");
     }
     // On the plot too (here d_st of #2 lies within a cell of #1's at every ε_R, and where
-    // points coincide the legend's first series is drawn on top).
-    for m in ['●', '○', '□'] {
+    // points coincide the highlighted read-out is drawn on top: `i` brings #1 up).
+    for m in ['■', '□'] {
         assert!(s.matches(m).count() >= 2, "{m} is drawn on the plot too");
+    }
+    a.update(Action::NextHighlight);
+    let t = screen(&a, 120, 40);
+    for m in ['●', '○'] {
+        assert!(
+            t.matches(m).count() >= 2,
+            "{m} is drawn on top after i:\n{t}"
+        );
     }
     assert!(
         s.contains("distances to the start state (#1 T, #2 T′)"),

@@ -163,6 +163,13 @@ pub enum Action {
     NextView,
     /// Show or hide the Preisach-like prediction on the distance panel.
     TogglePreisach,
+    /// Highlight the next read-out on the distance panel, latest first (the others dim);
+    /// after the oldest one shown, none is highlighted and none dims.
+    NextHighlight,
+    /// Show only the highlighted read-out on the distance panel, or every one again.
+    ToggleSolo,
+    /// Large captions for a projector (bold, spaced, up to half the screen), or normal ones.
+    ToggleLargeCaption,
     /// Next colour map (a diverging one when the field is signed).
     NextPalette,
     /// Export the visible panels' data and a text capture of the screen.

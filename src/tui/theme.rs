@@ -189,6 +189,21 @@ impl Theme {
         self.emit(c)
     }
 
+    /// Series k's colour dimmed: mixed two parts in three with dark grey, so the series still
+    /// has its hue but gives way to a highlighted one (mono: no colour; the plot drops its line).
+    pub fn series_dim(&self, k: usize) -> Color {
+        if self.mode == ColorMode::Mono {
+            return Color::Reset;
+        }
+        let c = colorous::TABLEAU10[k % 10];
+        let mix = |v: u8| ((v as u16 + 2 * 70) / 3) as u8;
+        self.emit(colorous::Color {
+            r: mix(c.r),
+            g: mix(c.g),
+            b: mix(c.b),
+        })
+    }
+
     /// Borders of the focused panel.
     pub fn focus(&self) -> Style {
         match self.mode {

@@ -6,6 +6,7 @@ use std::cell::Cell;
 use ratatui::layout::Rect;
 
 use super::Effect;
+use crate::session::Readout;
 use crate::tui::action::Action;
 use crate::tui::keymap::Keymap;
 use crate::tui::theme::{ColorMode, Theme};
@@ -123,6 +124,20 @@ impl View {
     ];
 }
 
+/// How many read-outs the distance panel shows at most (the latest ones), each with its own
+/// marker shape.
+pub const READOUTS_SHOWN: usize = 6;
+
+/// "T+", "T′−": a read-out's start state (T at a cycle end, T′ half a cycle later) and its
+/// direction.
+pub fn readout_tag(r: &Readout) -> String {
+    format!(
+        "{}{}",
+        if r.antipode { "T′" } else { "T" },
+        if r.phase > 0 { "+" } else { "−" }
+    )
+}
+
 /// Where the lattice was drawn last: area, zoom and the lattice cell at its top left.
 pub type MapArea = (Rect, i32, usize, usize);
 
@@ -136,6 +151,13 @@ pub struct Look {
     zoom: i32,
     present: bool,
     present_view: Option<View>,
+    /// The read-out that stands out on the distances, counted back from the latest (0); None:
+    /// none stands out.
+    highlight: Option<usize>,
+    /// Only the highlighted read-out is drawn.
+    solo: bool,
+    /// Large captions (for a projector).
+    large_caption: bool,
     /// Written by the map's draw, read by clicks.
     map_area: Cell<MapArea>,
 }
@@ -148,6 +170,8 @@ impl Look {
             Action::NextField
                 | Action::PrevField
                 | Action::TogglePreisach
+                | Action::ToggleSolo
+                | Action::ToggleLargeCaption
                 | Action::NextView
                 | Action::TogglePresent
                 | Action::Move(..)
@@ -169,6 +193,9 @@ impl Look {
             zoom: 0,
             present: false,
             present_view: None,
+            highlight: Some(0),
+            solo: false,
+            large_caption: false,
             map_area: Cell::new((Rect::default(), 1, 0, 0)),
         }
     }
@@ -186,6 +213,48 @@ impl Look {
     /// Whether the Preisach prediction is drawn on the distance curves.
     pub fn preisach(&self) -> bool {
         self.preisach
+    }
+
+    /// The read-out that stands out on the distances, counted back from the latest (0: the
+    /// latest); None: every one is drawn alike.
+    pub fn highlight(&self) -> Option<usize> {
+        self.highlight
+    }
+
+    /// Whether only the highlighted read-out is drawn on the distances.
+    pub fn solo(&self) -> bool {
+        self.solo && self.highlight.is_some()
+    }
+
+    /// Whether captions are drawn large (for a projector).
+    pub fn large_caption(&self) -> bool {
+        self.large_caption
+    }
+
+    /// `i`: the next read-out stands out (latest first, then earlier ones; after the oldest
+    /// shown, none); `ros` are the session's read-outs, oldest first.
+    pub(super) fn next_highlight(&mut self, ros: &[Readout]) -> Effect {
+        let shown = ros.len().min(READOUTS_SHOWN);
+        self.highlight = match self.highlight {
+            _ if shown == 0 => Some(0),
+            None => Some(0),
+            Some(k) if k + 1 < shown => Some(k + 1),
+            Some(_) => None,
+        };
+        Effect::Say(match self.highlight {
+            _ if shown == 0 => "no read-out yet to highlight".into(),
+            None => format!("every read-out drawn alike ({shown} shown)"),
+            Some(k) => format!(
+                "read-out #{} {} stands out{}",
+                ros.len() - k,
+                readout_tag(&ros[ros.len() - 1 - k]),
+                if self.solo {
+                    " (only it is drawn)"
+                } else {
+                    "; the others dim"
+                }
+            ),
+        })
     }
 
     /// The cell cursor (x, y).
@@ -269,6 +338,24 @@ impl Look {
                     "Preisach prediction shown on the distance curves".into()
                 } else {
                     "Preisach prediction hidden".into()
+                });
+            }
+            Action::ToggleSolo => {
+                self.solo = !self.solo;
+                return say(match (self.solo, self.highlight) {
+                    (true, None) => "only the highlighted read-out: none is highlighted now \
+                                     (i highlights one)"
+                        .into(),
+                    (true, Some(_)) => "only the highlighted read-out is drawn".into(),
+                    (false, _) => "every read-out is drawn".into(),
+                });
+            }
+            Action::ToggleLargeCaption => {
+                self.large_caption = !self.large_caption;
+                return say(if self.large_caption {
+                    "large captions: bold and spaced, for a projector".into()
+                } else {
+                    "normal captions".into()
                 });
             }
             Action::NextView => self.next_view(),

@@ -37,7 +37,7 @@ pub use confirm::{Confirm, Question};
 pub use help::Help;
 pub use input::Input;
 pub use jobs::{Goal, Jobs};
-pub use look::{Field, Look, MapArea, View, zoom_step};
+pub use look::{Field, Look, MapArea, READOUTS_SHOWN, View, readout_tag, zoom_step};
 pub use messages::{
     Before, class_text, cycle_state_short, cycle_state_text, event_text, plural, preparation_words,
     sample_words,
@@ -445,6 +445,9 @@ impl App {
             }
             Action::ReadoutUp => return self.nudge_readout(1.0),
             Action::ReadoutDown => return self.nudge_readout(-1.0),
+            Action::NextHighlight => {
+                return Some(self.look.next_highlight(self.session.readouts()));
+            }
             a if Look::owns(a) => return self.look.handle(a, n, &mut self.theme, &self.keymap),
             Action::ToggleMouse => return Some(self.toggle_mouse()),
             Action::Export => self.start_export(),

@@ -5,9 +5,9 @@ use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Modifier, Style, Stylize};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
+use ratatui::widgets::{Block, Padding, Paragraph, Widget, Wrap};
 
-use super::wrapped_height;
+use super::{wrap, wrapped_height};
 use crate::tui::app::App;
 
 /// "32×32, seed 1, poorly aged glass".
@@ -78,6 +78,12 @@ fn lines(app: &App, compact: bool) -> Vec<(String, Mode)> {
     } else {
         Mode::Plain
     };
+    // Large captions: bold text.
+    let text_mode = if app.look().large_caption() && text_mode == Mode::Plain {
+        Mode::Bold
+    } else {
+        text_mode
+    };
     for para in c.text.split('\n') {
         out.push((para.to_string(), text_mode));
     }
@@ -100,18 +106,38 @@ enum Mode {
 /// state line over the text with no border. Counted as the wrap will break them, so no line
 /// is cut.
 pub(super) fn caption_height(app: &App, width: u16, max: u16, compact: bool) -> u16 {
-    let inner = if compact {
-        width
-    } else {
-        width.saturating_sub(2)
-    };
+    let inner = width.saturating_sub(pad(app, compact));
     let ls = lines(app, compact);
     if ls.is_empty() {
         return 0;
     }
-    let text: u16 = ls.iter().map(|(l, _)| wrapped_height(l, inner)).sum();
     let chrome = if compact { 0 } else { 2 };
+    let text: u16 = if app.look().large_caption() {
+        large_rows(ls, inner, max.saturating_sub(chrome)).len() as u16
+    } else {
+        ls.iter().map(|(l, _)| wrapped_height(l, inner)).sum()
+    };
     (text + chrome).min(max)
+}
+
+/// A large caption's rows: the lines wrapped at `width`, double-spaced when that fits in
+/// `max` rows (a projected screen reads better so), single-spaced otherwise.
+fn large_rows(ls: Vec<(String, Mode)>, width: u16, max: u16) -> Vec<(String, Mode)> {
+    let rows: Vec<(String, Mode)> = ls
+        .into_iter()
+        .flat_map(|(l, m)| wrap(&l, width).into_iter().map(move |r| (r, m)))
+        .collect();
+    if rows.len() * 2 - 1 > max as usize {
+        return rows;
+    }
+    let mut out = Vec::with_capacity(rows.len() * 2);
+    for (k, r) in rows.into_iter().enumerate() {
+        if k > 0 {
+            out.push((String::new(), Mode::Plain));
+        }
+        out.push(r);
+    }
+    out
 }
 
 /// Where the tour stands, in words.
@@ -141,9 +167,15 @@ fn state(app: &App) -> String {
 
 /// The caption.
 pub(super) fn caption(app: &App, area: Rect, compact: bool, buf: &mut Buffer) {
-    let ls = lines(app, compact);
+    let mut ls = lines(app, compact);
     if ls.is_empty() {
         return;
+    }
+    let large = app.look().large_caption();
+    if large {
+        let chrome = if compact { 0 } else { 2 };
+        let inner = area.width.saturating_sub(pad(app, compact));
+        ls = large_rows(ls, inner, area.height.saturating_sub(chrome));
     }
     let lines: Vec<Line> = ls
         .into_iter()
@@ -154,11 +186,27 @@ pub(super) fn caption(app: &App, area: Rect, compact: bool, buf: &mut Buffer) {
             Mode::Key => Line::from(l).style(app.theme().key()),
         })
         .collect();
-    let mut p = Paragraph::new(lines)
-        .wrap(Wrap { trim: true })
-        .style(app.theme().caption());
+    let mut p = Paragraph::new(lines).style(app.theme().caption());
+    if !large {
+        p = p.wrap(Wrap { trim: true });
+    }
+    let side = if large { 1 } else { 0 };
     if !compact {
-        p = p.block(Block::bordered().title(format!(" {} ", state(app))));
+        p = p.block(
+            Block::bordered()
+                .title(format!(" {} ", state(app)))
+                .padding(Padding::horizontal(side)),
+        );
+    } else if large {
+        p = p.block(Block::new().padding(Padding::horizontal(side)));
     }
     p.render(area, buf);
+}
+
+/// Columns the caption's frame takes from its width: the border (unless `compact`), and a
+/// margin on each side for large captions.
+fn pad(app: &App, compact: bool) -> u16 {
+    let border = if compact { 0 } else { 2 };
+    let margin = if app.look().large_caption() { 2 } else { 0 };
+    border + margin
 }

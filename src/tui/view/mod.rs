@@ -63,7 +63,12 @@ impl App {
         // The caption may take a third of the height (8 lines at 24 rows, 10 at 32, 12 from 36);
         // below 32 rows it drops its border.
         let compact = area.height < 32;
-        let cap_max = (area.height / 3).clamp(5, 12);
+        // Large captions (for a projector) may take half the height, leaving the panels ten rows.
+        let cap_max = if self.look().large_caption() {
+            (area.height / 2).min(area.height.saturating_sub(4 + 10))
+        } else {
+            (area.height / 3).clamp(5, 12)
+        };
         let caption_h = caption::caption_height(self, area.width, cap_max, compact);
         // The message wraps over up to three lines rather than being cut.
         let message_h = progress::height(self, area.width, 3);
@@ -204,6 +209,38 @@ pub fn wrapped_height(text: &str, width: u16) -> u16 {
     lines
 }
 
+/// `text` word-wrapped at `width` columns, line by line (as [`wrapped_height`] counts them: at
+/// spaces, a word longer than the line cut over several).
+pub(super) fn wrap(text: &str, width: u16) -> Vec<String> {
+    let w = width.max(1) as usize;
+    let mut out = Vec::new();
+    for para in text.split('\n') {
+        let mut line = String::new();
+        let mut col = 0usize;
+        for word in para.split_whitespace() {
+            let n = word.chars().count();
+            if col > 0 && col + 1 + n > w {
+                out.push(std::mem::take(&mut line));
+                col = 0;
+            }
+            if col > 0 {
+                line.push(' ');
+                col += 1;
+            }
+            for ch in word.chars() {
+                if col == w {
+                    out.push(std::mem::take(&mut line));
+                    col = 0;
+                }
+                line.push(ch);
+                col += 1;
+            }
+        }
+        out.push(line);
+    }
+    out
+}
+
 /// A bordered panel, highlighted when it has the focus.
 fn panel<'a>(app: &App, title: String, focus: bool) -> Block<'a> {
     let b = Block::bordered().title(title);
@@ -211,5 +248,37 @@ fn panel<'a>(app: &App, title: String, focus: bool) -> Block<'a> {
         b.border_style(app.theme().focus())
     } else {
         b
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_breaks_as_wrapped_height_counts() {
+        let texts = [
+            "",
+            "one",
+            "a caption of several words that wraps over lines",
+            "averyveryverylongwordthatgoesonandon then short",
+            "two\nparagraphs here",
+        ];
+        for t in texts {
+            for w in [1u16, 4, 7, 12, 30] {
+                let rows = wrap(t, w);
+                assert_eq!(rows.len() as u16, wrapped_height(t, w), "{t:?} at {w}");
+                assert!(
+                    rows.iter().all(|r| r.chars().count() <= w as usize),
+                    "{rows:?}"
+                );
+                let words: Vec<&str> = t.split_whitespace().collect();
+                assert_eq!(
+                    rows.concat().replace(' ', ""),
+                    words.concat(),
+                    "{t:?} at {w}"
+                );
+            }
+        }
     }
 }

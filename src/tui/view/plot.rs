@@ -4,7 +4,7 @@
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
-use ratatui::style::{Color, Style};
+use ratatui::style::{Color, Modifier, Style};
 use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::canvas::{Canvas, Line as Segment};
@@ -27,6 +27,9 @@ pub(super) struct Series {
     pub every: usize,
     /// Where the markers go when not on the points (a histogram's bin centres).
     pub marker_at: Vec<(f64, f64)>,
+    /// Modifiers of the markers and the legend entry (bold for a highlighted series, dim for
+    /// the ones that give way).
+    pub modifier: Modifier,
 }
 
 impl Series {
@@ -40,6 +43,7 @@ impl Series {
             marker: None,
             every: 1,
             marker_at: Vec::new(),
+            modifier: Modifier::empty(),
         }
     }
 
@@ -58,6 +62,7 @@ impl Series {
             marker: Some(marker),
             every: 1,
             marker_at: Vec::new(),
+            modifier: Modifier::empty(),
         }
     }
 
@@ -65,6 +70,12 @@ impl Series {
     pub(super) fn marked(mut self, marker: char, every: usize) -> Series {
         self.marker = Some(marker);
         self.every = every.max(1);
+        self
+    }
+
+    /// Draws the markers and the legend entry with these modifiers.
+    pub(super) fn styled(mut self, m: Modifier) -> Series {
+        self.modifier = m;
         self
     }
 
@@ -133,7 +144,7 @@ pub(super) fn legend_lines(
     series: &[Series],
     width: usize,
     max_lines: usize,
-) -> Vec<Vec<(String, Color)>> {
+) -> Vec<Vec<(String, Style)>> {
     let longest = series
         .iter()
         .map(|s| s.name.chars().count())
@@ -149,8 +160,8 @@ pub(super) fn legend_lines(
     }
 }
 
-fn legend_cut(series: &[Series], width: usize, cut: usize) -> Vec<Vec<(String, Color)>> {
-    let mut lines: Vec<Vec<(String, Color)>> = vec![Vec::new()];
+fn legend_cut(series: &[Series], width: usize, cut: usize) -> Vec<Vec<(String, Style)>> {
+    let mut lines: Vec<Vec<(String, Style)>> = vec![Vec::new()];
     let mut used = 0usize;
     for s in series.iter().filter(|s| !s.name.is_empty()) {
         let name: String = if s.name.chars().count() > cut {
@@ -172,7 +183,8 @@ fn legend_cut(series: &[Series], width: usize, cut: usize) -> Vec<Vec<(String, C
         }
         let gap = if used == 0 { 0 } else { 2 };
         used += gap + w;
-        lines.last_mut().expect("one line").push((text, s.color));
+        let style = Style::default().fg(s.color).add_modifier(s.modifier);
+        lines.last_mut().expect("one line").push((text, style));
     }
     if lines.last().is_some_and(|l| l.is_empty()) {
         lines.pop();
@@ -204,7 +216,7 @@ impl Widget for Plot<'_> {
                 if j > 0 {
                     spans.push(Span::raw("  "));
                 }
-                spans.push(Span::styled(text.clone(), Style::default().fg(*c)));
+                spans.push(Span::styled(text.clone(), *c));
             }
             Line::from(spans).render(Rect::new(inner.x, inner.y + k as u16, inner.width, 1), buf);
         }
@@ -362,7 +374,10 @@ impl Widget for Plot<'_> {
                             ctx.print(
                                 p.0,
                                 p.1,
-                                Span::styled(m.to_string(), Style::default().fg(s.color)),
+                                Span::styled(
+                                    m.to_string(),
+                                    Style::default().fg(s.color).add_modifier(s.modifier),
+                                ),
                             );
                         }
                     }
