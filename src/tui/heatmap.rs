@@ -1,6 +1,8 @@
 //! The lattice map: half blocks (`▀`, foreground = upper row, background = lower row), so one
 //! terminal cell shows two lattice rows and cells look square. Zoom magnifies; a negative zoom
-//! averages blocks of cells. In monochrome mode the map is a shade ramp, one row per line.
+//! averages blocks of cells. In monochrome mode the map keeps that geometry: five shades where a
+//! terminal cell is one lattice cell, quadrant blocks (three levels a row) where it holds two;
+//! the levels go by rank, each holding about the same share of the cells.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Position, Rect};
@@ -81,6 +83,12 @@ impl FieldData {
         if k > 0.0 { s / k } else { 0.0 }
     }
 }
+
+/// The 16 quadrant blocks, indexed by their filled quadrants (upper left 1, upper right 2,
+/// lower left 4, lower right 8).
+const QUADRANTS: [char; 16] = [
+    ' ', '▘', '▝', '▀', '▖', '▌', '▞', '▛', '▗', '▚', '▐', '▜', '▄', '▙', '▟', '█',
+];
 
 /// The heat-map widget.
 pub(super) struct HeatMap<'a> {
@@ -172,6 +180,42 @@ impl HeatMap<'_> {
         }
     }
 
+    /// The monochrome level (0 to `levels` − 1) of cell `c`'s value: by its rank among the
+    /// lattice's values (`sorted`), so each level holds about the same share of the cells and a
+    /// few shades still tell structure riding on an offset (Δσ of a slip: the Eshelby
+    /// quadrupole on the uniform reload of the drive). Ties take their middle rank, so a value
+    /// most cells share sits in the middle level.
+    fn mono_level(&self, c: (usize, usize), sorted: &[f64], levels: usize) -> usize {
+        let v = self.value(c);
+        let below = sorted.partition_point(|&x| x < v);
+        let upto = sorted.partition_point(|&x| x <= v);
+        let u = (below + upto) as f64 / (2 * sorted.len().max(1)) as f64;
+        ((u * levels as f64) as usize).min(levels - 1)
+    }
+
+    /// The monochrome glyph of a terminal cell holding lattice cells `t` (upper half) and `b`
+    /// (lower half): the cursor `@`, a slipped cell `*`, one of five shades from zoom 2 on,
+    /// else (zoom 1 and the shrunk zooms) quadrant blocks, each half in three levels (none, one
+    /// quadrant, both), so every lattice row keeps its own half line and the map its full
+    /// resolution.
+    fn mono_glyph(&self, t: (usize, usize), b: Option<(usize, usize)>, sorted: &[f64]) -> char {
+        if self.in_cursor(t) || b.is_some_and(|b| self.in_cursor(b)) {
+            return '@';
+        }
+        if self.marked(t) || b.is_some_and(|b| self.marked(b)) {
+            return '*';
+        }
+        // From zoom 2 a terminal cell is (at odd zooms, half of it is) one lattice cell: its
+        // shade, the upper half's where a cell boundary crosses it.
+        if self.zoom >= 2 {
+            return SHADES[self.mono_level(t, sorted, SHADES.len())];
+        }
+        // Quadrant bits: upper left 1, upper right 2, lower left 4, lower right 8.
+        let upper = [0, 1, 3][self.mono_level(t, sorted, 3)];
+        let lower = b.map_or(0, |b| [0, 8, 12][self.mono_level(b, sorted, 3)]);
+        QUADRANTS[upper | lower]
+    }
+
     fn marked(&self, c: (usize, usize)) -> bool {
         let Some(m) = self.marks else { return false };
         if self.zoom <= -2 {
@@ -188,28 +232,31 @@ impl Widget for HeatMap<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let area = area.intersection(buf.area);
         let mono = self.theme.mode == ColorMode::Mono;
+        // The monochrome levels go by rank: the finite values, sorted once a frame.
+        let sorted: Vec<f64> = if mono {
+            let mut v: Vec<f64> = self
+                .data
+                .values
+                .iter()
+                .copied()
+                .filter(|v| v.is_finite())
+                .collect();
+            v.sort_by(f64::total_cmp);
+            v
+        } else {
+            Vec::new()
+        };
         for ty in 0..area.height {
             for tx in 0..area.width {
                 let pos = Position::new(area.x + tx, area.y + ty);
-                if mono {
-                    let Some(c) = self.cell(tx as usize, ty as usize) else {
-                        continue;
-                    };
-                    let u = self.data.unit(self.value(c));
-                    let u = if self.data.signed { 0.5 + 0.5 * u } else { u };
-                    let k = ((u * 4.0).round() as usize).min(4);
-                    let ch = if self.in_cursor(c) {
-                        '@'
-                    } else if self.marked(c) {
-                        '*'
-                    } else {
-                        SHADES[k]
-                    };
-                    buf[pos].set_char(ch);
-                    continue;
-                }
                 let top = self.cell(tx as usize, 2 * ty as usize);
                 let bot = self.cell(tx as usize, 2 * ty as usize + 1);
+                if mono {
+                    if let Some(t) = top {
+                        buf[pos].set_char(self.mono_glyph(t, bot, &sorted));
+                    }
+                    continue;
+                }
                 let Some(t) = top else { continue };
                 let mut fg = self.color(self.value(t));
                 let mut bg = match bot {
@@ -260,26 +307,27 @@ impl Widget for HeatMap<'_> {
     }
 }
 
-/// Half-block rows needed for the lattice at a zoom: (columns, terminal rows).
-pub(super) fn extent(n: usize, zoom: i32, mono: bool) -> (usize, usize) {
+/// Half-block rows needed for the lattice at a zoom, in every colour mode: (columns, terminal
+/// rows).
+pub(super) fn extent(n: usize, zoom: i32) -> (usize, usize) {
     let cells = if zoom >= 1 {
         n * zoom as usize
     } else {
         n.div_ceil((-zoom).max(1) as usize)
     };
-    (cells, if mono { cells } else { cells.div_ceil(2) })
+    (cells, cells.div_ceil(2))
 }
 
 /// The largest zoom at which the lattice fits `w × h` terminal cells (negative: shrink).
-pub(super) fn fit_zoom(n: usize, w: usize, h: usize, mono: bool) -> i32 {
+pub(super) fn fit_zoom(n: usize, w: usize, h: usize) -> i32 {
     for z in (1..=8).rev() {
-        let (cw, ch) = extent(n, z, mono);
+        let (cw, ch) = extent(n, z);
         if cw <= w && ch <= h {
             return z;
         }
     }
     for f in 2..=64 {
-        let (cw, ch) = extent(n, -f, mono);
+        let (cw, ch) = extent(n, -f);
         if cw <= w && ch <= h {
             return -f;
         }
@@ -364,8 +412,64 @@ mod tests {
 
     #[test]
     fn fit_and_shrink() {
-        assert_eq!(fit_zoom(32, 70, 40, false), 2);
-        assert_eq!(fit_zoom(128, 40, 20, false), -4);
-        assert_eq!(extent(5, -2, false), (3, 2));
+        assert_eq!(fit_zoom(32, 70, 40), 2);
+        assert_eq!(fit_zoom(128, 40, 20), -4);
+        assert_eq!(extent(5, -2), (3, 2));
+    }
+
+    fn mono_render(d: &FieldData, zoom: i32, w: u16, h: u16) -> Vec<String> {
+        let theme = Theme {
+            mode: ColorMode::Mono,
+            ..Theme::default()
+        };
+        let mut buf = Buffer::empty(Rect::new(0, 0, w, h));
+        HeatMap {
+            data: d,
+            theme: &theme,
+            zoom,
+            origin: (0, 0),
+            cursor: None,
+            marks: None,
+        }
+        .render(buf.area, &mut buf);
+        (0..h)
+            .map(|y| (0..w).map(|x| buf[(x, y)].symbol().to_string()).collect())
+            .collect()
+    }
+
+    #[test]
+    fn mono_keeps_every_lattice_row_at_zoom_one() {
+        // Rows 0 and 1 of a 2×2 lattice share a terminal line: low over high, high over low.
+        let d = FieldData::new(2, vec![0.0, 1.0, 1.0, 0.0], false);
+        assert_eq!(mono_render(&d, 1, 2, 1), ["▄▀"]);
+        // The middle of the scale fills one quadrant of its half: a checker for two of them.
+        let d = FieldData::new(2, vec![0.0, 0.5, 1.0, 0.5], false);
+        assert_eq!(mono_render(&d, 1, 2, 1), ["▄▚"]);
+        // At zoom 2 a terminal cell is one lattice cell: five shades, by rank.
+        let d = FieldData::new(2, vec![0.0, 0.25, 0.5, 1.0], false);
+        assert_eq!(mono_render(&d, 2, 4, 2), ["  ░░", "▓▓██"]);
+        // At zoom 3 a line crossing a cell boundary takes its upper cell's shade.
+        assert_eq!(mono_render(&d, 3, 6, 3), ["   ░░░", "   ░░░", "▓▓▓███"]);
+    }
+
+    #[test]
+    fn mono_shows_a_weak_quadrupole_on_an_offset() {
+        // The drive reloaded every cell by 0.5, a slip took 2.5 off one cell, and the kernel
+        // moved its neighbours by ±0.1: on a linear ramp all but the slipped cell would share
+        // one shade; by rank the lobes stand apart.
+        let mut v = vec![0.5; 16];
+        v[5] = -2.0;
+        v[6] = 0.6;
+        v[9] = 0.6;
+        v[4] = 0.4;
+        v[1] = 0.4;
+        let d = FieldData::new(4, v, true);
+        let rows = mono_render(&d, 2, 8, 4);
+        assert_eq!(rows[0], "▒▒  ▒▒▒▒", "{rows:?}");
+        assert_eq!(rows[1], "    ██▒▒", "{rows:?}");
+        assert_eq!(rows[2], "▒▒██▒▒▒▒", "{rows:?}");
+        // A field most cells share at one value keeps that value in the middle.
+        let d = FieldData::new(2, vec![0.0; 4], true);
+        assert_eq!(mono_render(&d, 2, 4, 2), ["▒▒▒▒", "▒▒▒▒"]);
     }
 }

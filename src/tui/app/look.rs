@@ -9,7 +9,7 @@ use super::Effect;
 use crate::session::Readout;
 use crate::tui::action::Action;
 use crate::tui::keymap::Keymap;
-use crate::tui::theme::{ColorMode, Theme};
+use crate::tui::theme::Theme;
 
 /// What the lattice map shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -160,6 +160,8 @@ pub struct Look {
     large_caption: bool,
     /// Written by the map's draw, read by clicks.
     map_area: Cell<MapArea>,
+    /// Written by the draw: the screen had room for one plot only (`v` then picks it).
+    one_plot: Cell<bool>,
 }
 
 impl Look {
@@ -197,6 +199,7 @@ impl Look {
             solo: false,
             large_caption: false,
             map_area: Cell::new((Rect::default(), 1, 0, 0)),
+            one_plot: Cell::new(false),
         }
     }
 
@@ -277,9 +280,20 @@ impl Look {
         self.present_view
     }
 
+    /// Whether the screen shows one plot, picked by `v`: the presentation layout, or a screen
+    /// too short for two (the draw says so).
+    pub fn one_plot(&self) -> bool {
+        self.present || self.one_plot.get()
+    }
+
+    /// The draw says whether it had room for one plot only (render feedback, not state).
+    pub fn set_one_plot(&self, one: bool) {
+        self.one_plot.set(one);
+    }
+
     /// Whether the graph panel is on screen.
     pub fn graph_shown(&self) -> bool {
-        if self.present {
+        if self.one_plot() {
             self.present_view == Some(View::Graph)
         } else {
             self.view == View::Graph
@@ -288,7 +302,7 @@ impl Look {
 
     /// Shows `v`: as the lower panel, or as the presentation's plot.
     pub(super) fn show(&mut self, v: View) {
-        if self.present {
+        if self.one_plot() {
             self.present_view = Some(v);
         } else {
             self.view = v;
@@ -395,14 +409,14 @@ impl Look {
                     format!("colour map {}", theme.palette.name())
                 });
             }
-            Action::Click(col, row) => self.click(col, row, n, theme.mode == ColorMode::Mono),
+            Action::Click(col, row) => self.click(col, row, n),
             _ => debug_assert!(false, "{a:?} is not a view key"),
         }
         None
     }
 
     fn next_view(&mut self) {
-        if self.present {
+        if self.one_plot() {
             // The presentation's one plot: the loop, then each lower panel.
             self.present_view = match self.present_view {
                 None => Some(View::ALL[0]),
@@ -417,7 +431,7 @@ impl Look {
         }
     }
 
-    fn click(&mut self, col: u16, row: u16, n: usize, mono: bool) {
+    fn click(&mut self, col: u16, row: u16, n: usize) {
         let (area, z, x0, y0) = self.map_area.get();
         if area.width == 0
             || col < area.x
@@ -427,15 +441,15 @@ impl Look {
         {
             return;
         }
-        let rows_per_line = if mono { 1 } else { 2 };
+        // Two lattice rows a line, in every colour mode.
         let dx = (col - area.x) as i64;
-        let dy = rows_per_line * (row - area.y) as i64;
+        let dy = 2 * (row - area.y) as i64;
         let (x, y, lower) = if z >= 1 {
             let z = z as i64;
             let (x, y) = (dx / z, dy / z);
             // At zoom 1 one terminal cell holds two lattice rows: a second click on the same
             // cell reaches the lower one.
-            (x, y, z == 1 && rows_per_line == 2)
+            (x, y, z == 1)
         } else {
             let f = (-z).max(1) as i64;
             (dx * f, dy * f, false)

@@ -121,10 +121,22 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         } else {
             String::new()
         };
-        format!(
+        let full = format!(
             " distances to the start state ({}{of}) vs ε_R ",
             refs.join(", ")
-        )
+        );
+        // Narrow panels drop the list first (the legend names every read-out).
+        if full.chars().count() + 2 <= area.width as usize {
+            full
+        } else if first > 0 {
+            format!(
+                " distances to the start state (the last {} of {}) vs ε_R ",
+                ros.len() - first,
+                ros.len()
+            )
+        } else {
+            " distances to the start state vs ε_R ".to_string()
+        }
     };
     let note = ros.is_empty().then(|| {
         format!(

@@ -132,7 +132,8 @@ pub fn hints(app: &App) -> (Vec<Hint>, Vec<Hint>) {
                 "play"
             },
         ),
-        (k("sweep"), "sweep ε_T"),
+        // Short enough that `E sweep` stays at 80 columns.
+        (k("sweep"), "sweep"),
         (k("step-back"), "back"),
         (k("next-field"), "field"),
         (k("compare"), "compare"),

@@ -16,14 +16,13 @@ use crate::tui::theme::{ColorMode, SHADES};
 /// included), and the panel width it needs there.
 pub(super) fn fit(app: &App, max_w: usize, max_h: usize) -> (i32, usize) {
     let n = app.session().lattice().size();
-    let mono = app.theme().mode == ColorMode::Mono;
     let (w, h) = (max_w.saturating_sub(2), max_h.saturating_sub(3));
     let zoom = if app.look().zoom() == 0 {
-        fit_zoom(n, w, h, mono)
+        fit_zoom(n, w, h)
     } else {
         app.look().zoom()
     };
-    let (cw, _) = extent(n, zoom, mono);
+    let (cw, _) = extent(n, zoom);
     (zoom, (cw + 2).min(max_w))
 }
 
@@ -32,7 +31,6 @@ pub(super) fn fit(app: &App, max_w: usize, max_h: usize) -> (i32, usize) {
 pub(super) fn draw(app: &App, area: Rect, zoom: i32, cell_in_title: bool, buf: &mut Buffer) {
     let data = field_data(app, app.look().field());
     let n = data.n;
-    let mono = app.theme().mode == ColorMode::Mono;
     let (x, y) = app.look().cursor();
     let title = format!(" {} ({n}×{n}) ", app.look().field().title());
     let mut block = panel(app, title, true);
@@ -46,15 +44,15 @@ pub(super) fn draw(app: &App, area: Rect, zoom: i32, cell_in_title: bool, buf: &
     }
     let [mapr, bar] = Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(inner);
     // Pan so the cursor stays visible.
-    let (cw, ch) = extent(n, zoom, mono);
+    let (cw, ch) = extent(n, zoom);
     let per_col = if zoom >= 1 {
         1.0 / zoom as f64
     } else {
         (-zoom) as f64
     };
-    let rows_per_line = if mono { 1.0 } else { 2.0 };
+    // Two lattice rows a line, in every colour mode.
     let vis_x = ((mapr.width as f64) * per_col).floor() as usize;
-    let vis_y = ((mapr.height as f64) * per_col * rows_per_line).floor() as usize;
+    let vis_y = ((mapr.height as f64) * per_col * 2.0).floor() as usize;
     let pan = |c: usize, vis: usize| {
         if vis >= n || vis == 0 {
             0
@@ -120,10 +118,15 @@ pub(super) fn colorbar(app: &App, d: &FieldData, zoom: i32, area: Rect, buf: &mu
     };
     let lo = fmt(d.lo);
     let hi = fmt(d.hi);
-    let zoom_s = match zoom {
+    let mut zoom_s = match zoom {
         z if z >= 1 => format!(" ×{z}"),
         z => format!(" 1/{}", -z),
     };
+    // The monochrome levels go by rank (tui/heatmap.rs): the bar shows them evenly.
+    let mono = app.theme().mode == ColorMode::Mono;
+    if mono {
+        zoom_s.push_str(" ranked");
+    }
     let room = (area.width as usize).saturating_sub(lo.len() + hi.len() + zoom_s.len() + 2);
     let mut spans = vec![Span::raw(format!("{lo} "))];
     for k in 0..room {
@@ -134,7 +137,7 @@ pub(super) fn colorbar(app: &App, d: &FieldData, zoom: i32, area: Rect, buf: &mu
         };
         let (c, ch) = match app.theme().mode {
             ColorMode::Mono => {
-                let i = ((t * 4.0).round() as usize).min(4);
+                let i = ((t * 5.0) as usize).min(4);
                 (ratatui::style::Color::Reset, SHADES[i])
             }
             _ => (

@@ -38,6 +38,10 @@ pub use status::{fields as status_fields, fit as fit_status};
 
 use super::app::{App, View};
 
+/// The least height of a plot panel (borders, legend, axis and labels included; it leaves seven
+/// rows of plot under a one-line legend): below two of them the right column shows one plot.
+pub const MIN_PLOT: u16 = 12;
+
 /// Below this size only a notice is drawn.
 pub const MIN_SIZE: (u16, u16) = (80, 24);
 
@@ -111,11 +115,14 @@ impl App {
     }
 
     /// The normal layout: map and inspector on the left, the loop and a lower panel on the right.
+    /// Short screens give way in this order: the inspector goes first (the cursor cell's value
+    /// moves into the map's title), then the two plots become one of at least
+    /// [`MIN_PLOT`] rows, the one `v` picks as in the presentation layout.
     fn panels(&self, main: Rect, buf: &mut Buffer) {
-        // The inspector shrinks before the map does.
+        // The inspector shrinks before the map does, and goes below 24 rows (80×24 leaves 20).
         let insp_h = match main.height {
             h if h >= 30 => 8,
-            h if h >= 18 => 4,
+            h if h >= 24 => 4,
             _ => 0,
         };
         let max_w = (main.width as usize * 55 / 100).max(32);
@@ -129,10 +136,25 @@ impl App {
         if insp_h > 0 {
             inspector::draw(self, insp, buf);
         }
+        let one = right.height < 2 * MIN_PLOT;
+        self.look().set_one_plot(one);
+        if one {
+            self.chosen_plot(right, buf);
+            return;
+        }
         let [loop_area, lower] =
             Layout::vertical([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(right);
         loop_plot::draw(self, loop_area, buf);
         self.lower(self.look().view(), lower, buf);
+    }
+
+    /// The one plot `v` picks (the presentation's and the short screen's): the loop, then each
+    /// lower panel.
+    fn chosen_plot(&self, area: Rect, buf: &mut Buffer) {
+        match self.look().present_view() {
+            None => loop_plot::draw(self, area, buf),
+            Some(v) => self.lower(v, area, buf),
+        }
     }
 
     /// The presentation layout: the map and one plot, nothing else.
@@ -143,10 +165,7 @@ impl App {
         let [left, right] =
             Layout::horizontal([Constraint::Length(left_w), Constraint::Min(20)]).areas(main);
         map::draw(self, left, zoom, true, buf);
-        match self.look().present_view() {
-            None => loop_plot::draw(self, right, buf),
-            Some(v) => self.lower(v, right, buf),
-        }
+        self.chosen_plot(right, buf);
     }
 
     fn lower(&self, v: View, area: Rect, buf: &mut Buffer) {
