@@ -210,3 +210,52 @@ fn large_captions_are_bold_spaced_and_taller() {
         assert!(t.contains("stress–strain loop"), "{t}");
     }
 }
+
+#[test]
+fn x_exports_the_sweep_panel_its_table_and_its_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut a = app(8, 4).with_options(qmep::tui::app::Options {
+        out_dir: dir.path().to_path_buf(),
+        // Small enough for a test: 4 glasses of 8×8, 100 cycles, three amplitudes.
+        sweep: qmep::tui::app::SweepPlan {
+            size: 8,
+            glasses: 4,
+            cycles: 100,
+            amps: vec![0.02, 0.05, 0.09],
+        },
+        ..qmep::tui::app::Options::default()
+    });
+    // Before a sweep there is no sweep table.
+    key(&mut a, 'x');
+    assert!(!dir.path().join("export-001/sweep.csv").exists());
+    a.update(Action::Sweep);
+    a.settle();
+    assert_eq!(a.look().view(), View::Sweep);
+    draw(&a, 100, 30);
+    key(&mut a, 'x');
+    assert!(a.status().contains("export-002"), "{}", a.status());
+    let d = dir.path().join("export-002");
+    let t = std::fs::read_to_string(d.join("sweep.csv")).unwrap();
+    let rows: Vec<&str> = t.lines().collect();
+    assert!(
+        rows[0].starts_with("eps_t,glasses,elastic,period1,multiperiodic,none,"),
+        "{t}"
+    );
+    assert_eq!(rows.len(), 1 + 3, "{t}");
+    let r = a.sweep().reading().unwrap();
+    for (row, (eps, el)) in rows[1..].iter().zip(r.amps.iter().zip(&r.elastic)) {
+        let f: Vec<&str> = row.split(',').collect();
+        assert_eq!(f.len(), 10, "{row}");
+        assert_eq!(f[0].parse::<f64>().unwrap(), *eps);
+        assert_eq!(f[1], "4");
+        assert_eq!(f[2].parse::<f64>().unwrap(), *el);
+    }
+    let tr = std::fs::read_to_string(d.join("sweep_transitions.csv")).unwrap();
+    assert!(
+        tr.starts_with("name,value,lo,hi,resamples,no_crossing\neps_hys,"),
+        "{tr}"
+    );
+    assert!(tr.contains("\neps_irr,"), "{tr}");
+    let png = std::fs::read(d.join("view.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+}

@@ -5,6 +5,7 @@
 use std::fmt::Write as _;
 
 use super::Snapshot;
+use crate::ensemble::stats::ReadoutMinimum;
 use crate::tui::data::{HIST_BINS, hist_tops, histogram};
 
 /// A grid value: the float rounded to 12 significant decimals, trailing zeros dropped. Grid
@@ -101,6 +102,57 @@ pub(super) fn distances(s: &Snapshot) -> String {
                 pred
             );
         }
+    }
+    out
+}
+
+/// The ε_T sweep (`E`), one row per training amplitude done: the limit-cycle fractions
+/// (Fig. 2B) and the memory minimum d_st^min of the mean parallel and sequential read-outs from
+/// T with its ε_R (Fig. 2C; empty where the mean curve has no minimum).
+pub(super) fn sweep(s: &Snapshot) -> String {
+    let mut out = String::from(
+        "eps_t,glasses,elastic,period1,multiperiodic,none,\
+         d_st_min_parallel,eps_r_min_parallel,d_st_min_sequential,eps_r_min_sequential\n",
+    );
+    let Some(r) = &s.sweep else { return out };
+    let at = |v: &[f64], i: usize| v.get(i).map(|x| value(*x)).unwrap_or_default();
+    let min = |v: &[Option<ReadoutMinimum>], i: usize| match v.get(i).copied().flatten() {
+        Some(m) => format!("{},{}", value(m.d), grid(m.eps)),
+        None => ",".into(),
+    };
+    for (i, a) in r.amps.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{}",
+            grid(*a),
+            r.glasses,
+            at(&r.elastic, i),
+            at(&r.period1, i),
+            at(&r.multi, i),
+            at(&r.none, i),
+            min(&r.min_parallel, i),
+            min(&r.min_sequential, i)
+        );
+    }
+    out
+}
+
+/// ε_hys and ε_irr of the sweep, where the elastic and the limit-cycle fractions fall through
+/// one half, with their 95 % bootstrap interval (empty: not found yet).
+pub(super) fn sweep_transitions(s: &Snapshot) -> String {
+    let mut out = String::from("name,value,lo,hi,resamples,no_crossing\n");
+    let Some(r) = &s.sweep else { return out };
+    let opt = |v: Option<f64>| v.map(value).unwrap_or_default();
+    for (name, c) in [("eps_hys", &r.eps_hys), ("eps_irr", &r.eps_irr)] {
+        let _ = writeln!(
+            out,
+            "{name},{},{},{},{},{}",
+            opt(c.value),
+            opt(c.lo),
+            opt(c.hi),
+            c.resamples,
+            c.no_crossing
+        );
     }
     out
 }

@@ -1,5 +1,6 @@
-//! "Export what you see", for slides: every panel's data as CSV, a PNG of the current view drawn
-//! with plotters, and the screen as plain text and as ANSI colour, in a new numbered folder.
+//! "Export what you see", for slides: every panel's data as CSV (the ε_T sweep's too, once one
+//! ran), a PNG of the current view drawn with plotters, and the screen as plain text and as ANSI
+//! colour, in a new numbered folder.
 //!
 //! The explorer takes a [`Snapshot`] of what it needs (quick: copies of a few vectors) and
 //! writes the files on a helper thread, so the screen does not wait for the PNG encoder.
@@ -19,6 +20,7 @@ use super::heatmap::FieldData;
 use super::theme::Theme;
 use crate::graph::{Preview, What, preview};
 use crate::model::Lattice;
+use crate::report::live::Reading;
 use crate::session::{AvalancheRecord, LoopPoint, Readout};
 
 pub(super) use ansi::ansi_text;
@@ -86,6 +88,8 @@ pub(super) struct Snapshot {
     /// The lattice and cursor cell of a what-if preview the panel had not computed yet: the
     /// export thread computes it ([`Snapshot::complete`]), not the event loop.
     pub what_if_todo: Option<(Lattice, usize)>,
+    /// What the ε_T sweep (`E`) has found, if one ran.
+    pub sweep: Option<Reading>,
     /// The last drawn screen.
     pub screen: Option<Buffer>,
 }
@@ -106,7 +110,11 @@ impl Snapshot {
                 .collect(),
             shown: app.look().field(),
             theme: *app.theme(),
-            view: app.look().view(),
+            // The plot on screen: on a one-plot screen, the one `v` picked.
+            view: match (app.look().one_plot(), app.look().present_view()) {
+                (true, Some(v)) => v,
+                _ => app.look().view(),
+            },
             title: app.title().to_string(),
             sample: super::view::sample_text(app),
             curve: s.curve().to_vec(),
@@ -128,6 +136,7 @@ impl Snapshot {
                 let (x, y) = app.look().cursor();
                 (lat.clone(), y * lat.size() + x)
             }),
+            sweep: app.sweep().reading().cloned(),
             screen: app.last_screen(),
         }
     }
@@ -165,6 +174,10 @@ impl Snapshot {
         put("distances.csv", &csv::distances(self))?;
         put("avalanches.csv", &csv::avalanches(self))?;
         put("what_if.csv", &csv::what_if(self))?;
+        if self.sweep.is_some() {
+            put("sweep.csv", &csv::sweep(self))?;
+            put("sweep_transitions.csv", &csv::sweep_transitions(self))?;
+        }
         if let Some(b) = &self.screen {
             put("screen.txt", &super::run::buffer_text(b))?;
             put("screen.ans", &ansi_text(b))?;

@@ -67,7 +67,8 @@ fn draw_to(s: &Snapshot, path: &Path) -> Result<(), PlotError> {
     match s.view {
         View::Histograms => histograms(s, &bottom)?,
         View::Distances => distances(s, &bottom)?,
-        View::Log | View::Graph | View::Sweep => avalanche_sizes(s, &bottom)?,
+        View::Sweep => sweep(s, &bottom)?,
+        View::Log | View::Graph => avalanche_sizes(s, &bottom)?,
     }
     root.present().map_err(e)?;
     Ok(())
@@ -358,6 +359,46 @@ fn distances(s: &Snapshot, area: &Area) -> Result<(), PlotError> {
     .map_err(PlotError::of)?
     .label("ε_T")
     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(2)));
+    legend(&mut c)
+}
+
+/// The sweep's limit-cycle fractions against ε_T (Fig. 2B), with ε_hys and ε_irr once found.
+fn sweep(s: &Snapshot, area: &Area) -> Result<(), PlotError> {
+    let Some(r) = &s.sweep else {
+        return avalanche_sizes(s, area);
+    };
+    let xs = range(r.amps.iter().copied(), 0.01);
+    let title = format!("limit cycles · {} glasses, 𝒩_T {}", r.glasses, r.cycles);
+    let mut c = chart(area, &title, xs, (0.0, 1.05), ("ε_T", "fraction"))?;
+    let classes: [(&str, &Vec<f64>); 4] = [
+        ("elastic", &r.elastic),
+        ("period 1", &r.period1),
+        ("multiperiodic", &r.multi),
+        ("none", &r.none),
+    ];
+    for (k, (name, v)) in classes.into_iter().enumerate() {
+        let col = series(k);
+        let pts: Vec<(f64, f64)> = r.amps.iter().copied().zip(v.iter().copied()).collect();
+        c.draw_series(LineSeries::new(pts.clone(), col.stroke_width(3)))
+            .map_err(PlotError::of)?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
+        c.draw_series(pts.iter().map(|&p| Circle::new(p, 4, col.filled())))
+            .map_err(PlotError::of)?;
+    }
+    let grey = RGBColor(120, 120, 120);
+    for (name, x) in [("ε_hys", r.eps_hys.value), ("ε_irr", r.eps_irr.value)] {
+        let Some(x) = x else { continue };
+        c.draw_series(DashedLineSeries::new(
+            vec![(x, 0.0), (x, 1.05)],
+            4,
+            4,
+            grey.stroke_width(2),
+        ))
+        .map_err(PlotError::of)?
+        .label(format!("{name} {x:.3}"))
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(2)));
+    }
     legend(&mut c)
 }
 
