@@ -487,7 +487,7 @@ mod tests {
         let cap = KeyEvent::new(KeyCode::Char('A'), KeyModifiers::SHIFT);
         assert_eq!(km.lookup(Context::Main, cap), Some(Action::PromptAmplitude));
         assert_eq!(
-            km.lookup(Context::Main, KeyEvent::from(KeyCode::Char('Z'))),
+            km.lookup(Context::Main, KeyEvent::from(KeyCode::Char('Q'))),
             None
         );
     }

@@ -73,9 +73,21 @@ impl App {
         } else {
             (area.height / 3).clamp(5, 12)
         };
-        let caption_h = caption::caption_height(self, area.width, cap_max, compact);
         // The message wraps over up to three lines rather than being cut.
         let message_h = progress::height(self, area.width, 3);
+        let body = Rect {
+            height: area.height.saturating_sub(3 + message_h),
+            y: area.y + 1,
+            ..area
+        };
+        // On a short screen the caption goes over the plots, beside the map, so the map keeps
+        // the whole height (a 32×32 map at ×1 at 80×24), when it fits there over a plot.
+        let side = self.side_caption(body, compact);
+        let caption_h = if side.is_some() {
+            0
+        } else {
+            caption::caption_height(self, area.width, cap_max, compact)
+        };
         let [head, main, cap, status, message, hints] = Layout::vertical([
             Constraint::Length(1),
             Constraint::Min(10),
@@ -89,11 +101,13 @@ impl App {
         if let Some(gs) = self.glasses() {
             compare::panels(self, &gs, main, buf);
         } else if self.look().present() {
-            self.present_panels(main, buf);
+            self.present_panels(main, side, buf);
         } else {
-            self.panels(main, buf);
+            self.panels(main, side, buf);
         }
-        caption::caption(self, cap, compact, buf);
+        if side.is_none() {
+            caption::caption(self, cap, compact, buf);
+        }
         status::draw(self, status, buf);
         progress::draw(self, message, buf);
         hints::draw(self, hints, buf);
@@ -114,20 +128,58 @@ impl App {
         confirm::draw(self, area, buf);
     }
 
+    /// The map column's layout in `main`: the inspector's height, the zoom and the column's
+    /// width. The inspector shrinks before the map does, and goes below 24 rows (80×24 leaves
+    /// 20); the presentation layout has none.
+    fn map_column(&self, main: Rect) -> (u16, i32, u16) {
+        let (insp_h, share, most) = if self.look().present() {
+            (0, 60, 65)
+        } else {
+            let h = match main.height {
+                h if h >= 30 => 8,
+                h if h >= 24 => 4,
+                _ => 0,
+            };
+            (h, 55, 60)
+        };
+        let max_w = (main.width as usize * share / 100).max(32);
+        let (zoom, map_w) = map::fit(self, max_w, main.height.saturating_sub(insp_h) as usize);
+        let left_w = (map_w as u16).max(32).min(main.width * most / 100);
+        (insp_h, zoom, left_w)
+    }
+
+    /// The caption's height in the right column of `body` on a short screen, if it goes there:
+    /// a tour caption, not large, that leaves a plot of at least eight rows under it.
+    fn side_caption(&self, body: Rect, compact: bool) -> Option<u16> {
+        if !compact
+            || self.look().large_caption()
+            || self.caption().is_none()
+            || self.glasses().is_some()
+        {
+            return None;
+        }
+        let (_, _, left_w) = self.map_column(body);
+        let right_w = body.width.saturating_sub(left_w);
+        let h = caption::caption_height(self, right_w, body.height, true);
+        (h > 0 && h + 8 <= body.height).then_some(h)
+    }
+
+    /// The right column: the caption on top when it goes there (`side`), the rest for the
+    /// plots.
+    fn right_column(&self, right: Rect, side: Option<u16>, buf: &mut Buffer) -> Rect {
+        let Some(h) = side else { return right };
+        let [cap, rest] =
+            Layout::vertical([Constraint::Length(h), Constraint::Min(1)]).areas(right);
+        caption::caption(self, cap, true, buf);
+        rest
+    }
+
     /// The normal layout: map and inspector on the left, the loop and a lower panel on the right.
     /// Short screens give way in this order: the inspector goes first (the cursor cell's value
     /// moves into the map's title), then the two plots become one of at least
     /// [`MIN_PLOT`] rows, the one `v` picks as in the presentation layout.
-    fn panels(&self, main: Rect, buf: &mut Buffer) {
-        // The inspector shrinks before the map does, and goes below 24 rows (80×24 leaves 20).
-        let insp_h = match main.height {
-            h if h >= 30 => 8,
-            h if h >= 24 => 4,
-            _ => 0,
-        };
-        let max_w = (main.width as usize * 55 / 100).max(32);
-        let (zoom, map_w) = map::fit(self, max_w, main.height.saturating_sub(insp_h) as usize);
-        let left_w = (map_w as u16).max(32).min(main.width * 60 / 100);
+    fn panels(&self, main: Rect, side: Option<u16>, buf: &mut Buffer) {
+        let (insp_h, zoom, left_w) = self.map_column(main);
         let [left, right] =
             Layout::horizontal([Constraint::Length(left_w), Constraint::Min(20)]).areas(main);
         let [map_area, insp] =
@@ -136,6 +188,7 @@ impl App {
         if insp_h > 0 {
             inspector::draw(self, insp, buf);
         }
+        let right = self.right_column(right, side, buf);
         let one = right.height < 2 * MIN_PLOT;
         self.look().set_one_plot(one);
         if one {
@@ -158,13 +211,12 @@ impl App {
     }
 
     /// The presentation layout: the map and one plot, nothing else.
-    fn present_panels(&self, main: Rect, buf: &mut Buffer) {
-        let max_w = (main.width as usize * 60 / 100).max(32);
-        let (zoom, map_w) = map::fit(self, max_w, main.height as usize);
-        let left_w = (map_w as u16).max(32).min(main.width * 65 / 100);
+    fn present_panels(&self, main: Rect, side: Option<u16>, buf: &mut Buffer) {
+        let (_, zoom, left_w) = self.map_column(main);
         let [left, right] =
             Layout::horizontal([Constraint::Length(left_w), Constraint::Min(20)]).areas(main);
         map::draw(self, left, zoom, true, buf);
+        let right = self.right_column(right, side, buf);
         self.chosen_plot(right, buf);
     }
 
