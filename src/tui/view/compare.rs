@@ -8,11 +8,10 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::widgets::Widget;
 
 use super::plot::{Axis, Plot, Series, vline};
-use super::{distances, inspector, map, panel};
-use crate::tui::app::{App, Glass, GlassView, View};
+use super::{inspector, map, panel};
+use crate::tui::app::{App, Glass, GlassView, View, readout_tag};
 use crate::tui::data::{decimate, field_data_of};
 use crate::tui::heatmap::{HeatMap, extent};
-use crate::tui::theme::ColorMode;
 
 /// Markers of a glass: (loop and d_st, d_m, now / Preisach).
 fn marks(g: Glass) -> (char, char, char) {
@@ -73,7 +72,6 @@ fn glass_map(app: &App, g: &GlassView, area: Rect, zoom: i32, buf: &mut Buffer) 
     let field = app.look().field();
     let data = field_data_of(app, g.session, g.stress_mark, field);
     let n = data.n;
-    let mono = app.theme().mode == ColorMode::Mono;
     let (l, amp, cyc) = (
         g.glass.label(),
         g.session.protocol().amplitude,
@@ -104,7 +102,7 @@ fn glass_map(app: &App, g: &GlassView, area: Rect, zoom: i32, buf: &mut Buffer) 
         return;
     }
     let [mapr, bar] = Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(inner);
-    let (cw, ch) = extent(n, zoom, mono);
+    let (cw, ch) = extent(n, zoom);
     let cursor = app.look().cursor();
     let cursor = (cursor.0.min(n - 1), cursor.1.min(n - 1));
     // Zoomed in beyond the panel: the cursor's part, on both maps alike.
@@ -113,7 +111,8 @@ fn glass_map(app: &App, g: &GlassView, area: Rect, zoom: i32, buf: &mut Buffer) 
     } else {
         (-zoom) as f64
     };
-    let rows = if mono { 1.0 } else { 2.0 };
+    // Two lattice rows a line, in every colour mode.
+    let rows = 2.0;
     let vis = (
         ((mapr.width as f64) * per_col).floor() as usize,
         ((mapr.height as f64) * per_col * rows).floor() as usize,
@@ -226,7 +225,7 @@ fn distances_both(app: &App, gs: &[GlassView; 2], area: Rect, buf: &mut Buffer) 
         let l = g.glass.label();
         let (ms, mm, _) = marks(g.glass);
         let c = app.theme().series(tint(g.glass));
-        refs.push(format!("{l} #{} {}", s.readouts().len(), distances::tag(r)));
+        refs.push(format!("{l} #{} {}", s.readouts().len(), readout_tag(r)));
         for p in &r.points {
             xmax = xmax.max(p.0);
             ymax = ymax.max(p.1).max(p.2);
