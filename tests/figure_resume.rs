@@ -152,8 +152,15 @@ fn a_killed_run_keeps_its_journal_and_a_corrupt_one_is_refused_with_its_line() {
     let d = tempfile::tempdir().unwrap();
     let mut child = figure(d.path(), &[]).stderr(Stdio::null()).spawn().unwrap();
     let start = Instant::now();
-    while journals(d.path()).is_empty() {
-        assert!(start.elapsed() < Duration::from_secs(60), "no journal");
+    // Wait for the journal's whole header line, not only for the file: killed between the
+    // file's creation and its first write, the run would leave an empty journal.
+    let has_header =
+        |p: &std::path::Path| std::fs::read_to_string(p).is_ok_and(|t| t.contains('\n'));
+    while !journals(d.path()).first().is_some_and(|j| has_header(j)) {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "no journal header"
+        );
         std::thread::sleep(Duration::from_millis(5));
     }
     child.kill().unwrap();
