@@ -155,12 +155,7 @@ fn compare_refuses_what_would_replace_a_glass_and_the_tour_waits() {
     .unwrap();
     a.update(Action::Compare);
     assert!(a.compare().is_open());
-    for act in [
-        Action::TourNext,
-        Action::OpenPicker,
-        Action::PromptSeed,
-        Action::Undo,
-    ] {
+    for act in [Action::TourNext, Action::PromptSeed, Action::Undo] {
         a.update(act);
         assert!(a.status().contains("compar"), "{act:?}: {}", a.status());
         assert!(a.prompt().is_none() && a.picker().is_none(), "{act:?}");
@@ -174,6 +169,71 @@ fn compare_refuses_what_would_replace_a_glass_and_the_tour_waits() {
     a.update(Action::Compare);
     assert!(!a.compare().is_open(), "{}", a.status());
     assert!(a.detoured(), "back from compare: the tour is one n away");
+}
+
+#[test]
+fn a_compare_save_reopens_with_its_glass_b_and_the_picker_puts_a_saved_one_in_bs_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut a = compared(dir.path());
+    let hb = a.glass(Glass::B).state_hash();
+    a.update(Action::Save);
+    let path = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.to_string_lossy().ends_with(".run.ron"))
+        .expect("a save");
+    // Reopened as a tour, C builds the file's glass B beside it, at its last step.
+    let sc = Scenario::load(&path).unwrap();
+    let mut t = App::with_scenario(sc, Keymap::default(), Theme::default())
+        .unwrap()
+        .with_options(common::tui::in_dir(dir.path()));
+    assert!(
+        t.status().contains("saved in compare mode"),
+        "{}",
+        t.status()
+    );
+    t.update(Action::Compare);
+    assert!(t.status().contains("building glass B"), "{}", t.status());
+    t.settle();
+    assert!(t.compare().is_open());
+    assert_eq!(t.glass(Glass::B).state_hash(), hb);
+    assert!(
+        t.status().contains("matches the file's last checkpoint"),
+        "{}",
+        t.status()
+    );
+    assert_eq!(t.session().ticks(), 0, "A is the tour, at its start");
+    // In compare mode O opens the picker, and the chosen scenario becomes glass B.
+    t.update(Action::OpenPicker);
+    assert!(
+        t.picker().is_some() && t.status().contains("glass B"),
+        "{}",
+        t.status()
+    );
+    t.update(Action::Scroll(-10_000));
+    t.update(Action::Confirm);
+    t.settle();
+    assert!(
+        t.status().contains("glass B is \"The first plastic event"),
+        "{}",
+        t.status()
+    );
+    let first =
+        Scenario::load(std::path::Path::new("scenarios/01-first-plastic-event.ron")).unwrap();
+    let rep = replay(&first).unwrap();
+    assert_eq!(
+        format!("{:016x}", t.glass(Glass::B).state_hash()),
+        rep.final_hash
+    );
+    // Esc stops a build half way, and B stays as it was.
+    t.update(Action::OpenPicker);
+    t.update(Action::Confirm);
+    t.update(Action::Cancel);
+    assert!(t.status().contains("stopped building"), "{}", t.status());
+    assert_eq!(
+        format!("{:016x}", t.glass(Glass::B).state_hash()),
+        rep.final_hash
+    );
 }
 
 #[test]

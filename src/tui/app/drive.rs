@@ -4,9 +4,8 @@
 use std::time::{Duration, Instant};
 
 use super::App;
-use super::estimate::{self, ASK_ABOVE, PHYSICAL_AMPLITUDE};
 use super::jobs::{Future, Goal};
-use super::messages::{self, Before, plural};
+use super::messages::{self, Before};
 use super::prompt::InputError;
 use crate::session::{Budget, Rebuild, Session, Step};
 use crate::tui::action::SampleChange;
@@ -37,51 +36,6 @@ impl App {
         }
         if let Err(e) = self.start_own(step) {
             self.status = e.to_string();
-        }
-    }
-
-    /// Why `step` deserves a question before it starts (a run of many minutes or more, an
-    /// amplitude far beyond the physical range), with the estimated time; None if it does not.
-    pub(super) fn absurd(&self, step: Step) -> Option<String> {
-        let s = &self.session;
-        let cells = s.lattice().cells();
-        let per_tick = self.speed.secs_per_tick(cells);
-        let amp = s.protocol().amplitude;
-        let cycle = |eps: f64| estimate::ticks_per_cycle(s, eps) * per_tick;
-        let n = s.lattice().size();
-        match step {
-            Step::Cycles(k) => {
-                let t = k as f64 * cycle(amp);
-                (t > ASK_ABOVE.as_secs_f64()).then(|| {
-                    format!(
-                        "{} at {n}×{n} take about {} (estimated from this session's speed).",
-                        plural(k as u64, "cycle"),
-                        estimate::words(t)
-                    )
-                })
-            }
-            Step::SetMaxCycles(k) => {
-                let t = k as f64 * cycle(amp);
-                (t > ASK_ABOVE.as_secs_f64()).then(|| {
-                    format!(
-                        "A training budget of {} lets t run for up to {} at {n}×{n} when no                          limit cycle comes (estimated).",
-                        plural(k as u64, "cycle"),
-                        estimate::words(t)
-                    )
-                })
-            }
-            // One the engine cannot drive is refused by the session, without a question.
-            Step::SetAmplitude(a)
-                if a > PHYSICAL_AMPLITUDE
-                    && crate::protocol::check_amplitude("ε_T", a, s.lattice().scale()).is_ok() =>
-            {
-                Some(format!(
-                    "ε_T = {a} is far beyond anything physical (the paper trains at ε_T below 0.1;                  above about 0.1 every cell flows). One cycle at it takes about {} at {n}×{n},                  t up to {} (estimated).",
-                    estimate::words(cycle(a)),
-                    estimate::words(cycle(a) * s.protocol().max_cycles as f64)
-                ))
-            }
-            _ => None,
         }
     }
 
@@ -343,6 +297,8 @@ impl App {
                 }
             }
             self.stress_mark = self.session.lattice().stresses();
+        } else if let Some(s) = self.cancel_loading() {
+            self.status = s;
         } else if self.compare.parked_busy() && !self.session.busy() {
             self.play.stop();
             self.status = self.compare.cancel_parked().unwrap_or_default();
@@ -451,6 +407,9 @@ impl App {
             self.work_rebuild(budget);
             return;
         }
+        if let Some(s) = self.work_loading(budget) {
+            self.status = s;
+        }
         // Lockstep: the parked glass works in the same slice (half of it while both run).
         let parked = self.compare.parked_busy();
         let budget = if parked && self.session.busy() {
@@ -544,7 +503,11 @@ impl App {
         {
             return Some(t.saturating_duration_since(now));
         }
-        if self.session.busy() || self.jobs.rebuild.is_some() || self.compare.parked_busy() {
+        if self.session.busy()
+            || self.jobs.rebuild.is_some()
+            || self.compare.parked_busy()
+            || self.compare.loading().is_some()
+        {
             return Some(Duration::ZERO);
         }
         if self.jobs.export.is_some() || self.graph.pending() || self.sweep.running() {
@@ -565,7 +528,10 @@ impl App {
     pub fn settle(&mut self) {
         let mut guard = 0;
         let pace = self.play.set_pace_readouts(false);
-        while (self.session.busy() || self.jobs.rebuild.is_some() || self.compare.parked_busy())
+        while (self.session.busy()
+            || self.jobs.rebuild.is_some()
+            || self.compare.parked_busy()
+            || self.compare.loading().is_some())
             && guard < 1_000_000
         {
             self.tick(Duration::from_secs(3600), Instant::now());

@@ -5,7 +5,9 @@
 
 use std::time::Duration;
 
-use crate::session::Session;
+use super::App;
+use super::messages::plural;
+use crate::session::{Session, Step};
 
 /// Seconds per tick before anything was measured: a fixed cost and a pass over the lattice. On a
 /// 2-core x86-64 guest (quick build, 200 cycles at ε_T = 0.03 and 0.06, 2 at 0.5, seeds 1) a tick
@@ -24,6 +26,53 @@ pub(super) struct Speed {
     ticks: u64,
     secs: f64,
     cells: usize,
+}
+
+impl App {
+    /// Why `step` deserves a question before it starts (a run of many minutes or more, an
+    /// amplitude far beyond the physical range), with the estimated time; None if it does not.
+    pub(super) fn absurd(&self, step: Step) -> Option<String> {
+        let s = &self.session;
+        let cells = s.lattice().cells();
+        let per_tick = self.speed.secs_per_tick(cells);
+        let amp = s.protocol().amplitude;
+        let cycle = |eps: f64| ticks_per_cycle(s, eps) * per_tick;
+        let n = s.lattice().size();
+        match step {
+            Step::Cycles(k) => {
+                let t = k as f64 * cycle(amp);
+                (t > ASK_ABOVE.as_secs_f64()).then(|| {
+                    format!(
+                        "{} at {n}×{n} take about {} (estimated from this session's speed).",
+                        plural(k as u64, "cycle"),
+                        words(t)
+                    )
+                })
+            }
+            Step::SetMaxCycles(k) => {
+                let t = k as f64 * cycle(amp);
+                (t > ASK_ABOVE.as_secs_f64()).then(|| {
+                    format!(
+                        "A training budget of {} lets t run for up to {} at {n}×{n} when no                          limit cycle comes (estimated).",
+                        plural(k as u64, "cycle"),
+                        words(t)
+                    )
+                })
+            }
+            // One the engine cannot drive is refused by the session, without a question.
+            Step::SetAmplitude(a)
+                if a > PHYSICAL_AMPLITUDE
+                    && crate::protocol::check_amplitude("ε_T", a, s.lattice().scale()).is_ok() =>
+            {
+                Some(format!(
+                    "ε_T = {a} is far beyond anything physical (the paper trains at ε_T below 0.1;                  above about 0.1 every cell flows). One cycle at it takes about {} at {n}×{n},                  t up to {} (estimated).",
+                    words(cycle(a)),
+                    words(cycle(a) * s.protocol().max_cycles as f64)
+                ))
+            }
+            _ => None,
+        }
+    }
 }
 
 impl Speed {

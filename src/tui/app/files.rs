@@ -26,6 +26,13 @@ impl App {
             self.keymap.key_of("play"),
             self.keymap.key_of("help")
         );
+        if scenario.compare.is_some() {
+            self.status = format!(
+                "{} · saved in compare mode: {} puts its glass B beside",
+                self.status,
+                self.keymap.key_of("compare")
+            );
+        }
         self.tour = Some(Tour::new(scenario, self.edits));
     }
 
@@ -69,6 +76,11 @@ impl App {
         self.picker = match self.picker {
             Some(_) => None,
             None => Some(Picker::new(&self.opts.out_dir)),
+        };
+        if self.picker.is_some() && self.compare.is_open() {
+            self.status = "choose the scenario for glass B: enter builds it at its last step, \
+                           in place of B"
+                .into();
         }
     }
 
@@ -79,6 +91,13 @@ impl App {
             return;
         };
         match &e.scenario {
+            // In compare mode the chosen scenario becomes glass B, at its last step.
+            Ok(sc) if self.compare.is_open() => {
+                let name = format!("\"{}\"", sc.name);
+                if let Effect::Say(s) = self.load_b(sc.clone(), name) {
+                    self.status = s;
+                }
+            }
             Ok(sc) => self.open_scenario(sc.clone(), e.path.clone()),
             Err(err) => {
                 self.status = format!("cannot open {}: {err}", e.file);

@@ -366,6 +366,7 @@ impl App {
             || self.author.saving()
             || self.sweep.running()
             || self.compare.parked_busy()
+            || self.compare.loading().is_some()
     }
 
     /// Collects what the helper threads computed and starts what the screen needs (the graph

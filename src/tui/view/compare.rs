@@ -11,7 +11,7 @@ use super::plot::{Axis, Plot, Series, vline};
 use super::{inspector, map, panel};
 use crate::tui::app::{App, Glass, GlassView, View, readout_tag};
 use crate::tui::data::{decimate, field_data_of};
-use crate::tui::heatmap::{HeatMap, extent};
+use crate::tui::heatmap::{HeatMap, extent, fit_zoom};
 
 /// Markers of a glass: (loop and d_st, d_m, now / Preisach).
 fn marks(g: Glass) -> (char, char, char) {
@@ -34,16 +34,26 @@ fn tint(g: Glass) -> usize {
 pub(super) fn panels(app: &App, gs: &[GlassView; 2], main: Rect, buf: &mut Buffer) {
     let insp_h = if main.height >= 30 { 8 } else { 0 };
     let half = (main.width as usize * 31 / 100).max(20);
-    let (zoom, map_w) = map::fit(app, half, main.height.saturating_sub(insp_h) as usize);
-    let left_w = (2 * map_w as u16).max(40).min(main.width * 62 / 100);
+    let h = main.height.saturating_sub(insp_h) as usize;
+    // Each glass at the zoom that fits it (a saved B may have another size).
+    let zoom_of = |g: &GlassView| {
+        let n = g.session.lattice().size();
+        let z = match app.look().zoom() {
+            0 => fit_zoom(n, half.saturating_sub(2), h.saturating_sub(3)),
+            z => z,
+        };
+        (z, (extent(n, z).0 + 2).min(half))
+    };
+    let ((za, wa), (zb, wb)) = (zoom_of(&gs[0]), zoom_of(&gs[1]));
+    let left_w = (2 * wa.max(wb) as u16).max(40).min(main.width * 62 / 100);
     let [left, right] =
         Layout::horizontal([Constraint::Length(left_w), Constraint::Min(20)]).areas(main);
     let [maps, insp] =
         Layout::vertical([Constraint::Min(5), Constraint::Length(insp_h)]).areas(left);
     let [ma, mb] =
         Layout::horizontal([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(maps);
-    glass_map(app, &gs[0], ma, zoom, buf);
-    glass_map(app, &gs[1], mb, zoom, buf);
+    glass_map(app, &gs[0], ma, za, buf);
+    glass_map(app, &gs[1], mb, zb, buf);
     if insp_h > 0 {
         inspector::draw(app, insp, buf);
     }

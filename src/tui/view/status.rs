@@ -26,6 +26,8 @@ pub fn fields(app: &App) -> Vec<(u8, String)> {
             "RUNNING {}",
             s.current().map(|c| c.label()).unwrap_or_default()
         )
+    } else if let Some((_, (done, all))) = app.compare().loading() {
+        format!("BUILDING B {done}/{all}")
     } else if let Some(o) = app.compare().parked().filter(|o| o.busy()) {
         let g = app.compare().focus().map_or("", |g| g.other().label());
         format!(

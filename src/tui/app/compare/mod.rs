@@ -12,6 +12,8 @@
 
 use std::time::Duration;
 
+mod load;
+
 use super::jobs::Future;
 use super::messages::{self, Before, plural};
 use super::{App, Effect, View};
@@ -88,6 +90,8 @@ pub struct Compare {
     pub(super) note: Option<String>,
     /// The cycle a forward jump (`g`) goes to: in lockstep each glass goes there.
     pub(super) jump: Option<u64>,
+    /// Glass B being built from a saved scenario.
+    loading: Option<load::Loading>,
 }
 
 impl Compare {
@@ -260,7 +264,14 @@ impl App {
                     self.keymap.key_of("tour-next")
                 )));
             }
-            Action::OpenPicker => "opening a scenario",
+            Action::OpenPicker if self.b_unsaved() => {
+                return Some(Effect::Say(format!(
+                    "glass B has steps no save recorded: {} saves both, then {} puts a saved \
+                     scenario in its place",
+                    self.keymap.key_of("save"),
+                    self.keymap.key_of("open")
+                )));
+            }
             Action::NewSample(_)
             | Action::PromptSeed
             | Action::PromptSize
@@ -284,7 +295,11 @@ impl App {
 
     /// Why nothing that swaps or drops a glass can happen now, if something runs.
     fn compare_busy(&self) -> Option<Effect> {
-        (self.session.busy() || self.compare.parked_busy() || self.jobs.going_back()).then(|| {
+        let busy = self.session.busy()
+            || self.compare.parked_busy()
+            || self.compare.loading.is_some()
+            || self.jobs.going_back();
+        busy.then(|| {
             Effect::Say(format!(
                 "a step is running: {} stops it first",
                 self.keymap.key_of("cancel")
@@ -295,6 +310,13 @@ impl App {
     fn open_compare(&mut self) -> Option<Effect> {
         if let Some(e) = self.compare_busy() {
             return Some(e);
+        }
+        // On a tour saved in compare mode, B is the file's glass B.
+        if let Some(t) = self.tour.as_ref().filter(|_| self.on_tour())
+            && let Some(b) = t.scenario.compare.clone()
+        {
+            let name = format!("glass B of \"{}\"", t.scenario.name);
+            return Some(self.load_b(*b, name));
         }
         self.play.stop();
         let b = self.session.clone();
@@ -447,7 +469,7 @@ mod tests {
     use crate::tui::keymap::Keymap;
     use crate::tui::theme::Theme;
 
-    fn app() -> App {
+    pub(super) fn app() -> App {
         let setup = Setup {
             params: ModelParams::with_size(8),
             seed: 3,
