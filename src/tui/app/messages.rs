@@ -171,20 +171,16 @@ pub(super) fn finished(b: &Before, s: &Session, event: Option<Event>) -> String 
             plural(s.cycle() - b.cycle, "cycle"),
             plural(slips, "slip")
         ),
+        // The smallest d_st past the first point, as `qmep replay` says it: at the smallest ε_R
+        // every state comes back nearly, memory or not.
         Step::Readout => match s.readouts().last() {
-            Some(r) => {
-                let best = r.points.iter().fold(None::<(f64, f64)>, |m, p| match m {
-                    Some(bb) if bb.1 <= p.1 => Some(bb),
-                    _ => Some((p.0, p.1)),
-                });
-                match best {
-                    Some((e, d)) => format!(
-                        "read-out done, {}: smallest d_st = {d:.4} at ε_R = {e:.4}",
-                        plural(r.points.len() as u64, "point")
-                    ),
-                    None => "read-out done".into(),
-                }
-            }
+            Some(r) => match r.best() {
+                Some((e, d)) => format!(
+                    "read-out done, {}: smallest d_st = {d:.4} at ε_R = {e:.4}",
+                    plural(r.points.len() as u64, "point")
+                ),
+                None => "read-out done".into(),
+            },
             None => "read-out done".into(),
         },
         Step::PinReference => "pinned this state as the reference of the Δℓ map".into(),
