@@ -3,7 +3,8 @@
 //! owns the question and, while it is open, the keys (the keymap's confirm context: y or Enter
 //! says yes, n or Esc says no).
 
-use super::Effect;
+use super::messages::plural;
+use super::{App, Effect, Glass};
 use crate::tui::action::Action;
 
 /// An open question and what a yes does.
@@ -54,6 +55,56 @@ impl Confirm {
     /// Whether the request being checked was confirmed (once: the grant is used up).
     pub(super) fn take_grant(&mut self) -> bool {
         std::mem::replace(&mut self.granted, false)
+    }
+}
+
+impl App {
+    /// `q`: asks first, saying what would be lost; `q` again (or y) quits.
+    pub(super) fn ask_quit(&mut self) -> Option<Effect> {
+        if self
+            .confirm
+            .question()
+            .is_some_and(|q| q.then == Action::QuitNow)
+        {
+            return self.confirm.yes();
+        }
+        let draft = if self.author.unsaved() {
+            format!(
+                " The tour being written is not saved ({}, then s saves it).",
+                self.keymap.key_of("write-tour")
+            )
+        } else {
+            String::new()
+        };
+        let lost = if self.unsaved() {
+            let n = self.glass(Glass::A).log().len() as u64;
+            format!(
+                "{} of this session {} not saved (n, then {} saves).",
+                plural(n, "step"),
+                if n == 1 { "is" } else { "are" },
+                self.keymap.key_of("save")
+            )
+        } else {
+            "Nothing is lost: the session has no unsaved steps.".into()
+        };
+        let sweep = if self.sweep.running() {
+            " The sweep running stops (its points are not kept)."
+        } else {
+            ""
+        };
+        let b = if self.b_unsaved() {
+            format!(
+                " Glass B of compare mode has {} no save recorded.",
+                plural(self.glass(Glass::B).log().len() as u64, "step")
+            )
+        } else {
+            String::new()
+        };
+        self.confirm.ask(
+            format!("Quit qmep? {lost}{b}{draft}{sweep}"),
+            Action::QuitNow,
+        );
+        None
     }
 }
 

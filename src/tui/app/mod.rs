@@ -327,9 +327,14 @@ impl App {
         *self.last_screen.borrow_mut() = Some(b.clone());
     }
 
-    /// The caption to show, if any.
+    /// The caption to show, if any (none while comparing: the tour waits, and the plots need
+    /// the room).
     pub fn caption(&self) -> Option<&Caption> {
-        self.tour.as_ref().and_then(|t| t.caption())
+        let comparing = self.compare.is_open();
+        self.tour
+            .as_ref()
+            .filter(|_| !comparing)
+            .and_then(|t| t.caption())
     }
 
     /// The play speed as text.
@@ -484,54 +489,6 @@ impl App {
         } else {
             say("the read-out range cannot go below one step".into())
         })
-    }
-
-    /// `q`: asks first, saying what would be lost; `q` again (or y) quits.
-    fn ask_quit(&mut self) -> Option<Effect> {
-        if self
-            .confirm
-            .question()
-            .is_some_and(|q| q.then == Action::QuitNow)
-        {
-            return self.confirm.yes();
-        }
-        let draft = if self.author.unsaved() {
-            format!(
-                " The tour being written is not saved ({}, then s saves it).",
-                self.keymap.key_of("write-tour")
-            )
-        } else {
-            String::new()
-        };
-        let lost = if self.unsaved() {
-            let n = self.glass(Glass::A).log().len() as u64;
-            format!(
-                "{} of this session {} not saved (n, then {} saves).",
-                plural(n, "step"),
-                if n == 1 { "is" } else { "are" },
-                self.keymap.key_of("save")
-            )
-        } else {
-            "Nothing is lost: the session has no unsaved steps.".into()
-        };
-        let sweep = if self.sweep.running() {
-            " The sweep running stops (its points are not kept)."
-        } else {
-            ""
-        };
-        let b = if self.b_unsaved() {
-            format!(
-                " Glass B of compare mode has {} no save recorded.",
-                plural(self.glass(Glass::B).log().len() as u64, "step")
-            )
-        } else {
-            String::new()
-        };
-        self.confirm.ask(
-            format!("Quit qmep? {lost}{b}{draft}{sweep}"),
-            Action::QuitNow,
-        );
-        None
     }
 
     /// `E`: the sweep of the session's model and preparation, on its panel.
