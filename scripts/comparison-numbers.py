@@ -85,12 +85,6 @@ def depth(curve, x, w=0.005):
     return None if None in (a, b, c) else (a + b) / 2 - c
 
 
-def near(curve, x, w):
-    """Mean y over the points of curve within w of x, x itself excluded."""
-    ys = [cy for cx, cy, _ in curve if 1e-9 < abs(cx - x) <= w + 1e-9]
-    return sum(ys) / len(ys) if ys else None
-
-
 def argmin(curve):
     return min(curve, key=lambda p: p[1])
 
@@ -156,11 +150,12 @@ def main(root):
     )
     rpm = curves(root / "fig5/fig5D_rpm.csv")
     mp = fr["max_period"]
+    d_tt = rpm["d(T,T')"]
     print(
         "row 5a max period: "
         + ", ".join(f"{e} {mp[ix[e]]}" for e in [0.0275, 0.04, 0.05, 0.055, 0.06])
         + "; d(T,T'): "
-        + ", ".join(f"{e} {f(at(rpm[chr(100) + '(T,T' + chr(39) + ')'], e), 3)}" for e in [0.025, 0.03, 0.05, 0.06])
+        + ", ".join(f"{e} {f(at(d_tt, e), 3)}" for e in [0.025, 0.03, 0.05, 0.06])
     )
 
     seq = curves(root / "fig2/fig2A_sequential.csv")

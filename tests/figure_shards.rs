@@ -18,6 +18,16 @@ const SMALL: [&str; 10] = [
     "0.01,0.02,0.04",
 ];
 
+/// Every CSV panel of fig2.
+const FIG2_CSV: [&str; 6] = [
+    "fig2_regimes.csv",
+    "fig2A_sequential.csv",
+    "fig2B_parallel.csv",
+    "fig2C_dmin.csv",
+    "fig2D_eps_min.csv",
+    "fig2_transient.csv",
+];
+
 fn run_ok(args: &[&str]) {
     let out = command().args(args).arg("--no-progress").output().unwrap();
     assert!(
@@ -74,13 +84,7 @@ fn sharded_figure_equals_unsharded() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    for f in [
-        "fig2_regimes.csv",
-        "fig2A_sequential.csv",
-        "fig2B_parallel.csv",
-        "fig2C_dmin.csv",
-        "fig2D_eps_min.csv",
-    ] {
+    for f in FIG2_CSV {
         assert_eq!(read(&whole.join(f)), read(&merged.join(f)), "{f}");
     }
     let strip = |p: &Path| -> serde_json::Value {
@@ -360,38 +364,11 @@ fn shards_of_figure_all_count_toward_a_larger_run_of_one_figure() {
         "{err}"
     );
     let (whole, merged) = (d.path().join("whole"), d.path().join("merged"));
-    for f in [
-        "fig2_regimes.csv",
-        "fig2A_sequential.csv",
-        "fig2B_parallel.csv",
-        "fig2C_dmin.csv",
-        "fig2D_eps_min.csv",
-        "fig2_transient.csv",
-    ] {
+    for f in FIG2_CSV {
         assert_eq!(read(&whole.join(f)), read(&merged.join(f)), "{f}");
     }
     // Without a fig2 shard there is no fig2 run to count toward; without --figure the two
-    // figures do not mix.
-    for (args, needle) in [
-        (
-            vec!["merge", "--figure", "fig2", &all_shard],
-            "none of the files",
-        ),
-        (
-            vec!["merge", &all_shard, &fig2_shard],
-            "is a shard of figure",
-        ),
-    ] {
-        let out = command()
-            .args(&args)
-            .args(["--out", &p("refused")])
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: {err}");
-    }
-    // A run of another model does not count.
+    // figures do not mix; a run of another model does not count.
     go(&[
         "figure",
         "all",
@@ -404,19 +381,28 @@ fn shards_of_figure_all_count_toward_a_larger_run_of_one_figure() {
         "--out",
         &p("other"),
     ]);
-    let out = command()
-        .args([
-            "merge",
-            "--figure",
-            "fig2",
-            &p("other/shard-1-of-1.json"),
-            &fig2_shard,
-            "--out",
-            &p("refused"),
-        ])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("master seed"), "{err}");
+    let other_shard = p("other/shard-1-of-1.json");
+    for (args, needle) in [
+        (
+            vec!["merge", "--figure", "fig2", &all_shard],
+            "none of the files",
+        ),
+        (
+            vec!["merge", &all_shard, &fig2_shard],
+            "is a shard of figure",
+        ),
+        (
+            vec!["merge", "--figure", "fig2", &other_shard, &fig2_shard],
+            "master seed",
+        ),
+    ] {
+        let out = command()
+            .args(&args)
+            .args(["--out", &p("refused")])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
 }
