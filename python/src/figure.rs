@@ -179,6 +179,10 @@ pub fn figure<'py>(
                     std::thread::sleep(Duration::from_millis(4));
                 }
             });
+            // Whether the run had ended, read before the counts: when it had, these counts are
+            // its last, and the report below is the final one (read after, a run that ended
+            // between the two reads would leave its last realizations unreported).
+            let ended = finished.load(Ordering::Acquire);
             let now = (
                 counts.done.load(Ordering::Relaxed),
                 counts.total.load(Ordering::Relaxed),
@@ -199,7 +203,7 @@ pub fn figure<'py>(
                 raised = Some(e);
                 stop.trigger();
             }
-            if finished.load(Ordering::Acquire) {
+            if ended {
                 break;
             }
         }

@@ -80,14 +80,22 @@ def test_the_gil_is_released(run):
 
 
 def test_keyboard_interrupt_keeps_the_journal_and_the_next_call_resumes(run, tmp_path):
+    calls = []
+
     def interrupt_after_two(done, total):
+        calls.append(done)
         if done >= 2:
             _thread.interrupt_main()
 
-    with pytest.raises(KeyboardInterrupt) as e:
+    try:
         qmep.figure("fig2", realizations=N, out=tmp_path, progress=interrupt_after_two, **SMALL)
-    assert "realizations are saved in" in str(e.value)
-    assert "call figure() again with the same arguments to resume" in str(e.value)
+    except KeyboardInterrupt as e:
+        message = str(e)
+    else:
+        # Said with the reports seen, so that a failure tells which side lost the interrupt.
+        pytest.fail(f"no KeyboardInterrupt; the progress callback saw done = {calls}")
+    assert "realizations are saved in" in message, (message, calls)
+    assert "call figure() again with the same arguments to resume" in message
     journals = list(tmp_path.glob("partial-fig2-*.jsonl"))
     assert len(journals) == 1
     kept = len(journals[0].read_text().splitlines()) - 1  # less the header
