@@ -7,11 +7,10 @@ use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::widgets::Widget;
 
-use super::plot::{Axis, Plot, Series, vline};
-use super::{inspector, map, panel};
+use super::plot::{Series, vline};
+use super::{distances, inspector, loop_plot, map, panel};
 use crate::tui::app::{App, Glass, GlassView, View, readout_tag};
 use crate::tui::data::{decimate, field_data_of};
-use crate::tui::heatmap::{HeatMap, extent, fit_zoom};
 
 /// Markers of a glass: (loop and d_st, d_m, now / Preisach).
 fn marks(g: Glass) -> (char, char, char) {
@@ -36,14 +35,7 @@ pub(super) fn panels(app: &App, gs: &[GlassView; 2], main: Rect, buf: &mut Buffe
     let half = (main.width as usize * 31 / 100).max(20);
     let h = main.height.saturating_sub(insp_h) as usize;
     // Each glass at the zoom that fits it (a saved B may have another size).
-    let zoom_of = |g: &GlassView| {
-        let n = g.session.lattice().size();
-        let z = match app.look().zoom() {
-            0 => fit_zoom(n, half.saturating_sub(2), h.saturating_sub(3)),
-            z => z,
-        };
-        (z, (extent(n, z).0 + 2).min(half))
-    };
+    let zoom_of = |g: &GlassView| map::fit_n(app, g.session.lattice().size(), half, h);
     let ((za, wa), (zb, wb)) = (zoom_of(&gs[0]), zoom_of(&gs[1]));
     let left_w = (2 * wa.max(wb) as u16).max(40).min(main.width * 62 / 100);
     let [left, right] =
@@ -108,63 +100,15 @@ fn glass_map(app: &App, g: &GlassView, area: Rect, zoom: i32, buf: &mut Buffer) 
     let block = panel(app, title, g.focused).title_bottom(bottom);
     let inner = block.inner(area);
     block.render(area, buf);
-    if inner.height < 2 {
-        return;
-    }
-    let [mapr, bar] = Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(inner);
-    let (cw, ch) = extent(n, zoom);
     let cursor = app.look().cursor();
-    let cursor = (cursor.0.min(n - 1), cursor.1.min(n - 1));
-    // Zoomed in beyond the panel: the cursor's part, on both maps alike.
-    let per_col = if zoom >= 1 {
-        1.0 / zoom as f64
-    } else {
-        (-zoom) as f64
-    };
-    // Two lattice rows a line, in every colour mode.
-    let rows = 2.0;
-    let vis = (
-        ((mapr.width as f64) * per_col).floor() as usize,
-        ((mapr.height as f64) * per_col * rows).floor() as usize,
-    );
-    let pan = |c: usize, v: usize| {
-        if v >= n || v == 0 {
-            0
-        } else {
-            c.saturating_sub(v / 2).min(n - v)
-        }
-    };
-    let mut origin = if cw as u16 > mapr.width || ch as u16 > mapr.height {
-        (pan(cursor.0, vis.0), pan(cursor.1, vis.1))
-    } else {
-        (0, 0)
-    };
-    if zoom <= -2 {
-        let f = (-zoom) as usize;
-        origin = (origin.0 / f * f, origin.1 / f * f);
-    }
-    let mr = Rect::new(
-        mapr.x,
-        mapr.y,
-        (cw as u16).min(mapr.width),
-        (ch as u16).min(mapr.height),
-    );
-    let marks: Option<Vec<bool>> = field
-        .marks_avalanche()
-        .then(|| g.session.footprint().iter().map(|&c| c > 0).collect());
-    if g.focused {
-        app.look().set_map_area((mr, zoom, origin.0, origin.1));
-    }
-    HeatMap {
+    map::MapView {
+        session: g.session,
         data: &data,
-        theme: app.theme(),
         zoom,
-        origin,
-        cursor: Some(cursor),
-        marks: marks.as_deref(),
+        cursor: (cursor.0.min(n - 1), cursor.1.min(n - 1)),
+        drives: g.focused,
     }
-    .render(mr, buf);
-    map::colorbar(app, &data, zoom, bar, buf);
+    .draw(app, inner, buf);
 }
 
 /// The stress–strain loops of both glasses: each one's current and previous cycle, and where
@@ -203,17 +147,14 @@ fn loops(app: &App, gs: &[GlassView; 2], area: Rect, buf: &mut Buffer) {
         nows.push(Series::points(format!("{l} now"), vec![here], c, now));
     }
     series.extend(nows);
-    let pad = |a: f64, b: f64| ((b - a) * 0.05).max(1e-4);
-    let (px, py) = (pad(x0, x1), pad(y0, y1));
-    let lbl = |v: f64| format!("{v:+.3}");
-    Plot {
-        block: panel(app, " stress–strain loops of A and B ".into(), false),
-        x: Axis::new("ε (strain)", (x0 - px, x1 + px), 3, lbl),
-        y: Axis::new("Σ", (y0 - py, y1 + py), 3, lbl),
+    loop_plot::plot(
+        app,
+        " stress–strain loops of A and B ",
+        (x0, x1, y0, y1),
         series,
-        note: None,
-    }
-    .render(area, buf);
+        area,
+        buf,
+    );
 }
 
 /// The last read-out of each glass: d_st and d_m against ε_R (and the Preisach prediction when
@@ -223,12 +164,11 @@ fn distances_both(app: &App, gs: &[GlassView; 2], area: Rect, buf: &mut Buffer) 
     // marks are in the maps' titles; the Preisach prediction needs the room).
     let wide = area.width >= 90;
     let mut series = Vec::new();
-    let mut xmax = 0.0f64;
-    let mut ymax = 0.05f64;
+    let mut bounds = (0.0f64, 0.05f64);
     let mut refs = Vec::new();
     for g in gs {
         let s = g.session;
-        xmax = xmax.max(s.protocol().readout_max);
+        bounds.0 = bounds.0.max(s.protocol().readout_max);
         let Some(r) = s.readouts().last() else {
             continue;
         };
@@ -236,19 +176,11 @@ fn distances_both(app: &App, gs: &[GlassView; 2], area: Rect, buf: &mut Buffer) 
         let (ms, mm, _) = marks(g.glass);
         let c = app.theme().series(tint(g.glass));
         refs.push(format!("{l} #{} {}", s.readouts().len(), readout_tag(r)));
-        for p in &r.points {
-            xmax = xmax.max(p.0);
-            ymax = ymax.max(p.1).max(p.2);
-        }
-        let dst = r.points.iter().map(|p| (p.0, p.1)).collect();
-        let dm = r.points.iter().map(|p| (p.0, p.2)).collect();
+        let (dst, dm) = distances::curves(r, &mut bounds);
         series.push(Series::line(format!("{l} d_st"), dst, c).marked(ms, 1));
         series.push(Series::line(format!("{l} d_m"), dm, c).marked(mm, 1));
         if app.look().preisach() && wide {
-            for p in &r.preisach {
-                xmax = xmax.max(p.0);
-                ymax = ymax.max(p.1);
-            }
+            distances::preisach_bounds(r, &mut bounds);
             series.push(Series::points(
                 format!("{l} Preisach"),
                 r.preisach.clone(),
@@ -263,10 +195,10 @@ fn distances_both(app: &App, gs: &[GlassView; 2], area: Rect, buf: &mut Buffer) 
     );
     let name = |s: &str| if wide { s.to_string() } else { String::new() };
     if a == b {
-        series.push(vline(name("ε_T"), a, 0.0, ymax, app.theme().faded()));
+        series.push(vline(name("ε_T"), a, 0.0, bounds.1, app.theme().faded()));
     } else {
-        series.push(vline(name("ε_T A"), a, 0.0, ymax, app.theme().faded()));
-        series.push(vline(name("ε_T B"), b, 0.0, ymax, app.theme().faded()));
+        series.push(vline(name("ε_T A"), a, 0.0, bounds.1, app.theme().faded()));
+        series.push(vline(name("ε_T B"), b, 0.0, bounds.1, app.theme().faded()));
     }
     let title = if refs.is_empty() {
         " distances d_st, d_m vs ε_R of A and B ".to_string()
@@ -280,13 +212,5 @@ fn distances_both(app: &App, gs: &[GlassView; 2], area: Rect, buf: &mut Buffer) 
             app.keymap().key_of("lockstep")
         )
     });
-    let lbl = |v: f64| format!("{v:.3}");
-    Plot {
-        block: panel(app, title, false),
-        x: Axis::new("ε_R", (0.0, xmax), 3, lbl),
-        y: Axis::new("d", (0.0, ymax * 1.05), 2, lbl),
-        series,
-        note,
-    }
-    .render(area, buf);
+    distances::plot(app, title, series, bounds, note, area, buf);
 }

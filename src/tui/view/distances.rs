@@ -11,6 +11,7 @@ use ratatui::widgets::Widget;
 
 use super::panel;
 use super::plot::{Axis, Plot, Series, vline};
+use crate::session::Readout;
 use crate::tui::app::{App, READOUTS_SHOWN, readout_tag};
 use crate::tui::theme::ColorMode;
 
@@ -41,8 +42,7 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     let solo = app.look().solo();
     let mono = app.theme().mode == ColorMode::Mono;
     let mut series = Vec::new();
-    let mut xmax = app.session().protocol().readout_max;
-    let mut ymax = 0.05f64;
+    let mut bounds = (app.session().protocol().readout_max, 0.05f64);
     let mut refs = Vec::new();
     // The highlighted read-out first: its markers are drawn on top and it leads the legend.
     let mut order: Vec<usize> = (first..ros.len()).filter(|&k| Some(k) != hi).collect();
@@ -71,10 +71,7 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
             (app.theme().series(k - first), Modifier::empty())
         };
         let tag = format!("#{} {}", k + 1, readout_tag(r));
-        for p in &r.points {
-            xmax = xmax.max(p.0);
-            ymax = ymax.max(p.1).max(p.2);
-        }
+        let (dst, dm) = curves(r, &mut bounds);
         // A dimmed read-out has one legend entry (both markers and its name); in mono it
         // drops its lines, so the highlighted one is the only line drawn.
         let (n_st, n_m, n_p) = if dim {
@@ -86,8 +83,6 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
                 format!("Preisach {tag}"),
             )
         };
-        let dst: Vec<(f64, f64)> = r.points.iter().map(|p| (p.0, p.1)).collect();
-        let dm: Vec<(f64, f64)> = r.points.iter().map(|p| (p.0, p.2)).collect();
         let line = |name: String, pts, m| {
             let mut s = Series::line(name, pts, c).marked(m, 1).styled(modifier);
             s.line = !(dim && mono);
@@ -96,10 +91,7 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         series.push(line(n_st, dst, ms));
         series.push(line(n_m, dm, mm));
         if app.look().preisach() {
-            for p in &r.preisach {
-                xmax = xmax.max(p.0);
-                ymax = ymax.max(p.1);
-            }
+            preisach_bounds(r, &mut bounds);
             let rms = if dim {
                 String::new()
             } else {
@@ -112,7 +104,7 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         }
     }
     let a = app.session().protocol().amplitude;
-    series.push(vline("ε_T", a, 0.0, ymax, app.theme().faded()));
+    series.push(vline("ε_T", a, 0.0, bounds.1, app.theme().faded()));
     let title = if ros.is_empty() {
         " read-out distances d_st, d_m vs ε_R ".to_string()
     } else {
@@ -144,11 +136,47 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
             app.keymap().key_of("readout")
         )
     });
+    plot(app, title, series, bounds, note, area, buf);
+}
+
+/// Points of a curve, (x, y).
+pub(super) type Curve = Vec<(f64, f64)>;
+
+/// A read-out's d_st and d_m curves against ε_R, widening `bounds` (ε_R, d) to hold them.
+pub(super) fn curves(r: &Readout, bounds: &mut (f64, f64)) -> (Curve, Curve) {
+    for p in &r.points {
+        bounds.0 = bounds.0.max(p.0);
+        bounds.1 = bounds.1.max(p.1).max(p.2);
+    }
+    let dst = r.points.iter().map(|p| (p.0, p.1)).collect();
+    let dm = r.points.iter().map(|p| (p.0, p.2)).collect();
+    (dst, dm)
+}
+
+/// Widens `bounds` (ε_R, d) to hold a read-out's Preisach prediction.
+pub(super) fn preisach_bounds(r: &Readout, bounds: &mut (f64, f64)) {
+    for p in &r.preisach {
+        bounds.0 = bounds.0.max(p.0);
+        bounds.1 = bounds.1.max(p.1);
+    }
+}
+
+/// The distances plot: `series` against ε_R from 0 to `bounds.0`, d from 0 to a little above
+/// `bounds.1`, with `note` under the legend.
+pub(super) fn plot(
+    app: &App,
+    title: String,
+    series: Vec<Series>,
+    bounds: (f64, f64),
+    note: Option<String>,
+    area: Rect,
+    buf: &mut Buffer,
+) {
     let lbl = |v: f64| format!("{v:.3}");
     Plot {
         block: panel(app, title, false),
-        x: Axis::new("ε_R", (0.0, xmax), 3, lbl),
-        y: Axis::new("d", (0.0, ymax * 1.05), 2, lbl),
+        x: Axis::new("ε_R", (0.0, bounds.0), 3, lbl),
+        y: Axis::new("d", (0.0, bounds.1 * 1.05), 2, lbl),
         series,
         note,
     }

@@ -49,8 +49,6 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     x1 = x1.max(a).max(here.0);
     y0 = y0.min(here.1).min(-0.01);
     y1 = y1.max(here.1).max(0.01);
-    let pad = |a: f64, b: f64| ((b - a) * 0.05).max(1e-4);
-    let (px, py) = (pad(x0, x1), pad(y0, y1));
     let mut series = Vec::new();
     if !old.is_empty() {
         let every = (old.len() / 60).max(1);
@@ -71,9 +69,30 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         app.theme().series(1),
         '◆',
     ));
+    plot(
+        app,
+        " stress–strain loop ",
+        (x0, x1, y0, y1),
+        series,
+        area,
+        buf,
+    );
+}
+
+/// The loop plot: `series` in Σ against ε over `(x0, x1, y0, y1)`, padded by a twentieth.
+pub(super) fn plot(
+    app: &App,
+    title: &str,
+    (x0, x1, y0, y1): (f64, f64, f64, f64),
+    series: Vec<Series>,
+    area: Rect,
+    buf: &mut Buffer,
+) {
+    let pad = |a: f64, b: f64| ((b - a) * 0.05).max(1e-4);
+    let (px, py) = (pad(x0, x1), pad(y0, y1));
     let lbl = |v: f64| format!("{v:+.3}");
     Plot {
-        block: panel(app, " stress–strain loop ".into(), false),
+        block: panel(app, title.into(), false),
         x: Axis::new("ε (strain)", (x0 - px, x1 + px), 3, lbl),
         y: Axis::new("Σ", (y0 - py, y1 + py), 3, lbl),
         series,

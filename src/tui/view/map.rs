@@ -7,6 +7,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
 use super::panel;
+use crate::session::Session;
 use crate::tui::app::App;
 use crate::tui::data::field_data;
 use crate::tui::heatmap::{FieldData, HeatMap, extent, fit_zoom};
@@ -15,7 +16,11 @@ use crate::tui::theme::{ColorMode, SHADES};
 /// The zoom the map takes in a panel of at most `max_w × max_h` (borders and colour bar
 /// included), and the panel width it needs there.
 pub(super) fn fit(app: &App, max_w: usize, max_h: usize) -> (i32, usize) {
-    let n = app.session().lattice().size();
+    fit_n(app, app.session().lattice().size(), max_w, max_h)
+}
+
+/// [`fit`] for an `n × n` lattice (compare mode's glasses may differ in size).
+pub(super) fn fit_n(app: &App, n: usize, max_w: usize, max_h: usize) -> (i32, usize) {
     let (w, h) = (max_w.saturating_sub(2), max_h.saturating_sub(3));
     let zoom = if app.look().zoom() == 0 {
         fit_zoom(n, w, h)
@@ -39,61 +44,92 @@ pub(super) fn draw(app: &App, area: Rect, zoom: i32, cell_in_title: bool, buf: &
     }
     let inner = block.inner(area);
     block.render(area, buf);
-    if inner.height < 2 {
-        return;
-    }
-    let [mapr, bar] = Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(inner);
-    // Pan so the cursor stays visible.
-    let (cw, ch) = extent(n, zoom);
-    let per_col = if zoom >= 1 {
-        1.0 / zoom as f64
-    } else {
-        (-zoom) as f64
-    };
-    // Two lattice rows a line, in every colour mode.
-    let vis_x = ((mapr.width as f64) * per_col).floor() as usize;
-    let vis_y = ((mapr.height as f64) * per_col * 2.0).floor() as usize;
-    let pan = |c: usize, vis: usize| {
-        if vis >= n || vis == 0 {
-            0
-        } else {
-            c.saturating_sub(vis / 2).min(n - vis)
-        }
-    };
-    let origin = if cw as u16 > mapr.width || ch as u16 > mapr.height {
-        (
-            pan(app.look().cursor().0, vis_x),
-            pan(app.look().cursor().1, vis_y),
-        )
-    } else {
-        (0, 0)
-    };
-    let origin = if zoom <= -2 {
-        let f = (-zoom) as usize;
-        (origin.0 / f * f, origin.1 / f * f)
-    } else {
-        origin
-    };
-    let w = (cw as u16).min(mapr.width);
-    let h = (ch as u16).min(mapr.height);
-    let mr = Rect::new(mapr.x, mapr.y, w, h);
-    // The last avalanche's cells, marked on the stress maps: the slips behind the redistribution.
-    let marks: Option<Vec<bool>> = app
-        .look()
-        .field()
-        .marks_avalanche()
-        .then(|| app.session().footprint().iter().map(|&c| c > 0).collect());
-    app.look().set_map_area((mr, zoom, origin.0, origin.1));
-    HeatMap {
+    let view = MapView {
+        session: app.session(),
         data: &data,
-        theme: app.theme(),
         zoom,
-        origin,
-        cursor: Some(app.look().cursor()),
-        marks: marks.as_deref(),
+        cursor: app.look().cursor(),
+        drives: true,
+    };
+    view.draw(app, inner, buf);
+}
+
+/// One session's map inside a panel: what is drawn and where the view stands. The main map and
+/// both of compare mode's maps draw through it.
+pub(super) struct MapView<'a> {
+    /// The session whose avalanche footprint marks the stress maps.
+    pub session: &'a Session,
+    /// The field's values.
+    pub data: &'a FieldData,
+    /// Columns a cell (≥ 1) or cells a column (≤ −1).
+    pub zoom: i32,
+    /// The cursor cell, kept in view when the map is larger than the panel.
+    pub cursor: (usize, usize),
+    /// The map the keys drive: clicks and the cursor keys go by its area.
+    pub drives: bool,
+}
+
+impl MapView<'_> {
+    /// Draws the map and its colour bar in `inner` (the panel without its border), panned so
+    /// the cursor stays visible.
+    pub(super) fn draw(&self, app: &App, inner: Rect, buf: &mut Buffer) {
+        if inner.height < 2 {
+            return;
+        }
+        let [mapr, bar] =
+            Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(inner);
+        let (n, zoom, cursor) = (self.data.n, self.zoom, self.cursor);
+        let (cw, ch) = extent(n, zoom);
+        let per_col = if zoom >= 1 {
+            1.0 / zoom as f64
+        } else {
+            (-zoom) as f64
+        };
+        // Two lattice rows a line, in every colour mode.
+        let vis_x = ((mapr.width as f64) * per_col).floor() as usize;
+        let vis_y = ((mapr.height as f64) * per_col * 2.0).floor() as usize;
+        let pan = |c: usize, vis: usize| {
+            if vis >= n || vis == 0 {
+                0
+            } else {
+                c.saturating_sub(vis / 2).min(n - vis)
+            }
+        };
+        let origin = if cw as u16 > mapr.width || ch as u16 > mapr.height {
+            (pan(cursor.0, vis_x), pan(cursor.1, vis_y))
+        } else {
+            (0, 0)
+        };
+        let origin = if zoom <= -2 {
+            let f = (-zoom) as usize;
+            (origin.0 / f * f, origin.1 / f * f)
+        } else {
+            origin
+        };
+        let w = (cw as u16).min(mapr.width);
+        let h = (ch as u16).min(mapr.height);
+        let mr = Rect::new(mapr.x, mapr.y, w, h);
+        // The last avalanche's cells, marked on the stress maps: the slips behind the
+        // redistribution.
+        let marks: Option<Vec<bool>> = app
+            .look()
+            .field()
+            .marks_avalanche()
+            .then(|| self.session.footprint().iter().map(|&c| c > 0).collect());
+        if self.drives {
+            app.look().set_map_area((mr, zoom, origin.0, origin.1));
+        }
+        HeatMap {
+            data: self.data,
+            theme: app.theme(),
+            zoom,
+            origin,
+            cursor: Some(cursor),
+            marks: marks.as_deref(),
+        }
+        .render(mr, buf);
+        colorbar(app, self.data, zoom, bar, buf);
     }
-    .render(mr, buf);
-    colorbar(app, &data, zoom, bar, buf);
 }
 
 /// A value as it is: integers without decimals, others with four significant decimals.
