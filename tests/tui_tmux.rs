@@ -340,9 +340,12 @@ fn the_sweep_starts_takes_stray_keys_stops_goes_on_and_quits() {
     e.keys(&["Escape"]);
     e.wait("sweep stopped at", 10);
     e.keys(&["E"]);
-    let s = e.wait("esc stops", 10);
+    // The message wraps at 80 columns where its length puts the break: "started" (no point
+    // was done yet, on a loaded machine) is longer than "goes on from point N".
+    let s = e.wait("stops it", 10);
+    let words = s.split_whitespace().collect::<Vec<_>>().join(" ");
     assert!(
-        s.contains("sweep goes on from point") || s.contains("started"),
+        words.contains("sweep goes on from point") || words.contains("started"),
         "{s}"
     );
     // q says that the sweep stops with it.
