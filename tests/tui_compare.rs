@@ -58,7 +58,10 @@ fn c_d_and_shift_d_are_bound_listed_in_the_help_and_hinted() {
     let mut a = common::tui::app(16, 6).with_options(common::tui::in_dir(dir.path()));
     let (h, _) = qmep::tui::view::hints(&a);
     assert!(h.iter().any(|(k, d)| k == "C" && *d == "compare"), "{h:?}");
+    // After a draw at 80×24 (one plot in the normal layout), compare still shows the distances.
+    let _ = screen(&a, 80, 24);
     common::tui::key(&mut a, 'C');
+    assert_eq!(a.look().view(), qmep::tui::View::Distances);
     let (h, _) = qmep::tui::view::hints(&a);
     assert_eq!(h[0], ("d".to_string(), "drive B"), "{h:?}");
     assert!(h.iter().any(|(k, d)| k == "C" && *d == "leave"), "{h:?}");

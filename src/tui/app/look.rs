@@ -309,6 +309,12 @@ impl Look {
         }
     }
 
+    /// Shows `v` as the lower panel, whatever the last draw's layout: compare mode's screen
+    /// always has one.
+    pub(super) fn show_lower(&mut self, v: View) {
+        self.view = v;
+    }
+
     /// Where the map was drawn last (for clicks).
     pub fn map_area(&self) -> MapArea {
         self.map_area.get()

@@ -31,6 +31,8 @@ fn tint(g: Glass) -> usize {
 /// The compare layout: both maps (and the inspector of the driven glass when there is room)
 /// on the left, the overlaid loop and the lower panel on the right.
 pub(super) fn panels(app: &App, gs: &[GlassView; 2], main: Rect, buf: &mut Buffer) {
+    // Two plots at every size: `v` picks the lower one.
+    app.look().set_one_plot(false);
     let insp_h = if main.height >= 30 { 8 } else { 0 };
     let half = (main.width as usize * 31 / 100).max(20);
     let h = main.height.saturating_sub(insp_h) as usize;

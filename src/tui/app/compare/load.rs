@@ -130,7 +130,7 @@ impl App {
                     b_mark,
                 });
                 self.edits += 1;
-                self.look.show(View::Distances);
+                self.look.show_lower(View::Distances);
             }
         }
     }

@@ -334,7 +334,7 @@ impl App {
         });
         // The glass on screen is no longer the tour's alone: a detour.
         self.edits += 1;
-        self.look.show(View::Distances);
+        self.look.show_lower(View::Distances);
         let k = |n: &str| self.keymap.key_of(n);
         Some(Effect::Say(format!(
             "compare: B is a copy of A at cycle {}; the keys drive A, {} drives B, {} lockstep, \
