@@ -255,7 +255,7 @@ fn in_tmux_q_asks_and_undo_gives_back_a_discarded_glass() {
     // q asks, says what is lost; n stays.
     e.keys(&["q"]);
     let s = e.wait("Quit qmep?", 10);
-    assert!(s.contains("1 step of this session is not saved"), "{s}");
+    assert!(s.contains("1 step no save holds"), "{s}");
     e.keys(&["n"]);
     e.wait("not done", 10);
     // G fresh throws the glass away; U brings it back with its step.

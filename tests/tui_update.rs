@@ -285,7 +285,7 @@ fn q_asks_and_says_what_is_lost() {
     key(&mut a, 'a');
     key(&mut a, 'q');
     let q = a.question().unwrap().text.clone();
-    assert!(q.contains("1 step of this session is not saved"), "{q}");
+    assert!(q.contains("The session has 1 step no save holds"), "{q}");
     press_if_bound(&mut a, KeyCode::Esc);
     assert!(!a.quitting() && a.question().is_none());
     // q q quits, and so does y.

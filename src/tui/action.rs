@@ -200,7 +200,7 @@ pub enum Action {
     /// Start the in-app ε_T sweep of a small ensemble (or go on with a stopped one).
     Sweep,
     /// Open compare mode (glass B starts as a copy of the session), or leave it (asks first
-    /// when B has steps no save recorded).
+    /// when B has steps no save holds).
     Compare,
     /// Leave compare mode at once: glass B is discarded, A stays.
     LeaveCompare,

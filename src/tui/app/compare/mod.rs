@@ -14,8 +14,9 @@ use std::time::Duration;
 
 mod load;
 
+use super::confirm::Unsaved;
 use super::jobs::Future;
-use super::messages::{self, Before, plural};
+use super::messages::{self, Before};
 use super::{App, Effect, View};
 use crate::session::{Budget, Session, SessionError, Step};
 use crate::tui::action::Action;
@@ -207,13 +208,15 @@ impl App {
         }
     }
 
-    /// Whether glass B has steps no save recorded (false when compare mode is closed).
+    /// Whether glass B has steps no save holds (false when compare mode is closed).
     pub fn b_unsaved(&self) -> bool {
-        let Some(p) = &self.compare.pair else {
-            return false;
-        };
-        let b = self.glass(Glass::B);
-        p.b_mark != (b.log().len(), b.state_hash())
+        self.b_unsaved_steps().is_some()
+    }
+
+    /// What no save holds of glass B (since the last save, or since it was copied or loaded).
+    pub(super) fn b_unsaved_steps(&self) -> Option<Unsaved> {
+        let p = self.compare.pair.as_ref()?;
+        Unsaved::of(self.glass(Glass::B), Some(p.b_mark))
     }
 
     /// Notes that a save recorded both glasses as they are.
@@ -260,13 +263,14 @@ impl App {
         let what = match a {
             Action::TourNext | Action::TourBack => {
                 return Some(Effect::Say(format!(
-                    "the tour waits while comparing: {leave} leaves compare mode, then {} goes                      back to it",
+                    "the tour waits while comparing: {leave} leaves compare mode, then {} goes \
+                     back to it",
                     self.keymap.key_of("tour-next")
                 )));
             }
             Action::OpenPicker if self.b_unsaved() => {
                 return Some(Effect::Say(format!(
-                    "glass B has steps no save recorded: {} saves both, then {} puts a saved \
+                    "glass B has steps no save holds: {} saves both, then {} puts a saved \
                      scenario in its place",
                     self.keymap.key_of("save"),
                     self.keymap.key_of("open")
@@ -350,16 +354,16 @@ impl App {
         if let Some(e) = self.compare_busy() {
             return Some(e);
         }
-        if !self.b_unsaved() {
+        let Some(u) = self.b_unsaved_steps() else {
             return self.leave_compare();
-        }
-        let n = self.glass(Glass::B).log().len() as u64;
+        };
         self.confirm.ask(
             format!(
-                "Leave compare mode? Glass B ({}, cycle {}) is discarded: no save recorded it \
-                 (n, then {} saves both). Glass A stays.",
-                plural(n, "step"),
+                "Leave compare mode? Glass B (cycle {}) {}: {} will be lost (n, then {} saves \
+                 both). Glass A stays.",
                 self.glass(Glass::B).cycle(),
+                u.predicate(),
+                u.pronoun(),
                 self.keymap.key_of("save")
             ),
             Action::LeaveCompare,
@@ -539,7 +543,7 @@ mod tests {
         a.update(Action::Sim(Step::Cycle));
         a.settle();
         a.update(Action::Compare);
-        assert!(a.question().is_some(), "B has a step no save recorded");
+        assert!(a.question().is_some(), "B has a step no save holds");
         a.update(Action::Cancel);
         assert!(a.compare().is_open(), "no keeps both");
         a.update(Action::Compare);
