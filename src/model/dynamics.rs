@@ -369,6 +369,9 @@ impl Lattice {
     /// slip cap. Returns the number of slips.
     #[inline]
     pub fn relax<O: Observer>(&mut self, obs: &mut O) -> Result<u64, ModelError> {
+        if !O::ACTIVE && self.phys.fused16 {
+            return self.relax16(obs);
+        }
         let cap = self.phys.params().effective_avalanche_cap();
         let mut slips = 0u64;
         // Brent's cycle detection on the configuration hash: O(1) per step, no memory.
@@ -538,7 +541,7 @@ impl Lattice {
                 usize::MAX => self.locate_trail(),
                 j => j,
             };
-            self.slip(j, 1, obs)?;
+            self.trigger(j, 1, obs)?;
             Ok(Advance::Triggered(j))
         } else {
             let reach = -self.min.b - self.shift;
@@ -552,8 +555,18 @@ impl Lattice {
                 usize::MAX => self.locate_trail(),
                 j => j,
             };
-            self.slip(j, -1, obs)?;
+            self.trigger(j, -1, obs)?;
             Ok(Advance::Triggered(j))
+        }
+    }
+
+    /// The trigger's slip in [`Lattice::advance`]: the fused one when nobody listens.
+    #[inline(always)]
+    fn trigger<O: Observer>(&mut self, j: usize, dir: i8, obs: &mut O) -> Result<(), ModelError> {
+        if !O::ACTIVE && self.phys.fused16 {
+            self.slip16(j, dir, obs)
+        } else {
+            self.slip(j, dir, obs)
         }
     }
 

@@ -289,6 +289,26 @@ impl Landscape {
         &s.br[(ell - s.lo) as usize]
     }
 
+    /// Branches ℓ and ℓ + `dir` (±1) of `cell`, current then new, when [`Landscape::ensure`]
+    /// of ℓ + `dir` would find them held already; None when it would have to draw.
+    #[inline(always)]
+    pub(crate) fn held_pair(&self, cell: usize, ell: i32, dir: i8) -> Option<(Branch, Branch)> {
+        let s = &self.stacks[cell];
+        let k = (ell + dir as i32 - s.lo) as i64;
+        // `ensure`'s test lo < ℓ + dir < hi, with hi = lo + len − 1 (never true when empty).
+        if k <= 0 || k >= s.br.len() as i64 - 1 {
+            return None;
+        }
+        let k = k as usize;
+        Some(if dir > 0 {
+            let p = &s.br[k - 1..=k];
+            (p[0], p[1])
+        } else {
+            let p = &s.br[k..=k + 1];
+            (p[1], p[0])
+        })
+    }
+
     /// Branch ℓ of `cell`, drawing it if needed.
     pub fn get(&mut self, cell: usize, ell: i32) -> Result<Branch, ModelError> {
         self.ensure(cell, ell)?;

@@ -25,7 +25,7 @@ use super::fixed::{MAX_EXCURSION, Scale, pieces, term};
 use super::kernel::Kernel;
 use super::landscape::{Branch, Landscape};
 use super::local::LocalLayout;
-use super::params::ModelParams;
+use super::params::{AvalancheRule, ModelParams};
 use super::pass::{Isa, KernelLayout, Minima, scan};
 use super::rng::mix64;
 use super::trail::{Trail, TrailBounds, to_minima};
@@ -45,6 +45,10 @@ pub struct Physics {
     /// Every slip takes the 64-bit path (`Lattice::slip_wide`), for tests of the 32-bit lanes
     /// against it.
     pub(crate) wide_slips: bool,
+    /// Whether unobserved slips and relaxations take the fused loop of `fused`: the sequential
+    /// rule, the exact kernel without the lazy trailing minimum, and the direct N = 16 pass
+    /// (AVX2), never with `wide_slips`.
+    pub(crate) fused16: bool,
 }
 
 impl Physics {
@@ -76,6 +80,10 @@ impl Physics {
             .filter(|&rc| rc < params.size as f64 / 2.0)
             .map(|rc| LocalLayout::new(&kernel, rc));
         let lazy_trail = lazy_trail && local.is_none() && layout.lazy_pays(isa);
+        let fused16 = params.rule == AvalancheRule::Sequential
+            && local.is_none()
+            && !lazy_trail
+            && layout.direct(isa);
         Ok(Arc::new(Physics {
             params,
             kernel,
@@ -84,6 +92,7 @@ impl Physics {
             isa,
             lazy_trail,
             wide_slips: false,
+            fused16,
         }))
     }
 
@@ -99,6 +108,7 @@ impl Physics {
         let mut p = Arc::into_inner(Self::with_pass(params, isa, lazy_trail)?)
             .expect("a fresh Arc has one owner");
         p.wide_slips = true;
+        p.fused16 = false;
         Ok(Arc::new(p))
     }
 

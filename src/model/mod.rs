@@ -5,6 +5,7 @@ mod aligned;
 mod dynamics;
 mod error;
 pub mod fixed;
+mod fused;
 pub mod kernel;
 pub mod landscape;
 mod lattice;

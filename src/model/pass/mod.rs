@@ -297,6 +297,13 @@ impl KernelLayout {
         }
     }
 
+    /// Whether [`KernelLayout::pass`] runs the direct N = 16 sweep with `isa`, which locates
+    /// both minima whatever it is asked.
+    #[inline]
+    pub(crate) fn direct(&self, isa: Isa) -> bool {
+        cfg!(target_arch = "x86_64") && self.direct16 && isa.kind() == IsaKind::Avx2
+    }
+
     /// One piece of a slip of amplitude `d` (increment units, at most [`KernelLayout::limit`])
     /// at cell `j`: every lead loses its term; returns the exact leading minimum and the
     /// trailing minimum over the blocks flagged in `need`, whose exact minima go to
