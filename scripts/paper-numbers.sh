@@ -22,12 +22,19 @@ numbers() {
                  $1, $2, $3, $4, $5, $6, $7, $8, $9}'
 }
 
-# merge LABEL SHARD_DIR N STORED_FIG2_DIR SUBDIR
+# merge LABEL STORED_FIG2_DIR SUBDIR FIGURE SHARD.json.xz...: the shards decompressed and merged
+# (with `--figure FIGURE` when FIGURE is not "-": shards of a run that contains fig2, projected
+# onto fig2's experiment), the merged CSVs compared with the stored ones, the numbers printed.
 merge() {
-  local label=$1 shards=$2 n=$3 stored=$4 sub=$5 dir="$work/$1"
-  mkdir -p "$dir"
-  for f in "$shards"/shard-*-of-"$n".json.xz; do xz -dc "$f" >"$dir/$(basename "${f%.xz}")"; done
-  "$qmep" merge "$dir"/shard-*-of-"$n".json --out "$dir/out" >/dev/null 2>&1
+  local label=$1 stored=$2 sub=$3 figure=$4 dir="$work/$RANDOM$RANDOM" f
+  shift 4
+  mkdir -p "$dir/in"
+  for f in "$@"; do xz -dc "$f" >"$dir/in/$(basename "$(dirname "$f")")-$(basename "${f%.xz}")"; done
+  if [ "$figure" = - ]; then
+    "$qmep" merge "$dir"/in/*.json --out "$dir/out" >/dev/null 2>&1
+  else
+    "$qmep" merge --figure "$figure" "$dir"/in/*.json --out "$dir/out" >/dev/null 2>&1
+  fi
   for csv in "$stored"/*.csv; do
     cmp -s "$csv" "$dir/out/$sub/$(basename "$csv")" ||
       { echo "$label: $(basename "$csv") differs from $csv" >&2; exit 1; }
@@ -35,10 +42,15 @@ merge() {
   printf '%-34s %s\n' "$label" "$(numbers "$dir/out/$sub/summary.json")"
 }
 
+all=results/all-figures-16x16-300r-shards
 echo "recomputed from the shards (merged CSVs equal to the stored figures):"
-merge "fig2, 1000 realizations" results/fig2-16x16-1000r-shards 50 results/fig2-16x16-1000r .
-merge "figure all, 300 realizations" results/all-figures-16x16-300r-shards 15 \
-  results/all-figures-16x16-300r/fig2 fig2
+# fig2 at 1000: realizations 0-299 are figure all's (its 15 shards at 300, projected onto fig2),
+# 300-999 fig2's own shards 16-50 (results/fig2-16x16-1000r-shards/README.md).
+merge "fig2, 1000 realizations" results/fig2-16x16-1000r . fig2 \
+  "$all"/shard-*-of-15.json.xz \
+  $(for k in $(seq 16 50); do echo results/fig2-16x16-1000r-shards/shard-$k-of-50.json.xz; done)
+merge "figure all, 300 realizations" results/all-figures-16x16-300r/fig2 fig2 - \
+  "$all"/shard-*-of-15.json.xz
 echo "stored (runs without shards):"
 printf '%-34s %s\n' "calibration finalist, 200" \
   "$(jq '.variants[0].headline' results/calibration-finalists-200r/summary.json >"$work/c.json" && numbers "$work/c.json")"
