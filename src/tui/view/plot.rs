@@ -192,6 +192,50 @@ fn legend_cut(series: &[Series], width: usize, cut: usize) -> Vec<Vec<(String, S
     lines
 }
 
+impl Plot<'_> {
+    /// The cells [`Plot::render`] puts the data in, inside the axes, when drawn in `area`
+    /// (None: too small to plot). For clicks: a cell maps to (x, y) through the axes' bounds.
+    pub(super) fn data_area(&self, area: Rect) -> Option<Rect> {
+        let inner = self.block.inner(area);
+        if inner.width < 12 || inner.height < 4 {
+            return None;
+        }
+        // As in render: the legend strip, the note, two rows for the x axis and labels, and
+        // the y labels' width on the left.
+        let max_lines = if inner.height < 9 {
+            1
+        } else {
+            inner.height / 2
+        };
+        let legend = legend_lines(&self.series, inner.width as usize, max_lines as usize);
+        let legend_h = (legend.len() as u16).min(max_lines);
+        let mut top = inner.y + legend_h;
+        if self.note.is_some() && inner.height > legend_h + 5 {
+            top += 1;
+        }
+        let rows = inner.bottom().saturating_sub(top);
+        if rows < 3 {
+            return None;
+        }
+        let ylw = self
+            .y
+            .labels
+            .iter()
+            .map(|l| l.chars().count())
+            .chain([self.y.title.chars().count()])
+            .max()
+            .unwrap_or(1)
+            .min(inner.width as usize / 3) as u16;
+        let plot = Rect::new(
+            inner.x + ylw + 1,
+            top,
+            inner.width.saturating_sub(ylw + 1),
+            rows - 2,
+        );
+        (plot.width >= 4 && plot.height >= 1).then_some(plot)
+    }
+}
+
 impl Widget for Plot<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let area = area.intersection(buf.area);
@@ -406,6 +450,38 @@ mod tests {
             s.push('\n');
         }
         s
+    }
+
+    #[test]
+    fn the_data_area_is_where_render_puts_the_axes() {
+        for (w, h, note) in [
+            (60u16, 20u16, None),
+            (40, 12, Some("a note")),
+            (30, 9, None),
+        ] {
+            let plot = Plot {
+                block: Block::bordered().title(" t "),
+                x: Axis::new("ε", (-1.0, 1.0), 3, |v| format!("{v:+.3}")),
+                y: Axis::new("Σ", (-1.0, 1.0), 3, |v| format!("{v:+.3}")),
+                series: vec![Series::line(
+                    "cycle 3",
+                    vec![(-1.0, -1.0), (1.0, 1.0)],
+                    Color::Reset,
+                )],
+                note: note.map(String::from),
+            };
+            let area = Rect::new(0, 0, w, h);
+            let d = plot.data_area(area).expect("room to plot");
+            let mut buf = Buffer::empty(area);
+            plot.render(area, &mut buf);
+            // The y axis runs down the column left of the data, the x axis under it.
+            assert_eq!(buf[(d.x - 1, d.bottom())].symbol(), "└", "{w}×{h}");
+            assert_eq!(buf[(d.x - 1, d.y)].symbol(), "│", "{w}×{h}");
+            assert_eq!(buf[(d.right() - 1, d.bottom())].symbol(), "─", "{w}×{h}");
+            if d.y > 1 {
+                assert_ne!(buf[(d.x - 1, d.y - 1)].symbol(), "│", "{w}×{h}: the top");
+            }
+        }
     }
 
     #[test]
