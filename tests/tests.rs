@@ -39,6 +39,7 @@ mod tui_author;
 mod tui_compare;
 mod tui_readable;
 mod tui_render;
+mod tui_seek;
 mod tui_sweep;
 mod tui_tmux;
 mod tui_update;

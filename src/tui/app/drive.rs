@@ -140,7 +140,7 @@ impl App {
 
     /// The session before the rewinds since the last own change, if it still is the future of
     /// the session on screen.
-    fn future(&self) -> Option<&Session> {
+    pub(super) fn future(&self) -> Option<&Session> {
         self.jobs
             .future
             .as_ref()
@@ -201,34 +201,42 @@ impl App {
                 None => self.status = format!("cycle {n} is not in the history"),
             }
         } else if n > now
-            && let Some(f) = self.future().filter(|f| f.cycle() >= n)
+            && let Some(t) = self
+                .future()
+                .filter(|f| f.cycle() >= n)
+                .map(|f| f.cycle_tick(n).unwrap_or_else(|| f.ticks()))
         {
-            // Forward into the history a rewind left: from its nearest checkpoint, not from
-            // here (which would simulate every cycle again).
-            let s = f.clone();
-            let t = s.cycle_tick(n).unwrap_or_else(|| s.ticks());
-            let kept = self.jobs.future.take();
-            self.replace_session(s);
-            self.jobs.future = kept.map(|f| Future {
-                edits: Future::PENDING,
-                ..f
-            });
-            self.session.start_rewind_to_tick(t);
-            self.edits += 1;
-            self.jobs.rewinding = Some(Goal {
-                what: format!("forward to the end of cycle {n}"),
-                tour_pos: None,
-            });
-            self.status = format!("forward to the end of cycle {n}…");
-            if !self.session.busy() {
-                self.finish_rewind();
-            }
+            self.forward(t, format!("forward to the end of cycle {n}"));
         } else if n > now {
             self.compare.jump = Some(n);
             self.sim(Step::Cycles((n - now).min(u32::MAX as u64) as u32));
             self.compare.jump = None;
         } else {
             self.status = format!("already at the end of cycle {n}");
+        }
+    }
+
+    /// Forward to the state right after tick `t` through the history a rewind left: from its
+    /// nearest checkpoint, not from here (which would simulate every step again).
+    pub(super) fn forward(&mut self, t: u64, what: String) {
+        let Some(s) = self.future().cloned() else {
+            return;
+        };
+        let kept = self.jobs.future.take();
+        self.replace_session(s);
+        self.jobs.future = kept.map(|f| Future {
+            edits: Future::PENDING,
+            ..f
+        });
+        self.session.start_rewind_to_tick(t);
+        self.edits += 1;
+        self.status = format!("{what}…");
+        self.jobs.rewinding = Some(Goal {
+            what,
+            tour_pos: None,
+        });
+        if !self.session.busy() {
+            self.finish_rewind();
         }
     }
 

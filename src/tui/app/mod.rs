@@ -22,6 +22,7 @@ mod look;
 mod messages;
 mod play;
 mod prompt;
+mod seek;
 mod sweep;
 mod tour;
 mod undo;
@@ -44,6 +45,7 @@ pub use messages::{
 };
 pub use play::{Play, SPEEDS};
 pub use prompt::{InputError, MAX_PROMPT, Prompt, PromptKind, Request};
+pub use seek::{LoopArea, Targets, nearest_loop_point};
 pub use sweep::{Sweep, SweepPlan};
 pub use tour::Tour;
 pub use undo::{Kept, Undo};
@@ -119,6 +121,8 @@ pub struct App {
     sweep: Sweep,
     compare: Compare,
     graph: GraphPanel,
+    /// Where the last frame drew the log's rows and the loop (for clicks).
+    targets: Targets,
     /// The last message for the message line.
     status: String,
     quit: bool,
@@ -159,6 +163,7 @@ impl App {
             sweep: Sweep::default(),
             compare: Compare::default(),
             graph: GraphPanel::default(),
+            targets: Targets::default(),
             status: "welcome: ? lists the keys, a runs an avalanche, t trains".into(),
             quit: false,
             title: "qmep".into(),
@@ -325,6 +330,7 @@ impl App {
     /// The draw keeps what it drew, for exports (render feedback, not state).
     pub fn keep_screen(&self, b: &Buffer) {
         *self.last_screen.borrow_mut() = Some(b.clone());
+        self.targets.frame_done();
     }
 
     /// The caption to show, if any (none while comparing: the tour waits, and the plots need
@@ -454,6 +460,7 @@ impl App {
             Action::NextHighlight => {
                 return Some(self.look.next_highlight(self.session.readouts()));
             }
+            Action::Click(col, row) => return self.click(col, row),
             a if Look::owns(a) => return self.look.handle(a, n, &mut self.theme, &self.keymap),
             Action::ToggleMouse => return Some(self.toggle_mouse()),
             Action::Export => self.start_export(),
@@ -502,7 +509,9 @@ impl App {
     fn toggle_mouse(&mut self) -> Effect {
         self.opts.mouse = !self.opts.mouse;
         say(if self.opts.mouse {
-            "mouse on: click a cell to inspect it, the wheel zooms".into()
+            "mouse on: click a cell to inspect it, a log row or a loop point to go there, the \
+             wheel zooms"
+                .into()
         } else {
             "mouse off: drag to select text".into()
         })

@@ -11,8 +11,9 @@ use crate::tui::app::App;
 
 /// Notes under the key list.
 const NOTES: [&str; 3] = [
-    "Mouse: click a cell to inspect it (click again for the lower of two rows), the wheel zooms; \
-     with the mouse on, hold Shift to select text.",
+    "Mouse: click a cell to inspect it (click again for the lower of two rows); click a row of \
+     the avalanche log or a point of the loop to go back there; the wheel zooms; with the mouse \
+     on, hold Shift to select text.",
     "A step of your own during a tour is a detour: the tour waits, and its next-step key goes back to it.",
     "Rebind keys in the [keys] table of the config (qmep.sample.toml).",
 ];

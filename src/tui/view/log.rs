@@ -14,6 +14,13 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
     let all = app.session().avalanche_count();
     let first = all - av.len() as u64 + 1;
     let rows_fit = area.height.saturating_sub(3) as usize;
+    // For clicks: the rows sit under the border and the header, the newest first.
+    app.targets().set_log_rows(Rect {
+        x: area.x + 1,
+        y: area.y + 2,
+        width: area.width.saturating_sub(2),
+        height: rows_fit.min(av.len()) as u16,
+    });
     let rows: Vec<Row> = av
         .iter()
         .enumerate()

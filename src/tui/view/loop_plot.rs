@@ -7,7 +7,7 @@ use ratatui::widgets::Widget;
 
 use super::panel;
 use super::plot::{Axis, Plot, Series};
-use crate::tui::app::App;
+use crate::tui::app::{App, LoopArea};
 use crate::tui::data::decimate;
 use crate::tui::theme::ColorMode;
 
@@ -69,7 +69,7 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         app.theme().series(1),
         '◆',
     ));
-    plot(
+    let drawn = plot(
         app,
         " stress–strain loop ",
         (x0, x1, y0, y1),
@@ -77,9 +77,17 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         area,
         buf,
     );
+    // For clicks: where the points of the last five cycles are drawn.
+    if let Some(l) = drawn {
+        app.targets().set_loop(LoopArea {
+            from_cycle: cyc.saturating_sub(4),
+            ..l
+        });
+    }
 }
 
 /// The loop plot: `series` in Σ against ε over `(x0, x1, y0, y1)`, padded by a twentieth.
+/// Returns where the data went and the (ε, Σ) it spans (None: too small to plot).
 pub(super) fn plot(
     app: &App,
     title: &str,
@@ -87,16 +95,24 @@ pub(super) fn plot(
     series: Vec<Series>,
     area: Rect,
     buf: &mut Buffer,
-) {
+) -> Option<LoopArea> {
     let pad = |a: f64, b: f64| ((b - a) * 0.05).max(1e-4);
     let (px, py) = (pad(x0, x1), pad(y0, y1));
     let lbl = |v: f64| format!("{v:+.3}");
-    Plot {
+    let (xb, yb) = ((x0 - px, x1 + px), (y0 - py, y1 + py));
+    let plot = Plot {
         block: panel(app, title.into(), false),
-        x: Axis::new("ε (strain)", (x0 - px, x1 + px), 3, lbl),
-        y: Axis::new("Σ", (y0 - py, y1 + py), 3, lbl),
+        x: Axis::new("ε (strain)", xb, 3, lbl),
+        y: Axis::new("Σ", yb, 3, lbl),
         series,
         note: None,
-    }
-    .render(area, buf);
+    };
+    let data = plot.data_area(area.intersection(buf.area));
+    plot.render(area, buf);
+    data.map(|area| LoopArea {
+        area,
+        x: xb,
+        y: yb,
+        from_cycle: 0,
+    })
 }
