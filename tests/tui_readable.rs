@@ -259,3 +259,34 @@ fn x_exports_the_sweep_panel_its_table_and_its_plot() {
     let png = std::fs::read(d.join("view.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
 }
+
+/// Presses `v` until the 80×24 screen shows `what` (at most once round the panels).
+fn screen_with(a: &mut App, what: &str) -> String {
+    for _ in 0..8 {
+        let s = text(&draw(a, 80, 24));
+        if s.contains(what) {
+            return s;
+        }
+        a.update(Action::NextView);
+    }
+    panic!("no panel shows {what:?}:\n{}", text(&draw(a, 80, 24)));
+}
+
+/// The panel texts of an empty session at 80×24 (the lead's walk found the compare distances'
+/// "no read-out yet: r runs one on the gla…" cut): a plot's note wraps instead.
+#[test]
+fn empty_panels_keep_their_notes_whole_at_80x24() {
+    // Compare mode's distances: the note on two lines.
+    let mut a = app(16, 4);
+    a.update(Action::Compare);
+    let s = screen_with(&mut a, "no read-out yet: r runs one on the");
+    assert!(s.contains("driven glass (D lockstep: both)"), "{s}");
+    insta::assert_snapshot!("compare_empty_distances_80x24", s);
+    // The normal screen's one plot: the distances and the sweep.
+    let mut a = app(16, 4);
+    let s = screen_with(&mut a, "no read-out yet: r runs one from a");
+    assert!(s.contains("│zero-strain state "), "{s}");
+    insta::assert_snapshot!("empty_distances_80x24", s);
+    let s = screen_with(&mut a, "no sweep yet: E trains 24 glasses");
+    assert!(s.contains("│at 16 values of ε_T "), "{s}");
+}

@@ -209,7 +209,7 @@ fn distances_both(app: &App, gs: &[GlassView; 2], area: Rect, buf: &mut Buffer) 
     };
     let note = refs.is_empty().then(|| {
         format!(
-            "no read-out yet: {} runs one on the glass the keys drive ({} lockstep: both)",
+            "no read-out yet: {} runs one on the driven glass ({} lockstep: both)",
             app.keymap().key_of("readout"),
             app.keymap().key_of("lockstep")
         )

@@ -134,7 +134,7 @@ pub(super) struct Plot<'a> {
     pub y: Axis,
     /// The series, drawn in order (later on top).
     pub series: Vec<Series>,
-    /// A line under the legend (a note such as "press r for a read-out").
+    /// A note under the legend (such as "press r for a read-out"), wrapped to the panel.
     pub note: Option<String>,
 }
 
@@ -265,11 +265,23 @@ impl Widget for Plot<'_> {
             Line::from(spans).render(Rect::new(inner.x, inner.y + k as u16, inner.width, 1), buf);
         }
         let mut top = inner.y + legend_h;
+        // The note wraps rather than being cut, on the rows the plot can spare (it keeps
+        // three); a note that needs more ends in "…".
+        let room = inner.height.saturating_sub(legend_h + 5) as usize;
         if let Some(n) = &self.note
-            && inner.height > legend_h + 5
+            && room > 0
         {
-            buf.set_stringn(inner.x, top, n, inner.width as usize, Style::default());
-            top += 1;
+            let mut lines = super::wrap(n, inner.width);
+            if lines.len() > room {
+                lines.truncate(room);
+                let last = lines.last_mut().expect("room > 0");
+                let keep = (inner.width as usize).saturating_sub(1);
+                *last = last.chars().take(keep).collect::<String>() + "…";
+            }
+            for l in &lines {
+                buf.set_stringn(inner.x, top, l, inner.width as usize, Style::default());
+                top += 1;
+            }
         }
         let rows = inner.bottom().saturating_sub(top);
         if rows < 3 {
