@@ -105,6 +105,9 @@ pub struct UiConfig {
     pub amplitude_step: f64,
     /// Folder for exports and saves (default: the current directory).
     pub output_dir: String,
+    /// Play (space) by whole cycles at this strain rate, strain a second of wall time
+    /// (default: none, play goes by avalanches; the explorer checks the range).
+    pub play_strain_rate: Option<f64>,
 }
 
 impl Default for UiConfig {
@@ -114,6 +117,7 @@ impl Default for UiConfig {
             mouse: true,
             amplitude_step: 0.005,
             output_dir: ".".into(),
+            play_strain_rate: None,
         }
     }
 }
@@ -178,6 +182,9 @@ pub enum ConfigProblem {
     /// A theme setting the explorer refuses (its message).
     #[error("{0}")]
     Theme(String),
+    /// A setting of play the explorer refuses (its message).
+    #[error("{0}")]
+    Play(String),
     /// A value of `[defaults]` that is none of the model's words (a preset, a preparation).
     #[error("defaults.{key} = \"{}\": {error}{hint}", error.given)]
     Word {

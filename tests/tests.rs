@@ -37,6 +37,7 @@ mod replay_scenarios;
 mod train_parity;
 mod tui_author;
 mod tui_compare;
+mod tui_play;
 mod tui_readable;
 mod tui_render;
 mod tui_seek;

@@ -83,6 +83,7 @@ pub(super) fn build_app(args: &TuiArgs) -> Result<(App, u32), CliError> {
         out_dir: PathBuf::from(&cfg.ui.output_dir),
         amplitude_step: cfg.ui.amplitude_step,
         preset: cfg.preset().map_err(CliError::input)?,
+        strain_rate: settings::strain_rate(&cfg).map_err(|e| CliError::input(e.to_string()))?,
         ..Options::default()
     });
     Ok((app, fps))

@@ -111,6 +111,8 @@ pub enum Action {
     Faster,
     /// Step slower while playing.
     Slower,
+    /// Ask for the strain rate of play by whole cycles (0: play avalanches again).
+    PromptPlayRate,
     /// Cancel the running command; close a popup.
     Cancel,
     /// Continue the guided tour by one step (after a detour: go back to the tour's state).

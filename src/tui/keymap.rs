@@ -107,6 +107,7 @@ const DEFAULTS: &[Row] = &[
     ("until-limit-cycle", A::Sim(S::UntilLimitCycle), &["t"],              "step",     "train until a limit cycle"),
     ("readout",           A::Sim(S::Readout),         &["r"],              "step",     "parallel read-out from here"),
     ("play",              A::TogglePlay,              &["space"],          "step",     "play / pause (a tour, if open)"),
+    ("play-rate",         A::PromptPlayRate,          &["y"],              "step",     "play whole cycles at a strain rate ε̇… (0: avalanches again)"),
     ("sweep",             A::Sweep,                   &["E"],              "step",     "sweep 24 glasses of 16×16 over ε_T: Fig. 2's regimes, d_st^min, ε_hys, ε_irr"),
     ("compare",           A::Compare,                 &["C"],              "compare",  "compare two glasses side by side: B starts as a copy of this one; again: leave"),
     ("compare-focus",     A::CompareFocus,            &["d"],              "compare",  "compare: the keys drive the other glass (A ↔ B)"),

@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use super::app::check_strain_rate;
 use super::keymap::Keymap;
 use super::theme::{ColorMode, Palette};
 use crate::config::{Config, ConfigError, ConfigProblem, did_you_mean};
@@ -15,6 +16,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Config, ConfigError> {
     keymap(&cfg).map_err(|e| e.at(origin))?;
     palette(&cfg).map_err(|e| e.at(origin))?;
     color_mode(&cfg, false).map_err(|e| e.at(origin))?;
+    strain_rate(&cfg).map_err(|e| e.at(origin))?;
     Ok(cfg)
 }
 
@@ -43,6 +45,18 @@ pub fn palette(cfg: &Config) -> Result<Palette, ConfigProblem> {
             ConfigProblem::Theme(format!(
                 "theme.palette = \"{p}\": unknown palette{}",
                 did_you_mean(p, &Palette::NAMES)
+            ))
+        }),
+    }
+}
+
+/// The strain rate of play by cycles (`[ui] play_strain_rate`), if set.
+pub fn strain_rate(cfg: &Config) -> Result<Option<f64>, ConfigProblem> {
+    match cfg.ui.play_strain_rate {
+        None => Ok(None),
+        Some(r) => check_strain_rate(r).map(|()| Some(r)).map_err(|e| {
+            ConfigProblem::Play(format!(
+                "ui.play_strain_rate = {r}: {e}; leave it out to play avalanches"
             ))
         }),
     }
@@ -88,5 +102,12 @@ mod tests {
         );
         let m = e("[theme]\ncolors = \"16\"\n");
         assert!(m.contains("theme.colors"), "{m}");
+        let m = e("[ui]\nplay_strain_rate = 1e6\n");
+        assert!(
+            m.starts_with("c.toml: ui.play_strain_rate = 1000000: the strain rate"),
+            "{m}"
+        );
+        let c = parse("[ui]\nplay_strain_rate = 0.12\n", "c.toml").unwrap();
+        assert_eq!(strain_rate(&c), Ok(Some(0.12)));
     }
 }

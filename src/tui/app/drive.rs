@@ -365,13 +365,22 @@ impl App {
             );
             return;
         }
+        // Play by cycles pauses at once: its command stops where it is (and is recorded so).
+        let cycles = self.plays_cycles();
         self.status = if self.play.toggle() {
             match &self.tour {
                 Some(t) if !t.finished() && self.on_tour() => {
                     "playing the tour to its next pause (space pauses)".into()
                 }
+                _ if self.by_cycles() => format!(
+                    "playing cycles at {} (space pauses)",
+                    self.play.label_at(self.session.protocol().amplitude)
+                ),
                 _ => format!("playing avalanches at {} (space pauses)", self.play.label()),
             }
+        } else if cycles {
+            self.cancel();
+            format!("paused: {}", self.status)
         } else {
             "paused".into()
         };
@@ -443,6 +452,8 @@ impl App {
                 && self.play.rate() != 0;
             let done = if paced {
                 self.paced_readout(budget, now)
+            } else if self.plays_cycles() {
+                self.paced_cycles(budget, now)
             } else {
                 let (t0, ticks) = (Instant::now(), self.session.ticks());
                 let done = self.session.work(Budget::Time(budget));
@@ -463,6 +474,10 @@ impl App {
                     self.after_step();
                 }
             }
+            return;
+        }
+        if self.play.playing() && self.by_cycles() {
+            self.play_cycles(now);
             return;
         }
         if !self.play.playing() || !self.play.due(now) {
@@ -505,6 +520,9 @@ impl App {
 
     /// How long the loop may sleep before [`App::tick`] has something to do.
     pub fn wait(&self, now: Instant) -> Option<Duration> {
+        if let Some(w) = self.cycles_wait(now) {
+            return Some(w);
+        }
         if let Some(t) = self.play.next_point()
             && self.session.busy()
             && self.jobs.rewinding.is_none()

@@ -43,7 +43,7 @@ pub use messages::{
     Before, class_text, cycle_state_short, cycle_state_text, event_text, plural, preparation_words,
     sample_words,
 };
-pub use play::{Play, SPEEDS};
+pub use play::{Play, SPEEDS, STRAIN_RATES, check_strain_rate, path as cycle_path};
 pub use prompt::{InputError, MAX_PROMPT, Prompt, PromptKind, Request};
 pub use seek::{LoopArea, Targets, nearest_loop_point};
 pub use sweep::{Sweep, SweepPlan};
@@ -84,6 +84,9 @@ pub struct Options {
     pub preset: crate::model::Preset,
     /// What the sweep (`E`) trains.
     pub sweep: SweepPlan,
+    /// Play by whole cycles at this strain rate (`[ui] play_strain_rate`); None: by
+    /// avalanches.
+    pub strain_rate: Option<f64>,
 }
 
 impl Default for Options {
@@ -94,6 +97,7 @@ impl Default for Options {
             amplitude_step: 0.005,
             preset: crate::model::Preset::default(),
             sweep: SweepPlan::default(),
+            strain_rate: None,
         }
     }
 }
@@ -188,6 +192,8 @@ impl App {
 
     /// The same explorer with these start settings.
     pub fn with_options(mut self, opts: Options) -> App {
+        // Checked with the settings (config.rs); one out of range plays avalanches.
+        let _ = self.play.set_strain_rate(opts.strain_rate);
         self.opts = opts;
         self
     }
@@ -431,8 +437,9 @@ impl App {
             Action::TogglePlay => self.toggle_play(),
             Action::TourNext => self.tour_next(),
             Action::TourBack => self.tour_back(),
-            Action::Faster => return self.play.faster(1),
-            Action::Slower => return self.play.faster(-1),
+            Action::Faster => return self.play.faster(1, self.session.protocol().amplitude),
+            Action::Slower => return self.play.faster(-1, self.session.protocol().amplitude),
+            Action::PromptPlayRate => self.input.open(PromptKind::PlayRate),
             Action::StepBack => self.step_back(),
             Action::RewindStart => self.rewind_start(),
             Action::JumpToCycle(n) if !self.refuse_while_busy() => self.jump(n),
@@ -522,6 +529,12 @@ impl App {
         let Some(p) = self.input.prompt() else { return };
         let points = self.session.protocol().readout_points;
         let r = prompt::parse(p.kind, &p.text, points, self.opts.preset).and_then(|req| {
+            // The rate of play changes while it plays.
+            if let Request::PlayRate(r) = req {
+                return self.set_play_rate(r).map(|()| {
+                    self.input.close();
+                });
+            }
             if self.session.busy() || self.jobs.rebuild.is_some() {
                 return Err(InputError::Busy);
             }
@@ -538,6 +551,7 @@ impl App {
                 Request::Sample(c) => self.new_sample(c).map(|()| {
                     self.input.close();
                 }),
+                Request::PlayRate(_) => Ok(()),
             }
         });
         if let Err(e) = r {

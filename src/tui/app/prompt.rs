@@ -26,6 +26,8 @@ pub enum PromptKind {
     Size,
     /// A preparation of the glass.
     Preparation,
+    /// The strain rate of play by cycles.
+    PlayRate,
 }
 
 impl PromptKind {
@@ -39,6 +41,7 @@ impl PromptKind {
             PromptKind::Seed => "new sample: landscape seed",
             PromptKind::Size => "new sample: lattice side N (N×N cells)",
             PromptKind::Preparation => "new sample: preparation of the glass",
+            PromptKind::PlayRate => "play cycles at strain rate ε̇ (strain/s)",
         }
     }
 
@@ -52,6 +55,9 @@ impl PromptKind {
             PromptKind::Seed => "a whole number ≥ 0, e.g. 8",
             PromptKind::Size => "a whole number from 4 to 256, e.g. 32",
             PromptKind::Preparation => "fresh, pa (poorly aged), aged:SWEEPS or aged:SWEEPS:RELAX",
+            PromptKind::PlayRate => {
+                "0.0001 to 100, e.g. 0.12 (a cycle of ε_T 0.03 a second); 0: avalanches"
+            }
         }
     }
 }
@@ -114,6 +120,9 @@ pub enum InputError {
     /// The session refuses the command.
     #[error(transparent)]
     Session(#[from] crate::session::SessionError),
+    /// A strain rate of play outside the bounds.
+    #[error("{0}")]
+    StrainRate(String),
     /// A step runs.
     #[error("a step is running: esc stops it first")]
     Busy,
@@ -148,6 +157,8 @@ pub enum Request {
     Sim(Step),
     /// A new sample.
     Sample(SampleChange),
+    /// Play by whole cycles at this strain rate (None: by avalanches).
+    PlayRate(Option<f64>),
 }
 
 /// Parses a number as Rust does, with a message for anything else.
@@ -250,6 +261,12 @@ pub(super) fn parse(
             let p = ModelSpec::resolve(preset, &overrides)?.preparation;
             Ok(Request::Sample(SampleChange::Preparation(p)))
         }
+        PromptKind::PlayRate => match number(text)? {
+            0.0 => Ok(Request::PlayRate(None)),
+            r => super::play::check_strain_rate(r)
+                .map(|()| Request::PlayRate(Some(r)))
+                .map_err(|e| InputError::StrainRate(e + "; 0 plays avalanches")),
+        },
     }
 }
 
@@ -314,6 +331,19 @@ mod tests {
             Ok(Request::Sim(Step::SetMaxCycles(2000)))
         );
         assert!(parse(PromptKind::Budget, "0", 16, Preset::default()).is_err());
+    }
+
+    #[test]
+    fn the_play_rate_takes_a_strain_rate_or_0() {
+        let p = |t| parse(PromptKind::PlayRate, t, 16, Preset::default());
+        assert_eq!(p("0.12"), Ok(Request::PlayRate(Some(0.12))));
+        assert_eq!(p("1e-4"), Ok(Request::PlayRate(Some(1e-4))));
+        assert_eq!(p("0"), Ok(Request::PlayRate(None)));
+        for t in ["1e9", "-0.1", "1e-7"] {
+            let e = p(t).unwrap_err().to_string();
+            assert!(e.contains("from 0.0001 to 100 a second"), "{t}: {e}");
+        }
+        assert!(p("fast").unwrap_err().to_string().contains("not a number"));
     }
 
     #[test]

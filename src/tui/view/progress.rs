@@ -34,6 +34,20 @@ pub fn progress(app: &App) -> Option<(String, Option<f64>)> {
             Some(if n == 0 { 1.0 } else { k as f64 / n as f64 }),
         ));
     }
+    // Play by cycles: where the cycle is (its commands are only a pace's worth of cycles).
+    if app.plays_cycles() {
+        let a = 4.0 * s.protocol().amplitude;
+        let within = crate::tui::app::cycle_path(s) - s.cycle() as f64 * a;
+        return Some((
+            format!(
+                "cycle {}, quarter {} · {} pauses",
+                s.cycle() + 1,
+                s.quarter() + 1,
+                app.keymap().key_of("play")
+            ),
+            Some(if a > 0.0 { within / a } else { 0.0 }),
+        ));
+    }
     let step = s.current()?;
     let (k, total) = s.progress()?;
     Some(match (step, total) {

@@ -22,6 +22,16 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
             Ok(Request::Jump(n)) => Line::from(format!("enter: go to the end of cycle {n}")).dim(),
             Ok(Request::Sim(s)) => Line::from(format!("enter: {}", s.label())).dim(),
             Ok(Request::Sample(c)) => Line::from(format!("enter: {}", c.label())).dim(),
+            Ok(Request::PlayRate(None)) => Line::from("enter: play avalanches again").dim(),
+            Ok(Request::PlayRate(Some(r))) => {
+                let amp = app.session().protocol().amplitude;
+                let c = if amp > 0.0 {
+                    format!(", {:.3} cycles/s at ε_T {amp}", r / (4.0 * amp))
+                } else {
+                    String::new()
+                };
+                Line::from(format!("enter: play whole cycles at ε̇ = {r}/s{c}")).dim()
+            }
             Err(e) => Line::from(e.to_string()).dim(),
         },
     };

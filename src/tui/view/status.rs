@@ -17,10 +17,19 @@ pub fn fields(app: &App) -> Vec<(u8, String)> {
     let s = app.session();
     let lat = s.lattice();
     let p = s.protocol();
+    // Play by cycles shows its rate (and what it achieves) while its commands run.
+    let by_cycles = app.play().strain_rate().is_some() && !app.on_tour();
+    let pace = if by_cycles {
+        app.play().label_at(p.amplitude)
+    } else {
+        app.speed_label()
+    };
     let mode = if app.jobs().rebuild().is_some_and(|r| r.preparing()) {
         "PREPARING".to_string()
     } else if app.jobs().rebuild().is_some() || app.jobs().rewinding().is_some() {
         "REWINDING".to_string()
+    } else if by_cycles && app.play().playing() {
+        format!("PLAYING {pace}")
     } else if s.busy() {
         format!(
             "RUNNING {}",
@@ -35,9 +44,9 @@ pub fn fields(app: &App) -> Vec<(u8, String)> {
             o.current().map(|c| c.label()).unwrap_or_default()
         )
     } else if app.play().playing() {
-        format!("PLAYING {}", app.speed_label())
+        format!("PLAYING {pace}")
     } else {
-        format!("PAUSED · play {}", app.speed_label())
+        format!("PAUSED · play {pace}")
     };
     let q = ["↗", "↘", "↙", "↖"][s.quarter() as usize % 4];
     let sign = |v: i8| if v > 0 { "+" } else { "−" };
