@@ -100,7 +100,11 @@ fn cycles_go_at_the_strain_rate_and_pause_where_they_are() {
     play(&mut a, t0, 10.1, 10.4, LONG);
     a.update(Action::TogglePlay);
     assert!(!a.play().playing() && !a.session().busy());
-    assert!(a.status().starts_with("paused: "), "{}", a.status());
+    assert!(
+        a.status().starts_with("paused at cycle 10, ε = "),
+        "{}",
+        a.status()
+    );
     assert!(matches!(at(&a), (10, 1 | 2)), "{:?}", at(&a));
     let d = *a.session().log().last().unwrap();
     assert!(d.units.is_some(), "{d:?}");

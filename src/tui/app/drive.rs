@@ -380,7 +380,12 @@ impl App {
             }
         } else if cycles {
             self.cancel();
-            format!("paused: {}", self.status)
+            format!(
+                "paused at cycle {}, ε = {:+.4} ({} plays on)",
+                self.session.cycle(),
+                self.session.lattice().strain(),
+                self.keymap.key_of("play")
+            )
         } else {
             "paused".into()
         };

@@ -357,6 +357,13 @@ impl super::App {
             );
             return;
         }
+        // One message while it plays (not each command's "100 cycles done").
+        self.status = format!(
+            "playing cycles: {} sets the rate, {} {} halve and double it",
+            self.keymap.key_of("play-rate"),
+            self.keymap.key_of("slower"),
+            self.keymap.key_of("faster")
+        );
         let at = path(&self.session);
         if self.play.target(now, at, amp) < at {
             return;
@@ -367,15 +374,9 @@ impl super::App {
             self.status = format!("play by cycles stops: {why}");
             return;
         }
+        let said = std::mem::take(&mut self.status);
         match self.start_own(step) {
-            Ok(()) => {
-                self.status = format!(
-                    "playing cycles: {} sets the rate, {} {} halve and double it",
-                    self.keymap.key_of("play-rate"),
-                    self.keymap.key_of("slower"),
-                    self.keymap.key_of("faster")
-                );
-            }
+            Ok(()) => self.status = said,
             Err(e) => {
                 self.play.stop();
                 self.status = e.to_string();
