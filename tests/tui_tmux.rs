@@ -340,9 +340,11 @@ fn the_sweep_starts_takes_stray_keys_stops_goes_on_and_quits() {
     e.keys(&["Escape"]);
     e.wait("sweep stopped at", 10);
     e.keys(&["E"]);
-    // The message wraps at 80 columns where its length puts the break: "started" (no point
-    // was done yet, on a loaded machine) is longer than "goes on from point N".
-    let s = e.wait("stops it", 10);
+    // The message wraps at 80 columns where its length puts the break ("started" when no
+    // point was done yet, on a loaded machine, is longer than "goes on from point N"), and
+    // its last word can fall off (the message line's height misses its leading space): wait
+    // for the hint bar instead, and read the words with the line breaks folded.
+    let s = e.wait("esc stop the sweep", 10);
     let words = s.split_whitespace().collect::<Vec<_>>().join(" ");
     assert!(
         words.contains("sweep goes on from point") || words.contains("started"),
