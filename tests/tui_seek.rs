@@ -1,16 +1,20 @@
-//! Going back by pointing: a click on a row of the avalanche log or a point of the stress–strain
-//! loop goes there through the rewind `u` uses (the state equals a replay cut at that tick, and
-//! the cut history replays exactly).
+//! Going back by pointing or by searching: a click on a row of the avalanche log or a point of
+//! the stress–strain loop, or a match of `/` ("largest avalanche", "most slips", "limit", words
+//! of a row), goes there through the rewind `u` uses (the state equals the session cut at that
+//! tick, and the cut history replays exactly); `;` and `,` visit the other matches.
 
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
-use ratatui::crossterm::event::{Event, KeyModifiers, MouseButton, MouseEvent, MouseEventKind};
+use ratatui::crossterm::event::{
+    Event, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
+};
 
 use qmep::session::{Session, Step};
+use qmep::tui::action::Typed;
 use qmep::tui::app::nearest_loop_point;
-use qmep::tui::{Action, App, View};
+use qmep::tui::{Action, App, Context, Keymap, View};
 
-use crate::common::tui::app;
+use crate::common::tui::{app, key};
 
 fn draw(a: &App, w: u16, h: u16) -> String {
     let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
@@ -174,4 +178,162 @@ fn clicks_go_nowhere_while_a_popup_is_open_or_a_step_runs() {
     a.update(Action::Click(rows.x + 1, rows.y + 2));
     assert!(a.status().contains("esc stops it"), "{}", a.status());
     a.update(Action::Cancel);
+}
+
+fn type_text(a: &mut App, text: &str) {
+    for c in text.chars() {
+        a.update(Action::Type(Typed::Char(c)));
+    }
+}
+
+fn search(a: &mut App, text: &str) {
+    key(a, '/');
+    assert_eq!(a.context(), Context::Prompt);
+    type_text(a, text);
+    a.update(Action::Type(Typed::Enter));
+    a.settle();
+}
+
+#[test]
+fn the_search_keys_are_bound() {
+    let km = Keymap::default();
+    let k = |c| km.lookup(Context::Main, KeyEvent::from(KeyCode::Char(c)));
+    assert_eq!(k('/'), Some(Action::PromptSearch));
+    assert_eq!(k(';'), Some(Action::NextMatch(1)));
+    assert_eq!(k(','), Some(Action::NextMatch(-1)));
+    let help = km.help();
+    assert!(
+        help.iter()
+            .any(|(g, keys, d)| *g == "time" && keys == "/" && d.starts_with("search the log"))
+    );
+}
+
+#[test]
+fn slash_goes_to_the_largest_avalanche_and_semicolon_to_the_next() {
+    let mut a = with_avalanches();
+    let end = a.session().clone();
+    let av = end.avalanches().to_vec();
+    let first = end.avalanche_count() - av.len() as u64 + 1;
+    // Largest first, the earlier of two as large first.
+    let mut order: Vec<usize> = (0..av.len()).collect();
+    order.sort_by(|&i, &j| av[j].size.cmp(&av[i].size).then(i.cmp(&j)));
+    key(&mut a, '/');
+    type_text(&mut a, "Largest  avalanche");
+    let s = draw(&a, 110, 34);
+    let flat = s.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        flat.contains(&format!(
+            "enter: go to the end of avalanche #{}, {} slip",
+            first + order[0] as u64,
+            av[order[0]].size
+        )),
+        "{s}"
+    );
+    insta::assert_snapshot!("search_prompt_80x24", draw(&a, 80, 24));
+    // At 110×34 there is room for the loop and a lower panel: the log becomes the lower one.
+    draw(&a, 110, 34);
+    a.update(Action::Type(Typed::Enter));
+    a.settle();
+    assert_eq!(a.prompt(), None);
+    assert_eq!(a.look().view(), View::Log, "the log shows the match");
+    assert!(
+        a.status()
+            .contains(&format!("match 1/{} for largest avalanche", av.len())),
+        "{}",
+        a.status()
+    );
+    let at = |a: &App, i: usize| {
+        let mut cut = end.clone();
+        cut.rewind_to_tick(av[i].tick).unwrap();
+        assert_eq!(a.session().state_hash(), cut.state_hash(), "avalanche {i}");
+    };
+    at(&a, order[0]);
+    // ; the next largest (forward or back through what the rewinds left), , back again, and
+    // , once more wraps to the smallest.
+    key(&mut a, ';');
+    at(&a, order[1]);
+    assert!(a.status().contains("match 2/"), "{}", a.status());
+    key(&mut a, ',');
+    at(&a, order[0]);
+    key(&mut a, ',');
+    at(&a, *order.last().unwrap());
+    // The cut history replays exactly.
+    let s = a.session();
+    let mut replay = Session::new(*s.setup()).unwrap();
+    for d in s.log().to_vec() {
+        replay.apply(d).unwrap();
+    }
+    assert_eq!(replay.state_hash(), s.state_hash());
+}
+
+#[test]
+fn the_limit_most_slips_words_and_nothing() {
+    let mut a = app(16, 6);
+    key(&mut a, ';');
+    assert!(a.status().starts_with("no search yet"), "{}", a.status());
+    a.update(Action::Sim(Step::UntilLimitCycle));
+    a.settle();
+    let end = a.session().clone();
+    let (begins, found, _) = end.limit_cycles().expect("a limit cycle");
+    search(&mut a, "limit");
+    assert_eq!(a.session().ticks(), end.cycle_tick(begins).unwrap());
+    assert_eq!(a.session().cycle(), begins);
+    assert!(
+        a.status().contains(&format!(
+            "where the limit cycle begins (period {}, found at the end of cycle {found})",
+            found - begins
+        )),
+        "{}",
+        a.status()
+    );
+    // Most slips: the cycle whose avalanches slipped most, at its last avalanche.
+    let av = end.avalanches().to_vec();
+    let mut per = std::collections::BTreeMap::<u64, (u64, u64)>::new();
+    for x in &av {
+        let e = per.entry(x.cycle).or_default();
+        *e = (e.0 + x.size, x.tick);
+    }
+    let most = per.values().map(|v| v.0).max().unwrap();
+    let (_, &(_, tick)) = per.iter().find(|(_, v)| v.0 == most).unwrap();
+    search(&mut a, "most slips");
+    assert_eq!(a.session().ticks(), tick, "{}", a.status());
+    assert!(
+        a.status().contains(&format!(", {most} slip")),
+        "{}",
+        a.status()
+    );
+    // Words of a row: the first avalanche of cycle 1 in the log.
+    if let Some(x) = av.iter().find(|x| x.cycle == 1) {
+        search(&mut a, "cycle 1");
+        assert_eq!(a.session().ticks(), x.tick, "{}", a.status());
+    }
+    // Nothing found: the prompt stays open and says so; nothing moves.
+    let t = a.session().ticks();
+    key(&mut a, '/');
+    type_text(&mut a, "size 99999");
+    let s = draw(&a, 110, 34);
+    assert!(s.contains("no row of the log matches"), "{s}");
+    a.update(Action::Type(Typed::Enter));
+    let p = a.prompt().expect("the prompt stays");
+    assert!(
+        p.error
+            .as_deref()
+            .unwrap_or("")
+            .starts_with("no row of the log matches \"size 99999\""),
+        "{p:?}"
+    );
+    a.update(Action::Type(Typed::Clear));
+    a.update(Action::Type(Typed::Enter));
+    assert!(
+        a.prompt()
+            .unwrap()
+            .error
+            .as_deref()
+            .unwrap_or("")
+            .starts_with("type what to find"),
+        "{:?}",
+        a.prompt()
+    );
+    a.update(Action::Cancel);
+    assert_eq!(a.session().ticks(), t);
 }

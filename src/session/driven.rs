@@ -81,6 +81,8 @@ pub(super) struct Driven {
     pub(super) footprint: Vec<u32>,
     pub(super) visited: Vec<(i32, i32)>,
     pub(super) reference: Option<Arc<Vec<i32>>>,
+    /// The cycle at whose end the epoch's limit-cycle search took its T_0.
+    pub(super) t0_cycle: u64,
 }
 
 /// Counts every slip per cell; the first slip of a new avalanche clears the footprint.
@@ -120,6 +122,7 @@ impl Driven {
             footprint: vec![0; n2],
             visited: vec![(0, 0); n2],
             reference: None,
+            t0_cycle: 0,
         };
         c.new_epoch();
         c
@@ -137,7 +140,9 @@ impl Driven {
     /// the current state as T_0 when it is at a cycle boundary, else with the next cycle end.
     fn new_epoch(&mut self) {
         self.state = CycleState::Training(0);
-        self.search = if self.driver.at_cycle_start() && self.lat.strain_fixed() == 0 {
+        let now = self.driver.at_cycle_start() && self.lat.strain_fixed() == 0;
+        self.t0_cycle = self.driver.cycles() + u64::from(!now);
+        self.search = if now {
             LimitSearch::start(&self.lat)
         } else {
             LimitSearch::pending(self.lat.cells())

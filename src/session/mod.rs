@@ -192,6 +192,21 @@ impl Session {
         self.driven.state
     }
 
+    /// Where the limit cycle of the current training epoch lies, once found: the cycle at whose
+    /// end it begins (its first state T), the cycle at whose end it was found (T repeated) and
+    /// its period.
+    pub fn limit_cycles(&self) -> Option<(u64, u64, u64)> {
+        match self.driven.state {
+            CycleState::Limit {
+                transient, period, ..
+            } => {
+                let begins = self.driven.t0_cycle + transient;
+                Some((begins, begins + period, period))
+            }
+            _ => None,
+        }
+    }
+
     /// Slips per cell since preparation.
     pub fn slips_per_cell(&self) -> &[u32] {
         &self.driven.slips_per_cell
@@ -705,6 +720,32 @@ mod tests {
                 ..Protocol::default()
             },
         }
+    }
+
+    #[test]
+    fn the_limit_cycle_begins_where_its_state_first_repeats() {
+        let mut s = Session::new(setup(0.03)).unwrap();
+        assert_eq!(s.limit_cycles(), None);
+        s.run(Step::UntilLimitCycle).unwrap();
+        let (begins, found, period) = s.limit_cycles().expect("a limit cycle");
+        assert_eq!(found, s.cycle(), "training stops where it finds it");
+        assert_eq!(found - begins, period);
+        let at = |n: u64| {
+            let mut r = s.clone();
+            r.rewind_to_tick(s.cycle_tick(n).unwrap()).unwrap();
+            r.lattice().configuration().to_vec()
+        };
+        assert_eq!(at(begins), s.lattice().configuration(), "T repeats");
+        if begins > 0 {
+            assert_ne!(at(begins - 1), at(found - 1), "and not a cycle earlier");
+        }
+        // A new amplitude starts a new epoch, counted from where it starts.
+        s.run(Step::SetAmplitude(0.02)).unwrap();
+        assert_eq!(s.limit_cycles(), None);
+        s.run(Step::UntilLimitCycle).unwrap();
+        let (b2, f2, p2) = s.limit_cycles().expect("a limit cycle at 0.02");
+        assert!(b2 >= found, "{b2} {found}");
+        assert_eq!((f2, f2 - b2), (s.cycle(), p2));
     }
 
     #[test]

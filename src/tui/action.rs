@@ -135,6 +135,11 @@ pub enum Action {
     PromptSize,
     /// Ask for a new preparation of the glass.
     PromptPreparation,
+    /// Ask what to find in the history: the largest avalanche, the cycle with the most slips,
+    /// the limit cycle, or words of a log row.
+    PromptSearch,
+    /// Go to the next (1) or previous (−1) match of the last search.
+    NextMatch(i32),
     /// Prepare a new sample (in the background; Esc stops it).
     NewSample(SampleChange),
     /// ε_T up by the amplitude increment.

@@ -22,6 +22,7 @@ mod look;
 mod messages;
 mod play;
 mod prompt;
+mod search;
 mod seek;
 mod sweep;
 mod tour;
@@ -45,6 +46,7 @@ pub use messages::{
 };
 pub use play::{Play, SPEEDS, STRAIN_RATES, check_strain_rate, path as cycle_path};
 pub use prompt::{InputError, MAX_PROMPT, Prompt, PromptKind, Request};
+pub use search::{Hit, Query, Search};
 pub use seek::{LoopArea, Targets, nearest_loop_point};
 pub use sweep::{Sweep, SweepPlan};
 pub use tour::Tour;
@@ -127,6 +129,8 @@ pub struct App {
     graph: GraphPanel,
     /// Where the last frame drew the log's rows and the loop (for clicks).
     targets: Targets,
+    /// The last search of the log and its matches.
+    search: Search,
     /// The last message for the message line.
     status: String,
     quit: bool,
@@ -168,6 +172,7 @@ impl App {
             compare: Compare::default(),
             graph: GraphPanel::default(),
             targets: Targets::default(),
+            search: Search::default(),
             status: "welcome: ? lists the keys, a runs an avalanche, t trains".into(),
             quit: false,
             title: "qmep".into(),
@@ -451,6 +456,8 @@ impl App {
             Action::PromptSeed => self.input.open(PromptKind::Seed),
             Action::PromptSize => self.input.open(PromptKind::Size),
             Action::PromptPreparation => self.input.open(PromptKind::Preparation),
+            Action::PromptSearch => self.input.open(PromptKind::Search),
+            Action::NextMatch(d) => return self.next_match(d),
             Action::NewSample(c) => return self.new_sample(c).err().map(|e| say(e.to_string())),
             Action::AmplitudeUp => return self.nudge_amplitude(1.0),
             Action::AmplitudeDown => return self.nudge_amplitude(-1.0),
@@ -552,6 +559,12 @@ impl App {
                     self.input.close();
                 }),
                 Request::PlayRate(_) => Ok(()),
+                Request::Search(q) => self.start_search(q).map(|e| {
+                    self.input.close();
+                    if let Some(Effect::Say(s)) = e {
+                        self.status = s;
+                    }
+                }),
             }
         });
         if let Err(e) = r {
@@ -573,7 +586,12 @@ pub fn prompt_preview(app: &App) -> Result<Request, InputError> {
             &p.text,
             app.session.protocol().readout_points,
             app.opts.preset,
-        ),
+        )
+        .and_then(|r| match &r {
+            // A search that finds nothing says so before Enter.
+            Request::Search(q) => search::find(q, app.searched()).map(|_| r),
+            _ => Ok(r),
+        }),
         None => Err(InputError::NoPrompt),
     }
 }

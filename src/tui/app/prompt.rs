@@ -28,6 +28,8 @@ pub enum PromptKind {
     Preparation,
     /// The strain rate of play by cycles.
     PlayRate,
+    /// What to find in the history (see [`super::Query`]).
+    Search,
 }
 
 impl PromptKind {
@@ -42,6 +44,7 @@ impl PromptKind {
             PromptKind::Size => "new sample: lattice side N (N×N cells)",
             PromptKind::Preparation => "new sample: preparation of the glass",
             PromptKind::PlayRate => "play cycles at strain rate ε̇ (strain/s)",
+            PromptKind::Search => "search the log",
         }
     }
 
@@ -57,6 +60,9 @@ impl PromptKind {
             PromptKind::Preparation => "fresh, pa (poorly aged), aged:SWEEPS or aged:SWEEPS:RELAX",
             PromptKind::PlayRate => {
                 "0.0001 to 100, e.g. 0.12 (a cycle of ε_T 0.03 a second); 0: avalanches"
+            }
+            PromptKind::Search => {
+                "largest avalanche, most slips, limit, or words of a log row: cycle 3, size 12, #5"
             }
         }
     }
@@ -132,6 +138,12 @@ pub enum InputError {
     /// No prompt is open.
     #[error("no prompt")]
     NoPrompt,
+    /// Enter on an empty search.
+    #[error("type what to find: largest avalanche, most slips, limit, or words of a log row")]
+    NoQuery,
+    /// A search that finds nothing, and why.
+    #[error("{0}")]
+    NoMatch(String),
 }
 
 /// Longest prompt text; a longer entry is refused with a message, never cut silently.
@@ -149,7 +161,7 @@ pub struct Prompt {
 }
 
 /// What a prompt's text asks the explorer to do.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Request {
     /// Go to the end of this cycle.
     Jump(u64),
@@ -159,6 +171,8 @@ pub enum Request {
     Sample(SampleChange),
     /// Play by whole cycles at this strain rate (None: by avalanches).
     PlayRate(Option<f64>),
+    /// Go to the first match of a search of the history.
+    Search(super::Query),
 }
 
 /// Parses a number as Rust does, with a message for anything else.
@@ -267,6 +281,7 @@ pub(super) fn parse(
                 .map(|()| Request::PlayRate(Some(r)))
                 .map_err(|e| InputError::StrainRate(e + "; 0 plays avalanches")),
         },
+        PromptKind::Search => super::Query::parse(text).map(Request::Search),
     }
 }
 

@@ -32,6 +32,11 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
                 };
                 Line::from(format!("enter: play whole cycles at ε̇ = {r}/s{c}")).dim()
             }
+            Ok(Request::Search(q)) => Line::from(format!(
+                "enter: {}",
+                app.search_preview(&q).unwrap_or_default()
+            ))
+            .dim(),
             Err(e) => Line::from(e.to_string()).dim(),
         },
     };
