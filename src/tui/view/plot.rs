@@ -192,57 +192,24 @@ fn legend_cut(series: &[Series], width: usize, cut: usize) -> Vec<Vec<(String, S
     lines
 }
 
-impl Plot<'_> {
-    /// The cells [`Plot::render`] puts the data in, inside the axes, when drawn in `area`
-    /// (None: too small to plot). For clicks: a cell maps to (x, y) through the axes' bounds.
-    pub(super) fn data_area(&self, area: Rect) -> Option<Rect> {
-        let inner = self.block.inner(area);
-        if inner.width < 12 || inner.height < 4 {
-            return None;
-        }
-        // As in render: the legend strip, the note, two rows for the x axis and labels, and
-        // the y labels' width on the left.
-        let max_lines = if inner.height < 9 {
-            1
-        } else {
-            inner.height / 2
-        };
-        let legend = legend_lines(&self.series, inner.width as usize, max_lines as usize);
-        let legend_h = (legend.len() as u16).min(max_lines);
-        let mut top = inner.y + legend_h;
-        if self.note.is_some() && inner.height > legend_h + 5 {
-            top += 1;
-        }
-        let rows = inner.bottom().saturating_sub(top);
-        if rows < 3 {
-            return None;
-        }
-        let ylw = self
-            .y
-            .labels
-            .iter()
-            .map(|l| l.chars().count())
-            .chain([self.y.title.chars().count()])
-            .max()
-            .unwrap_or(1)
-            .min(inner.width as usize / 3) as u16;
-        let plot = Rect::new(
-            inner.x + ylw + 1,
-            top,
-            inner.width.saturating_sub(ylw + 1),
-            rows - 2,
-        );
-        (plot.width >= 4 && plot.height >= 1).then_some(plot)
-    }
+/// Where [`Plot::render`] puts each part inside its block: one layout for the drawing and for
+/// [`Plot::data_area`], so that a click maps to the cell the data was drawn in.
+struct Layout {
+    /// The legend's lines (text and style of each entry), drawn from the top.
+    legend: Vec<Vec<(String, Style)>>,
+    /// The note's lines, under the legend.
+    note: Vec<String>,
+    /// The width of the y labels and title, left of the axis.
+    ylw: u16,
+    /// The data's cells, inside the axes (None: too small to plot).
+    plot: Option<Rect>,
 }
 
-impl Widget for Plot<'_> {
-    fn render(self, area: Rect, buf: &mut Buffer) {
-        let area = area.intersection(buf.area);
-        let inner = self.block.inner(area);
-        self.block.render(area, buf);
+impl Plot<'_> {
+    /// The layout in `inner`, the block's inside (None: too small for anything).
+    fn layout(&self, inner: Rect) -> Option<Layout> {
         if inner.width < 12 || inner.height < 4 {
-            return;
+            return None;
         }
         // Legend strip on top: every entry stays visible, on as many lines as it needs (up to
         // half the panel); only the names are cut when a line is narrower than one entry.
@@ -252,41 +219,25 @@ impl Widget for Plot<'_> {
         } else {
             inner.height / 2
         };
-        let legend = legend_lines(&self.series, inner.width as usize, max_lines as usize);
-        let legend_h = (legend.len() as u16).min(max_lines);
-        for (k, l) in legend.iter().take(legend_h as usize).enumerate() {
-            let mut spans = Vec::new();
-            for (j, (text, c)) in l.iter().enumerate() {
-                if j > 0 {
-                    spans.push(Span::raw("  "));
-                }
-                spans.push(Span::styled(text.clone(), *c));
-            }
-            Line::from(spans).render(Rect::new(inner.x, inner.y + k as u16, inner.width, 1), buf);
-        }
-        let mut top = inner.y + legend_h;
+        let mut legend = legend_lines(&self.series, inner.width as usize, max_lines as usize);
+        legend.truncate(max_lines as usize);
+        let legend_h = legend.len() as u16;
         // The note wraps rather than being cut, on the rows the plot can spare (it keeps
         // three); a note that needs more ends in "…".
         let room = inner.height.saturating_sub(legend_h + 5) as usize;
+        let mut note = Vec::new();
         if let Some(n) = &self.note
             && room > 0
         {
-            let mut lines = super::wrap(n, inner.width);
-            if lines.len() > room {
-                lines.truncate(room);
-                let last = lines.last_mut().expect("room > 0");
+            note = super::wrap(n, inner.width);
+            if note.len() > room {
+                note.truncate(room);
+                let last = note.last_mut().expect("room > 0");
                 let keep = (inner.width as usize).saturating_sub(1);
                 *last = last.chars().take(keep).collect::<String>() + "…";
             }
-            for l in &lines {
-                buf.set_stringn(inner.x, top, l, inner.width as usize, Style::default());
-                top += 1;
-            }
         }
-        let rows = inner.bottom().saturating_sub(top);
-        if rows < 3 {
-            return;
-        }
+        let top = inner.y + legend_h + note.len() as u16;
         // Left: the y labels and the y title; bottom: the x labels and the x title.
         let ylw = self
             .y
@@ -297,16 +248,66 @@ impl Widget for Plot<'_> {
             .max()
             .unwrap_or(1)
             .min(inner.width as usize / 3) as u16;
-        let plot = Rect::new(
-            inner.x + ylw + 1,
-            top,
-            inner.width.saturating_sub(ylw + 1),
-            // One row for the axis line, one for the x labels.
-            rows - 2,
-        );
-        if plot.width < 4 || plot.height < 1 {
+        let rows = inner.bottom().saturating_sub(top);
+        let plot = (rows >= 3)
+            .then(|| {
+                Rect::new(
+                    inner.x + ylw + 1,
+                    top,
+                    inner.width.saturating_sub(ylw + 1),
+                    // One row for the axis line, one for the x labels.
+                    rows - 2,
+                )
+            })
+            .filter(|p| p.width >= 4 && p.height >= 1);
+        Some(Layout {
+            legend,
+            note,
+            ylw,
+            plot,
+        })
+    }
+
+    /// The cells [`Plot::render`] puts the data in, inside the axes, when drawn in `area`
+    /// (None: too small to plot). For clicks: a cell maps to (x, y) through the axes' bounds.
+    pub(super) fn data_area(&self, area: Rect) -> Option<Rect> {
+        self.layout(self.block.inner(area))?.plot
+    }
+}
+
+impl Widget for Plot<'_> {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let area = area.intersection(buf.area);
+        let inner = self.block.inner(area);
+        let layout = self.layout(inner);
+        self.block.render(area, buf);
+        let Some(Layout {
+            legend,
+            note,
+            ylw,
+            plot,
+        }) = layout
+        else {
             return;
+        };
+        for (k, l) in legend.iter().enumerate() {
+            let mut spans = Vec::new();
+            for (j, (text, c)) in l.iter().enumerate() {
+                if j > 0 {
+                    spans.push(Span::raw("  "));
+                }
+                spans.push(Span::styled(text.clone(), *c));
+            }
+            Line::from(spans).render(Rect::new(inner.x, inner.y + k as u16, inner.width, 1), buf);
         }
+        let note_top = inner.y + legend.len() as u16;
+        for (k, l) in note.iter().enumerate() {
+            let y = note_top + k as u16;
+            buf.set_stringn(inner.x, y, l, inner.width as usize, Style::default());
+        }
+        let Some(plot) = plot else {
+            return;
+        };
         // The axes.
         for y in plot.top()..plot.bottom() {
             buf[(plot.x - 1, y)].set_char('│');
@@ -469,6 +470,12 @@ mod tests {
         for (w, h, note) in [
             (60u16, 20u16, None),
             (40, 12, Some("a note")),
+            // A note that wraps onto three rows (the empty panels' notes do at 80 columns).
+            (
+                30,
+                16,
+                Some("no read-out yet: r runs one on the driven glass, D lockstep: both"),
+            ),
             (30, 9, None),
         ] {
             let plot = Plot {
