@@ -7,6 +7,7 @@ and the interrupted-then-resumed run must end with the same summary.
 
 import _thread
 import json
+import signal
 import threading
 import time
 
@@ -87,6 +88,10 @@ def test_keyboard_interrupt_keeps_the_journal_and_the_next_call_resumes(run, tmp
         if done >= 2:
             _thread.interrupt_main()
 
+    # interrupt_main() acts only where Python handles SIGINT. A Python started with SIGINT
+    # ignored (a background job of a non-interactive shell, as CI scripts often run) never
+    # installs its handler, and the interrupt would silently do nothing: install it here.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         qmep.figure("fig2", realizations=N, out=tmp_path, progress=interrupt_after_two, **SMALL)
     except KeyboardInterrupt as e:
@@ -94,6 +99,8 @@ def test_keyboard_interrupt_keeps_the_journal_and_the_next_call_resumes(run, tmp
     else:
         # Said with the reports seen, so that a failure tells which side lost the interrupt.
         pytest.fail(f"no KeyboardInterrupt; the progress callback saw done = {calls}")
+    finally:
+        signal.signal(signal.SIGINT, previous)
     assert "realizations are saved in" in message, (message, calls)
     assert "call figure() again with the same arguments to resume" in message
     journals = list(tmp_path.glob("partial-fig2-*.jsonl"))
