@@ -20,4 +20,5 @@ pub mod protocol;
 pub mod report;
 pub mod scenario;
 pub mod session;
+pub mod text;
 pub mod tui;

@@ -13,25 +13,26 @@ use std::path::{Path, PathBuf};
 /// A new arrow is a new entry here, and it must point to a lower floor.
 const ALLOWED: &[(&str, &[&str])] = &[
     ("model", &[]),
+    ("text", &[]),
     ("protocol", &["model"]),
     ("observe", &["model"]),
     ("graph", &["model", "protocol"]),
     ("preisach", &["model", "observe", "protocol"]),
     ("io", &["model"]),
     ("ensemble", &["model", "protocol", "observe", "io"]),
-    ("session", &["model", "protocol", "preisach"]),
+    ("session", &["model", "protocol", "preisach", "text"]),
     (
         "report",
         &["model", "protocol", "observe", "preisach", "io", "ensemble"],
     ),
-    ("scenario", &["model", "io", "session"]),
+    ("scenario", &["model", "io", "session", "text"]),
     ("config", &["model", "io", "session"]),
     ("benchmark", &["model", "protocol", "preisach", "ensemble"]),
     (
         "tui",
         &[
             "model", "protocol", "observe", "graph", "io", "ensemble", "session", "scenario",
-            "config", "report",
+            "config", "report", "text",
         ],
     ),
     (
@@ -350,7 +351,7 @@ fn the_allowed_arrows_point_down_floor_by_floor() {
         v.sort();
         v
     };
-    assert_eq!(by_floor(0), ["model"]);
+    assert_eq!(by_floor(0), ["model", "text"]);
     assert_eq!(by_floor(1), ["io", "observe", "protocol"]);
     assert_eq!(by_floor(2), ["ensemble", "graph", "preisach"]);
     assert_eq!(by_floor(3), ["benchmark", "report", "session"]);

@@ -7,6 +7,7 @@ use serde::Serialize;
 
 use super::file::{Checkpoint, Scenario};
 use crate::session::{Event, Session, SessionError, StateSummary};
+use crate::text::plural;
 
 /// Why a scenario could not be replayed at all.
 #[derive(Debug, thiserror::Error)]
@@ -129,10 +130,10 @@ impl ReplayReport {
     }
 
     fn own_summary(&self) -> String {
-        let steps = plural(self.steps, "step");
+        let steps = plural(self.steps as u64, "step");
         let end = format!(
             "{}, {}, state {}",
-            plural(self.cycles as usize, "cycle"),
+            plural(self.cycles, "cycle"),
             self.cycle_state,
             self.final_hash
         );
@@ -184,14 +185,6 @@ impl ReplayReport {
                 s
             }
         }
-    }
-}
-
-fn plural(n: usize, what: &str) -> String {
-    if n == 1 {
-        format!("1 {what}")
-    } else {
-        format!("{n} {what}s")
     }
 }
 

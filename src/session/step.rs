@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::fixed::Scale;
 use crate::protocol::{AmplitudeError, check_amplitude};
+use crate::text::plural;
 
 /// One recordable simulation command.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -56,7 +57,7 @@ impl Step {
             Step::Quarter => "quarter cycle".into(),
             Step::Half => "half cycle".into(),
             Step::Cycle => "full cycle".into(),
-            Step::Cycles(n) => format!("{n} cycles"),
+            Step::Cycles(n) => plural(u64::from(*n), "cycle"),
             Step::UntilLimitCycle => "train to a limit cycle".into(),
             Step::Readout => "read-out sweep".into(),
             Step::SetAmplitude(a) => format!("amplitude ε_T = {a}"),
@@ -64,7 +65,7 @@ impl Step {
             Step::SetReadout { max, points } => format!("read-out {points} × up to {max}"),
             Step::SetReadoutPhase(p) => format!("read-out phase {}", sign(*p)),
             Step::PinReference => "pin reference".into(),
-            Step::SetMaxCycles(n) => format!("training budget {n} cycles"),
+            Step::SetMaxCycles(n) => format!("training budget {}", plural(u64::from(*n), "cycle")),
         }
     }
 

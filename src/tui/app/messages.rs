@@ -4,14 +4,7 @@
 use crate::protocol::CycleClass;
 use crate::session::{CycleState, Event, Session, Step};
 
-/// "1 slip", "2 slips".
-pub fn plural(n: u64, what: &str) -> String {
-    if n == 1 {
-        format!("1 {what}")
-    } else {
-        format!("{n} {what}s")
-    }
-}
+pub use crate::text::plural;
 
 /// A limit-cycle class in words.
 pub fn class_text(class: CycleClass) -> String {
