@@ -865,6 +865,7 @@ fn absurd_requests_ask_first_with_the_estimated_time() {
     assert!(a.prompt().is_none());
     let q = a.question().expect("it asks").text.clone();
     assert!(q.contains("999999999 cycles at 8×8 take about"), "{q}");
+    assert!(!q.contains("  "), "one space between words: {q}");
     assert!(
         ["minutes", "hours", "days", "years"]
             .iter()
@@ -884,6 +885,7 @@ fn absurd_requests_ask_first_with_the_estimated_time() {
         .clone();
     assert!(q.contains("far beyond anything physical"), "{q}");
     assert!(q.contains("One cycle at it takes about"), "{q}");
+    assert!(!q.contains("  "), "one space between words: {q}");
     key(&mut a, 'y');
     assert_eq!(a.session().protocol().amplitude, 0.5);
     // A yes lets through that request only: the next absurd one asks again.

@@ -53,7 +53,8 @@ impl App {
                 let t = k as f64 * cycle(amp);
                 (t > ASK_ABOVE.as_secs_f64()).then(|| {
                     format!(
-                        "A training budget of {} lets t run for up to {} at {n}×{n} when no                          limit cycle comes (estimated).",
+                        "A training budget of {} lets t run for up to {} at {n}×{n} when no \
+                         limit cycle comes (estimated).",
                         plural(k as u64, "cycle"),
                         words(t)
                     )
@@ -65,7 +66,9 @@ impl App {
                     && crate::protocol::check_amplitude("ε_T", a, s.lattice().scale()).is_ok() =>
             {
                 Some(format!(
-                    "ε_T = {a} is far beyond anything physical (the paper trains at ε_T below 0.1;                  above about 0.1 every cell flows). One cycle at it takes about {} at {n}×{n},                  t up to {} (estimated).",
+                    "ε_T = {a} is far beyond anything physical (the paper trains at ε_T below 0.1; \
+                     above about 0.1 every cell flows). One cycle at it takes about {} at {n}×{n}, \
+                     t up to {} (estimated).",
                     words(cycle(a)),
                     words(cycle(a) * s.protocol().max_cycles as f64)
                 ))
@@ -197,5 +200,31 @@ mod tests {
         sp.book(5000, 0.05, 64);
         assert_eq!(sp.secs_per_tick(64), 1e-5);
         assert_eq!(sp.secs_per_tick(256), 1e-6 + 256e-9, "another size");
+    }
+
+    #[test]
+    fn a_budget_of_hours_asks_in_one_sentence() {
+        use crate::tui::{Keymap, theme::Theme};
+        let s = Session::new(Setup {
+            params: ModelParams::with_size(32),
+            seed: 1,
+            preparation: Preparation::POORLY_AGED,
+            protocol: Protocol {
+                amplitude: 0.09,
+                ..Protocol::default()
+            },
+        })
+        .unwrap();
+        let app = App::new(s, Keymap::default(), Theme::default());
+        assert_eq!(app.absurd(Step::SetMaxCycles(100)), None);
+        let q = app
+            .absurd(Step::SetMaxCycles(1_000_000))
+            .expect("a million cycles at 32×32 ask");
+        assert!(
+            q.starts_with("A training budget of 1000000 cycles lets t run for up to"),
+            "{q}"
+        );
+        assert!(q.ends_with("when no limit cycle comes (estimated)."), "{q}");
+        assert!(!q.contains("  "), "one space between words: {q}");
     }
 }
