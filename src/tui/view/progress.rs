@@ -107,14 +107,58 @@ fn spans(app: &App) -> Vec<Span<'static>> {
     spans
 }
 
-/// Lines the message needs at `width` (it wraps, never cut), at most `max`.
+/// Lines the message needs at `width` (it wraps, never cut), at most `max`: counted by the
+/// paragraph the message line draws, so that its leading space and doubled spaces count too.
 pub fn height(app: &App, width: u16, max: u16) -> u16 {
-    let text: String = spans(app).iter().map(|s| s.content.as_ref()).collect();
-    super::wrapped_height(&text, width).clamp(1, max.max(1))
+    let rows = paragraph(app).line_count(width.max(1));
+    u16::try_from(rows).unwrap_or(u16::MAX).clamp(1, max.max(1))
 }
 
 pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
-    Paragraph::new(Line::from(spans(app)))
-        .wrap(Wrap { trim: false })
-        .render(area, buf);
+    paragraph(app).render(area, buf);
+}
+
+fn paragraph(app: &App) -> Paragraph<'_> {
+    Paragraph::new(Line::from(spans(app))).wrap(Wrap { trim: false })
+}
+
+#[cfg(test)]
+mod tests {
+    use ratatui::buffer::Buffer;
+    use ratatui::layout::Rect;
+
+    use super::{draw, height};
+    use crate::model::{ModelParams, Preparation};
+    use crate::session::{Protocol, Session, Setup};
+    use crate::tui::app::App;
+    use crate::tui::{Keymap, theme::Theme};
+
+    /// At every width the rows `height` gives show the whole message: no word is lost, also
+    /// where the message's leading space is what overflows a row.
+    #[test]
+    fn the_message_gets_the_rows_its_words_need_at_every_width() {
+        let session = Session::new(Setup {
+            params: ModelParams::with_size(8),
+            seed: 3,
+            preparation: Preparation::POORLY_AGED,
+            protocol: Protocol::default(),
+        })
+        .unwrap();
+        let app = App::new(session, Keymap::default(), Theme::default());
+        let words: Vec<&str> = app.status().split_whitespace().collect();
+        let len = app.status().chars().count() as u16;
+        // From the width of the longest word (a longer word is cut over rows by design).
+        let longest = words.iter().map(|w| w.chars().count()).max().unwrap_or(1) as u16;
+        for w in longest + 1..=len + 4 {
+            let h = height(&app, w, 100);
+            let area = Rect::new(0, 0, w, h);
+            let mut buf = Buffer::empty(area);
+            draw(&app, area, &mut buf);
+            let shown: String = (0..h)
+                .map(|y| (0..w).map(|x| buf[(x, y)].symbol()).collect::<String>() + " ")
+                .collect();
+            let got: Vec<&str> = shown.split_whitespace().collect();
+            assert_eq!(got, words, "at width {w}, {h} rows");
+        }
+    }
 }
