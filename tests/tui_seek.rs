@@ -337,3 +337,32 @@ fn the_limit_most_slips_words_and_nothing() {
     a.update(Action::Cancel);
     assert_eq!(a.session().ticks(), t);
 }
+
+#[test]
+fn a_search_says_when_the_log_no_longer_holds_every_avalanche() {
+    let mut a = app(16, 6);
+    a.update(Action::Sim(Step::SetAmplitude(0.08)));
+    // Cycles until the bounded log drops its oldest avalanches.
+    for _ in 0..200 {
+        let s = a.session();
+        if s.avalanche_count() > s.avalanches().len() as u64 {
+            break;
+        }
+        a.update(Action::Sim(Step::Cycles(20)));
+        a.settle();
+    }
+    let s = a.session();
+    let (kept, total) = (s.avalanches().len() as u64, s.avalanche_count());
+    assert!(total > kept, "the log dropped some: {kept} of {total}");
+    let scope = format!(
+        "(the log keeps avalanches #{}–#{total} of {total})",
+        total - kept + 1
+    );
+    search(&mut a, "largest");
+    assert!(a.status().contains(&scope), "{}", a.status());
+    key(&mut a, '/');
+    type_text(&mut a, "size 99999");
+    a.update(Action::Type(Typed::Enter));
+    let err = a.prompt().and_then(|p| p.error.clone()).unwrap_or_default();
+    assert!(err.contains(&scope), "{err}");
+}

@@ -70,6 +70,8 @@ pub struct Search {
     query: Option<Query>,
     hits: Vec<Hit>,
     at: usize,
+    /// What was searched when the log no longer holds every avalanche ("" when it does).
+    scope: String,
 }
 
 impl Search {
@@ -117,6 +119,21 @@ fn row_text(number: u64, a: &crate::session::AvalancheRecord, n: usize) -> Strin
         a.stress_after - a.stress_before
     )
     .to_lowercase()
+}
+
+/// What a search of the log looked through, when the log has dropped its oldest avalanches:
+/// " (the log keeps avalanches #901–#1400 of 1400)"; "" while it holds them all, and for the
+/// limit cycle, which is found from the cycles rather than the log.
+fn scope(q: &Query, s: &Session) -> String {
+    let kept = s.avalanches().len() as u64;
+    let total = s.avalanche_count();
+    if *q == Query::Limit || kept == total {
+        return String::new();
+    }
+    format!(
+        " (the log keeps avalanches #{}–#{total} of {total})",
+        total - kept + 1
+    )
 }
 
 /// The matches of `q` in the history of `s`, in the order `;` visits them; an error says why
@@ -192,9 +209,10 @@ pub(super) fn find(q: &Query, s: &Session) -> Result<Vec<Hit>, InputError> {
         return Err(match q {
             Query::Largest | Query::MostSlips => none_yet(),
             _ => InputError::NoMatch(format!(
-                "no row of the log matches {} (try words of a row: cycle 3, size 12, #5, \
+                "no row of the log matches {}{} (try words of a row: cycle 3, size 12, #5, \
                  (3, 4); or largest avalanche, most slips, limit)",
-                q.label()
+                q.label(),
+                scope(q, s)
             )),
         });
     }
@@ -216,15 +234,17 @@ impl App {
     /// What Enter on the search prompt would do: the first match and how many there are.
     pub fn search_preview(&self, q: &Query) -> Result<String, InputError> {
         let hits = find(q, self.searched())?;
+        let scope = scope(q, self.searched());
         Ok(match hits.len() {
-            1 => format!("go to {} · the only match", hits[0].what),
-            n => format!("go to {} · 1 of {n} matches", hits[0].what),
+            1 => format!("go to {} · the only match{scope}", hits[0].what),
+            n => format!("go to {} · 1 of {n} matches{scope}", hits[0].what),
         })
     }
 
     /// Enter on the search prompt: keeps the matches and goes to the first.
     pub(super) fn start_search(&mut self, q: Query) -> Result<Option<Effect>, InputError> {
         let hits = find(&q, self.searched())?;
+        let scope = scope(&q, self.searched());
         if q != Query::Limit {
             self.look.show(View::Log);
         }
@@ -232,6 +252,7 @@ impl App {
             query: Some(q),
             hits,
             at: 0,
+            scope,
         };
         Ok(self.go_to_match())
     }
@@ -255,10 +276,11 @@ impl App {
         let hit = s.hits.get(s.at)?.clone();
         let label = s.query.as_ref().map(Query::label).unwrap_or_default();
         let what = format!(
-            "{} · match {}/{} for {label}",
+            "{} · match {}/{} for {label}{}",
             hit.what,
             s.at + 1,
-            s.hits.len()
+            s.hits.len(),
+            s.scope
         );
         self.seek(hit.tick, &what)
     }
