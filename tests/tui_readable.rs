@@ -39,7 +39,7 @@ fn four_readouts() -> App {
         key(&mut a, c);
     }
     assert_eq!(a.session().readouts().len(), 4);
-    a.update(Action::NextView);
+    // A read-out brings its distance curves on screen.
     assert_eq!(a.look().view(), View::Distances);
     a
 }
@@ -156,7 +156,7 @@ fn more_readouts_than_markers_show_the_latest_six() {
         a.update(Action::Sim(Step::Readout));
         a.settle();
     }
-    a.update(Action::NextView);
+    assert_eq!(a.look().view(), View::Distances);
     let s = text(&draw(&mono(a), 120, 40));
     assert!(s.contains("the last 6 of 7"), "{s}");
     assert!(s.contains("d_st #7 T+") && s.contains("● ○ #2 T+"), "{s}");

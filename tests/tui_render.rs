@@ -38,10 +38,16 @@ fn snapshot_start_screen() {
 #[test]
 fn snapshot_each_panel() {
     let mut a = trained();
-    insta::assert_snapshot!("histograms", screen(&a, 110, 34));
-    a.update(Action::NextView);
+    // The read-out brought its curves on screen; v goes round the others.
+    assert_eq!(a.look().view(), View::Distances);
     insta::assert_snapshot!("distances", screen(&a, 110, 34));
-    a.update(Action::NextView);
+    while a.look().view() != View::Histograms {
+        a.update(Action::NextView);
+    }
+    insta::assert_snapshot!("histograms", screen(&a, 110, 34));
+    while a.look().view() != View::Log {
+        a.update(Action::NextView);
+    }
     insta::assert_snapshot!("log", screen(&a, 110, 34));
     a.update(Action::NextField);
     insta::assert_snapshot!("delta_map", screen(&a, 110, 34));
@@ -130,8 +136,11 @@ fn no_color_legends_tell_series_apart_by_marker() {
         ..*a.theme()
     };
     let mut a = a.with_theme(theme);
-    a.update(Action::NextView);
-    assert_eq!(a.look().view(), View::Distances);
+    assert_eq!(
+        a.look().view(),
+        View::Distances,
+        "the read-out shows its curves"
+    );
     let s = screen(&a, 120, 40);
     insta::assert_snapshot!("distances_mono", s);
     // Every read-out in the legend, each with its own markers: the latest (highlighted) with
@@ -231,7 +240,6 @@ fn mono_and_256_colour_modes_render() {
 #[test]
 fn resize_sweep_never_panics() {
     let mut a = trained();
-    a.update(Action::NextView);
     assert_eq!(a.look().view(), View::Distances);
     let mut t = Terminal::new(TestBackend::new(1, 1)).unwrap();
     for w in 1..=200u16 {
@@ -267,7 +275,6 @@ fn a_large_lattice_zooms_and_pans() {
 #[test]
 fn the_preisach_overlay_shows_and_hides_with_o() {
     let mut a = trained();
-    a.update(Action::NextView);
     let on = screen(&a, 110, 34);
     assert!(on.contains("Preisach #1 T+ rms"), "{on}");
     let key = a

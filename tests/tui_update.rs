@@ -467,6 +467,14 @@ fn the_picker_opens_a_shipped_tour() {
     assert_eq!(*a.session().setup(), t.scenario.setup());
     assert!(a.on_tour());
     assert!(a.status().starts_with("opened \""), "{}", a.status());
+    // u has nothing to step back to in the new glass, and says which key brings the old back.
+    key(&mut a, 'u');
+    assert!(
+        a.status()
+            .ends_with("(U brings back the session before the new sample)"),
+        "{}",
+        a.status()
+    );
     // U brings back the session the scenario replaced, history and all; ctrl+r the tour again.
     key(&mut a, 'U');
     assert!(a.tour().is_none(), "{}", a.status());

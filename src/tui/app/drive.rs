@@ -57,6 +57,7 @@ impl App {
         let mark = step.drives().then(|| self.session.lattice().stresses());
         let before = Before::of(step, &self.session);
         self.session.start(step)?;
+        self.look.follow(step);
         let other = self.lockstep_start(step);
         let was_on_tour = self.on_tour();
         self.edits += 1;
@@ -115,7 +116,13 @@ impl App {
             return;
         }
         if self.session.ticks() == 0 {
-            self.status = "already at the prepared glass: nothing to step back to".into();
+            let undo = self.keymap.key_of("undo");
+            let hint = (self.undo.depth().0 > 0)
+                .then(|| format!(" ({undo} brings back the session before the new sample)"));
+            self.status = format!(
+                "already at the prepared glass: nothing to step back to{}",
+                hint.unwrap_or_default()
+            );
             return;
         }
         let t = self.session.previous_event_tick();

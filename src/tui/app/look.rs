@@ -6,7 +6,7 @@ use std::cell::Cell;
 use ratatui::layout::Rect;
 
 use super::Effect;
-use crate::session::Readout;
+use crate::session::{Readout, Step};
 use crate::tui::action::Action;
 use crate::tui::keymap::Keymap;
 use crate::tui::theme::Theme;
@@ -306,6 +306,15 @@ impl Look {
             self.present_view = Some(v);
         } else {
             self.view = v;
+        }
+    }
+
+    /// The panel a step fills comes on screen as it starts: a read-out's distance curves (the
+    /// lower panel, or the one plot of a short screen), so that a caption or a teacher pointing
+    /// at them never talks about a panel that is not shown.
+    pub(super) fn follow(&mut self, step: Step) {
+        if step == Step::Readout {
+            self.show(View::Distances);
         }
     }
 

@@ -289,7 +289,10 @@ impl App {
         self.stress_mark = self.session.lattice().stresses();
         self.jobs.before = Some(Before::of(d.step, &self.session));
         match self.session.start_limited(d.step, d.units) {
-            Ok(()) => self.status = format!("tour step {n}: {}…", d.step.label()),
+            Ok(()) => {
+                self.look.follow(d.step);
+                self.status = format!("tour step {n}: {}…", d.step.label());
+            }
             Err(e) => {
                 self.status = format!("tour step {n} cannot run: {e}");
                 if let Some(t) = &mut self.tour {
