@@ -36,13 +36,14 @@ fn screen(app: &App, w: u16, h: u16) -> String {
     let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
     t.draw(|f| f.render_widget(app, f.area())).unwrap();
     let s = qmep::tui::run::buffer_text(t.backend().buffer());
-    match s.split_once("sweep done in ") {
-        Some((a, b)) => {
-            let rest = b.trim_start_matches(|c: char| c.is_ascii_digit());
-            format!("{a}sweep done in …{rest}")
+    let mut s = s;
+    for what in ["sweep done in ", "first point after "] {
+        if let Some((a, b)) = s.split_once(what) {
+            let rest = b.trim_start_matches(|c: char| c.is_ascii_digit() || c == '.');
+            s = format!("{a}{what}…{rest}");
         }
-        None => s,
     }
+    s
 }
 
 #[test]

@@ -253,8 +253,10 @@ impl Sweep {
         };
         match &self.reading {
             Some(r) => format!(
-                "sweep done in {:.0} s: ε_hys {}, ε_irr {} ({} glasses per ε_T)",
+                "sweep done in {:.0} s, first point after {:.1} s: ε_hys {}, ε_irr {} ({} \
+                 glasses per ε_T)",
                 self.last.unwrap_or_default().as_secs_f64(),
+                self.first.unwrap_or_default().as_secs_f64(),
                 at(&r.eps_hys),
                 at(&r.eps_irr),
                 r.glasses

@@ -25,24 +25,45 @@ fn x_max(app: &App) -> f64 {
     (top.unwrap_or(0.1) * 100.0).ceil() / 100.0
 }
 
-/// The fractions' title: how far the sweep is (short: side by side, each plot has about half the
-/// panel's width).
-fn progress_title(app: &App) -> String {
+/// The longest of `titles` (longest first) that fits a panel `width` columns wide, so that a
+/// number is dropped whole rather than cut (a cut "𝒩_T 2000" read as 200).
+fn fitting(titles: Vec<String>, width: u16) -> String {
+    let room = width.saturating_sub(2) as usize;
+    let last = titles.last().cloned().unwrap_or_default();
+    titles
+        .into_iter()
+        .find(|t| t.chars().count() <= room)
+        .unwrap_or(last)
+}
+
+/// The fractions' title: how far the sweep is.
+fn progress_title(app: &App, width: u16) -> String {
     let s = app.sweep();
     let (done, n) = s.points();
-    match s.progress() {
-        Some((g, total, t)) => format!(
-            " limit cycles · {done}/{n} ε_T · {g}/{total} glasses · {:.0} s ",
-            t.as_secs_f64()
-        ),
-        None if n > 0 && done < n => format!(" limit cycles · stopped at {done}/{n} ε_T "),
-        None if n > 0 => format!(" limit cycles · {n} ε_T, done "),
-        None => " limit cycles vs ε_T ".into(),
-    }
+    let titles = match s.progress() {
+        Some((g, total, t)) => vec![
+            format!(
+                " limit cycles · {done}/{n} ε_T · {g}/{total} glasses · {:.0} s ",
+                t.as_secs_f64()
+            ),
+            format!(" limit cycles · {done}/{n} ε_T · {:.0} s ", t.as_secs_f64()),
+            format!(" {done}/{n} ε_T · {:.0} s ", t.as_secs_f64()),
+        ],
+        None if n > 0 && done < n => vec![
+            format!(" limit cycles · stopped at {done}/{n} ε_T "),
+            format!(" stopped at {done}/{n} ε_T "),
+        ],
+        None if n > 0 => vec![
+            format!(" limit cycles · {n} ε_T, done "),
+            format!(" {n} ε_T, done "),
+        ],
+        None => vec![" limit cycles vs ε_T ".into(), " limit cycles ".into()],
+    };
+    fitting(titles, width)
 }
 
 /// The minima's title: the experiment.
-fn experiment_title(app: &App) -> String {
+fn experiment_title(app: &App, width: u16) -> String {
     let (side, glasses, cycles) = match app.sweep().config() {
         Some(c) => (c.params.size, c.realizations, c.cycles),
         None => {
@@ -50,7 +71,15 @@ fn experiment_title(app: &App) -> String {
             (p.size, p.glasses, p.cycles)
         }
     };
-    format!(" d_st^min · {glasses} glasses {side}×{side}, 𝒩_T {cycles} ")
+    fitting(
+        vec![
+            format!(" d_st^min · {glasses} glasses {side}×{side}, 𝒩_T {cycles} "),
+            format!(" d_st^min · {glasses} × {side}×{side}, 𝒩_T {cycles} "),
+            format!(" d_st^min · 𝒩_T {cycles} "),
+            " d_st^min ".into(),
+        ],
+        width,
+    )
 }
 
 /// The vertical marks of ε_hys and ε_irr, once found.
@@ -97,7 +126,7 @@ fn fractions(app: &App, r: Option<&Reading>, area: Rect, buf: &mut Buffer) {
         )
     });
     Plot {
-        block: panel(app, progress_title(app), false),
+        block: panel(app, progress_title(app, area.width), false),
         x: Axis::new(
             "ε_T",
             (0.0, x_max(app)),
@@ -149,7 +178,7 @@ fn minima(app: &App, r: Option<&Reading>, area: Rect, buf: &mut Buffer) {
         series.extend(transitions(r, ymax * 1.05, app));
     }
     Plot {
-        block: panel(app, experiment_title(app), false),
+        block: panel(app, experiment_title(app, area.width), false),
         x: Axis::new(
             "ε_T",
             (0.0, x_max(app)),
@@ -188,5 +217,30 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         minima(app, r, b, buf);
     } else {
         fractions(app, r, area, buf);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fitting;
+
+    #[test]
+    fn a_title_drops_detail_whole_rather_than_cut_a_number() {
+        let t = || {
+            vec![
+                " d_st^min · 24 glasses 16×16, 𝒩_T 2000 ".to_string(),
+                " d_st^min · 𝒩_T 2000 ".to_string(),
+                " d_st^min ".to_string(),
+            ]
+        };
+        assert_eq!(fitting(t(), 80), " d_st^min · 24 glasses 16×16, 𝒩_T 2000 ");
+        // 38 columns leave 36 inside the borders: the long one (39 characters) would be cut.
+        assert_eq!(fitting(t(), 38), " d_st^min · 𝒩_T 2000 ");
+        assert_eq!(fitting(t(), 12), " d_st^min ");
+        assert_eq!(
+            fitting(t(), 5),
+            " d_st^min ",
+            "the shortest, cut by the panel"
+        );
     }
 }
