@@ -97,6 +97,11 @@ impl Author {
         self.dirty && self.draft.is_some()
     }
 
+    /// Whether the draft was written to a file (by this session's last save).
+    pub fn written(&self) -> bool {
+        self.saved_to.is_some()
+    }
+
     /// Edits `u` can take back.
     pub fn undo_depth(&self) -> usize {
         self.before.len()

@@ -44,8 +44,10 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         "saving…"
     } else if a.unsaved() {
         "not saved"
-    } else {
+    } else if a.written() {
         "saved"
+    } else {
+        "no edits yet"
     };
     let block = Block::bordered().title(format!(
         " writing a tour · {} steps · {saved} · esc closes (the draft stays) ",
