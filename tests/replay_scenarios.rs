@@ -151,3 +151,26 @@ fn the_irreversible_tour_finds_no_cycle_within_the_papers_budget() {
     assert_eq!(out.limit.class, CycleClass::None, "{:?}", out.limit);
     assert_eq!(out.cycles_run, 10_000);
 }
+
+#[test]
+fn a_caption_that_asks_for_n_is_followed_by_one_of_its_own() {
+    // `n` runs one tour step. A caption that asks for it ("Press n to pin this state") must not
+    // stay on screen once that step ran, saying what was just done: the next position has a
+    // caption of its own (the walk of issue 24 found five stale ones, in tours 02, 05, 07, 08).
+    for entry in std::fs::read_dir("scenarios").unwrap() {
+        let path = entry.unwrap().path();
+        let sc = Scenario::load(&path).unwrap();
+        for c in &sc.captions {
+            let asks = c.text.contains("Press n") || c.text.contains("press n");
+            if asks && c.at < sc.actions.len() {
+                assert!(
+                    sc.captions.iter().any(|d| d.at == c.at + 1),
+                    "{}: the caption at {} asks for n, and step {} has none of its own",
+                    path.display(),
+                    c.at,
+                    c.at + 1
+                );
+            }
+        }
+    }
+}

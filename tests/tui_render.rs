@@ -310,7 +310,10 @@ fn captions_repeat_what_they_point_to_and_messages_wrap() {
             "{w}×{h}:\n{s}"
         );
         // The whole caption is there: its last words too.
-        assert!(s.contains("cycle repeats."), "{w}×{h}:\n{s}");
+        assert!(
+            s.contains("Δℓ map.") || s.contains("│map."),
+            "{w}×{h}:\n{s}"
+        );
     }
     // A message longer than the line wraps onto the next one instead of being cut.
     a.update(Action::TourNext);

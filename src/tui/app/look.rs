@@ -309,12 +309,14 @@ impl Look {
         }
     }
 
-    /// The panel a step fills comes on screen as it starts: a read-out's distance curves (the
-    /// lower panel, or the one plot of a short screen), so that a caption or a teacher pointing
-    /// at them never talks about a panel that is not shown.
+    /// What a step fills comes on screen as it starts: a read-out's distance curves (the lower
+    /// panel, or the one plot of a short screen), a pinned reference's Δℓ map, so that a caption
+    /// or a teacher pointing at them never talks about a panel that is not shown.
     pub(super) fn follow(&mut self, step: Step) {
-        if step == Step::Readout {
-            self.show(View::Distances);
+        match step {
+            Step::Readout => self.show(View::Distances),
+            Step::PinReference => self.field = Field::Delta,
+            _ => {}
         }
     }
 
