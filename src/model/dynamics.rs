@@ -7,6 +7,7 @@
 //! target strain). Each reports its slips to an [`Observer`]; with [`NoObserver`] the reporting
 //! compiles away.
 
+use super::brent::Brent;
 use super::error::ModelError;
 use super::lattice::{Lattice, scan64, zobrist};
 use super::params::AvalancheRule;
@@ -375,24 +376,17 @@ impl Lattice {
         let cap = self.phys.params().effective_avalanche_cap();
         let mut slips = 0u64;
         // Brent's cycle detection on the configuration hash: O(1) per step, no memory.
-        let mut saved = self.hash;
-        let mut power = 1u64;
-        let mut lam = 0u64;
+        let mut loops = Brent::new(self.hash);
         loop {
             let k = self.relax_step(obs)?;
             if k == 0 {
                 return Ok(slips);
             }
             slips += k;
-            lam += 1;
-            if self.hash == saved {
-                slips += self.confirm_loop(lam, obs)?;
+            if let Some(period) = loops.hit(self.hash) {
+                slips += self.confirm_loop(period, obs)?;
             }
-            if lam == power {
-                saved = self.hash;
-                power *= 2;
-                lam = 0;
-            }
+            loops.advance(self.hash);
             if slips > cap {
                 return Err(self.cap_error(slips, obs));
             }
@@ -447,13 +441,11 @@ impl Lattice {
     fn finish_sequentially<O: Observer>(&mut self, obs: &mut O) -> Result<u64, ModelError> {
         let cap = self.phys.params().effective_avalanche_cap();
         let mut slips = 0u64;
-        let mut saved = self.hash;
-        let (mut power, mut lam) = (1u64, 0u64);
+        let mut loops = Brent::new(self.hash);
         while let Some((j, d)) = self.settled_most_unstable() {
             self.slip(j, d, obs)?;
             slips += 1;
-            lam += 1;
-            if self.hash == saved {
+            if let Some(lam) = loops.hit(self.hash) {
                 // Confirm by one more period, one slip at a time.
                 let start = self.ell.clone();
                 let mut cells = Vec::new();
@@ -475,11 +467,7 @@ impl Lattice {
                     });
                 }
             }
-            if lam == power {
-                saved = self.hash;
-                power *= 2;
-                lam = 0;
-            }
+            loops.advance(self.hash);
             if slips > cap {
                 return Err(self.cap_error(slips, obs));
             }
@@ -634,25 +622,18 @@ impl Lattice {
         // can return to a configuration already seen: the drive would then never advance.
         // Brent's detector over the configurations between such avalanches catches it.
         let mut at = self.e;
-        let mut saved = self.hash;
-        let (mut power, mut lam) = (1u64, 0u64);
+        let mut loops = Brent::new(self.hash);
         while let Some(av) = self.avalanche(target_fixed, obs)? {
             st.add(&av);
             if self.e != at {
                 at = self.e;
-                saved = self.hash;
-                (power, lam) = (1, 0);
+                loops = Brent::new(self.hash);
                 continue;
             }
-            lam += 1;
-            if self.hash == saved {
-                st.merge(&self.confirm_drive_loop(lam, target_fixed, obs)?);
+            if let Some(period) = loops.hit(self.hash) {
+                st.merge(&self.confirm_drive_loop(period, target_fixed, obs)?);
             }
-            if lam == power {
-                saved = self.hash;
-                power *= 2;
-                lam = 0;
-            }
+            loops.advance(self.hash);
         }
         Ok(st)
     }

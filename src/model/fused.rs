@@ -8,6 +8,7 @@
 //! in the same order: results are bit-identical to the general path, which still takes every
 //! rare case (a branch to draw, an increment of several pieces, a loop to confirm, the cap).
 
+use super::brent::Brent;
 use super::dynamics::Observer;
 use super::error::ModelError;
 use super::fixed::MAX_EXCURSION;
@@ -80,9 +81,7 @@ impl Lattice {
     pub(super) fn relax16<O: Observer>(&mut self, obs: &mut O) -> Result<u64, ModelError> {
         let cap = self.phys.params().effective_avalanche_cap();
         let mut slips = 0u64;
-        let mut saved = self.hash;
-        let mut power = 1u64;
-        let mut lam = 0u64;
+        let mut loops = Brent::new(self.hash);
         loop {
             // `most_unstable` with every minimum exact and located (the direct pass locates
             // both), so its searches are not needed.
@@ -106,15 +105,10 @@ impl Lattice {
             };
             self.slip16(j, dir, obs)?;
             slips += 1;
-            lam += 1;
-            if self.hash == saved {
-                slips += self.confirm_loop(lam, obs)?;
+            if let Some(period) = loops.hit(self.hash) {
+                slips += self.confirm_loop(period, obs)?;
             }
-            if lam == power {
-                saved = self.hash;
-                power *= 2;
-                lam = 0;
-            }
+            loops.advance(self.hash);
             if slips > cap {
                 return Err(self.cap_error(slips, obs));
             }

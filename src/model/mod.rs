@@ -2,6 +2,7 @@
 //! quasi-static dynamics. No terminal, no files, no threads.
 
 mod aligned;
+mod brent;
 mod dynamics;
 mod error;
 pub mod fixed;
@@ -18,6 +19,7 @@ pub(crate) mod rng;
 mod trail;
 mod words;
 
+pub use brent::Brent;
 pub use dynamics::{Advance, Avalanche, DriveStats, NoObserver, Observer, Recorder, SlipEvent};
 pub use error::ModelError;
 pub use kernel::{Bulk, Discretization, Kernel, KernelParams, Strength};

@@ -18,38 +18,7 @@
 
 use super::budget::{Meter, Status};
 use super::cycle::Phase;
-use crate::model::{Advance, Lattice, ModelError, Observer};
-
-/// Brent's cycle detector on a sequence of configuration hashes: O(1) per step, no memory.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct Brent {
-    saved: u64,
-    power: u64,
-    lam: u64,
-}
-
-impl Brent {
-    fn new(hash: u64) -> Brent {
-        Brent {
-            saved: hash,
-            power: 1,
-            lam: 0,
-        }
-    }
-
-    /// One step to a state with `hash`; `Some(period)` when it equals the saved one.
-    #[inline]
-    fn step(&mut self, hash: u64) -> Option<u64> {
-        self.lam += 1;
-        let hit = (hash == self.saved).then_some(self.lam);
-        if self.lam == self.power {
-            self.saved = hash;
-            self.power *= 2;
-            self.lam = 0;
-        }
-        hit
-    }
-}
+use crate::model::{Advance, Brent, Lattice, ModelError, Observer};
 
 /// How an avalanche began.
 #[derive(Debug, Clone, Copy, PartialEq)]
