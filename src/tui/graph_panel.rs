@@ -425,20 +425,7 @@ mod tests {
     use ratatui::backend::TestBackend;
 
     use super::*;
-    use crate::model::{ModelParams, Preparation};
-    use crate::session::{Protocol, Session, Setup};
-    use crate::tui::{Keymap, theme::Theme};
-
-    fn app() -> App {
-        let session = Session::new(Setup {
-            params: ModelParams::with_size(8),
-            seed: 3,
-            preparation: Preparation::POORLY_AGED,
-            protocol: Protocol::default(),
-        })
-        .unwrap();
-        App::new(session, Keymap::default(), Theme::default())
-    }
+    use crate::tui::testing::app;
 
     fn to_graph(app: &mut App) {
         while app.look().view() != crate::tui::View::Graph {

@@ -19,6 +19,8 @@ mod heatmap;
 mod picker;
 pub mod run;
 pub mod settings;
+#[cfg(test)]
+mod testing;
 pub mod view;
 
 pub use app::{App, Field, View};

@@ -190,27 +190,14 @@ impl App {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{ModelParams, Preparation};
-    use crate::session::{Protocol, Setup, Step};
-    use crate::tui::keymap::Keymap;
-    use crate::tui::theme::Theme;
+    use crate::session::{Protocol, Step};
 
     fn app(dir: &std::path::Path) -> App {
-        let setup = Setup {
-            params: ModelParams::with_size(8),
-            seed: 3,
-            preparation: Preparation::POORLY_AGED,
-            protocol: Protocol {
-                amplitude: 0.03,
-                max_cycles: 200,
-                ..Protocol::default()
-            },
-        };
-        App::new(
-            Session::new(setup).unwrap(),
-            Keymap::default(),
-            Theme::default(),
-        )
+        crate::tui::testing::app_with(Protocol {
+            amplitude: 0.03,
+            max_cycles: 200,
+            ..Protocol::default()
+        })
         .with_options(super::super::Options {
             out_dir: dir.to_path_buf(),
             ..Default::default()

@@ -128,23 +128,13 @@ mod tests {
     use ratatui::layout::Rect;
 
     use super::{draw, height};
-    use crate::model::{ModelParams, Preparation};
-    use crate::session::{Protocol, Session, Setup};
-    use crate::tui::app::App;
-    use crate::tui::{Keymap, theme::Theme};
+    use crate::tui::testing::app;
 
     /// At every width the rows `height` gives show the whole message: no word is lost, also
     /// where the message's leading space is what overflows a row.
     #[test]
     fn the_message_gets_the_rows_its_words_need_at_every_width() {
-        let session = Session::new(Setup {
-            params: ModelParams::with_size(8),
-            seed: 3,
-            preparation: Preparation::POORLY_AGED,
-            protocol: Protocol::default(),
-        })
-        .unwrap();
-        let app = App::new(session, Keymap::default(), Theme::default());
+        let app = app();
         let words: Vec<&str> = app.status().split_whitespace().collect();
         let len = app.status().chars().count() as u16;
         // From the width of the longest word (a longer word is cut over rows by design).

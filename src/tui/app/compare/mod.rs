@@ -468,28 +468,15 @@ fn refusal(e: &SessionError) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{ModelParams, Preparation};
-    use crate::session::{Protocol, Setup};
-    use crate::tui::keymap::Keymap;
-    use crate::tui::theme::Theme;
+    use crate::session::Protocol;
 
     pub(super) fn app() -> App {
-        let setup = Setup {
-            params: ModelParams::with_size(8),
-            seed: 3,
-            preparation: Preparation::POORLY_AGED,
-            protocol: Protocol {
-                amplitude: 0.03,
-                readout_points: 3,
-                max_cycles: 200,
-                ..Protocol::default()
-            },
-        };
-        App::new(
-            Session::new(setup).unwrap(),
-            Keymap::default(),
-            Theme::default(),
-        )
+        crate::tui::testing::app_with(Protocol {
+            amplitude: 0.03,
+            readout_points: 3,
+            max_cycles: 200,
+            ..Protocol::default()
+        })
     }
 
     #[test]
