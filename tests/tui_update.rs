@@ -1032,3 +1032,24 @@ fn step_back_says_where_it_goes() {
         a.status()
     );
 }
+
+#[test]
+fn a_step_brings_on_screen_what_it_fills() {
+    // A pinned reference is seen on the Δℓ map, a read-out on the distances panel: each comes
+    // on screen when the step starts, whatever was shown before.
+    let mut a = app(8, 4);
+    assert_eq!(a.look().field(), Field::Branch);
+    key(&mut a, 'b');
+    assert_eq!(a.look().field(), Field::Delta, "{}", a.status());
+    assert_ne!(a.look().view(), View::Distances);
+    key(&mut a, 'r');
+    a.settle();
+    assert_eq!(a.look().view(), View::Distances, "{}", a.status());
+    // The teacher's own choice stands until the next such step.
+    a.update(Action::NextView);
+    a.update(Action::NextField);
+    key(&mut a, '3');
+    a.settle();
+    assert_ne!(a.look().view(), View::Distances);
+    assert_ne!(a.look().field(), Field::Delta);
+}
