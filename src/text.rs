@@ -19,5 +19,6 @@ mod tests {
         assert_eq!(plural(1, "cycle"), "1 cycle");
         assert_eq!(plural(0, "slip"), "0 slips");
         assert_eq!(plural(2, "point"), "2 points");
+        assert_eq!(plural(4, "avalanche"), "4 avalanches");
     }
 }

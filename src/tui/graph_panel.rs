@@ -26,11 +26,12 @@ use ratatui::style::Stylize;
 use ratatui::text::Line;
 use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 
-use super::app::{App, Field, Look, plural};
+use super::app::{App, Field, Look};
 use crate::graph::local::NoCycle;
 use crate::graph::{GraphError, Neighbourhood, Preview, Transition, What, neighbourhood, preview};
 use crate::model::{Lattice, ModelError};
 use crate::session::Session;
+use crate::text::plural;
 
 /// States explored around the current one, breadth first.
 pub(super) const NEIGHBOURHOOD_NODES: usize = 3000;

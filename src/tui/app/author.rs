@@ -11,6 +11,7 @@ use std::sync::mpsc::{Receiver, TryRecvError, channel};
 use super::Effect;
 use crate::scenario::replay::record_checkpoints;
 use crate::scenario::{Caption, Scenario, Watch};
+use crate::text::plural;
 use crate::tui::action::{AuthorKey, Typed};
 
 /// Longest caption text.
@@ -162,7 +163,7 @@ impl Author {
                     self.edits += 1;
                     Some(format!(
                         "the draft gained the session's {} since",
-                        super::plural(added as u64, "new step")
+                        plural(added as u64, "new step")
                     ))
                 } else {
                     None
@@ -482,8 +483,8 @@ impl Author {
                 format!(
                     "saved the tour to {}: {}, {} (O opens it, qmep replay verifies it)",
                     p.display(),
-                    super::plural(steps as u64, "step"),
-                    super::plural(caps as u64, "caption"),
+                    plural(steps as u64, "step"),
+                    plural(caps as u64, "caption"),
                 )
             }
             Err(e) => {

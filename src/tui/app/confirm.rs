@@ -3,9 +3,9 @@
 //! owns the question and, while it is open, the keys (the keymap's confirm context: y or Enter
 //! says yes, n or Esc says no).
 
-use super::messages::plural;
 use super::{App, Effect, Glass};
 use crate::session::Session;
+use crate::text::plural;
 use crate::tui::action::Action;
 
 /// An open question and what a yes does.

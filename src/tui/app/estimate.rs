@@ -6,8 +6,8 @@
 use std::time::Duration;
 
 use super::App;
-use super::messages::plural;
 use crate::session::{Session, Step};
+use crate::text::plural;
 
 /// Seconds per tick before anything was measured: a fixed cost and a pass over the lattice. On a
 /// 2-core x86-64 guest (quick build, 200 cycles at ε_T = 0.03 and 0.06, 2 at 0.5, seeds 1) a tick
@@ -204,8 +204,7 @@ mod tests {
 
     #[test]
     fn a_budget_of_hours_asks_in_one_sentence() {
-        use crate::tui::{Keymap, theme::Theme};
-        let s = Session::new(Setup {
+        let app = crate::tui::testing::app_of(Setup {
             params: ModelParams::with_size(32),
             seed: 1,
             preparation: Preparation::POORLY_AGED,
@@ -213,9 +212,7 @@ mod tests {
                 amplitude: 0.09,
                 ..Protocol::default()
             },
-        })
-        .unwrap();
-        let app = App::new(s, Keymap::default(), Theme::default());
+        });
         assert_eq!(app.absurd(Step::SetMaxCycles(100)), None);
         let q = app
             .absurd(Step::SetMaxCycles(1_000_000))

@@ -3,11 +3,11 @@
 
 use std::path::PathBuf;
 
-use super::messages::plural;
 use super::tour::Tour;
 use super::{App, Effect, Glass};
 use crate::scenario::Scenario;
 use crate::session::{Rebuild, SessionError};
+use crate::text::plural;
 use crate::tui::action::AuthorKey;
 use crate::tui::export::ExportJob;
 use crate::tui::picker::Picker;

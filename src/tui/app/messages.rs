@@ -4,7 +4,7 @@
 use crate::protocol::CycleClass;
 use crate::session::{CycleState, Event, Session, Step};
 
-pub use crate::text::plural;
+use crate::text::plural;
 
 /// A limit-cycle class in words.
 pub fn class_text(class: CycleClass) -> String {
@@ -238,10 +238,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn plurals_and_classes_read_as_english() {
-        assert_eq!(plural(1, "slip"), "1 slip");
-        assert_eq!(plural(0, "slip"), "0 slips");
-        assert_eq!(plural(4, "avalanche"), "4 avalanches");
+    fn classes_read_as_english() {
         let s = cycle_state_text(CycleState::Limit {
             transient: 4,
             period: 1,

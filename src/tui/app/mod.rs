@@ -41,7 +41,7 @@ pub use input::Input;
 pub use jobs::{Goal, Jobs};
 pub use look::{Field, Look, MapArea, READOUTS_SHOWN, View, readout_tag, zoom_step};
 pub use messages::{
-    Before, class_text, cycle_state_short, cycle_state_text, event_text, plural, preparation_words,
+    Before, class_text, cycle_state_short, cycle_state_text, event_text, preparation_words,
     sample_words,
 };
 pub use play::{Play, SPEEDS, STRAIN_RATES, check_strain_rate, path as cycle_path};

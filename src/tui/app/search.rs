@@ -6,10 +6,10 @@
 
 use std::collections::BTreeMap;
 
-use super::messages::plural;
 use super::prompt::InputError;
 use super::{App, Effect, View};
 use crate::session::Session;
+use crate::text::plural;
 
 /// What `/` looks for.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -9,9 +9,9 @@ use std::cell::Cell;
 
 use ratatui::layout::Rect;
 
-use super::messages::plural;
 use super::{App, Effect};
 use crate::session::LoopPoint;
+use crate::text::plural;
 use crate::tui::action::Action;
 use crate::tui::keymap::Context;
 

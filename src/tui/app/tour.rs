@@ -4,10 +4,11 @@
 
 use super::App;
 use super::jobs::Goal;
-use super::messages::{Before, plural};
+use super::messages::Before;
 use super::undo::Kept;
 use crate::scenario::{Caption, Scenario};
 use crate::session::Rebuild;
+use crate::text::plural;
 
 /// A guided tour: a scenario's recorded steps, played on demand, with captions.
 #[derive(Debug, Clone)]

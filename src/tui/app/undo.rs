@@ -80,7 +80,7 @@ pub(super) fn describe(s: &Session) -> String {
     format!(
         "{} after {}",
         super::sample_words(s.setup()),
-        super::plural(s.log().len() as u64, "step")
+        crate::text::plural(s.log().len() as u64, "step")
     )
 }
 

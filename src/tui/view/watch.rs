@@ -2,7 +2,8 @@
 //! them: the live value, short, with its name.
 
 use crate::scenario::Watch;
-use crate::tui::app::{App, cycle_state_short, plural};
+use crate::text::plural;
+use crate::tui::app::{App, cycle_state_short};
 
 /// `v` with `digits` decimals and a sign, never "-0.0000".
 pub(super) fn signed(v: f64, digits: usize) -> String {

@@ -9,7 +9,7 @@ use super::super::{App, Effect, View};
 use super::{Compare, Glass, Pair, Parked};
 use crate::scenario::Scenario;
 use crate::session::{Rebuild, Session};
-use crate::tui::app::messages::plural;
+use crate::text::plural;
 
 /// Glass B being built from a saved scenario, in time slices beside the screen.
 #[derive(Debug)]
