@@ -73,22 +73,31 @@ impl Explorer {
             env!("CARGO_BIN_EXE_qmep"),
             cfg.display()
         );
-        let st = Command::new("tmux")
-            .args([
-                "new-session",
-                "-d",
-                "-s",
-                &session,
-                "-x",
-                &w.to_string(),
-                "-y",
-                &h.to_string(),
-                &cmd,
-            ])
-            .env("COLORTERM", "truecolor")
-            .status()
-            .unwrap();
-        assert!(st.success());
+        // Tests run in parallel, and two `new-session`s that both find no tmux server may race
+        // to start it: the loser fails at once (seen once in a full run). A retry joins the
+        // server the winner started.
+        let started = (0..5).any(|attempt| {
+            if attempt > 0 {
+                sleep(Duration::from_millis(200));
+            }
+            Command::new("tmux")
+                .args([
+                    "new-session",
+                    "-d",
+                    "-s",
+                    &session,
+                    "-x",
+                    &w.to_string(),
+                    "-y",
+                    &h.to_string(),
+                    &cmd,
+                ])
+                .env("COLORTERM", "truecolor")
+                .status()
+                .unwrap()
+                .success()
+        });
+        assert!(started, "tmux new-session {session} failed five times");
         Some(Explorer {
             _kill: Kill(session.clone()),
             session,
