@@ -3,6 +3,7 @@
 //! The terms are rounded by `vcvtps2dq` in the MXCSR rounding mode, which Rust code may assume
 //! is the default (round half to even), the rule of `fixed::term`.
 
+use std::arch::asm;
 use std::arch::x86_64::*;
 use std::mem::MaybeUninit;
 
@@ -164,7 +165,9 @@ pub(in crate::model::pass) unsafe fn run(p: Pass<'_>, block_min: &mut [i64]) -> 
 /// searched for again by the driving loop at nearly every backward trigger. The trailing index
 /// is therefore returned whatever `locate_below` says (see [`Lazy`]).
 ///
-/// `KernelLayout::pass` calls it directly for the engine's glasses at N = 16.
+/// `KernelLayout::pass` calls it directly for the engine's glasses at N = 16, whose blocks are
+/// always flagged: that sweep is [`sweep16`], written in assembly; the unflagged one (the
+/// lazy pass's, which the engine does not choose at N = 16) stays in intrinsics.
 ///
 /// # Safety
 /// The processor must support AVX2.
@@ -185,42 +188,37 @@ pub(in crate::model::pass) unsafe fn run16<const FLAGGED: bool>(
     // A lane whose values are all i32::MAX meets its minimum in the first group, hence 0.
     let zero = _mm256_setzero_si256();
     let (mut ma, mut ia) = (max, zero);
-    let (mut mb, mut ib) = (max, zero);
+    if FLAGGED {
+        // The engine's pass (a flagged block is the exact trailing minimum): written by hand.
+        // SAFETY: 256 values of lead, w and g (asserted above); AVX2 is available.
+        let (ma, ia, mb, ib) = unsafe { sweep16(pl, pw, pg, _mm256_set1_ps(-d)) };
+        // SAFETY: as above.
+        return unsafe { finish16::<true>(ma, ia, mb, ib, pl, pw, block_min) };
+    }
     // Straight-line code, the 8 groups written out: with a loop around the vectors N = 16
     // cycling was about 5 % slower (alternating runs, medians of 11 and 15). Each group's
-    // minima are taken vector by vector as the lanes are written, so that only two of them are
-    // live at a time: with the four vectors of a group kept for a tree of minima the compiler
-    // spilled about 20 of them per pass (2 to 3 % slower, a microbenchmark of this function).
+    // minimum is taken vector by vector as the lanes are written, so that few vectors are live
+    // at a time.
     macro_rules! group {
         ($g:expr) => {{
             let at = $g * GROUP;
-            // SAFETY: at + 32 ≤ 256 values of lead, w and the run of g (asserted above).
-            let (gx, gy) = unsafe {
-                let (mut gx, mut gy) = (max, max);
+            // SAFETY: at + 32 ≤ 256 values of lead and the run of g (asserted above).
+            let gx = unsafe {
+                let mut gx = max;
                 for k in 0..4 {
                     let c = at + k * W;
                     let t = terms(pg.add(c), dv);
                     let x = _mm256_sub_epi32(_mm256_loadu_si256(pl.add(c) as *const __m256i), t);
                     _mm256_storeu_si256(pl.add(c) as *mut __m256i, x);
                     gx = _mm256_min_epi32(gx, x);
-                    if FLAGGED {
-                        let y =
-                            _mm256_sub_epi32(_mm256_loadu_si256(pw.add(c) as *const __m256i), x);
-                        gy = _mm256_min_epi32(gy, y);
-                    }
                 }
-                (gx, gy)
+                gx
             };
             let id = _mm256_set1_epi32(at as i32);
             // Strictly below: an equal value in a later group keeps the earlier group.
             let lt = _mm256_cmpgt_epi32(ma, gx);
             ma = _mm256_min_epi32(ma, gx);
             ia = _mm256_blendv_epi8(ia, id, lt);
-            if FLAGGED {
-                let lt = _mm256_cmpgt_epi32(mb, gy);
-                mb = _mm256_min_epi32(mb, gy);
-                ib = _mm256_blendv_epi8(ib, id, lt);
-            }
         }};
     }
     group!(0);
@@ -231,8 +229,28 @@ pub(in crate::model::pass) unsafe fn run16<const FLAGGED: bool>(
     group!(5);
     group!(6);
     group!(7);
+    // SAFETY: as above.
+    unsafe { finish16::<false>(ma, ia, max, zero, pl, pw, block_min) }
+}
+
+/// The located minima of [`run16`]'s lanes: `ma`, `ia` for the leads, and for a flagged block
+/// the trailing distances' lanes `mb`, `ib` (minima of w − lead, first groups).
+///
+/// # Safety
+/// The processor must support AVX2; 256 values must be readable at `pl` and `pw`.
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn finish16<const FLAGGED: bool>(
+    ma: __m256i,
+    ia: __m256i,
+    mb: __m256i,
+    ib: __m256i,
+    pl: *const i32,
+    pw: *const i32,
+    block_min: &mut [i64],
+) -> Lazy {
     let mut out = Lazy::NONE;
-    // SAFETY: lead and w hold 256 values (asserted above); AVX2 is available.
+    // SAFETY: lead and w hold 256 values (the caller's guarantee); AVX2 is available.
     unsafe {
         let (lead, lead_idx) = locate(ma, ia, pl, None);
         out.lead = lead as i64;
@@ -245,6 +263,113 @@ pub(in crate::model::pass) unsafe fn run16<const FLAGGED: bool>(
         }
     }
     out
+}
+
+/// The flagged sweep of [`run16`] as written by hand: lanes at `pl` gain the terms of `g`
+/// times −d (`nd`, broadcast), and each lane keeps its minimum lead and first group (`ma`,
+/// `ia`) and its maximum of lead − w and first group (`mb`, `ib`, see below).
+///
+/// The values of the intrinsics it replaced (the unflagged sweep's, plus the trailing side),
+/// in fewer instructions: compiled, that sweep spilled about 13 vectors per pass to the stack
+/// and reloaded them (the scheduler hoisted the lane updates above the minima), and the loads
+/// of lead and w, which the intrinsics subtract from, could not fold into the arithmetic.
+/// Here the terms are negated in the product, lead + round(g·(−d)) = lead − round(g·d) exactly
+/// (IEEE products and `vcvtps2dq`'s ties-to-even rounding are odd in d; an out-of-range
+/// product converts to i32::MIN for either sign, and lead ± i32::MIN agree in wrapping
+/// arithmetic), so the lead's load folds into the addition; and the trailing side keeps the
+/// maximum of lead − w (its load folds too), whose negation is the minimum of w − lead: every
+/// lane and width is within ±2³⁰ (`fixed`'s bounds), so neither overflows. Seven instructions
+/// per vector instead of nine, and no spills.
+///
+/// # Safety
+/// The processor must support AVX2; 256 values must be readable at `pg` and `pw` and
+/// writable at `pl`.
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn sweep16(
+    pl: *mut i32,
+    pw: *const i32,
+    pg: *const f32,
+    nd: __m256,
+) -> (__m256i, __m256i, __m256i, __m256i) {
+    let zero = _mm256_setzero_si256();
+    let (mut ma, mut ia) = (_mm256_set1_epi32(i32::MAX), zero);
+    // The maximum of lead − w starts below every reachable value (−(w − lead) > i32::MIN).
+    let (mut mb, mut ib) = (_mm256_set1_epi32(i32::MIN), zero);
+    macro_rules! group {
+        ($g:literal) => {
+            let id = _mm256_set1_epi32($g * GROUP as i32);
+            // SAFETY: the group's 32 values lie inside the 256 the caller guarantees; the
+            // block reads g and w, and reads and writes lead, only there.
+            unsafe {
+                asm!(
+                    "vmulps {gx}, {nd}, ymmword ptr [{g} + {o0}]",
+                    "vcvtps2dq {gx}, {gx}",
+                    "vpaddd {gx}, {gx}, ymmword ptr [{l} + {o0}]",
+                    "vmovdqu ymmword ptr [{l} + {o0}], {gx}",
+                    "vpsubd {gy}, {gx}, ymmword ptr [{w} + {o0}]",
+                    "vmulps {x1}, {nd}, ymmword ptr [{g} + {o1}]",
+                    "vcvtps2dq {x1}, {x1}",
+                    "vpaddd {x1}, {x1}, ymmword ptr [{l} + {o1}]",
+                    "vmovdqu ymmword ptr [{l} + {o1}], {x1}",
+                    "vpsubd {y1}, {x1}, ymmword ptr [{w} + {o1}]",
+                    "vpminsd {gx}, {gx}, {x1}",
+                    "vpmaxsd {gy}, {gy}, {y1}",
+                    "vmulps {x2}, {nd}, ymmword ptr [{g} + {o2}]",
+                    "vcvtps2dq {x2}, {x2}",
+                    "vpaddd {x2}, {x2}, ymmword ptr [{l} + {o2}]",
+                    "vmovdqu ymmword ptr [{l} + {o2}], {x2}",
+                    "vpsubd {y2}, {x2}, ymmword ptr [{w} + {o2}]",
+                    "vpminsd {gx}, {gx}, {x2}",
+                    "vpmaxsd {gy}, {gy}, {y2}",
+                    "vmulps {x1}, {nd}, ymmword ptr [{g} + {o3}]",
+                    "vcvtps2dq {x1}, {x1}",
+                    "vpaddd {x1}, {x1}, ymmword ptr [{l} + {o3}]",
+                    "vmovdqu ymmword ptr [{l} + {o3}], {x1}",
+                    "vpsubd {y1}, {x1}, ymmword ptr [{w} + {o3}]",
+                    "vpminsd {gx}, {gx}, {x1}",
+                    "vpmaxsd {gy}, {gy}, {y1}",
+                    "vpcmpgtd {lt}, {ma}, {gx}",
+                    "vpminsd {ma}, {ma}, {gx}",
+                    "vpblendvb {ia}, {ia}, {id}, {lt}",
+                    "vpcmpgtd {lt}, {gy}, {mb}",
+                    "vpmaxsd {mb}, {mb}, {gy}",
+                    "vpblendvb {ib}, {ib}, {id}, {lt}",
+                    g = in(reg) pg,
+                    l = in(reg) pl,
+                    w = in(reg) pw,
+                    nd = in(ymm_reg) nd,
+                    id = in(ymm_reg) id,
+                    ma = inout(ymm_reg) ma,
+                    ia = inout(ymm_reg) ia,
+                    mb = inout(ymm_reg) mb,
+                    ib = inout(ymm_reg) ib,
+                    gx = out(ymm_reg) _,
+                    gy = out(ymm_reg) _,
+                    x1 = out(ymm_reg) _,
+                    y1 = out(ymm_reg) _,
+                    x2 = out(ymm_reg) _,
+                    y2 = out(ymm_reg) _,
+                    lt = out(ymm_reg) _,
+                    o0 = const $g * GROUP * 4,
+                    o1 = const ($g * GROUP + W) * 4,
+                    o2 = const ($g * GROUP + 2 * W) * 4,
+                    o3 = const ($g * GROUP + 3 * W) * 4,
+                    options(nostack, preserves_flags),
+                );
+            }
+        };
+    }
+    group!(0);
+    group!(1);
+    group!(2);
+    group!(3);
+    group!(4);
+    group!(5);
+    group!(6);
+    group!(7);
+    // The trailing lanes as minima of w − lead.
+    (ma, ia, _mm256_sub_epi32(zero, mb), ib)
 }
 
 /// Cells per group of [`run16`].
