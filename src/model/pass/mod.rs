@@ -648,6 +648,43 @@ mod tests {
     }
 
     #[test]
+    fn passes_at_the_bounds_of_the_lanes_match_the_reference() {
+        // The engine keeps every lane within ±2³⁰ and every width within 2²⁸, and one piece of
+        // a slip adds at most `MAX_TERM` (2²⁸) to a cell: the N = 16 sweep negates the terms
+        // and keeps lead − w, which must stay exact over that whole range, at both ends.
+        for n in [16, 32] {
+            let mut s = 3u64;
+            let g = table(n, &mut s);
+            let layout = KernelLayout::new(n, &g, true);
+            let limit = layout.limit() as f32;
+            for isa in Isa::all_supported() {
+                for sign in [1i64, -1] {
+                    let a: Vec<i32> = (0..n * n)
+                        .map(|_| (sign * ((1 << 30) - (lcg(&mut s) % (1 << 27)) as i64)) as i32)
+                        .collect();
+                    let w: Vec<i32> = (0..n * n)
+                        .map(|_| (lcg(&mut s) % (1 << 28)) as i32)
+                        .collect();
+                    let b: Vec<i32> = a.iter().zip(&w).map(|(x, y)| y - x).collect();
+                    let (mut a, mut ra, mut rb) = (a.clone(), a, b);
+                    for step in 0..20 {
+                        let j = (lcg(&mut s) as usize) % (n * n);
+                        // One largest piece (terms up to 2²⁸), then large ones of both signs
+                        // (up to 2²⁴, so the reference's own i32 lanes cannot overflow).
+                        let scale = if step == 0 { 1.0 } else { 1.0 / 16.0 };
+                        let d = if step % 2 == 0 { -limit } else { limit } * sign as f32 * scale;
+                        let m = layout.apply(isa, &mut a, &w, j, d);
+                        let r = reference(n, &g, &mut ra, &mut rb, j, d);
+                        let what = format!("N={n} {isa:?} sign {sign} step {step}");
+                        assert_eq!(a, ra, "{what}");
+                        assert_eq!(m, r, "{what}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn a_lattice_of_equal_extremes_is_located_at_its_first_cell() {
         // Every lead, or every trailing distance, at i32::MAX: no lane ever drops below its
         // starting value, and the lowest index is still the answer.
