@@ -102,6 +102,24 @@ fn compare_runs_both_binaries_alternately_and_prints_ratios() {
             (r["ratio"].as_f64().unwrap() - this / other).abs() < 1e-9,
             "{r}"
         );
+        // One round's ratios: the smallest and largest of this_k / other_k.
+        let per_round: Vec<f64> = (0..3)
+            .map(|k| r["this_rounds"][k].as_f64().unwrap() / r["other_rounds"][k].as_f64().unwrap())
+            .collect();
+        let (lo, hi) = (
+            r["round_ratios"][0].as_f64().unwrap(),
+            r["round_ratios"][1].as_f64().unwrap(),
+        );
+        assert_eq!(
+            lo,
+            per_round.iter().copied().fold(f64::INFINITY, f64::min),
+            "{r}"
+        );
+        assert_eq!(
+            hi,
+            per_round.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            "{r}"
+        );
     }
     // The table form names both binaries.
     let o = qmep(&[
@@ -119,7 +137,7 @@ fn compare_runs_both_binaries_alternately_and_prints_ratios() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let table = String::from_utf8_lossy(&o.stdout);
     assert!(
-        table.contains("| N | protocol | other | this | this / other |"),
+        table.contains("| N | protocol | other | this | this / other | one round's |"),
         "{table}"
     );
     assert!(table.contains("| 16 | cycling |"), "{table}");

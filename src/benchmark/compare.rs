@@ -20,6 +20,9 @@ pub struct CompareRow {
     pub this: f64,
     /// this / other.
     pub ratio: f64,
+    /// The smallest and largest ratio of one round's runs (this / other): how far one round
+    /// can be from the median on this machine.
+    pub round_ratios: (f64, f64),
     /// Every round's value of the other binary, in order.
     pub other_rounds: Vec<f64>,
     /// Every round's value of this binary, in order.
@@ -64,6 +67,17 @@ fn run_once(exe: &Path, args: &[String]) -> Result<Vec<(u64, String, f64)>, Comp
             }
         })
         .collect()
+}
+
+/// The smallest and largest of the ratios a[k] / b[k] of paired rounds (both not empty, of
+/// one length).
+pub(crate) fn ratio_range(a: &[f64], b: &[f64]) -> (f64, f64) {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| x / y)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| {
+            (lo.min(r), hi.max(r))
+        })
 }
 
 /// The median of `v` (not empty).
@@ -126,6 +140,7 @@ pub fn compare(
                 other: o,
                 this: t,
                 ratio: t / o,
+                round_ratios: ratio_range(&this_rounds, &other_rounds),
                 other_rounds,
                 this_rounds,
             })
@@ -141,5 +156,12 @@ mod tests {
     fn medians() {
         assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
         assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), 2.5);
+    }
+
+    #[test]
+    fn round_ratios_pair_the_rounds() {
+        // Round by round, not the smallest of one over the largest of the other.
+        assert_eq!(ratio_range(&[2.0, 3.0, 4.0], &[1.0, 3.0, 5.0]), (0.8, 2.0));
+        assert_eq!(ratio_range(&[1.5], &[1.0]), (1.5, 1.5));
     }
 }

@@ -16,7 +16,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::compare::median;
+use super::compare::{median, ratio_range};
 
 /// The master seed of fig2 at the paper's settings.
 pub const SEED: u64 = 2024;
@@ -79,6 +79,22 @@ impl Report {
     pub fn ratios(&self) -> Option<(f64, f64)> {
         let (t, o) = (self.medians.first()?, self.medians.get(1)?);
         Some((o.0 / t.0, o.1 / t.1))
+    }
+
+    /// The other binary's time over this one's within each round, smallest and largest:
+    /// ((wall lo, wall hi), (CPU lo, CPU hi)); `None` without a comparison.
+    pub fn round_ratios(&self) -> Option<((f64, f64), (f64, f64))> {
+        let side = |b: usize, f: fn(&Run) -> f64| -> Vec<f64> {
+            let mut v: Vec<&Run> = self.runs.iter().filter(|r| r.binary == b).collect();
+            v.sort_by_key(|r| r.round);
+            v.into_iter().map(f).collect()
+        };
+        let (tw, ow) = (side(0, |r| r.wall), side(1, |r| r.wall));
+        let (tc, oc) = (side(0, |r| r.cpu), side(1, |r| r.cpu));
+        if tw.is_empty() || ow.len() != tw.len() {
+            return None;
+        }
+        Some((ratio_range(&ow, &tw), ratio_range(&oc, &tc)))
     }
 }
 
@@ -313,6 +329,40 @@ mod tests {
         ] {
             assert!(c.contains(part), "{c} lacks {part}");
         }
+    }
+
+    #[test]
+    fn round_ratios_pair_each_round_of_the_two_binaries() {
+        let run = |binary, round, wall, cpu| Run {
+            binary,
+            round,
+            wall,
+            cpu,
+        };
+        let mut rep = Report {
+            binaries: vec![PathBuf::from("a"), PathBuf::from("b")],
+            fraction: Fraction {
+                realizations: 1,
+                cycles: CYCLES,
+                threads: None,
+            },
+            command: String::new(),
+            // Runs in their order of running: the other binary first in round 0.
+            runs: vec![
+                run(1, 0, 12.0, 30.0),
+                run(0, 0, 10.0, 20.0),
+                run(0, 1, 8.0, 20.0),
+                run(1, 1, 12.0, 25.0),
+            ],
+            medians: vec![(9.0, 20.0), (12.0, 27.5)],
+            repeatable: true,
+            difference: None,
+            differ_between: Vec::new(),
+        };
+        assert_eq!(rep.round_ratios(), Some(((1.2, 1.5), (1.25, 1.5))));
+        rep.runs.truncate(2);
+        rep.runs[0].binary = 0;
+        assert_eq!(rep.round_ratios(), None);
     }
 
     #[test]

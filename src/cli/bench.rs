@@ -213,16 +213,18 @@ fn compare(a: &EngineArgs, other: &std::path::Path) -> Result<(), CliError> {
     );
     outln!("# this: {}", this.display());
     outln!("# other: {}", other.display());
-    outln!("| N | protocol | other | this | this / other |");
-    outln!("|---|---|---|---|---|");
+    outln!("| N | protocol | other | this | this / other | one round's |");
+    outln!("|---|---|---|---|---|---|");
     for r in &rows {
         outln!(
-            "| {} | {} | {:.3} M | {:.3} M | {:.2} |",
+            "| {} | {} | {:.3} M | {:.3} M | {:.2} | {:.2}–{:.2} |",
             r.size,
             r.protocol,
             r.other / 1e6,
             r.this / 1e6,
-            r.ratio
+            r.ratio,
+            r.round_ratios.0,
+            r.round_ratios.1
         );
     }
     Ok(())

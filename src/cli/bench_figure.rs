@@ -165,8 +165,11 @@ fn print_table(rep: &Report) {
             ["this", "other"][k]
         );
     }
-    if let Some((w, c)) = rep.ratios() {
-        outln!("other / this: wall {w:.2}×, CPU {c:.2}×");
+    if let (Some((w, c)), Some(((wl, wh), (cl, ch)))) = (rep.ratios(), rep.round_ratios()) {
+        outln!(
+            "other / this: wall {w:.2}× (one round's {wl:.2}–{wh:.2}), CPU {c:.2}× (one \
+             round's {cl:.2}–{ch:.2})"
+        );
     }
     if !rep.repeatable {
         outln!("figure data: DIFFER between runs of one binary (not repeatable)");
