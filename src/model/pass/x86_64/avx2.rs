@@ -12,6 +12,20 @@ use super::super::{Lazy, MAX_BLOCKS, Pass};
 /// Cells per vector.
 const W: usize = 8;
 
+/// `$m!(0)` to `$m!(7)`: the 8 groups of 4 vectors of an N = 16 sweep, as straight-line code.
+macro_rules! each_group {
+    ($m:ident) => {
+        $m!(0);
+        $m!(1);
+        $m!(2);
+        $m!(3);
+        $m!(4);
+        $m!(5);
+        $m!(6);
+        $m!(7);
+    };
+}
+
 /// The 8 terms of cells at `g`.
 ///
 /// # Safety
@@ -221,14 +235,7 @@ pub(in crate::model::pass) unsafe fn run16<const FLAGGED: bool>(
             ia = _mm256_blendv_epi8(ia, id, lt);
         }};
     }
-    group!(0);
-    group!(1);
-    group!(2);
-    group!(3);
-    group!(4);
-    group!(5);
-    group!(6);
-    group!(7);
+    each_group!(group);
     // SAFETY: as above.
     unsafe { finish16::<false>(ma, ia, max, zero, pl, pw, block_min) }
 }
@@ -360,14 +367,7 @@ unsafe fn sweep16(
             }
         };
     }
-    group!(0);
-    group!(1);
-    group!(2);
-    group!(3);
-    group!(4);
-    group!(5);
-    group!(6);
-    group!(7);
+    each_group!(group);
     // The trailing lanes as minima of w − lead.
     (ma, ia, _mm256_sub_epi32(zero, mb), ib)
 }
