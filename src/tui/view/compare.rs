@@ -8,7 +8,7 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::widgets::Widget;
 
 use super::plot::{Series, vline};
-use super::{distances, inspector, loop_plot, map, panel};
+use super::{distances, fitting, inspector, loop_plot, map, panel};
 use crate::tui::app::{App, Glass, GlassView, View, readout_tag};
 use crate::tui::data::{decimate, field_data_of};
 
@@ -58,16 +58,6 @@ pub(super) fn panels(app: &App, gs: &[GlassView; 2], main: Rect, buf: &mut Buffe
         View::Distances => distances_both(app, gs, lower, buf),
         v => app.lower(v, lower, buf),
     }
-}
-
-/// The first title of `options` that fits in `w` columns (the last one otherwise).
-fn fitting(options: &[String], w: usize) -> String {
-    options
-        .iter()
-        .find(|t| t.chars().count() + 2 <= w)
-        .or(options.last())
-        .cloned()
-        .unwrap_or_default()
 }
 
 /// One glass's map: the chosen field, its ε_T and cycle in the title, "keys" under the one the

@@ -253,6 +253,18 @@ fn too_small(area: Rect, buf: &mut Buffer) {
     }
 }
 
+/// The first title of `options` (longest first) that fits a bordered panel `w` columns wide,
+/// the last one otherwise: a title drops detail whole rather than being cut mid-number (a cut
+/// "𝒩_T 2000" reads as 200).
+pub(super) fn fitting(options: &[String], w: usize) -> String {
+    options
+        .iter()
+        .find(|t| t.chars().count() + 2 <= w)
+        .or(options.last())
+        .cloned()
+        .unwrap_or_default()
+}
+
 /// Lines `text` takes when word-wrapped at `width` columns (as ratatui's `Wrap` breaks it:
 /// at spaces, a word longer than the line on its own lines).
 pub fn wrapped_height(text: &str, width: u16) -> u16 {
@@ -325,6 +337,24 @@ fn panel<'a>(app: &App, title: String, focus: bool) -> Block<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_title_drops_detail_whole_rather_than_cut_a_number() {
+        let t = [
+            " d_st^min · 24 glasses 16×16, 𝒩_T 2000 ".to_string(),
+            " d_st^min · 𝒩_T 2000 ".to_string(),
+            " d_st^min ".to_string(),
+        ];
+        assert_eq!(fitting(&t, 80), " d_st^min · 24 glasses 16×16, 𝒩_T 2000 ");
+        // 38 columns leave 36 inside the borders: the long one (39 characters) would be cut.
+        assert_eq!(fitting(&t, 38), " d_st^min · 𝒩_T 2000 ");
+        assert_eq!(fitting(&t, 12), " d_st^min ");
+        assert_eq!(
+            fitting(&t, 5),
+            " d_st^min ",
+            "the shortest, cut by the panel"
+        );
+    }
 
     #[test]
     fn wrap_breaks_as_wrapped_height_counts() {

@@ -8,8 +8,8 @@ use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::widgets::Widget;
 
-use super::panel;
 use super::plot::{Axis, Plot, Series, vline};
+use super::{fitting, panel};
 use crate::report::live::Reading;
 use crate::tui::app::App;
 
@@ -23,17 +23,6 @@ fn x_max(app: &App) -> f64 {
         None => app.options().sweep.amps.last().copied(),
     };
     (top.unwrap_or(0.1) * 100.0).ceil() / 100.0
-}
-
-/// The longest of `titles` (longest first) that fits a panel `width` columns wide, so that a
-/// number is dropped whole rather than cut (a cut "𝒩_T 2000" read as 200).
-fn fitting(titles: Vec<String>, width: u16) -> String {
-    let room = width.saturating_sub(2) as usize;
-    let last = titles.last().cloned().unwrap_or_default();
-    titles
-        .into_iter()
-        .find(|t| t.chars().count() <= room)
-        .unwrap_or(last)
 }
 
 /// The fractions' title: how far the sweep is.
@@ -59,7 +48,7 @@ fn progress_title(app: &App, width: u16) -> String {
         ],
         None => vec![" limit cycles vs ε_T ".into(), " limit cycles ".into()],
     };
-    fitting(titles, width)
+    fitting(&titles, width as usize)
 }
 
 /// The minima's title: the experiment.
@@ -72,13 +61,13 @@ fn experiment_title(app: &App, width: u16) -> String {
         }
     };
     fitting(
-        vec![
+        &[
             format!(" d_st^min · {glasses} glasses {side}×{side}, 𝒩_T {cycles} "),
             format!(" d_st^min · {glasses} × {side}×{side}, 𝒩_T {cycles} "),
             format!(" d_st^min · 𝒩_T {cycles} "),
             " d_st^min ".into(),
         ],
-        width,
+        width as usize,
     )
 }
 
@@ -217,30 +206,5 @@ pub(super) fn draw(app: &App, area: Rect, buf: &mut Buffer) {
         minima(app, r, b, buf);
     } else {
         fractions(app, r, area, buf);
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::fitting;
-
-    #[test]
-    fn a_title_drops_detail_whole_rather_than_cut_a_number() {
-        let t = || {
-            vec![
-                " d_st^min · 24 glasses 16×16, 𝒩_T 2000 ".to_string(),
-                " d_st^min · 𝒩_T 2000 ".to_string(),
-                " d_st^min ".to_string(),
-            ]
-        };
-        assert_eq!(fitting(t(), 80), " d_st^min · 24 glasses 16×16, 𝒩_T 2000 ");
-        // 38 columns leave 36 inside the borders: the long one (39 characters) would be cut.
-        assert_eq!(fitting(t(), 38), " d_st^min · 𝒩_T 2000 ");
-        assert_eq!(fitting(t(), 12), " d_st^min ");
-        assert_eq!(
-            fitting(t(), 5),
-            " d_st^min ",
-            "the shortest, cut by the panel"
-        );
     }
 }
