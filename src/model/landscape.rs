@@ -300,11 +300,13 @@ impl Landscape {
             return None;
         }
         let k = k as usize;
+        // Exclusive ranges: an inclusive one was indexed by an out-of-line call (its end's
+        // overflow check) on every backward slip, about 1 % of a figure glass's time.
         Some(if dir > 0 {
-            let p = &s.br[k - 1..=k];
+            let p = &s.br[k - 1..k + 1];
             (p[0], p[1])
         } else {
-            let p = &s.br[k..=k + 1];
+            let p = &s.br[k..k + 2];
             (p[1], p[0])
         })
     }
