@@ -153,3 +153,35 @@ fn compare_with_a_missing_binary_is_refused_with_a_message() {
         "{err}"
     );
 }
+
+#[test]
+fn pass_prints_one_time_per_size_and_variant() {
+    let o = qmep(&["bench", "pass", "--sizes", "8,16"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.contains("ns per bare pass"), "{text}");
+    for n in ["8", "16"] {
+        let row = text
+            .lines()
+            .find(|l| l.starts_with(&format!("| {n} |")))
+            .unwrap_or_else(|| panic!("no row for N = {n} in {text}"));
+        // The portable pass runs everywhere: a positive time; the others a time or "n/a".
+        let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+        let portable: f64 = cells[2].parse().expect("a time in ns");
+        assert!(portable > 0.0, "{row}");
+        for c in &cells[3..5] {
+            assert!(
+                *c == "n/a" || c.parse::<f64>().is_ok_and(|t| t > 0.0),
+                "{row}"
+            );
+        }
+    }
+}
+
+#[test]
+fn pass_refuses_a_size_out_of_range() {
+    let o = qmep(&["bench", "pass", "--sizes", "2"]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("outside 4..=1024"), "{err}");
+}

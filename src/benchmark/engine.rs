@@ -140,32 +140,42 @@ pub fn cpu_model() -> String {
 
 /// Nanoseconds per bare pass (stress update plus both minima) at size N: the best of several
 /// repeats of `reps` passes on synthetic data, so that noise from other processes is filtered.
+///
+/// Each pass's source cell comes from the previous pass's located minima, as in the engine, so
+/// a pass waits for the one before it. The harness adds as little as it can to that chain: the
+/// lanes are aligned as the engine's, the next cell costs a multiplication and a shift (not a
+/// division), and the block minima go to scratch kept across passes. Until 2026-12-24 it had a
+/// division on the chain, unaligned lanes and a scratch cleared per call, and read 59 ns at
+/// N = 16 on the AMD EPYC guest where it now reads 48 ns.
 pub fn pass_ns(size: usize, isa: Isa, reps: usize) -> f64 {
+    use crate::model::aligned::Aligned;
     use crate::model::kernel::{Kernel, KernelParams};
     use crate::model::pass::KernelLayout;
     let k = Kernel::new(size, &KernelParams::default());
     let layout = KernelLayout::for_size(size, k.table32());
     let n2 = size * size;
-    let mut a: Vec<i32> = (0..n2)
+    let lanes: Vec<i32> = (0..n2)
         .map(|i| (i as i32 * 7919) % 1000 + (1 << 20))
         .collect();
+    let mut a = Aligned::from_slice(&lanes);
     // Branch widths w = σ⁺ + σ⁻ (b = w − a).
-    let w: Vec<i32> = a.iter().map(|&x| 2 * x).collect();
+    let w = Aligned::from_slice(&lanes.iter().map(|&x| 2 * x).collect::<Vec<_>>());
+    // A cell from 32 mixed bits, by a multiplication and a shift (Lemire's range reduction).
+    let cell = |x: u32| ((x as u64 * n2 as u64) >> 32) as usize;
+    let mut scratch = [0i64; crate::model::pass::MAX_BLOCKS];
     let mut best = f64::INFINITY;
-    let mut sink = 0usize;
+    let mut sink = 0u32;
     for _ in 0..7 {
         let t = Instant::now();
-        for r in 0..reps {
-            // Each pass depends on the last through the chosen cell, as in the engine.
-            let j = (sink + r * 31) % n2;
-            let m = layout.apply(
-                isa,
-                &mut a,
-                &w,
-                j,
-                if r % 2 == 0 { 1000.0 } else { -1000.0 },
-            );
-            sink = m.a_idx ^ m.b_idx;
+        for r in 0..reps as u32 {
+            let j = cell(r.wrapping_mul(0x9E37_79B9) ^ sink);
+            let d = if r % 2 == 0 { 1000.0 } else { -1000.0 };
+            // As the engine calls it: every block flagged, the block minima into scratch kept
+            // by the caller (`KernelLayout::apply` clears a fresh one per call).
+            let m = layout.pass(isa, &mut a, &w, j, d, u64::MAX, i64::MAX, &mut scratch);
+            sink = sink
+                .wrapping_add((m.lead_idx ^ m.trail_idx) as u32)
+                .wrapping_mul(0x85EB_CA6B);
         }
         best = best.min(t.elapsed().as_secs_f64() * 1e9 / reps as f64);
     }

@@ -231,7 +231,10 @@ fn compare(a: &EngineArgs, other: &std::path::Path) -> Result<(), CliError> {
 }
 
 fn pass(a: PassArgs) -> Result<(), CliError> {
-    outln!("# {}: ns per bare pass (best of 7 repeats)", cpu_model());
+    outln!(
+        "# {}: ns per bare pass (best of 7 repeats), each from the cell the last one located",
+        cpu_model()
+    );
     outln!("| N | portable | avx2 | avx512 |");
     outln!("|---|---|---|---|");
     for &n in &a.sizes {

@@ -1,7 +1,7 @@
 //! The physics core: the QMEP lattice, its quenched landscape, the Eshelby interaction and
 //! quasi-static dynamics. No terminal, no files, no threads.
 
-mod aligned;
+pub(crate) mod aligned;
 mod brent;
 mod dynamics;
 mod error;

@@ -42,7 +42,7 @@ use super::fixed::{piece_limit, pieces, term};
 
 /// The largest number of blocks of the lazy trailing minimum: blocks are flagged in a 64-bit
 /// mask.
-pub(super) const MAX_BLOCKS: usize = 64;
+pub(crate) const MAX_BLOCKS: usize = 64;
 
 /// Largest N that uses the pre-shifted kernel copies (2N³ values, 256 kB at N = 32). Measured
 /// side by side: at N = 32 they are faster than doubled rows, at N = 64 (2 MB, the size of L2)
