@@ -301,7 +301,7 @@ impl Landscape {
         }
         let k = k as usize;
         // Exclusive ranges: an inclusive one was indexed by an out-of-line call (its end's
-        // overflow check) on every backward slip, about 1 % of a figure glass's time.
+        // overflow check) on every backward slip, 0.9–1.1 % of a figure glass's perf samples.
         Some(if dir > 0 {
             let p = &s.br[k - 1..k + 1];
             (p[0], p[1])
