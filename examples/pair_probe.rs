@@ -7,7 +7,10 @@
 //! same slips and end in the same states (checked); the ratio of their times says how much
 //! of a slip is the latency of its own chain (sweep, locating, the next increment) that the
 //! other glass's work could fill. On the 2-vCPU AMD EPYC guest of 2026-12-24: none, in turn is
-//! 5–7 % slower (`bench/runs/2026-12-24-amd-epyc/asm.md`).
+//! 5–7 % slower (`bench/runs/2026-12-24-amd-epyc/asm.md`). With the fused slip instead of
+//! `relax_step`, and with both glasses' passes issued together, see
+//! `bench/runs/2026-12-24-amd-epyc/chain.md` and the patches beside it (in turn 1.03–1.07×,
+//! paired passes 0.88–0.97×).
 
 use std::sync::Arc;
 use std::time::Instant;
